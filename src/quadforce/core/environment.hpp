@@ -36,30 +36,41 @@ struct ContactState {
   Vec3 torque_B_Nm = Vec3::Zero();
 };
 
-/// Contact of the tool point p_T = p_W + R_WB r_B against the ceiling. Pushes, never pulls:
-/// f_n = max(0, k_e d + c_e d_dot) while the penetration d > 0, else 0. Inline: it runs in
+/// Contact of a tool at the centre of gravity (the paper's case): the force passes through
+/// the centre, so only the height z_W (m), the vertical speed vz_W (m/s) and, for yaw friction,
+/// z_W expressed in the body frame (the last row of R_WB) and the body rates w_B (rad/s)
+/// matter. Pushes, never pulls: f_n = max(0, k_e d + c_e d_dot) while the penetration d > 0.
+inline ContactState ceiling_contact_at_cg(const CeilingParams& ceiling, double z_W_m,
+                                          double vz_W_m_s, const Vec3& z_W_in_B,
+                                          const Vec3& w_B) {
+  ContactState c;
+  c.penetration_m = z_W_m - ceiling.height_m;
+  if (c.penetration_m <= 0.0 || ceiling.stiffness_N_per_m <= 0.0) return c;
+  c.normal_force_N = std::max(0.0, ceiling.stiffness_N_per_m * c.penetration_m +
+                                       ceiling.damping_N_s_per_m * vz_W_m_s);
+  c.force_W_N = Vec3(0.0, 0.0, -c.normal_force_N);
+  if (ceiling.yaw_friction_coefficient_m > 0.0) {
+    const double yaw_rate_W = z_W_in_B.dot(w_B);
+    const double torque_z_W = -ceiling.yaw_friction_coefficient_m * c.normal_force_N *
+                              std::tanh(yaw_rate_W / ceiling.yaw_friction_rate_scale_rad_s);
+    c.torque_B_Nm = z_W_in_B * torque_z_W;  // R^T (0, 0, tau)
+  }
+  return c;
+}
+
+/// Contact of the tool point p_T = p_W + R_WB r_B against the ceiling, the same law at the
+/// tool point, whose motion adds a torque and a rotational penetration rate. Inline: it runs in
 /// every RK4 stage.
 inline ContactState ceiling_contact(const CeilingParams& ceiling, const Vec3& tool_offset_B_m,
                                     const Vec3& p_W, const Vec3& v_W, const Mat3& R_WB,
                                     const Vec3& w_B) {
+  if (tool_offset_B_m.isZero(0.0)) {
+    return ceiling_contact_at_cg(ceiling, p_W.z(), v_W.z(), R_WB.row(2).transpose(), w_B);
+  }
   ContactState c;
   // Only the tool point's height decides whether there is contact.
   c.penetration_m = p_W.z() + R_WB.row(2).dot(tool_offset_B_m) - ceiling.height_m;
   if (c.penetration_m <= 0.0 || ceiling.stiffness_N_per_m <= 0.0) return c;
-
-  if (tool_offset_B_m.isZero(0.0)) {
-    // The paper's case, contact at the centre of gravity: the force passes through it.
-    c.normal_force_N = std::max(0.0, ceiling.stiffness_N_per_m * c.penetration_m +
-                                         ceiling.damping_N_s_per_m * v_W.z());
-    c.force_W_N = Vec3(0.0, 0.0, -c.normal_force_N);
-    if (ceiling.yaw_friction_coefficient_m > 0.0) {
-      const double yaw_rate_W = R_WB.row(2).dot(w_B);
-      const double torque_z_W = -ceiling.yaw_friction_coefficient_m * c.normal_force_N *
-                                std::tanh(yaw_rate_W / ceiling.yaw_friction_rate_scale_rad_s);
-      c.torque_B_Nm = R_WB.row(2).transpose() * torque_z_W;  // R^T (0, 0, tau)
-    }
-    return c;
-  }
 
   const Vec3 r_W = R_WB * tool_offset_B_m;
   const Vec3 w_W = R_WB * w_B;

@@ -11,6 +11,9 @@
 //  - SI units: m, s, kg, N, N m, rad.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -31,11 +34,23 @@ struct EulerZYX {
   double yaw_rad = 0.0;
 };
 
-/// Wraps an angle (rad) into [-pi, pi).
-double wrap_angle(double angle_rad);
+/// wrap_angle for an angle outside [-pi, pi).
+double wrap_angle_out_of_range(double angle_rad);
 
-/// Z-Y-X Euler angles of a rotation; yaw in [-pi, pi].
-EulerZYX euler_from_rotation(const Mat3& R_WB);
+/// Wraps an angle (rad) into [-pi, pi). Inline for the usual case, already in range.
+inline double wrap_angle(double angle_rad) {
+  if (angle_rad >= -kPi && angle_rad < kPi) return angle_rad;
+  return wrap_angle_out_of_range(angle_rad);
+}
+
+/// Z-Y-X Euler angles of a rotation; yaw in [-pi, pi]. Inline: it reads 5 of the 9 entries.
+inline EulerZYX euler_from_rotation(const Mat3& R_WB) {
+  EulerZYX e;
+  e.roll_rad = std::atan2(R_WB(2, 1), R_WB(2, 2));
+  e.pitch_rad = std::asin(std::clamp(-R_WB(2, 0), -1.0, 1.0));
+  e.yaw_rad = std::atan2(R_WB(1, 0), R_WB(0, 0));
+  return e;
+}
 
 /// Unit quaternion q_WB of the Z-Y-X Euler angles.
 Quat quaternion_from_euler(const EulerZYX& euler);
@@ -43,7 +58,18 @@ Quat quaternion_from_euler(const EulerZYX& euler);
 /// Z-Y-X Euler-angle rates (rad/s) from body rates w_B (rad/s) at attitude R_WB, read from
 /// the matrix without trigonometry. Singular at pitch = +-pi/2; the simulation envelope stops
 /// a run long before that.
-Vec3 euler_rates_from_body_rates(const Mat3& R_WB, const Vec3& w_B);
+inline Vec3 euler_rates_from_body_rates(const Mat3& R_WB, const Vec3& w_B) {
+  // For Z-Y-X angles: R(2,1) = sin(roll) cos(pitch), R(2,2) = cos(roll) cos(pitch),
+  // R(2,0) = -sin(pitch); cos(pitch) >= 0 on the principal branch.
+  // Entries of a rotation matrix are bounded by 1: no overflow for hypot to guard against.
+  const double cp = std::sqrt(R_WB(2, 1) * R_WB(2, 1) + R_WB(2, 2) * R_WB(2, 2));
+  const double sr = R_WB(2, 1) / cp;
+  const double cr = R_WB(2, 2) / cp;
+  const double tp = -R_WB(2, 0) / cp;
+  return {w_B.x() + sr * tp * w_B.y() + cr * tp * w_B.z(),  //
+          cr * w_B.y() - sr * w_B.z(),                     //
+          (sr * w_B.y() + cr * w_B.z()) / cp};
+}
 
 /// Tilt (rad): the angle between body z and world z.
 double tilt_angle(const Mat3& R_WB);

@@ -1,7 +1,10 @@
 // The PID law of eq. (3), (5), (6), one axis.
 #pragma once
 
+#include <algorithm>
 #include <limits>
+
+#include "quadforce/core/math.hpp"
 
 namespace quadforce {
 
@@ -35,7 +38,25 @@ class Pid {
   Pid(const PidGains& gains, DerivativeSource derivative, bool wrap_error_as_angle);
 
   /// One control update of period dt_s (> 0). `measurement_rate` is dy/dt from the sensor.
-  double update(double reference, double measurement, double measurement_rate, double dt_s);
+  /// Inline: four axes run every control period.
+  double update(double reference, double measurement, double measurement_rate, double dt_s) {
+    double error = reference - measurement;
+    // A yaw reference may run through several turns: act on the shortest angular distance.
+    if (wrap_error_as_angle_) error = wrap_angle(error);
+
+    // An infinite bound (no limit, or ki = 0) leaves the integral as it is.
+    integral_ = std::clamp(integral_ + error * dt_s, -integral_bound_, integral_bound_);
+
+    double reference_rate = 0.0;
+    if (derivative_ == DerivativeSource::kError && has_previous_reference_) {
+      reference_rate = (reference - previous_reference_) / dt_s;
+    }
+    previous_reference_ = reference;
+    has_previous_reference_ = true;
+    const double error_rate = reference_rate - measurement_rate;
+
+    return gains_.kp * error + gains_.ki * integral_ + gains_.kd * error_rate;
+  }
   void reset();
 
   double integral() const { return integral_; }
@@ -44,6 +65,8 @@ class Pid {
   PidGains gains_;
   DerivativeSource derivative_ = DerivativeSource::kError;
   bool wrap_error_as_angle_ = false;
+  /// |integral of e| <= integral_limit / |ki|; infinite without a limit or without ki.
+  double integral_bound_ = std::numeric_limits<double>::infinity();
   double integral_ = 0.0;
   double previous_reference_ = 0.0;
   bool has_previous_reference_ = false;

@@ -54,7 +54,10 @@ class Plant {
   VehicleStateDerivative derivative(const VehicleState& x, const Vec4& saturated_command_N) const;
 
   /// Contact with the ceiling at state x, whose attitude R_WB the caller has already formed.
-  ContactState contact(const VehicleState& x, const Mat3& R_WB) const;
+  ContactState contact(const VehicleState& x, const Mat3& R_WB) const {
+    return ceiling_contact(model_.ceiling, model_.vehicle.tool_offset_B_m, x.p_W_m, x.v_W_m_s,
+                           R_WB, x.w_B_rad_s);
+  }
 
   /// One classical fourth-order Runge-Kutta step of length dt_s with the command held,
   /// followed by quaternion renormalisation.
@@ -62,15 +65,34 @@ class Plant {
                         double dt_s) const;
 
  private:
-  /// The derivative with the rotor wrench U = [u_T, tau_B] already known.
-  VehicleStateDerivative derivative(const VehicleState& x, const Vec4& saturated_command_N,
-                                    const Vec4& U) const;
+  /// The state as one flat vector, the integrator's working form: p_W (0-2), v_W (3-5),
+  /// q_WB as x, y, z, w (6-9), w_B (10-12) and, with motor lag only, the thrusts (13-16).
+  template <bool kLag>
+  using FlatState = Eigen::Matrix<double, kLag ? 17 : 13, 1>;
+
+  template <bool kLag>
+  static FlatState<kLag> flatten(const VehicleState& x);
+
+  /// The derivative of a flat state. Without lag the rotor wrench U = [u_T, tau_B] is the
+  /// same in every stage and comes precomputed; with lag it is formed from the thrust states.
+  template <bool kLag>
+  FlatState<kLag> flat_derivative(const FlatState<kLag>& s, const Vec4& saturated_command_N,
+                                  const Vec4& U) const;
+
+  /// Contact of a tool away from the centre of gravity, at the rotation of q / |q|.
+  ContactState contact_at_tool(const Vec3& p_W, const Vec3& v_W, const Quat& q,
+                               const Vec3& w_B) const;
+
+  template <bool kLag>
+  VehicleState rk4_step_of(const VehicleState& x, const Vec4& saturated_command_N,
+                           double dt_s) const;
 
   PlantModel model_;
   RotorMixer mixer_;
   Vec3 inverse_inertia_;
   double inverse_mass_;
   bool has_lag_;
+  bool tool_at_cg_;  ///< the tool offset is zero: contact needs only the height
 };
 
 }  // namespace quadforce

@@ -102,6 +102,10 @@ Simulator::Simulator(const Scenario& scenario)
       plant_(scenario.plant),
       ticks_(tick_plan(scenario.time)),
       cos_max_tilt_(std::cos(scenario.envelope.max_tilt_rad)),
+      max_distance_squared_(scenario.envelope.max_distance_m * scenario.envelope.max_distance_m),
+      max_speed_squared_(scenario.envelope.max_speed_m_s * scenario.envelope.max_speed_m_s),
+      max_body_rate_squared_(scenario.envelope.max_body_rate_rad_s *
+                             scenario.envelope.max_body_rate_rad_s),
       ticks_per_second_(double(whole_ratio(1.0, scenario.time.physics_dt_s))) {}
 
 double Simulator::time_of(long long k) const {
@@ -120,30 +124,37 @@ VehicleState Simulator::initial_state() const {
 }
 
 void Simulator::check_envelope(const VehicleState& x, double t_s) const {
-  const Envelope& e = scenario_.envelope;
   // One test for all 17 numbers: a sum times zero is 0 for finite terms and NaN otherwise.
+  // Squared norms against squared limits: no square root on the usual path.
   const double all = x.p_W_m.sum() + x.v_W_m_s.sum() + x.q_WB.coeffs().sum() +
                      x.w_B_rad_s.sum() + x.rotor_thrust_N.sum();
-  if (!(all * 0.0 == 0.0)) {
-    throw SimulationDiverged(t_s, "the state is no longer finite");
+  if (all * 0.0 == 0.0 && x.p_W_m.squaredNorm() <= max_distance_squared_ &&
+      x.v_W_m_s.squaredNorm() <= max_speed_squared_ &&
+      x.w_B_rad_s.squaredNorm() <= max_body_rate_squared_ && cos_tilt(x.q_WB) >= cos_max_tilt_) {
+    return;
   }
-  // Squared norms against squared limits: no square root on the usual path.
-  if (x.p_W_m.squaredNorm() > e.max_distance_m * e.max_distance_m) {
+  throw_diverged(x, t_s);
+}
+
+void Simulator::throw_diverged(const VehicleState& x, double t_s) const {
+  const Envelope& e = scenario_.envelope;
+  const double all = x.p_W_m.sum() + x.v_W_m_s.sum() + x.q_WB.coeffs().sum() +
+                     x.w_B_rad_s.sum() + x.rotor_thrust_N.sum();
+  if (!(all * 0.0 == 0.0)) throw SimulationDiverged(t_s, "the state is no longer finite");
+  if (x.p_W_m.squaredNorm() > max_distance_squared_) {
     throw SimulationDiverged(t_s, exceeded("distance from the origin", x.p_W_m.norm(), "m",
                                            "max_distance", e.max_distance_m));
   }
-  if (x.v_W_m_s.squaredNorm() > e.max_speed_m_s * e.max_speed_m_s) {
+  if (x.v_W_m_s.squaredNorm() > max_speed_squared_) {
     throw SimulationDiverged(
         t_s, exceeded("speed", x.v_W_m_s.norm(), "m/s", "max_speed", e.max_speed_m_s));
   }
-  if (x.w_B_rad_s.squaredNorm() > e.max_body_rate_rad_s * e.max_body_rate_rad_s) {
+  if (x.w_B_rad_s.squaredNorm() > max_body_rate_squared_) {
     throw SimulationDiverged(t_s, exceeded("body rate", x.w_B_rad_s.norm(), "rad/s",
                                            "max_body_rate", e.max_body_rate_rad_s));
   }
-  if (cos_tilt(x.q_WB) < cos_max_tilt_) {
-    throw SimulationDiverged(t_s, exceeded("tilt", tilt_angle(x.q_WB.toRotationMatrix()), "rad",
-                                           "max_tilt", e.max_tilt_rad));
-  }
+  throw SimulationDiverged(t_s, exceeded("tilt", tilt_angle(x.q_WB.toRotationMatrix()), "rad",
+                                         "max_tilt", e.max_tilt_rad));
 }
 
 RunSummary Simulator::run(Commander& commander, SampleSink* sink) const {
@@ -159,6 +170,9 @@ RunSummary Simulator::run(Commander& commander, SampleSink* sink) const {
   Sample s;
   Vec4 command = Vec4::Zero();
 
+  // Counters, not k % every: an integer division per tick is not free.
+  long long next_control = 0;
+  long long next_output = 0;
   for (long long k = 0;; ++k) {
     s.t_s = time_of(k);
     const Mat3 R_WB = x.q_WB.toRotationMatrix();
@@ -167,7 +181,8 @@ RunSummary Simulator::run(Commander& commander, SampleSink* sink) const {
     s.contact = plant_.contact(x, R_WB);
     s.f_measured_N = s.contact.normal_force_N;  // ideal force sensor
 
-    if (k % ticks_.control_every == 0) {
+    if (k == next_control) {
+      next_control += ticks_.control_every;
       ControlInputs in;
       in.t_s = s.t_s;
       in.flight.z_m = x.p_W_m.z();
@@ -187,7 +202,10 @@ RunSummary Simulator::run(Commander& commander, SampleSink* sink) const {
     s.state = x;
 
     metrics.add(s);
-    if (sink != nullptr && k % ticks_.output_every == 0) sink->on_sample(s);
+    if (sink != nullptr && k == next_output) {
+      next_output += ticks_.output_every;
+      sink->on_sample(s);
+    }
     if (k == ticks_.physics_steps) break;
 
     x = plant_.rk4_step(x, command, dt);

@@ -78,11 +78,16 @@ class Simulator {
   /// (so that t = 10.008 prints as 10.008), else k * physics_dt.
   double time_of(long long k) const;
   void check_envelope(const VehicleState& x, double t_s) const;
+  /// Names the first envelope bound that x breaks (out of line: the rare path).
+  [[noreturn]] void throw_diverged(const VehicleState& x, double t_s) const;
 
   Scenario scenario_;
   Plant plant_;
   TickPlan ticks_;
   double cos_max_tilt_;
+  double max_distance_squared_;   ///< m^2
+  double max_speed_squared_;      ///< (m/s)^2
+  double max_body_rate_squared_;  ///< (rad/s)^2
   double ticks_per_second_;  ///< 1 / physics_dt if that is a whole number, else 0
 };
 
