@@ -8,7 +8,9 @@
 #include "quadforce/core/simulator.hpp"
 #include "quadforce/io/builtin_scenarios.hpp"
 #include "quadforce/io/scenario_yaml.hpp"
+#include "quadforce/io/trajectory_columns.hpp"
 #include "quadforce/io/trajectory_csv.hpp"
+#include "quadforce/io/trajectory_npy.hpp"
 
 namespace {
 
@@ -74,25 +76,37 @@ void BM_AdmittanceFilterStep(benchmark::State& state) {
 }
 BENCHMARK(BM_AdmittanceFilterStep);
 
-/// A whole paper-force episode (30 s at 1 kHz); items = physics steps.
+/// A whole paper-force episode (30 s at 1 kHz); items = physics steps. output: 0 = off, 1 = every
+/// tick (output.dt = 1 ms) into a TrajectoryCsv, 2 = into a TrajectoryNpy, both kept in memory
+/// and sized for the run as `quadforce run` does.
 void BM_PaperForceEpisode(benchmark::State& state) {
-  const bool output_on = state.range(0) != 0;
+  const long output = state.range(0);
   const Scenario s = paper_force();
   const Simulator sim(s);
   ClosedLoopCommander commander(s);
+  const std::size_t samples = io::trajectory_samples(sim.ticks());
   long long steps = 0;
   for (auto _ : state) {
-    if (output_on) {
-      io::TrajectoryCsv csv;  // every tick sampled (output.dt = 1 ms), kept in memory
+    if (output == 1) {
+      io::TrajectoryCsv csv(samples);
       steps += sim.run(commander, &csv).physics_steps;
-      benchmark::DoNotOptimize(csv.size_bytes());
+      benchmark::DoNotOptimize(csv.view().data());
+    } else if (output == 2) {
+      io::TrajectoryNpy npy(samples);
+      steps += sim.run(commander, &npy).physics_steps;
+      benchmark::DoNotOptimize(npy.file().data());
     } else {
       steps += sim.run(commander, nullptr).physics_steps;
     }
   }
   state.SetItemsProcessed(steps);  // the time column is per episode (ms)
 }
-BENCHMARK(BM_PaperForceEpisode)->ArgName("output")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PaperForceEpisode)
+    ->ArgName("output")
+    ->Arg(0)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -3,8 +3,8 @@
 
     plot_runs.py RUN_DIR [RUN_DIR...] [--out DIR] [--label NAME]...
 
-Each RUN_DIR holds trajectory.csv and summary.json as written by `quadforce run`
-(docs/outputs.md). Writes, as PNG (150 dpi) and SVG, into DIR (default: the run directory when
+Each RUN_DIR holds trajectory.csv (or trajectory.npy) and summary.json as written by
+`quadforce run` (docs/outputs.md). Writes, as PNG (150 dpi) and SVG, into DIR (default: the run directory when
 there is one run; required with several runs):
 
     fig5_altitude        z, z_ref and z_cmd against t, the ceiling as a horizontal line
@@ -23,12 +23,14 @@ deterministic: the same runs give byte-identical PNG and SVG files. Errors go to
 """
 
 import argparse
+import ast
 import csv
 import io
 import json
 import math
 import os
 import shutil
+import struct
 import sys
 import tempfile
 
@@ -39,7 +41,7 @@ if sys.argv and sys.argv[0] == "-c":
 ADVICE = ("quadforce plot needs Python 3 with matplotlib: install Debian's python3-matplotlib "
           "(scripts/install-deps.sh does it), or set QUADFORCE_PYTHON")
 
-# The trajectory.csv columns the figures use (docs/outputs.md), and why.
+# The trajectory columns the figures use (docs/outputs.md), and why.
 COLUMNS = {
     "t": "time",
     "z": "Fig. 5 and 6b",
@@ -85,7 +87,8 @@ def parse_args(argv):
     p = Parser(prog="quadforce plot",
                description="Figures of runs (the paper's Fig. 5 and Fig. 6 a-c) as PNG and SVG.")
     p.add_argument("run_dirs", nargs="+", metavar="RUN_DIR",
-                   help="directory written by `quadforce run` (trajectory.csv, summary.json)")
+                   help="directory written by `quadforce run` (trajectory.csv or "
+                        "trajectory.npy, summary.json)")
     p.add_argument("--out", metavar="DIR",
                    help="output directory (default: the run directory; required with several runs)")
     p.add_argument("--label", action="append", default=[], metavar="NAME",
@@ -99,6 +102,50 @@ def parse_args(argv):
     return args
 
 
+RUN_FILES = ("a run directory holds trajectory.csv or trajectory.npy, and summary.json, "
+             "written by `quadforce run`")
+
+
+def npy_header(path):
+    """(field names, number of rows) of a .npy file holding a 1-D structured array, read from
+    its header alone (https://numpy.org/doc/stable/reference/generated/numpy.lib.format.html),
+    so that the file can be checked before numpy is imported."""
+    def bad(what):
+        return PlotError(f"{path}: {what} (expected the NumPy .npy file that "
+                         "`quadforce run --trajectory npy` writes)")
+    try:
+        with open(path, "rb") as f:
+            prefix = f.read(8)
+            if len(prefix) < 8 or prefix[:6] != b"\x93NUMPY":
+                raise bad("not a .npy file")
+            major = prefix[6]
+            if major not in (1, 2, 3):
+                raise bad(f"unsupported .npy format version {major}.{prefix[7]}")
+            size = 2 if major == 1 else 4
+            length = f.read(size)
+            if len(length) < size:
+                raise bad("truncated header")
+            (length,) = struct.unpack("<H" if major == 1 else "<I", length)
+            text = f.read(length)
+            if len(text) < length:
+                raise bad("truncated header")
+    except OSError as e:
+        raise PlotError(f"{path}: cannot read: {e.strerror or e}") from None
+    try:
+        header = ast.literal_eval(text.decode("utf-8" if major == 3 else "latin1"))
+    except (ValueError, SyntaxError, UnicodeDecodeError):
+        raise bad("malformed header") from None
+    if not isinstance(header, dict) or not {"descr", "fortran_order", "shape"} <= header.keys():
+        raise bad("malformed header")
+    descr, shape = header["descr"], header["shape"]
+    if not isinstance(descr, list) or not all(isinstance(d, tuple) and len(d) >= 2
+                                              and isinstance(d[0], str) for d in descr):
+        raise bad("not a table of named columns")
+    if not isinstance(shape, tuple) or len(shape) != 1 or not isinstance(shape[0], int):
+        raise bad(f"shape {shape!r}, expected one dimension (one element per sample)")
+    return [d[0] for d in descr], shape[0]
+
+
 class Run:
     """One run directory: its files checked, its data loaded later."""
 
@@ -106,6 +153,7 @@ class Run:
         self.directory = directory
         self.label = label
         self.trajectory = os.path.join(directory, "trajectory.csv")
+        self.npy = False  # trajectory.npy rather than trajectory.csv
         self.summary_path = os.path.join(directory, "summary.json")
         self.header = []
         self.ceiling = 0.0
@@ -120,9 +168,20 @@ class Run:
         if not os.path.isdir(self.directory):
             raise PlotError(f"{self.directory}: not a directory (expected a run directory "
                             "written by `quadforce run`)")
+        npy = os.path.join(self.directory, "trajectory.npy")
+        if os.path.isfile(npy):
+            if os.path.isfile(self.trajectory):
+                raise PlotError(f"{self.directory}: holds both trajectory.csv and trajectory.npy; "
+                                "remove the one that does not belong to its summary.json")
+            self.trajectory, self.npy = npy, True
+            self.header, rows = npy_header(npy)
+            self._check_columns()
+            if rows == 0:
+                raise PlotError(f"{self.trajectory}: no data rows (shape (0,))")
+            self._read_summary()
+            return
         if not os.path.isfile(self.trajectory):
-            raise PlotError(f"{self.trajectory}: no such file (a run directory holds "
-                            "trajectory.csv and summary.json, written by `quadforce run`)")
+            raise PlotError(f"{self.trajectory}: no such file ({RUN_FILES})")
         try:
             with open(self.trajectory, newline="", encoding="utf-8") as f:
                 rows = csv.reader(f)
@@ -130,22 +189,24 @@ class Run:
                 first = next(rows, None)
         except (OSError, UnicodeDecodeError, csv.Error) as e:
             raise PlotError(f"{self.trajectory}: cannot read: {e}") from None
+        self._check_columns()
+        if first is None or not any(field.strip() for field in first):
+            raise PlotError(f"{self.trajectory}: no data rows, only the header")
+        self._read_summary()
+
+    def _check_columns(self):
         missing = [c for c in COLUMNS if c not in self.header]
         if missing:
             what = "column" if len(missing) == 1 else "columns"
             raise PlotError(f"{self.trajectory}: missing {what} " +
                             ", ".join(f"'{c}' ({COLUMNS[c]})" for c in missing))
-        if first is None or not any(field.strip() for field in first):
-            raise PlotError(f"{self.trajectory}: no data rows, only the header")
-        self._read_summary()
 
     def _read_summary(self):
         try:
             with open(self.summary_path, encoding="utf-8") as f:
                 summary = json.load(f)
         except FileNotFoundError:
-            raise PlotError(f"{self.summary_path}: no such file (a run directory holds "
-                            "trajectory.csv and summary.json, written by `quadforce run`)") from None
+            raise PlotError(f"{self.summary_path}: no such file ({RUN_FILES})") from None
         except (OSError, UnicodeDecodeError) as e:
             raise PlotError(f"{self.summary_path}: cannot read: {e}") from None
         except ValueError as e:
@@ -171,6 +232,9 @@ class Run:
         self.scenario = scenario if isinstance(scenario, str) else None
 
     def load(self, np):
+        if self.npy:
+            self._load_npy(np)
+            return
         columns = [self.header.index(c) for c in COLUMNS]
         try:
             table = np.loadtxt(self.trajectory, delimiter=",", skiprows=1, usecols=columns,
@@ -181,6 +245,17 @@ class Run:
         if table.shape[0] == 0:
             raise PlotError(f"{self.trajectory}: no data rows, only the header")
         self.data = {name: table[:, i] for i, name in enumerate(COLUMNS)}
+
+    def _load_npy(self, np):
+        """The columns of trajectory.npy as float64 arrays, the same doubles as the CSV's."""
+        try:
+            table = np.load(self.trajectory, allow_pickle=False)
+            data = {name: np.ascontiguousarray(table[name], dtype=float) for name in COLUMNS}
+        except (OSError, ValueError, TypeError, KeyError) as e:
+            raise PlotError(f"{self.trajectory}: cannot read the numbers: {e}") from None
+        if any(a.ndim != 1 for a in data.values()):
+            raise PlotError(f"{self.trajectory}: expected one number per sample in each column")
+        self.data = data
 
     def _bad_row(self):
         """The first row numpy could not read, as FILE:LINE: what (None if none is found)."""

@@ -1,7 +1,7 @@
 // `quadforce plot`, run as a user would: the eight figure files, overlays with labels,
 // byte-identical output, and each error (with no figure file left behind). Every test runs in
 // a fresh temporary directory on short runs (11 s, one sample per 10 ms); the suite draws
-// figures only three times, as each takes about a second.
+// figures only five times, as each takes about a second.
 #include <gtest/gtest.h>
 
 #include "support/command_fixture.hpp"
@@ -53,10 +53,12 @@ class Plot : public quadforce::testing_support::TempDirTest {
     return command(QUADFORCE_CLI, args, env);
   }
 
-  /// A short paper-force run in directory `name`: contact at ~10 s, 1101 rows.
-  void make_run(const std::string& name, const std::vector<std::string>& sets = {}) const {
+  /// A short paper-force run in directory `name`: contact at ~10 s, 1101 rows; its trajectory
+  /// in `format` (--trajectory).
+  void make_run(const std::string& name, const std::vector<std::string>& sets = {},
+                const std::string& format = "csv") const {
     std::vector<std::string> args{"run", "paper-force", "--set", "duration=11",
-                                  "--set", "output.dt=0.01"};
+                                  "--set", "output.dt=0.01", "--trajectory", format};
     for (const std::string& s : sets) {
       args.push_back("--set");
       args.push_back(s);
@@ -165,6 +167,62 @@ TEST_F(Plot, SeveralRunsAreOverlaidAndNamedByTheirLabels) {
   EXPECT_EQ(names_in(path("soft")), kRunFiles);  // the runs themselves are left alone
   EXPECT_EQ(names_in(path("stiff")), kRunFiles);
   expect_entries({"soft", "stiff", "figures"});
+}
+
+TEST_F(Plot, ARunWithTrajectoryNpyGivesTheSameFigures) {
+  // The same doubles as the CSV's, so the same bytes in every figure.
+  make_run("csv");
+  make_run("npy", {}, "npy");
+  const std::set<std::string> npy_files{"scenario.yaml", "summary.json", "trajectory.npy"};
+  ASSERT_EQ(names_in(path("npy")), npy_files);
+  const Result from_csv = quadforce({"plot", "csv", "--out", "figures-csv"});
+  ASSERT_EQ(from_csv.exit_code, 0) << from_csv.err;
+  const Result from_npy = quadforce({"plot", "npy", "--out", "figures-npy"});
+  ASSERT_EQ(from_npy.exit_code, 0) << from_npy.err;
+  EXPECT_TRUE(from_npy.err.empty()) << from_npy.err;
+  expect_figures(path("figures-npy"));
+  for (const std::string& name : kFigures) {
+    SCOPED_TRACE(name);
+    EXPECT_TRUE(read_file(path("figures-csv/" + name)) == read_file(path("figures-npy/" + name)));
+  }
+  EXPECT_EQ(names_in(path("npy")), npy_files);
+}
+
+TEST_F(Plot, ARunDirectoryWithBothTrajectories) {
+  make_run("run");
+  make_run("npy", {}, "npy");
+  fs::copy_file(path("npy/trajectory.npy"), path("run/trajectory.npy"));
+  expect_failure(quadforce({"plot", "run"}),
+                 {"run: holds both trajectory.csv and trajectory.npy"}, {"run", "npy"});
+}
+
+TEST_F(Plot, ABadTrajectoryNpy) {
+  const std::set<std::string> files{"scenario.yaml", "summary.json", "trajectory.npy"};
+  make_run("run", {}, "npy");
+  const std::string npy = read_file(path("run/trajectory.npy"));
+  // A column renamed in the header (same length, so the header stays well formed).
+  std::string renamed = npy;
+  const std::size_t at = renamed.find("('z_cmd', '<f8')");
+  ASSERT_NE(at, std::string::npos);
+  renamed.replace(at, 16, "('z_cmX', '<f8')");
+  write_file(path("run/trajectory.npy"), renamed);
+  expect_failure(quadforce({"plot", "run"}), {"run/trajectory.npy: missing column 'z_cmd'"},
+                 {"run"});
+  // No rows.
+  std::string empty = npy.substr(0, npy.find('\n') + 1);
+  const std::size_t shape = empty.find("'shape': (1101,), }");
+  ASSERT_NE(shape, std::string::npos);
+  empty.replace(shape, 19, "'shape': (0,), }   ");
+  write_file(path("run/trajectory.npy"), empty);
+  expect_failure(quadforce({"plot", "run"}), {"run/trajectory.npy: no data rows"}, {"run"});
+  // Not a .npy file at all.
+  write_file(path("run/trajectory.npy"), "t,x,y\n0,0,0\n");
+  expect_failure(quadforce({"plot", "run"}), {"run/trajectory.npy: not a .npy file"}, {"run"});
+  // Rows cut off: numpy says so.
+  write_file(path("run/trajectory.npy"), npy.substr(0, npy.size() - 100));
+  expect_failure(quadforce({"plot", "run"}), {"run/trajectory.npy: cannot read the numbers"},
+                 {"run"});
+  EXPECT_EQ(names_in(path("run")), files);
 }
 
 TEST_F(Plot, ARunDirectoryThatDoesNotExist) {

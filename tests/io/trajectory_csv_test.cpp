@@ -2,11 +2,15 @@
 // and numbers in their shortest form that parses back to the exact double.
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
+#include <random>
 #include <sstream>
 #include <string>
 #include <system_error>
@@ -16,6 +20,7 @@
 #include "quadforce/core/simulator.hpp"
 #include "quadforce/io/builtin_scenarios.hpp"
 #include "quadforce/io/scenario_yaml.hpp"
+#include "quadforce/io/trajectory_columns.hpp"
 #include "quadforce/io/trajectory_csv.hpp"
 
 namespace {
@@ -101,17 +106,88 @@ bool bitwise_equal(double a, double b) {
   return x == y;
 }
 
+/// A sample whose 31 number columns all hold `v` (force_control_engaged stays 0).
+Sample filled_with(double v) {
+  Sample s;
+  s.t_s = v;
+  s.state.p_W_m = Vec3::Constant(v);
+  s.state.v_W_m_s = Vec3::Constant(v);
+  s.euler = EulerZYX{v, v, v};
+  s.state.w_B_rad_s = Vec3::Constant(v);
+  s.state.rotor_thrust_N = Vec4::Constant(v);
+  s.contact.normal_force_N = v;
+  s.contact.penetration_m = v;
+  s.f_measured_N = v;
+  s.control.f_desired_N = v;
+  s.control.scheduled.z_m = v;
+  s.control.scheduled.roll_rad = v;
+  s.control.scheduled.pitch_rad = v;
+  s.control.scheduled.yaw_rad = v;
+  s.control.z_c_m = v;
+  s.control.z_cmd_m = v;
+  s.control.U = Vec4::Constant(v);
+  return s;
+}
+
+/// Values around every boundary of the writer's shortcuts (zeros, exact integers below 2^53)
+/// and of fmt's notation (fixed from 1e-4 to below 1e16), and the extremes.
+std::vector<double> edge_values() {
+  constexpr double kTwo53 = 9007199254740992.0;
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<double> v{0.0, -0.0, 1.0, -1.0, 5.0, 10.0, 100.0, 1e15, 1e15 + 1, kTwo53 - 1,
+                        -(kTwo53 - 1), kTwo53, -kTwo53, kTwo53 + 2, 1e16, 1e16 + 2, 1e17, 1e21,
+                        1e22, 1e23, 123456789.0, 4503599627370495.5, -4503599627370495.5, 0.5,
+                        -2.5, 0.1, 1e-4, 9.999999999999999e-5, 1e-5, 1e-300, 5e-324, -5e-324,
+                        std::numeric_limits<double>::min(), -std::numeric_limits<double>::min(),
+                        std::numeric_limits<double>::max(), -std::numeric_limits<double>::max(),
+                        inf, -inf, std::numeric_limits<double>::quiet_NaN(),
+                        9223372036854775807.0, -9223372036854775808.0, 1.8446744073709552e19};
+  for (int e = -30; e <= 30; ++e) {
+    const double p = std::pow(10.0, e);
+    v.insert(v.end(), {p, -p, std::nextafter(p, 0.0), std::nextafter(p, inf)});
+  }
+  for (int e = 0; e <= 64; ++e) {
+    const double p = std::ldexp(1.0, e);
+    v.insert(v.end(), {p, -p, p - 1, p + 1, std::nextafter(p, 0.0), std::nextafter(p, inf)});
+  }
+  return v;
+}
+
+/// Random doubles of every magnitude, random exact integers of every size below 2^53 and
+/// a little above, and random numbers of a typical trajectory's size.
+std::vector<double> random_values(std::size_t n) {
+  std::mt19937_64 rng(20261213);
+  std::vector<double> v;
+  for (std::size_t i = 0; i < n; ++i) {
+    double bits_value = 0.0;
+    do {
+      const std::uint64_t bits = rng();
+      std::memcpy(&bits_value, &bits, sizeof bits);
+    } while (!std::isfinite(bits_value));
+    v.push_back(bits_value);
+    const int width = static_cast<int>(rng() % 56);  // up to 2^55
+    const auto magnitude = static_cast<std::int64_t>(rng() >> (64 - std::max(width, 1)));
+    v.push_back(static_cast<double>((rng() & 1) != 0 ? -magnitude : magnitude));
+    v.push_back(std::uniform_real_distribution<double>(-20.0, 20.0)(rng));
+  }
+  return v;
+}
+
+/// Start close below the ceiling so that 1 s has contact, force control and a yaw ramp; sample
+/// every 5 physics steps.
+Scenario short_run() {
+  return io::load_scenario(
+      *io::builtin_source("paper-force"),
+      {"duration=1", "output.dt=0.005", "initial.position=[0, 0, 4.99]",
+       "initial.velocity=[0, 0, 0.1]", "references.z=5.01",
+       "references.yaw={initial: 0, changes: [{time: 0.2, value: 0.5, ramp: 0.5}]}",
+       "initial.attitude=[0.01, -0.02, 0.3]"});
+}
+
 class TrajectoryCsvTest : public testing::Test {
  protected:
   void SetUp() override {
-    // Start close below the ceiling so that 1 s has contact, force control and a yaw ramp;
-    // sample every 5 physics steps.
-    const Scenario s = io::load_scenario(
-        *io::builtin_source("paper-force"),
-        {"duration=1", "output.dt=0.005", "initial.position=[0, 0, 4.99]",
-         "initial.velocity=[0, 0, 0.1]", "references.z=5.01",
-         "references.yaw={initial: 0, changes: [{time: 0.2, value: 0.5, ramp: 0.5}]}",
-         "initial.attitude=[0.01, -0.02, 0.3]"});
+    const Scenario s = short_run();
     const Simulator sim(s);
     ClosedLoopCommander commander(s);
     summary_ = sim.run(commander, &recorder_);
@@ -222,6 +298,57 @@ TEST(TrajectoryCsv, WritesSpecialValuesOfOneSample) {
   EXPECT_EQ(f[15], "-5e-324");
   EXPECT_EQ(f[16], "123456789");
   EXPECT_EQ(f.back(), "1");
+}
+
+TEST(TrajectoryCsv, EveryFieldIsWhatFmtWritesForTheDouble) {
+  // The writer's shortcuts (zeros, exact integers) change no byte: each field equals fmt's
+  // "{}" of the value, which is the shortest text that reads back to the same double.
+  std::vector<double> values = edge_values();
+  const std::vector<double> random = random_values(3000);
+  values.insert(values.end(), random.begin(), random.end());
+  io::TrajectoryCsv csv;
+  for (double v : values) csv.on_sample(filled_with(v));
+  const std::vector<std::string> lines = lines_of(csv.text());
+  ASSERT_EQ(lines.size(), values.size() + 1);
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    const std::string expected = fmt::format("{}", values[i]);
+    const std::vector<std::string> f = split(lines[i + 1]);
+    ASSERT_EQ(f.size(), 32u);
+    for (std::size_t j = 0; j + 1 < f.size(); ++j) {
+      ASSERT_EQ(f[j], expected) << "value " << i << " column " << j;
+    }
+    ASSERT_EQ(f.back(), "0");
+    ASSERT_LE(expected.size(), io::TrajectoryCsv::kMaxFieldBytes) << expected;
+  }
+}
+
+TEST(TrajectoryCsv, TheLongestRowsFit) {
+  // 24 characters each, the most that "{}" writes for a double, in every column.
+  io::TrajectoryCsv csv(1);
+  for (double v : {-2.2250738585072014e-308, -1.7976931348623157e+308, -0.00012345678901234567,
+                   -1.2345678901234567e-100}) {
+    csv.on_sample(filled_with(v));
+  }
+  const std::vector<std::string> lines = lines_of(csv.text());
+  ASSERT_EQ(lines.size(), 5u);
+  EXPECT_EQ(split(lines[1])[0], "-2.2250738585072014e-308");
+  EXPECT_EQ(split(lines[1])[0].size(), io::TrajectoryCsv::kMaxFieldBytes);
+  EXPECT_EQ(split(lines[3])[0], "-0.00012345678901234567");
+  for (std::size_t i = 1; i < lines.size(); ++i) EXPECT_EQ(split(lines[i]).size(), 32u);
+}
+
+TEST_F(TrajectoryCsvTest, SizingTheWriterForTheRunChangesNoByte) {
+  const Scenario s = short_run();
+  const Simulator sim(s);
+  for (std::size_t expected : {std::size_t{0}, std::size_t{1}, io::trajectory_samples(sim.ticks()),
+                               std::size_t{100000}}) {
+    SCOPED_TRACE(expected);
+    ClosedLoopCommander commander(s);
+    io::TrajectoryCsv csv(expected);
+    sim.run(commander, &csv);
+    EXPECT_TRUE(csv.text() == recorder_.csv.text());
+    EXPECT_EQ(csv.view().size(), csv.size_bytes());
+  }
 }
 
 }  // namespace

@@ -6,6 +6,8 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -17,7 +19,9 @@
 #include "quadforce/io/rotor_inputs_csv.hpp"
 #include "quadforce/io/scenario_yaml.hpp"
 #include "quadforce/io/summary_json.hpp"
+#include "quadforce/io/trajectory_columns.hpp"
 #include "quadforce/io/trajectory_csv.hpp"
+#include "quadforce/io/trajectory_npy.hpp"
 
 namespace {
 
@@ -60,39 +64,90 @@ Scenario load(const std::string& name_or_path, const std::vector<std::string>& s
 
 std::string default_out(const Scenario& s) { return "runs/" + s.name; }
 
-void write_run(const std::string& dir, const Scenario& s, const io::TrajectoryCsv& csv,
+/// The trajectory of a run in the format chosen by --trajectory (csv, npy or none), collected in
+/// memory while it runs.
+class TrajectoryOutput {
+ public:
+  TrajectoryOutput(const std::string& format, const Simulator& sim) {
+    const std::size_t samples = io::trajectory_samples(sim.ticks());
+    if (format == "csv") {
+      csv_.emplace(samples);
+    } else if (format == "npy") {
+      npy_.emplace(samples);
+    } else if (format != "none") {
+      throw std::invalid_argument("--trajectory: expected csv, npy or none, got '" + format + "'");
+    }
+  }
+  SampleSink* sink() {
+    if (csv_) return &*csv_;
+    if (npy_) return &*npy_;
+    return nullptr;
+  }
+  /// The file to write (none with --trajectory none); valid while this object is.
+  std::optional<io::OutputFileView> file() {
+    if (csv_) return io::OutputFileView{kCsv, csv_->view()};
+    if (npy_) return io::OutputFileView{kNpy, npy_->file()};
+    return std::nullopt;
+  }
+  /// Trajectory files of an earlier run into the same directory that this one replaces: the
+  /// other format's (or both, with none), so that a run directory never holds a trajectory
+  /// that its summary.json does not describe.
+  std::vector<std::string> superseded() const {
+    std::vector<std::string> names;
+    if (!csv_) names.emplace_back(kCsv);
+    if (!npy_) names.emplace_back(kNpy);
+    return names;
+  }
+
+ private:
+  static constexpr const char* kCsv = "trajectory.csv";
+  static constexpr const char* kNpy = "trajectory.npy";
+  std::optional<io::TrajectoryCsv> csv_;
+  std::optional<io::TrajectoryNpy> npy_;
+};
+
+void write_run(const std::string& dir, const Scenario& s, TrajectoryOutput& trajectory,
                const RunSummary& r, double wall_time_s) {
-  io::write_output_files(dir, {{"trajectory.csv", csv.text()},
-                               {"summary.json", io::summary_json(s, r, wall_time_s).dump(2) + "\n"},
-                               {"scenario.yaml", io::scenario_to_yaml(s)}});
-  fmt::print("wrote {}/trajectory.csv, summary.json, scenario.yaml\n", dir);
+  const std::string summary = io::summary_json(s, r, wall_time_s).dump(2) + "\n";
+  const std::string scenario = io::scenario_to_yaml(s);
+  std::vector<io::OutputFileView> files;
+  std::string listed;
+  if (std::optional<io::OutputFileView> t = trajectory.file()) {
+    files.push_back(*t);
+    listed = t->name + ", ";
+  }
+  files.push_back({"summary.json", summary});
+  files.push_back({"scenario.yaml", scenario});
+  io::write_output_file_views(dir, files, trajectory.superseded());
+  fmt::print("wrote {}/{}summary.json, scenario.yaml\n", dir, listed);
 }
 
 int cmd_run(const std::string& scenario_arg, const std::vector<std::string>& sets,
-            std::string out) {
+            std::string out, const std::string& trajectory_format) {
   const Scenario s = load(scenario_arg, sets);
   const Simulator sim(s);
   ClosedLoopCommander commander(s);
-  io::TrajectoryCsv csv;
+  TrajectoryOutput trajectory(trajectory_format, sim);
   const auto start = Clock::now();
-  const RunSummary r = sim.run(commander, &csv);
+  const RunSummary r = sim.run(commander, trajectory.sink());
   const double wall = seconds_since(start);
   print_metrics(s, r, wall);
-  write_run(out.empty() ? default_out(s) : out, s, csv, r, wall);
+  write_run(out.empty() ? default_out(s) : out, s, trajectory, r, wall);
   return 0;
 }
 
 int cmd_replay(const std::string& inputs, const std::string& scenario_arg,
-               const std::vector<std::string>& sets, std::string out) {
+               const std::vector<std::string>& sets, std::string out,
+               const std::string& trajectory_format) {
   const Scenario s = load(scenario_arg, sets);
   OpenLoopCommander commander(io::read_rotor_inputs(inputs), s);
   const Simulator sim(s);
-  io::TrajectoryCsv csv;
+  TrajectoryOutput trajectory(trajectory_format, sim);
   const auto start = Clock::now();
-  const RunSummary r = sim.run(commander, &csv);
+  const RunSummary r = sim.run(commander, trajectory.sink());
   const double wall = seconds_since(start);
   print_metrics(s, r, wall);
-  write_run(out.empty() ? default_out(s) + "-replay" : out, s, csv, r, wall);
+  write_run(out.empty() ? default_out(s) + "-replay" : out, s, trajectory, r, wall);
   return 0;
 }
 
@@ -157,6 +212,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> sets;
   std::string out;
   std::string inputs;
+  std::string trajectory_format = "csv";
   int episodes = 10;
   bool json = false;
   bool print = false;
@@ -167,12 +223,22 @@ int main(int argc, char** argv) {
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   };
   const char* scenario_help = "Built-in scenario name (see `quadforce list`) or YAML file";
+  const auto add_trajectory = [&](CLI::App* sub) {
+    sub->add_option("--trajectory", trajectory_format,
+                    "Trajectory file: csv (trajectory.csv, text), npy (trajectory.npy, NumPy "
+                    "binary, the same doubles) or none (no trajectory file)")
+        ->type_name("FORMAT")
+        ->default_str("csv")
+        ->check(CLI::IsMember({"csv", "npy", "none"}));
+  };
 
-  CLI::App* run = app.add_subcommand("run", "Run a scenario; print metrics; write trajectory.csv, "
-                                            "summary.json and the resolved scenario.yaml");
+  CLI::App* run = app.add_subcommand("run", "Run a scenario; print metrics; write trajectory.csv "
+                                            "(or .npy), summary.json and the resolved "
+                                            "scenario.yaml");
   run->add_option("scenario", scenario_arg, scenario_help)->required();
   add_set(run);
   run->add_option("--out", out, "Output directory (default runs/NAME)");
+  add_trajectory(run);
 
   CLI::App* list = app.add_subcommand("list", "List the built-in scenarios");
 
@@ -188,6 +254,7 @@ int main(int argc, char** argv) {
   replay->add_option("scenario", scenario_arg, scenario_help)->default_val("paper-force");
   add_set(replay);
   replay->add_option("--out", out, "Output directory (default runs/NAME-replay)");
+  add_trajectory(replay);
 
   CLI::App* bench = app.add_subcommand("bench", "Time whole episodes with output off");
   bench->add_option("scenario", scenario_arg, scenario_help)->required();
@@ -205,10 +272,10 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   try {
-    if (run->parsed()) return cmd_run(scenario_arg, sets, out);
+    if (run->parsed()) return cmd_run(scenario_arg, sets, out, trajectory_format);
     if (list->parsed()) return cmd_list();
     if (validate->parsed()) return cmd_validate(scenario_arg, sets, print);
-    if (replay->parsed()) return cmd_replay(inputs, scenario_arg, sets, out);
+    if (replay->parsed()) return cmd_replay(inputs, scenario_arg, sets, out, trajectory_format);
     if (bench->parsed()) return cmd_bench(scenario_arg, sets, episodes, json);
     if (plot->parsed()) return quadforce::cli::run_plot_command(plot_options);
     if (sweep->parsed()) return quadforce::cli::run_sweep_command(sweep_options);

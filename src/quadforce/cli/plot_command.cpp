@@ -63,8 +63,8 @@ CLI::App* add_plot_command(CLI::App& app, PlotOptions& options) {
       "plot", "Draw the figures of runs (the paper's Fig. 5 and 6 a-c) as PNG and SVG; needs "
               "Python 3 with matplotlib");
   plot->add_option("RUN_DIR", options.run_dirs,
-                   "Run directories written by `quadforce run` (trajectory.csv, summary.json); "
-                   "several are overlaid")
+                   "Run directories written by `quadforce run` (trajectory.csv or trajectory.npy, "
+                   "summary.json); several are overlaid")
       ->required();
   plot->add_option("--out", options.out,
                    "Output directory (default: the run directory; required with several runs)")

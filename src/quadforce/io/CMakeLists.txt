@@ -1,4 +1,4 @@
-# quadforce_io: scenario YAML, trajectory CSV, summary JSON, rotor-input CSV, built-ins.
+# quadforce_io: scenario YAML, trajectory CSV and NPY, summary JSON, rotor-input CSV, built-ins.
 file(GLOB builtin_scenario_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenarios/*.yaml)
 list(SORT builtin_scenario_files)
 set(builtin_cpp ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios_data.cpp)
@@ -17,7 +17,9 @@ add_library(quadforce_io
   rotor_inputs_csv.cpp
   scenario_yaml.cpp
   summary_json.cpp
+  trajectory_columns.cpp
   trajectory_csv.cpp
+  trajectory_npy.cpp
   ${builtin_cpp})
 add_library(quadforce::io ALIAS quadforce_io)
 target_link_libraries(quadforce_io

@@ -21,6 +21,14 @@ std::optional<std::string> read_text_file(const std::string& path) {
 
 void write_output_files(const std::string& dir,
                         const std::vector<std::pair<std::string, std::string>>& files) {
+  std::vector<OutputFileView> views;
+  views.reserve(files.size());
+  for (const auto& [name, content] : files) views.push_back(OutputFileView{name, content});
+  write_output_file_views(dir, views);
+}
+
+void write_output_file_views(const std::string& dir, const std::vector<OutputFileView>& files,
+                             const std::vector<std::string>& stale) {
   std::error_code ec;
   const fs::path target(dir);
   const bool existed = fs::exists(target, ec);
@@ -41,7 +49,7 @@ void write_output_files(const std::string& dir,
   };
   for (const auto& [name, content] : files) {
     std::ofstream out(staging / name, std::ios::binary | std::ios::trunc);
-    out << content;
+    out.write(content.data(), static_cast<std::streamsize>(content.size()));
     out.close();
     if (!out) fail("cannot write " + name);
   }
@@ -53,10 +61,15 @@ void write_output_files(const std::string& dir,
   }
   // Into an existing directory: one rename per file, all within one file system.
   for (const auto& entry : files) {
-    fs::rename(staging / entry.first, target / entry.first, ec);
-    if (ec) fail("cannot move " + entry.first + " into place: " + ec.message());
+    fs::rename(staging / entry.name, target / entry.name, ec);
+    if (ec) fail("cannot move " + entry.name + " into place: " + ec.message());
   }
   fs::remove(staging, ec);
+  for (const std::string& name : stale) {
+    fs::remove(target / name, ec);  // false without error if it does not exist
+    if (ec) throw OutputError(fmt::format("{}: cannot remove {} of an earlier run: {}", dir, name,
+                                          ec.message()));
+  }
 }
 
 }  // namespace quadforce::io

@@ -4,6 +4,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -23,5 +24,17 @@ std::optional<std::string> read_text_file(const std::string& path);
 /// removes the staging directory and leaves `dir` as it was.
 void write_output_files(const std::string& dir,
                         const std::vector<std::pair<std::string, std::string>>& files);
+
+/// A file to write: its name and its bytes, which must stay valid during the call.
+struct OutputFileView {
+  std::string name;
+  std::string_view content;
+};
+
+/// The same, from contents held elsewhere (no copy). Then, if all went well, the files named in
+/// `stale` are removed from `dir` (those that exist): outputs of an earlier run into the same
+/// directory that the new files supersede.
+void write_output_file_views(const std::string& dir, const std::vector<OutputFileView>& files,
+                             const std::vector<std::string>& stale = {});
 
 }  // namespace quadforce::io

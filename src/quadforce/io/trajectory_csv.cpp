@@ -3,40 +3,68 @@
 #include <fmt/compile.h>
 #include <fmt/format.h>
 
-#include <iterator>
+#include <cmath>
+
+#include "quadforce/io/trajectory_columns.hpp"
 
 namespace quadforce::io {
+namespace {
+
+/// A whole row: every field at its longest, each with its separator.
+constexpr std::size_t kMaxRowBytes = kTrajectoryColumnCount * (TrajectoryCsv::kMaxFieldBytes + 1);
+/// Up front, room for every row at its longest, as long as that stays below this; memory
+/// reserved and never written is never touched. Past it the buffer grows (doubling).
+constexpr std::size_t kMaxUpFrontBytes = std::size_t{256} << 20;
+constexpr std::size_t kTypicalRowBytes = 320;  // paper-force averages 278
+
+/// Writes `v` as fmt's "{}" does: the shortest text that reads back to the same double.
+inline char* write_number(char* out, double v) {
+  // Exact integers of magnitude below 2^53 (zeros, flags, whole-number references) read back
+  // from their plain digits, and no shorter text does, so "{}" writes exactly those digits
+  // (it switches to exponent notation only from 1e16). fmt's integer path writes the same
+  // text several times faster than its float path. -0 keeps its sign.
+  constexpr double kTwoTo53 = 9007199254740992.0;
+  if (std::fabs(v) < kTwoTo53) {
+    const auto i = static_cast<long long>(v);
+    if (static_cast<double>(i) == v) {
+      if (i == 0) {
+        if (std::signbit(v)) *out++ = '-';
+        *out++ = '0';
+        return out;
+      }
+      return fmt::format_to(out, FMT_COMPILE("{}"), i);
+    }
+  }
+  // Into a raw pointer, with the format compiled: no iterator or buffer checks per character.
+  return fmt::format_to(out, FMT_COMPILE("{}"), v);
+}
+
+}  // namespace
 
 const std::string& trajectory_csv_header() {
-  static const std::string header =
-      "t,x,y,z,vx,vy,vz,roll,pitch,yaw,p,q,r,F_F,F_B,F_R,F_L,"
-      "f_contact,f_measured,f_desired,z_ref,z_c,z_cmd,yaw_ref,"
-      "roll_ref,pitch_ref,penetration,u_T,u_phi,u_theta,u_psi,force_control_engaged";
+  static const std::string header = trajectory_column_names(",");
   return header;
 }
 
-TrajectoryCsv::TrajectoryCsv() {
+TrajectoryCsv::TrajectoryCsv(std::size_t expected_samples) {
   const std::string& header = trajectory_csv_header();
-  buffer_.append(header.data(), header.data() + header.size());
-  buffer_.push_back('\n');
+  const std::size_t rows_bytes = expected_samples <= kMaxUpFrontBytes / kMaxRowBytes
+                                     ? expected_samples * kMaxRowBytes
+                                     : expected_samples * kTypicalRowBytes;
+  buffer_.reserve(header.size() + 1 + rows_bytes);
+  buffer_.append(header);
+  buffer_.append("\n");
 }
 
 void TrajectoryCsv::on_sample(const Sample& s) {
-  const VehicleState& x = s.state;
-  const ControlOutputs& c = s.control;
-  // Compiled format strings: the "{}" shortest exact form, parsed once at compile time.
-  auto out = std::back_inserter(buffer_);
-  fmt::format_to(out, FMT_COMPILE("{},{},{},{},{},{},{},{},{},{},{},{},{},"), s.t_s, x.p_W_m.x(), x.p_W_m.y(),
-                 x.p_W_m.z(), x.v_W_m_s.x(), x.v_W_m_s.y(), x.v_W_m_s.z(), s.euler.roll_rad,
-                 s.euler.pitch_rad, s.euler.yaw_rad, x.w_B_rad_s.x(), x.w_B_rad_s.y(),
-                 x.w_B_rad_s.z());
-  fmt::format_to(out, FMT_COMPILE("{},{},{},{},"), x.rotor_thrust_N[kFront], x.rotor_thrust_N[kBack],
-                 x.rotor_thrust_N[kRight], x.rotor_thrust_N[kLeft]);
-  fmt::format_to(out, FMT_COMPILE("{},{},{},{},{},{},{},"), s.contact.normal_force_N, s.f_measured_N,
-                 c.f_desired_N, c.scheduled.z_m, c.z_c_m, c.z_cmd_m, c.scheduled.yaw_rad);
-  fmt::format_to(out, FMT_COMPILE("{},{},{},{},{},{},{},{}\n"), c.scheduled.roll_rad, c.scheduled.pitch_rad,
-                 s.contact.penetration_m, c.U[0], c.U[1], c.U[2], c.U[3],
-                 c.force_control_engaged ? 1 : 0);
+  const TrajectoryRow row = trajectory_row(s);
+  char* out = buffer_.claim(kMaxRowBytes);
+  for (const double v : row) {
+    out = write_number(out, v);
+    *out++ = ',';
+  }
+  out[-1] = '\n';  // the last separator ends the row
+  buffer_.commit(out);
 }
 
 }  // namespace quadforce::io

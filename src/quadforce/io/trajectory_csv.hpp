@@ -1,29 +1,39 @@
-// trajectory.csv: one row per output sample, SI units, angles in rad. Columns are listed in
-// docs/outputs.md; the first 24 are the ones every tool may rely on.
+// trajectory.csv: one row per output sample, SI units, angles in rad. The columns are those of
+// trajectory_columns.hpp, listed in docs/outputs.md; the first 24 are the ones every tool may
+// rely on.
 #pragma once
 
-#include <fmt/format.h>
-
+#include <cstddef>
 #include <string>
+#include <string_view>
 
 #include "quadforce/core/simulator.hpp"
+#include "quadforce/io/byte_buffer.hpp"
 
 namespace quadforce::io {
 
-/// The header row (no trailing newline).
+/// The header row (no trailing newline): the column names, comma-separated.
 const std::string& trajectory_csv_header();
 
 /// Collects the CSV text in memory, so that nothing reaches the disk unless the run succeeds.
-/// Numbers are written in their shortest exact form, so the text is the same on every run.
+/// Numbers are written in their shortest exact form (fmt's "{}"), so the text is the same on
+/// every run and reads back to the same doubles.
 class TrajectoryCsv final : public SampleSink {
  public:
-  TrajectoryCsv();
+  /// Reserves room for `expected_samples` rows up front (trajectory_samples() of the run's
+  /// plan), so that the text is never moved while the run writes it. More rows still fit.
+  explicit TrajectoryCsv(std::size_t expected_samples = 0);
   void on_sample(const Sample& sample) override;
-  std::string text() const { return fmt::to_string(buffer_); }
+  /// The text so far; valid until the next on_sample.
+  std::string_view view() const { return buffer_.view(); }
+  std::string text() const { return std::string(buffer_.view()); }
   std::size_t size_bytes() const { return buffer_.size(); }
 
+  /// Longest field fmt's "{}" writes for a double, e.g. -2.2250738585072014e-308.
+  static constexpr std::size_t kMaxFieldBytes = 24;
+
  private:
-  fmt::memory_buffer buffer_;  // contiguous and cheap to append to
+  ByteBuffer buffer_;  // contiguous; written through a pointer, a whole row at a time
 };
 
 }  // namespace quadforce::io

@@ -1,0 +1,52 @@
+// trajectory.npy: the trajectory as a NumPy .npy file (format version 1.0): a 1-D structured
+// array with one field per trajectory column (trajectory_columns.hpp, in the same order as the
+// CSV), each a little-endian float64 ('<f8'), one element per output sample. The values are the
+// doubles of the CSV, bit for bit (force_control_engaged as 0.0 / 1.0):
+//   numpy.load("trajectory.npy")["f_contact"]
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <string_view>
+
+#include "quadforce/core/simulator.hpp"
+#include "quadforce/io/byte_buffer.hpp"
+#include "quadforce/io/trajectory_columns.hpp"
+
+namespace quadforce::io {
+
+/// The file's header for `rows` samples: the magic "\x93NUMPY", version 1.0, the header length
+/// (little-endian uint16) and the dict
+///   {'descr': [('t', '<f8'), ...], 'fortran_order': False, 'shape': (rows,), }
+/// padded with spaces and ended by '\n' so that the data starts at a multiple of 64 bytes. The
+/// text is the one numpy.save writes for such an array, including the spare spaces it leaves
+/// for a shape of up to 21 digits: the header has the same length for every row count.
+std::string trajectory_npy_header(std::size_t rows);
+
+/// Collects the .npy file in memory, so that nothing reaches the disk unless the run succeeds:
+/// room for the header, then each sample's row of raw little-endian doubles appended to one
+/// contiguous buffer. The header gets the final shape in file().
+class TrajectoryNpy final : public SampleSink {
+ public:
+  /// Reserves room for `expected_samples` rows up front (trajectory_samples() of the run's
+  /// plan). More rows still fit.
+  explicit TrajectoryNpy(std::size_t expected_samples = 0);
+  void on_sample(const Sample& sample) override;
+
+  std::size_t rows() const { return rows_; }
+  /// The whole file: the header, written here for the rows so far, and the data. Valid until
+  /// the next on_sample.
+  std::string_view file();
+  /// The data alone: rows() x columns little-endian doubles, row-major.
+  std::string_view data() const { return buffer_.view().substr(header_bytes_); }
+  std::size_t size_bytes() const { return buffer_.size(); }
+
+  static constexpr std::size_t kRowBytes = kTrajectoryColumnCount * sizeof(double);
+
+ private:
+  ByteBuffer buffer_;
+  std::size_t header_bytes_ = 0;
+  std::size_t rows_ = 0;
+};
+
+}  // namespace quadforce::io
