@@ -36,6 +36,16 @@ for n in 1 10 100 1000; do
 done
 echo
 
+echo "## sweep: 10,000 paper-force runs of 30 s, stiffness uniform:500:5000, 1 and 2 threads"
+sweeps=$(mktemp -d)
+for t in 1 2; do
+  $q sweep paper-force --param environment.ceiling.stiffness=uniform:500:5000 --samples 10000 \
+    --set duration=30 --seed 1 --threads $t --out $sweeps/t$t | head -1
+done
+cmp -s $sweeps/t1/results.csv $sweeps/t2/results.csv && echo "results.csv identical for 1 and 2 threads"
+rm -rf "$sweeps"
+echo
+
 if command -v valgrind >/dev/null; then
   echo "## callgrind: instructions per physics step (30 s minus 10 s episode, so setup cancels)"
   tmp=$(mktemp -d)
