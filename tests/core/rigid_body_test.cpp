@@ -123,6 +123,70 @@ TEST(RigidBody, ThrustLimitsSaturateEachRotor) {
   EXPECT_EQ(s, Vec4(0.0, 2.0, 5.0, 5.0));
 }
 
+/// Newton-Euler written out from its definition with the full rotation matrix and the general
+/// contact law: what the plant's scalar derivative must equal.
+VehicleStateDerivative newton_euler(const PlantModel& m, const VehicleState& x, const Vec4& F_cmd) {
+  const Mat3 R = x.q_WB.toRotationMatrix();
+  const ContactState c = ceiling_contact(m.ceiling, m.vehicle.tool_offset_B_m, x.p_W_m, x.v_W_m_s,
+                                         R, x.w_B_rad_s);
+  const bool lag = m.vehicle.rotor.time_constant_s > 0.0;
+  const RotorMixer mixer(m.vehicle.arm_length_m, m.vehicle.yaw_moment_coefficient_m);
+  const Vec4 U = mixer.wrench(lag ? x.rotor_thrust_N : F_cmd);
+  const Vec3& J = m.vehicle.inertia_kg_m2;
+  const Vec3& w = x.w_B_rad_s;
+  VehicleStateDerivative d;
+  d.p_dot = x.v_W_m_s;
+  d.v_dot = (R.col(2) * U[0] + c.force_W_N) / m.vehicle.mass_kg - m.gravity_m_s2 * Vec3::UnitZ();
+  d.q_dot = 0.5 * (x.q_WB * Quat(0.0, w.x(), w.y(), w.z())).coeffs();
+  d.w_dot = (U.tail<3>() + c.torque_B_Nm - w.cross(J.cwiseProduct(w))).cwiseQuotient(J);
+  if (lag) d.thrust_dot = (F_cmd - x.rotor_thrust_N) / m.vehicle.rotor.time_constant_s;
+  return d;
+}
+
+TEST(RigidBody, DerivativeInContactIsNewtonEulerWithTheContactWrench) {
+  struct Case {
+    const char* name;
+    Vec3 tool_offset_B_m;
+    double yaw_friction_m;
+    double motor_lag_s;
+  };
+  for (const Case& k : {Case{"tool at the centre, yaw friction", Vec3::Zero(), 0.02, 0.0},
+                        Case{"tool offset, no friction", Vec3(0.1, -0.05, 0.2), 0.0, 0.0},
+                        Case{"tool offset, yaw friction, motor lag", Vec3(0.1, -0.05, 0.2), 0.02,
+                             0.03}}) {
+    PlantModel m;
+    m.vehicle.inertia_kg_m2 = Vec3(0.011, 0.013, 0.024);
+    m.vehicle.tool_offset_B_m = k.tool_offset_B_m;
+    m.vehicle.rotor.time_constant_s = k.motor_lag_s;
+    m.ceiling.damping_N_s_per_m = 20.0;
+    m.ceiling.yaw_friction_coefficient_m = k.yaw_friction_m;
+    VehicleState x;
+    x.q_WB = quaternion_from_euler(EulerZYX{0.05, -0.03, 0.7});
+    x.v_W_m_s = Vec3(0.02, -0.01, 0.03);
+    x.w_B_rad_s = Vec3(0.2, -0.1, 0.4);
+    x.rotor_thrust_N = Vec4(2.4, 2.5, 2.6, 2.3);
+    // The tool point 4 mm into the ceiling, and moving in: force and torque are both live.
+    const Vec3 tool_W = x.q_WB * k.tool_offset_B_m;
+    x.p_W_m = Vec3(0.3, -0.2, m.ceiling.height_m + 0.004 - tool_W.z());
+    const Vec4 F_cmd(2.5, 2.4, 2.45, 2.55);
+
+    const VehicleStateDerivative expected = newton_euler(m, x, F_cmd);
+    const VehicleStateDerivative d = Plant(m).derivative(x, F_cmd);
+    const ContactState c = ceiling_contact(m.ceiling, k.tool_offset_B_m, x.p_W_m, x.v_W_m_s,
+                                           x.q_WB.toRotationMatrix(), x.w_B_rad_s);
+    ASSERT_GT(c.normal_force_N, 4.0) << k.name;
+    // Only rounding separates the two: a few ulps of the largest term.
+    EXPECT_LT((d.p_dot - expected.p_dot).norm(), 1e-15) << k.name;
+    EXPECT_LT((d.v_dot - expected.v_dot).norm(), 1e-13) << k.name;
+    EXPECT_LT((d.q_dot - expected.q_dot).norm(), 1e-15) << k.name;
+    EXPECT_LT((d.w_dot - expected.w_dot).norm(), 1e-12) << k.name;
+    EXPECT_LT((d.thrust_dot - expected.thrust_dot).norm(), 1e-12) << k.name;
+    if (k.yaw_friction_m > 0.0 || !k.tool_offset_B_m.isZero()) {
+      EXPECT_GT(c.torque_B_Nm.norm(), 1e-3) << k.name;  // the torque path is exercised
+    }
+  }
+}
+
 TEST(RigidBody, YawTorqueSpinsTheVehicleAsEquationTwoSays) {
   const Plant plant(free_space_model());
   const Vec4 U(0.0, 0.0, 0.0, 0.01);  // pure yaw torque (N m)
