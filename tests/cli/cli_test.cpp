@@ -14,6 +14,7 @@
 #include <fstream>
 #include <regex>
 #include <sstream>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
+using quadforce::testing_support::names_in;
 using quadforce::testing_support::read_file;
 using quadforce::testing_support::write_file;
 using Result = quadforce::testing_support::CommandResult;
@@ -129,12 +131,8 @@ TEST_F(Cli, RunWritesTheThreeFiles) {
   EXPECT_TRUE(contains(r.out, "first contact"));
   EXPECT_TRUE(contains(r.out, "wrote out/trajectory.csv, summary.json, scenario.yaml"));
 
-  std::vector<std::string> files;
-  for (const fs::directory_entry& e : fs::directory_iterator(path("out"))) {
-    files.push_back(e.path().filename().string());
-  }
-  std::sort(files.begin(), files.end());
-  EXPECT_EQ(files, (std::vector<std::string>{"scenario.yaml", "summary.json", "trajectory.csv"}));
+  EXPECT_EQ(names_in(path("out")),
+            (std::set<std::string>{"scenario.yaml", "summary.json", "trajectory.csv"}));
 
   const std::string csv = read_file(path("out/trajectory.csv"));
   EXPECT_EQ(csv.rfind("t,x,y,z,vx,vy,vz,roll,pitch,yaw,p,q,r,F_F,F_B,F_R,F_L,f_contact,"
@@ -261,11 +259,7 @@ TEST_F(Cli, FailedRunLeavesAnExistingDirectoryAlone) {
                         "--set", "initial.attitude=[0.01, 0, 0]", "--out", "out"});
   EXPECT_NE(r.exit_code, 0);
   EXPECT_TRUE(contains(r.err, "simulation diverged at t = ")) << r.err;
-  std::vector<std::string> files;
-  for (const fs::directory_entry& e : fs::directory_iterator(path("out"))) {
-    files.push_back(e.path().filename().string());
-  }
-  EXPECT_EQ(files, std::vector<std::string>{"keep.txt"});
+  EXPECT_EQ(names_in(path("out")), std::set<std::string>{"keep.txt"});
   EXPECT_EQ(read_file(path("out/keep.txt")), "mine");
 }
 

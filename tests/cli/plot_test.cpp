@@ -34,17 +34,10 @@ const std::string kAdvice =
     "(scripts/install-deps.sh does it), or set QUADFORCE_PYTHON";
 const std::string kPngSignature("\x89PNG\r\n\x1a\n", 8);
 
+using quadforce::testing_support::names_in;
 using quadforce::testing_support::read_file;
 using quadforce::testing_support::write_file;
 using Result = quadforce::testing_support::CommandResult;
-
-std::set<std::string> names_in(const fs::path& dir) {
-  std::set<std::string> names;
-  for (const fs::directory_entry& e : fs::directory_iterator(dir)) {
-    names.insert(e.path().filename().string());
-  }
-  return names;
-}
 
 class Plot : public quadforce::testing_support::TempDirTest {
  protected:

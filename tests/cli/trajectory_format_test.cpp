@@ -20,17 +20,10 @@ using quadforce::testing_support::bits_of;
 using quadforce::testing_support::contains;
 using quadforce::testing_support::parse_csv;
 using quadforce::testing_support::parse_npy;
+using quadforce::testing_support::names_in;
 using quadforce::testing_support::read_file;
 using quadforce::testing_support::write_file;
 using Result = quadforce::testing_support::CommandResult;
-
-std::set<std::string> names_in(const fs::path& dir) {
-  std::set<std::string> names;
-  for (const fs::directory_entry& e : fs::directory_iterator(dir)) {
-    names.insert(e.path().filename().string());
-  }
-  return names;
-}
 
 class TrajectoryFormat : public quadforce::testing_support::TempDirTest {
  protected:

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <regex>
 #include <sstream>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -27,6 +28,7 @@ namespace fs = std::filesystem;
 using quadforce::sweep_test::lines_of;
 using quadforce::testing_support::contains;
 
+using quadforce::testing_support::names_in;
 using quadforce::testing_support::read_file;
 using quadforce::testing_support::write_file;
 using Result = quadforce::testing_support::CommandResult;
@@ -100,12 +102,7 @@ TEST_F(SweepCli, WritesResultsAndSweepFile) {
                         "sweep.yaml\n$")))
       << r.out;
   EXPECT_TRUE(r.err.empty()) << r.err;  // no progress line when stderr is not a terminal
-  std::vector<std::string> files;
-  for (const fs::directory_entry& e : fs::directory_iterator(path("out"))) {
-    files.push_back(e.path().filename().string());
-  }
-  std::sort(files.begin(), files.end());
-  EXPECT_EQ(files, (std::vector<std::string>{"results.csv", "sweep.yaml"}));
+  EXPECT_EQ(names_in(path("out")), (std::set<std::string>{"results.csv", "sweep.yaml"}));
   const std::vector<std::string> lines = lines_of(read_file(path("out/results.csv")));
   ASSERT_EQ(lines.size(), 7u);
   EXPECT_TRUE(quadforce::testing_support::starts_with(
