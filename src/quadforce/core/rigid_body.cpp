@@ -15,10 +15,6 @@ Vec4 Plant::saturate(const Vec4& thrust_command_N) const {
   return thrust_command_N.cwiseMax(r.thrust_min_N).cwiseMin(r.thrust_max_N);
 }
 
-Vec4 Plant::acting_thrust(const VehicleState& x, const Vec4& saturated_command_N) const {
-  return has_lag_ ? x.rotor_thrust_N : saturated_command_N;
-}
-
 template <bool kLag>
 Plant::FlatState<kLag> Plant::flatten(const VehicleState& x) {
   FlatState<kLag> s;

@@ -44,9 +44,6 @@ class Plant {
   /// Rotor thrust commands after the thrust limits (N).
   Vec4 saturate(const Vec4& thrust_command_N) const;
 
-  /// Thrusts acting now: the lagged state, or the saturated command without lag (N).
-  Vec4 acting_thrust(const VehicleState& x, const Vec4& saturated_command_N) const;
-
   /// Newton-Euler with the gyroscopic term w x (J w):
   ///   p_dot = v;  m v_dot = R_WB (0,0,sum F) + f_contact_W - m g z_W
   ///   q_dot = 1/2 q (x) (0, w_B);  J w_dot = tau_rotors + tau_contact - w x (J w)

@@ -22,6 +22,13 @@ std::string exceeded(const char* what, double value, const char* unit, const cha
   return s.str();
 }
 
+/// One test for all 17 numbers: a sum times zero is 0 for finite terms and NaN otherwise.
+bool all_finite(const VehicleState& x) {
+  const double all = x.p_W_m.sum() + x.v_W_m_s.sum() + x.q_WB.coeffs().sum() +
+                     x.w_B_rad_s.sum() + x.rotor_thrust_N.sum();
+  return all * 0.0 == 0.0;
+}
+
 /// Keeps yaw continuous across the +-pi cut of atan2.
 class YawUnwrapper {
  public:
@@ -124,11 +131,8 @@ VehicleState Simulator::initial_state() const {
 }
 
 void Simulator::check_envelope(const VehicleState& x, double t_s) const {
-  // One test for all 17 numbers: a sum times zero is 0 for finite terms and NaN otherwise.
   // Squared norms against squared limits: no square root on the usual path.
-  const double all = x.p_W_m.sum() + x.v_W_m_s.sum() + x.q_WB.coeffs().sum() +
-                     x.w_B_rad_s.sum() + x.rotor_thrust_N.sum();
-  if (all * 0.0 == 0.0 && x.p_W_m.squaredNorm() <= max_distance_squared_ &&
+  if (all_finite(x) && x.p_W_m.squaredNorm() <= max_distance_squared_ &&
       x.v_W_m_s.squaredNorm() <= max_speed_squared_ &&
       x.w_B_rad_s.squaredNorm() <= max_body_rate_squared_ && cos_tilt(x.q_WB) >= cos_max_tilt_) {
     return;
@@ -138,9 +142,7 @@ void Simulator::check_envelope(const VehicleState& x, double t_s) const {
 
 void Simulator::throw_diverged(const VehicleState& x, double t_s) const {
   const Envelope& e = scenario_.envelope;
-  const double all = x.p_W_m.sum() + x.v_W_m_s.sum() + x.q_WB.coeffs().sum() +
-                     x.w_B_rad_s.sum() + x.rotor_thrust_N.sum();
-  if (!(all * 0.0 == 0.0)) throw SimulationDiverged(t_s, "the state is no longer finite");
+  if (!all_finite(x)) throw SimulationDiverged(t_s, "the state is no longer finite");
   if (x.p_W_m.squaredNorm() > max_distance_squared_) {
     throw SimulationDiverged(t_s, exceeded("distance from the origin", x.p_W_m.norm(), "m",
                                            "max_distance", e.max_distance_m));
