@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "quadforce/core/lanes.hpp"
 #include "quadforce/core/math.hpp"
 
 namespace quadforce {
@@ -36,25 +37,71 @@ struct ContactState {
   Vec3 torque_B_Nm = Vec3::Zero();
 };
 
+/// The ceiling's numbers per lane (T = double or Lanes4), as in CeilingParams.
+template <class T>
+struct CeilingCoefficients {
+  T height_m;
+  T stiffness_N_per_m;
+  T damping_N_s_per_m;
+  T yaw_friction_coefficient_m;
+  T yaw_friction_rate_scale_rad_s;
+};
+
+inline CeilingCoefficients<double> coefficients_of(const CeilingParams& p) {
+  return {p.height_m, p.stiffness_N_per_m, p.damping_N_s_per_m, p.yaw_friction_coefficient_m,
+          p.yaw_friction_rate_scale_rad_s};
+}
+
+/// What the dynamics need of a contact: the normal force (N) and the torque about the centre of
+/// gravity in body axes (N m).
+template <class T>
+struct ContactWrench {
+  T normal_force_N;
+  T torque_x_B_Nm, torque_y_B_Nm, torque_z_B_Nm;
+};
+
 /// Contact of a tool at the centre of gravity (the paper's case): the force passes through
 /// the centre, so only the height z_W (m), the vertical speed vz_W (m/s) and, for yaw friction,
 /// z_W expressed in the body frame (the last row of R_WB) and the body rates w_B (rad/s)
 /// matter. Pushes, never pulls: f_n = max(0, k_e d + c_e d_dot) while the penetration d > 0.
+/// Written once for one lane or several: lanes out of contact get exact zeros.
+template <class T>
+[[gnu::always_inline]] inline ContactWrench<T> ceiling_wrench_at_cg(
+    const CeilingCoefficients<T>& c, const T& z_W_m, const T& vz_W_m_s, const T (&z_W_in_B)[3],
+    const T& wx, const T& wy, const T& wz) {
+  const T zero = broadcast<T>(0.0);
+  ContactWrench<T> out{zero, zero, zero, zero};
+  const T penetration_m = z_W_m - c.height_m;
+  const auto touching = (penetration_m > zero) & (c.stiffness_N_per_m > zero);
+  if (!any(touching)) return out;
+  const T push = c.stiffness_N_per_m * penetration_m + c.damping_N_s_per_m * vz_W_m_s;
+  out.normal_force_N = touching ? ((zero < push) ? push : zero) : zero;  // std::max(0, push)
+  const auto rubbing = touching & (c.yaw_friction_coefficient_m > zero);
+  if (!any(rubbing)) return out;
+  const T yaw_rate_W = (z_W_in_B[0] * wx + z_W_in_B[1] * wy) + z_W_in_B[2] * wz;
+  const T torque_z_W = -c.yaw_friction_coefficient_m * out.normal_force_N *
+                       per_lane(T(yaw_rate_W / c.yaw_friction_rate_scale_rad_s),
+                                [](double x) { return std::tanh(x); });
+  out.torque_x_B_Nm = rubbing ? T(z_W_in_B[0] * torque_z_W) : zero;  // R^T (0, 0, tau)
+  out.torque_y_B_Nm = rubbing ? T(z_W_in_B[1] * torque_z_W) : zero;
+  out.torque_z_B_Nm = rubbing ? T(z_W_in_B[2] * torque_z_W) : zero;
+  return out;
+}
+
+/// The same contact as a ContactState (penetration, force in world axes).
 inline ContactState ceiling_contact_at_cg(const CeilingParams& ceiling, double z_W_m,
                                           double vz_W_m_s, const Vec3& z_W_in_B,
                                           const Vec3& w_B) {
+  const double z_B[3] = {z_W_in_B.x(), z_W_in_B.y(), z_W_in_B.z()};
+  const ContactWrench<double> w = ceiling_wrench_at_cg(coefficients_of(ceiling), z_W_m, vz_W_m_s,
+                                                       z_B, w_B.x(), w_B.y(), w_B.z());
   ContactState c;
   c.penetration_m = z_W_m - ceiling.height_m;
-  if (c.penetration_m <= 0.0 || ceiling.stiffness_N_per_m <= 0.0) return c;
-  c.normal_force_N = std::max(0.0, ceiling.stiffness_N_per_m * c.penetration_m +
-                                       ceiling.damping_N_s_per_m * vz_W_m_s);
-  c.force_W_N = Vec3(0.0, 0.0, -c.normal_force_N);
-  if (ceiling.yaw_friction_coefficient_m > 0.0) {
-    const double yaw_rate_W = z_W_in_B.dot(w_B);
-    const double torque_z_W = -ceiling.yaw_friction_coefficient_m * c.normal_force_N *
-                              std::tanh(yaw_rate_W / ceiling.yaw_friction_rate_scale_rad_s);
-    c.torque_B_Nm = z_W_in_B * torque_z_W;  // R^T (0, 0, tau)
+  c.normal_force_N = w.normal_force_N;
+  if (c.penetration_m > 0.0 && ceiling.stiffness_N_per_m > 0.0) {
+    c.force_W_N = Vec3(0.0, 0.0, -w.normal_force_N);
   }
+  c.torque_B_Nm = Vec3(w.torque_x_B_Nm, w.torque_y_B_Nm, w.torque_z_B_Nm);
   return c;
 }
 

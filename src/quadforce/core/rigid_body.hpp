@@ -3,6 +3,7 @@
 
 #include "quadforce/core/environment.hpp"
 #include "quadforce/core/math.hpp"
+#include "quadforce/core/plant_rates.hpp"
 #include "quadforce/core/vehicle.hpp"
 
 namespace quadforce {
@@ -61,24 +62,28 @@ class Plant {
   VehicleState rk4_step(const VehicleState& x, const Vec4& saturated_command_N,
                         double dt_s) const;
 
+ /// The numbers the equations read (per lane: see BatchPlant).
+  const PlantCoefficients<double>& coefficients() const { return coefficients_; }
+  bool has_lag() const { return has_lag_; }
+  /// The tool offset is zero: contact needs only the height (the case lanes support).
+  bool tool_at_cg() const { return tool_at_cg_; }
+
+  /// The integrator's flat form of a state, and back (with lag, the thrusts are states; without,
+  /// `held_thrust_N` becomes the state's rotor thrust).
+  template <bool kLag>
+  static FlatState<double, kLag> flatten(const VehicleState& x);
+  template <bool kLag>
+  static VehicleState unflatten(const FlatState<double, kLag>& s, const Vec4& held_thrust_N);
+
  private:
-  /// The state as one flat vector, the integrator's working form: p_W (0-2), v_W (3-5),
-  /// q_WB as x, y, z, w (6-9), w_B (10-12) and, with motor lag only, the thrusts (13-16).
-  template <bool kLag>
-  using FlatState = Eigen::Matrix<double, kLag ? 17 : 13, 1>;
-
-  template <bool kLag>
-  static FlatState<kLag> flatten(const VehicleState& x);
-
-  /// The derivative of a flat state. Without lag the rotor wrench U = [u_T, tau_B] is the
-  /// same in every stage and comes precomputed; with lag it is formed from the thrust states.
-  template <bool kLag>
-  FlatState<kLag> flat_derivative(const FlatState<kLag>& s, const Vec4& saturated_command_N,
-                                  const Vec4& U) const;
-
   /// Contact of a tool away from the centre of gravity, at the rotation of q / |q|.
   ContactState contact_at_tool(const Vec3& p_W, const Vec3& v_W, const Quat& q,
                                const Vec3& w_B) const;
+
+  /// The contact for plant_rates: the closed form at the centre of gravity, else the tool's.
+  template <std::size_t n>
+  ContactWrench<double> contact_wrench(const std::array<double, n>& s,
+                                       const double (&z_W_in_B)[3]) const;
 
   template <bool kLag>
   VehicleState rk4_step_of(const VehicleState& x, const Vec4& saturated_command_N,
@@ -86,10 +91,38 @@ class Plant {
 
   PlantModel model_;
   RotorMixer mixer_;
-  Vec3 inverse_inertia_;
-  double inverse_mass_;
+  PlantCoefficients<double> coefficients_;
   bool has_lag_;
   bool tool_at_cg_;  ///< the tool offset is zero: contact needs only the height
 };
+
+template <bool kLag>
+inline FlatState<double, kLag> Plant::flatten(const VehicleState& x) {
+  const Vec4& q = x.q_WB.coeffs();
+  if constexpr (kLag) {
+    const Vec4& F = x.rotor_thrust_N;
+    return {x.p_W_m.x(), x.p_W_m.y(), x.p_W_m.z(), x.v_W_m_s.x(), x.v_W_m_s.y(), x.v_W_m_s.z(),
+            q[0], q[1], q[2], q[3], x.w_B_rad_s.x(), x.w_B_rad_s.y(), x.w_B_rad_s.z(),
+            F[0], F[1], F[2], F[3]};
+  } else {
+    return {x.p_W_m.x(), x.p_W_m.y(), x.p_W_m.z(), x.v_W_m_s.x(), x.v_W_m_s.y(), x.v_W_m_s.z(),
+            q[0], q[1], q[2], q[3], x.w_B_rad_s.x(), x.w_B_rad_s.y(), x.w_B_rad_s.z()};
+  }
+}
+
+template <bool kLag>
+inline VehicleState Plant::unflatten(const FlatState<double, kLag>& s, const Vec4& held_thrust_N) {
+  VehicleState x;
+  x.p_W_m = Vec3(s[0], s[1], s[2]);
+  x.v_W_m_s = Vec3(s[3], s[4], s[5]);
+  x.q_WB.coeffs() = Vec4(s[6], s[7], s[8], s[9]);
+  x.w_B_rad_s = Vec3(s[10], s[11], s[12]);
+  if constexpr (kLag) {
+    x.rotor_thrust_N = Vec4(s[13], s[14], s[15], s[16]);
+  } else {
+    x.rotor_thrust_N = held_thrust_N;
+  }
+  return x;
+}
 
 }  // namespace quadforce

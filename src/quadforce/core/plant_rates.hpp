@@ -1,0 +1,152 @@
+// The plant's equations of motion on a flat state, written once for a number type T: double for
+// one episode (Plant), Lanes4 for four at a time (BatchPlant). Both give the same bits per lane:
+// the same IEEE operations in the same order, no contraction into FMA, library functions
+// (tanh) called lane by lane.
+#pragma once
+
+#include <array>
+#include <cmath>
+
+#include "quadforce/core/environment.hpp"
+#include "quadforce/core/lanes.hpp"
+
+namespace quadforce {
+
+/// The numbers of a PlantModel the dynamics read, per lane. SI units as in PlantModel.
+template <class T>
+struct PlantCoefficients {
+  T inverse_mass_per_kg;
+  T gravity_m_s2;
+  T inertia_x_kg_m2, inertia_y_kg_m2, inertia_z_kg_m2;  ///< diagonal of J (body axes)
+  T inverse_inertia_x, inverse_inertia_y, inverse_inertia_z;  ///< 1 / J (1 / (kg m^2))
+  CeilingCoefficients<T> ceiling;
+  T rotor_time_constant_s;  ///< used with motor lag only
+};
+
+/// Calls f on every coefficient, always in the same order (to gather lanes from scalars).
+template <class C, class F>
+void for_each_coefficient(C& c, F f) {
+  f(c.inverse_mass_per_kg);
+  f(c.gravity_m_s2);
+  f(c.inertia_x_kg_m2);
+  f(c.inertia_y_kg_m2);
+  f(c.inertia_z_kg_m2);
+  f(c.inverse_inertia_x);
+  f(c.inverse_inertia_y);
+  f(c.inverse_inertia_z);
+  f(c.ceiling.height_m);
+  f(c.ceiling.stiffness_N_per_m);
+  f(c.ceiling.damping_N_s_per_m);
+  f(c.ceiling.yaw_friction_coefficient_m);
+  f(c.ceiling.yaw_friction_rate_scale_rad_s);
+  f(c.rotor_time_constant_s);
+}
+
+/// The integrator's state: p_W (0-2, m), v_W (3-5, m/s), q_WB as x, y, z, w (6-9), w_B (10-12,
+/// rad/s) and, with motor lag only, the rotor thrusts (13-16, N).
+template <class T, bool kLag>
+using FlatState = std::array<T, kLag ? 17 : 13>;
+
+/// The derivative of a flat state: Newton-Euler with the gyroscopic term, quaternion
+/// kinematics, and with lag the first-order motors. U = [u_T (N), tau_B (N m)] is the rotor
+/// wrench, formed by the caller (from the thrust states with lag), F the saturated rotor
+/// command (N, lag only). `contact(s, z_W_in_B)` gives the ContactWrench<T> at s, z_W_in_B being
+/// the last row of the rotation of q / |q|.
+template <class T, bool kLag, class Contact>
+[[gnu::always_inline]] inline FlatState<T, kLag> plant_rates(const PlantCoefficients<T>& c,
+                                                             const FlatState<T, kLag>& s,
+                                                             const T (&U)[4], const T (&F)[4],
+                                                             Contact contact) {
+  const T& qx = s[6];
+  const T& qy = s[7];
+  const T& qz = s[8];
+  const T& qw = s[9];
+  const T& wx = s[10];
+  const T& wy = s[11];
+  const T& wz = s[12];
+
+  // The third column (z_B in W) and third row (z_W in B) of the rotation of q / |q|, the same
+  // products as rotation_of: RK4 stages carry slightly non-unit q.
+  const T two_over_n2 = 2.0 / (qx * qx + qy * qy + qz * qz + qw * qw);
+  const T r22 = 1.0 - two_over_n2 * (qx * qx + qy * qy);
+  const T r02 = two_over_n2 * (qx * qz + qw * qy);
+  const T r12 = two_over_n2 * (qy * qz - qw * qx);
+  const T z_W_in_B[3] = {two_over_n2 * (qx * qz - qw * qy), two_over_n2 * (qy * qz + qw * qx),
+                         r22};
+  const ContactWrench<T> f = contact(s, z_W_in_B);
+
+  FlatState<T, kLag> d;
+  d[0] = s[3];
+  d[1] = s[4];
+  d[2] = s[5];
+  // The ceiling's force is vertical: (0, 0, -f_n).
+  d[3] = r02 * U[0] * c.inverse_mass_per_kg;
+  d[4] = r12 * U[0] * c.inverse_mass_per_kg;
+  d[5] = (r22 * U[0] - f.normal_force_N) * c.inverse_mass_per_kg - c.gravity_m_s2;
+
+  // q_dot = 1/2 q (x) (0, w), Hamilton product, on the (x, y, z, w) coefficient order.
+  d[6] = 0.5 * (qw * wx + qy * wz - qz * wy);
+  d[7] = 0.5 * (qw * wy + qz * wx - qx * wz);
+  d[8] = 0.5 * (qw * wz + qx * wy - qy * wx);
+  d[9] = -0.5 * (qx * wx + qy * wy + qz * wz);
+
+  // J w_dot = tau - w x (J w), J diagonal.
+  const T hx = c.inertia_x_kg_m2 * wx;
+  const T hy = c.inertia_y_kg_m2 * wy;
+  const T hz = c.inertia_z_kg_m2 * wz;
+  d[10] = c.inverse_inertia_x * (U[1] + f.torque_x_B_Nm - (wy * hz - wz * hy));
+  d[11] = c.inverse_inertia_y * (U[2] + f.torque_y_B_Nm - (wz * hx - wx * hz));
+  d[12] = c.inverse_inertia_z * (U[3] + f.torque_z_B_Nm - (wx * hy - wy * hx));
+
+  if constexpr (kLag) {
+    for (std::size_t i = 0; i < 4; ++i) d[13 + i] = (F[i] - s[13 + i]) / c.rotor_time_constant_s;
+  }
+  return d;
+}
+
+/// x + h k, element by element.
+template <class T, std::size_t n>
+[[gnu::always_inline]] inline std::array<T, n> advanced(const std::array<T, n>& x, double h,
+                                                        const std::array<T, n>& k) {
+  std::array<T, n> y;
+  for (std::size_t i = 0; i < n; ++i) y[i] = x[i] + h * k[i];
+  return y;
+}
+
+/// One classical RK4 step of length dt_s with the rotor command held. `wrench(state, U)` forms
+/// U for a stage (it differs between stages only with motor lag); `contact` as for plant_rates.
+/// The quaternion is then normalised as Eigen's normalize() does it: divided by the root of
+/// (x^2 + z^2) + (y^2 + w^2).
+template <class T, bool kLag, class Wrench, class Contact>
+[[gnu::always_inline]] inline FlatState<T, kLag> rk4_rates_step(const PlantCoefficients<T>& c,
+                                                                const FlatState<T, kLag>& x,
+                                                                const T (&F)[4], double dt_s,
+                                                                Wrench wrench, Contact contact) {
+  T U[4];
+  wrench(x, U);
+  const FlatState<T, kLag> k1 = plant_rates<T, kLag>(c, x, U, F, contact);
+  const FlatState<T, kLag> x2 = advanced(x, 0.5 * dt_s, k1);
+  if constexpr (kLag) wrench(x2, U);
+  const FlatState<T, kLag> k2 = plant_rates<T, kLag>(c, x2, U, F, contact);
+  const FlatState<T, kLag> x3 = advanced(x, 0.5 * dt_s, k2);
+  if constexpr (kLag) wrench(x3, U);
+  const FlatState<T, kLag> k3 = plant_rates<T, kLag>(c, x3, U, F, contact);
+  const FlatState<T, kLag> x4 = advanced(x, dt_s, k3);
+  if constexpr (kLag) wrench(x4, U);
+  const FlatState<T, kLag> k4 = plant_rates<T, kLag>(c, x4, U, F, contact);
+
+  FlatState<T, kLag> y;
+  const double h6 = dt_s / 6.0;
+  for (std::size_t i = 0; i < y.size(); ++i) y[i] = x[i] + h6 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+
+  const T n2 = (y[6] * y[6] + y[8] * y[8]) + (y[7] * y[7] + y[9] * y[9]);
+  const T zero = broadcast<T>(0.0);
+  const auto positive = n2 > zero;
+  if (any(positive)) {
+    const T norm = per_lane(n2, [](double v) { return std::sqrt(v); });
+    for (std::size_t i = 6; i < 10; ++i) y[i] = positive ? T(y[i] / norm) : y[i];
+  }
+  return y;
+}
+
+}  // namespace quadforce
