@@ -4,6 +4,7 @@
 #include <benchmark/benchmark.h>
 
 #include "quadforce/core/admittance_filter.hpp"
+#include "quadforce/core/batch_plant.hpp"
 #include "quadforce/core/commander.hpp"
 #include "quadforce/core/simulator.hpp"
 #include "quadforce/io/builtin_scenarios.hpp"
@@ -51,6 +52,24 @@ void BM_Rk4Step(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_Rk4Step);
+
+/// Four lanes' RK4 steps at once (BatchPlant); items = lane steps, to compare with BM_Rk4Step.
+void BM_Rk4StepFourLanes(benchmark::State& state) {
+  const Plant plant(paper_force().plant);
+  const std::array<const Plant*, kLaneCount> plants{&plant, &plant, &plant, &plant};
+  const BatchPlant batch(plants);
+  std::array<VehicleState, kLaneCount> x;
+  x.fill(pressing_state());
+  std::array<Vec4, kLaneCount> F;
+  F.fill(Vec4::Constant(3.7));
+  for (auto _ : state) {
+    batch.rk4_step(x, F, 0.001);
+    benchmark::DoNotOptimize(x);
+    for (VehicleState& lane : x) lane.p_W_m.z() = 5.005;  // stay in contact
+  }
+  state.SetItemsProcessed(kLaneCount * state.iterations());
+}
+BENCHMARK(BM_Rk4StepFourLanes);
 
 void BM_ControllerUpdate(benchmark::State& state) {
   const Scenario s = paper_force();
@@ -107,6 +126,33 @@ BENCHMARK(BM_PaperForceEpisode)
     ->Arg(1)
     ->Arg(2)
     ->Unit(benchmark::kMillisecond);
+
+/// Four paper-force episodes at once (Simulator::run_batch, as sweeps run them), ceiling
+/// stiffness 1000, 1500, 2000 and 2500 N/m; items = physics steps of all four, so that
+/// items_per_second compares with BM_PaperForceEpisode/output:0.
+void BM_PaperForceBatchOfFour(benchmark::State& state) {
+  std::vector<Scenario> scenarios;
+  for (int i = 0; i < kLaneCount; ++i) {
+    scenarios.push_back(paper_force(
+        {"duration=30", "environment.ceiling.stiffness=" + std::to_string(1000 + 500 * i)}));
+  }
+  std::vector<Simulator> sims(scenarios.begin(), scenarios.end());
+  std::vector<ClosedLoopCommander> commanders(scenarios.begin(), scenarios.end());
+  std::vector<const Simulator*> sim_pointers;
+  std::vector<Commander*> commander_pointers;
+  for (int i = 0; i < kLaneCount; ++i) {
+    sim_pointers.push_back(&sims[static_cast<std::size_t>(i)]);
+    commander_pointers.push_back(&commanders[static_cast<std::size_t>(i)]);
+  }
+  long long steps = 0;
+  for (auto _ : state) {
+    for (const BatchRunResult& r : Simulator::run_batch(sim_pointers, commander_pointers)) {
+      steps += r.summary.physics_steps;
+    }
+  }
+  state.SetItemsProcessed(steps);  // the time column is per batch of four episodes (ms)
+}
+BENCHMARK(BM_PaperForceBatchOfFour)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -14,6 +14,15 @@ FlightReference scheduled_reference(const References& references, double t_s) {
   return r;
 }
 
+FlightReference ReferenceTracker::flight(double t_s) {
+  FlightReference r;
+  r.z_m = references_.z_m.at(t_s, passed_[0]);
+  r.roll_rad = references_.roll_rad.at(t_s, passed_[1]);
+  r.pitch_rad = references_.pitch_rad.at(t_s, passed_[2]);
+  r.yaw_rad = references_.yaw_rad.at(t_s, passed_[3]);
+  return r;
+}
+
 namespace {
 
 FlightControllerModel controller_model(const PlantModel& plant) {
@@ -33,13 +42,14 @@ ClosedLoopCommander::ClosedLoopCommander(const Scenario& scenario)
       force_(scenario.force_control, scenario.time.control_dt_s) {}
 
 void ClosedLoopCommander::reset() {
+  references_.reset();
   flight_.reset();
   force_.reset();
 }
 
 ControlOutputs ClosedLoopCommander::update(const ControlInputs& in, double dt_s) {
   ControlOutputs out;
-  out.scheduled = scheduled_reference(references_, in.t_s);
+  out.scheduled = references_.flight(in.t_s);
   out.f_desired_N = references_.force_N(in.t_s);
   const ForceControlOutput f = force_.update(in.t_s, out.scheduled.z_m, in.f_measured_N,
                                              out.f_desired_N);

@@ -2,6 +2,8 @@
 // open-loop input table (replay).
 #pragma once
 
+#include <array>
+#include <utility>
 #include <vector>
 
 #include "quadforce/core/flight_controller.hpp"
@@ -39,6 +41,20 @@ class Commander {
 /// Evaluates all reference schedules at t.
 FlightReference scheduled_reference(const References& references, double t_s);
 
+/// Evaluates the reference schedules at control times that mostly grow, each in O(1)
+/// (Schedule::at); the same values as scheduled_reference and references.force_N(t).
+class ReferenceTracker {
+ public:
+  explicit ReferenceTracker(References references) : references_(std::move(references)) {}
+  void reset() { passed_ = {}; }
+  FlightReference flight(double t_s);
+  double force_N(double t_s) { return references_.force_N.at(t_s, passed_[4]); }
+
+ private:
+  References references_;
+  std::array<std::size_t, 5> passed_{};  ///< z, roll, pitch, yaw, force
+};
+
 /// The paper's controller: force loop (section 3) around the flight controller (section 2).
 class ClosedLoopCommander final : public Commander {
  public:
@@ -47,7 +63,7 @@ class ClosedLoopCommander final : public Commander {
   ControlOutputs update(const ControlInputs& inputs, double dt_s) override;
 
  private:
-  References references_;
+  ReferenceTracker references_;
   FlightController flight_;
   ForceController force_;
 };

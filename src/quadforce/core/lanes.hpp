@@ -19,7 +19,7 @@ inline constexpr bool kIsLanes = !std::is_same_v<T, double>;
 
 /// x in every lane.
 template <class T>
-inline T broadcast(double x) {
+[[gnu::always_inline]] inline T broadcast(double x) {
   if constexpr (kIsLanes<T>) {
     return T{} + x;
   } else {
@@ -30,7 +30,7 @@ inline T broadcast(double x) {
 /// Whether a comparison (or the & of comparisons) holds in any lane; for double, whether it
 /// holds.
 template <class M>
-inline bool any(M m) {
+[[gnu::always_inline]] inline bool any(M m) {
   if constexpr (std::is_arithmetic_v<M>) {
     return m != 0;
   } else {
@@ -44,7 +44,7 @@ inline bool any(M m) {
 /// f applied lane by lane (for double: f(x)); for library functions with no lane form, such as
 /// std::tanh, whose exact results the lanes must reproduce.
 template <class T, class F>
-inline T per_lane(const T& x, F f) {
+[[gnu::always_inline]] inline T per_lane(const T& x, F f) {
   if constexpr (kIsLanes<T>) {
     T y;
     for (int i = 0; i < kLaneCount; ++i) y[i] = f(x[i]);

@@ -18,12 +18,25 @@ Schedule::Schedule(double initial_value, std::vector<ScheduleChange> changes)
 }
 
 double Schedule::operator()(double t_s) const {
-  double value = initial_;
-  for (const ScheduleChange& c : changes_) {
+  std::size_t passed = 0;
+  return at(t_s, passed);
+}
+
+double Schedule::at(double t_s, std::size_t& passed) const {
+  // Changes end in order (the constructor checks it): if the last one counted as passed is
+  // still over at t, so are all before it.
+  if (passed > changes_.size() ||
+      (passed > 0 && t_s < changes_[passed - 1].time_s + changes_[passed - 1].ramp_duration_s)) {
+    passed = 0;
+  }
+  double value = passed == 0 ? initial_ : changes_[passed - 1].value;
+  for (std::size_t i = passed; i < changes_.size(); ++i) {
+    const ScheduleChange& c = changes_[i];
     if (t_s < c.time_s) break;
     const double end = c.time_s + c.ramp_duration_s;
     if (t_s >= end) {
       value = c.value;
+      passed = i + 1;
     } else {
       return value + (c.value - value) * (t_s - c.time_s) / c.ramp_duration_s;
     }

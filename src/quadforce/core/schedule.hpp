@@ -1,6 +1,7 @@
 // Piecewise reference signals: an initial value, then steps and ramps at given times.
 #pragma once
 
+#include <cstddef>
 #include <vector>
 
 namespace quadforce {
@@ -22,6 +23,11 @@ class Schedule {
 
   /// r(t); allocation-free, O(number of changes).
   double operator()(double t_s) const;
+
+  /// r(t) for callers whose t mostly grows (a control loop): `passed` counts the changes known
+  /// to be over at t, and the search starts after them; it is updated, and reset when t has
+  /// gone back. Start it at 0. The same value as operator(), in O(1) per call in time order.
+  double at(double t_s, std::size_t& passed) const;
 
   double initial_value() const { return initial_; }
   const std::vector<ScheduleChange>& changes() const { return changes_; }

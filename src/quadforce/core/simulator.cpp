@@ -1,5 +1,7 @@
 #include "quadforce/core/simulator.hpp"
 
+#include "quadforce/core/batch_plant.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -159,61 +161,167 @@ void Simulator::throw_diverged(const VehicleState& x, double t_s) const {
                                          "max_tilt", e.max_tilt_rad));
 }
 
-RunSummary Simulator::run(Commander& commander, SampleSink* sink) const {
-  commander.reset();
-  const double dt = scenario_.time.physics_dt_s;
-  const double control_dt = scenario_.time.control_dt_s;
-  const bool has_lag = scenario_.plant.vehicle.rotor.time_constant_s > 0.0;
+/// Everything one run carries from tick to tick. tick(k) does a tick's work up to the physics
+/// step (measurements, control, metrics, output); the caller then integrates and calls
+/// advance. Throws SimulationDiverged.
+class Simulator::Episode {
+ public:
+  Episode(const Simulator& sim, Commander& commander, SampleSink* sink)
+      : sim_(sim),
+        commander_(commander),
+        sink_(sink),
+        has_lag_(sim.scenario_.plant.vehicle.rotor.time_constant_s > 0.0),
+        yaw_(sim.scenario_.initial.attitude.yaw_rad),
+        metrics_(sim.scenario_.time.duration_s) {
+    commander_.reset();
+    x_ = sim.initial_state();
+    sim.check_envelope(x_, 0.0);
+  }
 
-  VehicleState x = initial_state();
-  check_envelope(x, 0.0);
-  YawUnwrapper yaw(scenario_.initial.attitude.yaw_rad);
-  MetricsAccumulator metrics(scenario_.time.duration_s);
-  Sample s;
-  Vec4 command = Vec4::Zero();
-
-  // Counters, not k % every: an integer division per tick is not free.
-  long long next_control = 0;
-  long long next_output = 0;
-  for (long long k = 0;; ++k) {
-    s.t_s = time_of(k);
-    const Mat3 R_WB = x.q_WB.toRotationMatrix();
+  /// Tick k's work before its physics step; true once k is the last tick (no step follows).
+  bool tick(long long k) {
+    Sample& s = s_;
+    s.t_s = sim_.time_of(k);
+    const Mat3 R_WB = x_.q_WB.toRotationMatrix();
     s.euler = euler_from_rotation(R_WB);
-    s.euler.yaw_rad = yaw.update(s.euler.yaw_rad);
-    s.contact = plant_.contact(x, R_WB);
+    s.euler.yaw_rad = yaw_.update(s.euler.yaw_rad);
+    s.contact = sim_.plant_.contact(x_, R_WB);
     s.f_measured_N = s.contact.normal_force_N;  // ideal force sensor
 
-    if (k == next_control) {
-      next_control += ticks_.control_every;
+    if (k == next_control_) {
+      next_control_ += sim_.ticks_.control_every;
       ControlInputs in;
       in.t_s = s.t_s;
-      in.flight.z_m = x.p_W_m.z();
-      in.flight.z_rate_m_s = x.v_W_m_s.z();
+      in.flight.z_m = x_.p_W_m.z();
+      in.flight.z_rate_m_s = x_.v_W_m_s.z();
       in.flight.euler = s.euler;
-      in.flight.euler_rates_rad_s = euler_rates_from_body_rates(R_WB, x.w_B_rad_s);
+      in.flight.euler_rates_rad_s = euler_rates_from_body_rates(R_WB, x_.w_B_rad_s);
       in.flight.cos_roll_cos_pitch = R_WB(2, 2);
       in.f_measured_N = s.f_measured_N;
-      s.control = commander.update(in, control_dt);
+      s.control = commander_.update(in, sim_.scenario_.time.control_dt_s);
       if (!s.control.rotor_command_N.allFinite()) {
         throw SimulationDiverged(s.t_s, "the controller produced a non-finite rotor command");
       }
-      command = plant_.saturate(s.control.rotor_command_N);
+      command_ = sim_.plant_.saturate(s.control.rotor_command_N);
       // Without lag the command acts at once; with lag the motors start at the first command.
-      if (!has_lag || k == 0) x.rotor_thrust_N = command;
+      if (!has_lag_ || k == 0) x_.rotor_thrust_N = command_;
     }
-    s.state = x;
+    s.state = x_;
 
-    metrics.add(s);
-    if (sink != nullptr && k == next_output) {
-      next_output += ticks_.output_every;
-      sink->on_sample(s);
+    metrics_.add(s);
+    if (sink_ != nullptr && k == next_output_) {
+      next_output_ += sim_.ticks_.output_every;
+      sink_->on_sample(s);
     }
-    if (k == ticks_.physics_steps) break;
-
-    x = plant_.rk4_step(x, command, dt);
-    check_envelope(x, time_of(k + 1));
+    return k == sim_.ticks_.physics_steps;
   }
-  return metrics.finish(ticks_.physics_steps);
+
+  /// The state after tick k's physics step.
+  void advance(const VehicleState& next, long long k) {
+    x_ = next;
+    sim_.check_envelope(x_, sim_.time_of(k + 1));
+  }
+
+  const VehicleState& state() const { return x_; }
+  const Vec4& command() const { return command_; }
+  RunSummary finish() { return metrics_.finish(sim_.ticks_.physics_steps); }
+
+ private:
+  const Simulator& sim_;
+  Commander& commander_;
+  SampleSink* sink_;
+  bool has_lag_;
+  VehicleState x_;
+  YawUnwrapper yaw_;
+  MetricsAccumulator metrics_;
+  Sample s_;
+  Vec4 command_ = Vec4::Zero();
+  // Counters, not k % every: an integer division per tick is not free.
+  long long next_control_ = 0;
+  long long next_output_ = 0;
+};
+
+RunSummary Simulator::run(Commander& commander, SampleSink* sink) const {
+  const double dt = scenario_.time.physics_dt_s;
+  Episode e(*this, commander, sink);
+  for (long long k = 0;; ++k) {
+    if (e.tick(k)) break;
+    e.advance(plant_.rk4_step(e.state(), e.command(), dt), k);
+  }
+  return e.finish();
+}
+
+bool Simulator::batches_with(const Simulator& other) const {
+  return scenario_.time.physics_dt_s == other.scenario_.time.physics_dt_s &&
+         ticks_.physics_steps == other.ticks_.physics_steps &&
+         BatchPlant::compatible(plant_, other.plant_);
+}
+
+std::vector<BatchRunResult> Simulator::run_batch(std::span<const Simulator* const> simulations,
+                                                 std::span<Commander* const> commanders) {
+  const std::size_t n = simulations.size();
+  if (n == 0 || n > kLaneCount || commanders.size() != n) {
+    throw std::invalid_argument("Simulator::run_batch: needs 1 to 4 simulations, one commander each");
+  }
+  const Simulator& first = *simulations[0];
+  std::vector<const Plant*> plants;
+  for (const Simulator* sim : simulations) {
+    if (!first.batches_with(*sim)) {
+      throw std::invalid_argument("Simulator::run_batch: simulations that cannot share a batch");
+    }
+    plants.push_back(&sim->plant_);
+  }
+  const BatchPlant batch(plants);
+  const double dt = first.scenario_.time.physics_dt_s;
+
+  std::vector<BatchRunResult> results(n);
+  std::array<std::optional<Episode>, kLaneCount> lanes;
+  const auto stop = [&](std::size_t i, const SimulationDiverged& d) {
+    results[i].diverged = d;
+    lanes[i].reset();
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    try {
+      lanes[i].emplace(*simulations[i], *commanders[i], nullptr);
+    } catch (const SimulationDiverged& d) {
+      stop(i, d);
+    }
+  }
+
+  std::array<VehicleState, kLaneCount> x;
+  std::array<Vec4, kLaneCount> command;
+  for (long long k = 0;; ++k) {
+    bool last = false;
+    std::size_t live = kLaneCount;  // a running lane; stopped lanes integrate a copy of it
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!lanes[i]) continue;
+      try {
+        last = lanes[i]->tick(k);  // the same in every lane: they have the same step count
+        live = i;
+      } catch (const SimulationDiverged& d) {
+        stop(i, d);
+      }
+    }
+    if (live == kLaneCount || last) break;
+    for (std::size_t i = 0; i < kLaneCount; ++i) {
+      const Episode& e = *lanes[i < n && lanes[i] ? i : live];
+      x[i] = e.state();
+      command[i] = e.command();
+    }
+    batch.rk4_step(x, command, dt);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!lanes[i]) continue;
+      try {
+        lanes[i]->advance(x[i], k);
+      } catch (const SimulationDiverged& d) {
+        stop(i, d);
+      }
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (lanes[i]) results[i].summary = lanes[i]->finish();
+  }
+  return results;
 }
 
 }  // namespace quadforce

@@ -3,8 +3,10 @@
 #pragma once
 
 #include <optional>
+#include <span>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "quadforce/core/commander.hpp"
 #include "quadforce/core/rigid_body.hpp"
@@ -61,6 +63,12 @@ class SimulationDiverged : public std::runtime_error {
   std::string cause_;
 };
 
+/// One run of a batch: its summary, or the divergence that stopped it.
+struct BatchRunResult {
+  RunSummary summary;
+  std::optional<SimulationDiverged> diverged;
+};
+
 class Simulator {
  public:
   /// Checks the time plan (throws std::invalid_argument).
@@ -69,10 +77,23 @@ class Simulator {
   /// Runs the whole duration. `sink` may be null (no trajectory). Throws SimulationDiverged.
   RunSummary run(Commander& commander, SampleSink* sink) const;
 
+  /// Whether `other` can run in one batch with this simulator: the same physics step and
+  /// number of steps, and plants that BatchPlant can step together.
+  bool batches_with(const Simulator& other) const;
+
+  /// Runs up to kLaneCount simulations at once, simulations[i] driven by commanders[i], their
+  /// RK4 steps in SIMD lanes (BatchPlant). Every result, summary or divergence, equals what
+  /// simulations[i].run(*commanders[i], nullptr) gives, bit for bit. All must batch with the
+  /// first (std::invalid_argument otherwise).
+  static std::vector<BatchRunResult> run_batch(std::span<const Simulator* const> simulations,
+                                               std::span<Commander* const> commanders);
+
   const Plant& plant() const { return plant_; }
   const TickPlan& ticks() const { return ticks_; }
 
  private:
+  class Episode;  ///< the per-run state of the loop, shared by run and run_batch
+
   VehicleState initial_state() const;
   /// t_k (s) of tick k: k / rate when 1 / physics_dt is a whole number of ticks per second
   /// (so that t = 10.008 prints as 10.008), else k * physics_dt.

@@ -167,23 +167,84 @@ const char* status_name(RunStatus status) {
   return "?";
 }
 
-RunOutcome run_one(const SweepPlan& plan, std::size_t run) {
-  RunOutcome out;
+namespace {
+
+/// A run ready to start: its scenario loaded and its simulator and commander built.
+struct PreparedRun {
+  explicit PreparedRun(const Scenario& s) : simulator(s), commander(s) {}
+  Simulator simulator;
+  ClosedLoopCommander commander;
+};
+
+/// Builds run `run`, or records in `out` why it is rejected.
+std::unique_ptr<PreparedRun> prepare(const SweepPlan& plan, std::size_t run, RunOutcome& out) {
   out.run = run;
   try {
-    const Scenario s = plan.scenario(run);
-    const Simulator sim(s);
-    ClosedLoopCommander commander(s);
-    out.summary = sim.run(commander, nullptr);
-  } catch (const SimulationDiverged& e) {
-    out.status = RunStatus::kDiverged;
-    out.message = e.what();
+    return std::make_unique<PreparedRun>(plan.scenario(run));
   } catch (const io::ScenarioError& e) {
     out.status = RunStatus::kRejected;
     out.message = e.what();
   } catch (const std::invalid_argument& e) {  // a time plan the core refuses
     out.status = RunStatus::kRejected;
     out.message = e.what();
+  }
+  return nullptr;
+}
+
+void record_divergence(const SimulationDiverged& e, RunOutcome& out) {
+  out.status = RunStatus::kDiverged;
+  out.message = e.what();
+}
+
+}  // namespace
+
+RunOutcome run_one(const SweepPlan& plan, std::size_t run) {
+  RunOutcome out;
+  const std::unique_ptr<PreparedRun> p = prepare(plan, run, out);
+  if (!p) return out;
+  try {
+    out.summary = p->simulator.run(p->commander, nullptr);
+  } catch (const SimulationDiverged& e) {
+    record_divergence(e, out);
+  }
+  return out;
+}
+
+std::vector<RunOutcome> run_several(const SweepPlan& plan, std::span<const std::size_t> runs) {
+  std::vector<RunOutcome> out(runs.size());
+  std::vector<std::unique_ptr<PreparedRun>> prepared(runs.size());
+  for (std::size_t i = 0; i < runs.size(); ++i) prepared[i] = prepare(plan, runs[i], out[i]);
+
+  // The first loaded run and those that batch with it share the lanes; the rest run alone.
+  std::vector<std::size_t> lanes;
+  std::vector<const Simulator*> sims;
+  std::vector<Commander*> commanders;
+  for (std::size_t i = 0; i < runs.size() && lanes.size() < kLaneCount; ++i) {
+    if (prepared[i] && (sims.empty() || sims.front()->batches_with(prepared[i]->simulator))) {
+      lanes.push_back(i);
+      sims.push_back(&prepared[i]->simulator);
+      commanders.push_back(&prepared[i]->commander);
+    }
+  }
+  if (!lanes.empty()) {
+    const std::vector<BatchRunResult> results = Simulator::run_batch(sims, commanders);
+    for (std::size_t j = 0; j < lanes.size(); ++j) {
+      RunOutcome& o = out[lanes[j]];
+      if (results[j].diverged) {
+        record_divergence(*results[j].diverged, o);
+      } else {
+        o.summary = results[j].summary;
+      }
+      prepared[lanes[j]].reset();
+    }
+  }
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    if (!prepared[i]) continue;
+    try {
+      out[i].summary = prepared[i]->simulator.run(prepared[i]->commander, nullptr);
+    } catch (const SimulationDiverged& e) {
+      record_divergence(e, out[i]);
+    }
   }
   return out;
 }
@@ -206,21 +267,28 @@ SweepResults execute(const SweepPlan& plan, const ExecuteOptions& options) {
   const auto stopping = [&]() {
     return failed.load() || (options.stop != nullptr && options.stop->load());
   };
+  // Each worker takes kLaneCount consecutive runs at a time and runs them as one batch.
   const auto worker = [&]() {
     while (!stopping()) {
-      const std::size_t i = next.fetch_add(1);
-      if (i >= total) break;
-      std::unique_ptr<RunOutcome> outcome;
+      const std::size_t first = next.fetch_add(kLaneCount);
+      if (first >= total) break;
+      const std::size_t count = std::min<std::size_t>(kLaneCount, total - first);
+      std::vector<std::unique_ptr<RunOutcome>> outcomes;
       try {
-        outcome = std::make_unique<RunOutcome>(run_one(plan, runs[i]));
+        for (RunOutcome& o :
+             run_several(plan, std::span<const std::size_t>(runs).subspan(first, count))) {
+          outcomes.push_back(std::make_unique<RunOutcome>(std::move(o)));
+        }
       } catch (...) {  // not a run's outcome (out of memory, say): the sweep fails
         const std::lock_guard<std::mutex> lock(mutex);
         if (!failure) failure = std::current_exception();
         failed = true;
       }
       const std::lock_guard<std::mutex> lock(mutex);
-      slots[i] = std::move(outcome);
-      ++done;
+      for (std::size_t j = 0; j < outcomes.size(); ++j) {
+        slots[first + j] = std::move(outcomes[j]);
+      }
+      done += count;
     }
     const std::lock_guard<std::mutex> lock(mutex);
     --running;

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -93,6 +94,10 @@ struct RunOutcome {
 
 /// Loads and runs one run (no trajectory). A rejected value or a divergence is an outcome.
 RunOutcome run_one(const SweepPlan& plan, std::size_t run);
+
+/// Loads and runs up to kLaneCount runs, those that can share their physics steps as one
+/// Simulator::run_batch and the others alone: the outcomes are those of run_one, in order.
+std::vector<RunOutcome> run_several(const SweepPlan& plan, std::span<const std::size_t> runs);
 
 struct ExecuteOptions {
   unsigned threads = 1;

@@ -1,0 +1,120 @@
+// Four episodes' RK4 steps in SIMD lanes must give, lane by lane, the very bits that Plant
+// gives each episode alone: batching is a speed-up, never a change of result.
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cstdint>
+#include <stdexcept>
+#include <vector>
+
+#include "quadforce/core/batch_plant.hpp"
+
+namespace quadforce {
+namespace {
+
+/// Four plants that differ in every coefficient the lanes carry: mass, inertia, gravity,
+/// ceiling height, stiffness, damping and yaw friction (off in lane 0), motor time constant.
+std::vector<PlantModel> four_models(double time_constant_s) {
+  std::vector<PlantModel> models(4);
+  for (int i = 0; i < 4; ++i) {
+    PlantModel& m = models[static_cast<std::size_t>(i)];
+    m.vehicle.mass_kg = 1.0 + 0.1 * i;
+    m.vehicle.inertia_kg_m2 = Vec3(0.0128 + 0.001 * i, 0.0131, 0.0232 - 0.002 * i);
+    m.gravity_m_s2 = 9.81 - 0.01 * i;
+    m.ceiling.height_m = 5.0 + 0.001 * i;
+    m.ceiling.stiffness_N_per_m = 1000.0 * (i + 1);
+    m.ceiling.damping_N_s_per_m = 5.0 * i;
+    m.ceiling.yaw_friction_coefficient_m = 0.01 * i;
+    m.vehicle.rotor.time_constant_s = time_constant_s * (1.0 + 0.2 * i);
+  }
+  return models;
+}
+
+/// Near the ceiling, tilted and turning: lanes go in and out of contact during the run.
+VehicleState start(int lane) {
+  VehicleState x;
+  x.p_W_m = Vec3(0.01 * lane, -0.02, 4.999 + 0.002 * lane);
+  x.v_W_m_s = Vec3(0.001, 0.0, 0.05 - 0.03 * lane);
+  x.q_WB = Quat(Eigen::AngleAxisd(0.4 * lane, Vec3::UnitZ()) *
+                Eigen::AngleAxisd(0.02, Vec3::UnitX()));
+  x.w_B_rad_s = Vec3(0.01, -0.02 * lane, 0.3);
+  x.rotor_thrust_N = Vec4::Constant(2.6 + 0.1 * lane);
+  return x;
+}
+
+/// A command that varies per lane and over time, so that contact comes and goes.
+Vec4 command(int lane, int step) {
+  const double t = 1e-3 * step;
+  return Vec4(2.5, 2.6, 2.55, 2.7) * (1.0 + 0.05 * lane) +
+         Vec4::Constant(0.4 * std::sin(6.0 * t + lane));
+}
+
+std::vector<std::uint64_t> bits(const VehicleState& x) {
+  std::vector<std::uint64_t> b;
+  const auto add = [&b](const auto& v) {
+    for (Eigen::Index i = 0; i < v.size(); ++i) b.push_back(std::bit_cast<std::uint64_t>(v[i]));
+  };
+  add(x.p_W_m);
+  add(x.v_W_m_s);
+  add(x.q_WB.coeffs());
+  add(x.w_B_rad_s);
+  add(x.rotor_thrust_N);
+  return b;
+}
+
+void expect_lanes_equal_single_runs(double time_constant_s, std::size_t lanes) {
+  const std::vector<PlantModel> models = four_models(time_constant_s);
+  std::vector<Plant> plants;
+  for (std::size_t i = 0; i < lanes; ++i) plants.emplace_back(models[i]);
+  std::vector<const Plant*> pointers;
+  for (const Plant& p : plants) pointers.push_back(&p);
+  const BatchPlant batch(pointers);
+
+  std::array<VehicleState, kLaneCount> x_batch;
+  std::vector<VehicleState> x_single(lanes);
+  for (std::size_t i = 0; i < kLaneCount; ++i) x_batch[i] = start(static_cast<int>(i));
+  for (std::size_t i = 0; i < lanes; ++i) x_single[i] = x_batch[i];
+
+  int contact_steps = 0;
+  for (int step = 0; step < 3000; ++step) {
+    std::array<Vec4, kLaneCount> F;
+    for (std::size_t i = 0; i < kLaneCount; ++i) {
+      F[i] = plants[i < lanes ? i : 0].saturate(command(static_cast<int>(i), step));
+    }
+    batch.rk4_step(x_batch, F, 1e-3);
+    for (std::size_t i = 0; i < lanes; ++i) {
+      x_single[i] = plants[i].rk4_step(x_single[i], F[i], 1e-3);
+      ASSERT_EQ(bits(x_batch[i]), bits(x_single[i])) << "lane " << i << ", step " << step;
+      if (x_single[i].p_W_m.z() > models[i].ceiling.height_m) ++contact_steps;
+    }
+  }
+  // The comparison covered both sides of the contact switch.
+  EXPECT_GT(contact_steps, 100);
+  EXPECT_LT(contact_steps, 3000 * static_cast<int>(lanes) - 100);
+}
+
+TEST(BatchPlant, FourLanesGiveTheBitsOfFourSingleRuns) { expect_lanes_equal_single_runs(0.0, 4); }
+
+TEST(BatchPlant, FourLanesWithMotorLagGiveTheBitsOfFourSingleRuns) {
+  expect_lanes_equal_single_runs(0.02, 4);
+}
+
+TEST(BatchPlant, APartBatchFillsTheRestWithTheFirstPlant) {
+  expect_lanes_equal_single_runs(0.0, 2);
+}
+
+TEST(BatchPlant, RejectsPlantsOfDifferentStructure) {
+  std::vector<PlantModel> models = four_models(0.0);
+  models[1].vehicle.rotor.time_constant_s = 0.02;  // lag in one lane only
+  const Plant a(models[0]), b(models[1]);
+  const std::vector<const Plant*> mixed{&a, &b};
+  EXPECT_THROW(BatchPlant{mixed}, std::invalid_argument);
+
+  models[2].vehicle.tool_offset_B_m = Vec3(0.0, 0.0, 0.1);  // a tool above the centre
+  const Plant c(models[2]);
+  EXPECT_FALSE(BatchPlant::compatible(a, c));
+  EXPECT_THROW(BatchPlant{std::vector<const Plant*>{}}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace quadforce

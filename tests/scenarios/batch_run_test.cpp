@@ -1,0 +1,133 @@
+// Simulator::run_batch runs four episodes with their RK4 steps in SIMD lanes. Each lane's
+// summary, or its divergence, must be exactly what the episode gives when run alone.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <bit>
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "quadforce/core/simulator.hpp"
+#include "quadforce/io/builtin_scenarios.hpp"
+#include "quadforce/io/scenario_yaml.hpp"
+
+namespace quadforce {
+namespace {
+
+/// A built-in, 30 s long, with `sets` applied after the duration.
+Scenario builtin(const std::string& name, const std::vector<std::string>& sets) {
+  std::vector<std::string> all{"duration=30"};
+  all.insert(all.end(), sets.begin(), sets.end());
+  return io::load_scenario(*io::builtin_source(name), all);
+}
+
+std::uint64_t bits(double x) { return std::bit_cast<std::uint64_t>(x); }
+std::optional<std::uint64_t> bits(const std::optional<double>& x) {
+  return x ? std::optional<std::uint64_t>(bits(*x)) : std::nullopt;
+}
+
+/// Every field, compared by its bits.
+void expect_identical(const RunSummary& a, const RunSummary& b, const std::string& what) {
+  SCOPED_TRACE(what);
+  EXPECT_EQ(a.physics_steps, b.physics_steps);
+  EXPECT_EQ(bits(a.contact_time_s), bits(b.contact_time_s));
+  EXPECT_EQ(bits(a.peak_force_N), bits(b.peak_force_N));
+  EXPECT_EQ(bits(a.peak_force_time_s), bits(b.peak_force_time_s));
+  EXPECT_EQ(bits(a.force_overshoot_N), bits(b.force_overshoot_N));
+  EXPECT_EQ(bits(a.impact_peak_force_N), bits(b.impact_peak_force_N));
+  EXPECT_EQ(bits(a.impact_peak_time_s), bits(b.impact_peak_time_s));
+  EXPECT_EQ(bits(a.force_settling_time_s), bits(b.force_settling_time_s));
+  EXPECT_EQ(bits(a.final_force_N), bits(b.final_force_N));
+  EXPECT_EQ(bits(a.final_z_m), bits(b.final_z_m));
+  EXPECT_EQ(bits(a.max_penetration_m), bits(b.max_penetration_m));
+  EXPECT_EQ(bits(a.max_tilt_rad), bits(b.max_tilt_rad));
+  EXPECT_EQ(bits(a.yaw_rmse_rad), bits(b.yaw_rmse_rad));
+}
+
+/// Runs the scenarios alone and as one batch, compares every outcome, returns the batch's.
+std::vector<BatchRunResult> expect_batch_equals_single_runs(const std::vector<Scenario>& scenarios) {
+  std::vector<Simulator> sims(scenarios.begin(), scenarios.end());
+  std::vector<ClosedLoopCommander> commanders(scenarios.begin(), scenarios.end());
+  std::vector<const Simulator*> sim_pointers;
+  std::vector<Commander*> commander_pointers;
+  for (std::size_t i = 0; i < sims.size(); ++i) {
+    sim_pointers.push_back(&sims[i]);
+    commander_pointers.push_back(&commanders[i]);
+  }
+  const std::vector<BatchRunResult> batch = Simulator::run_batch(sim_pointers, commander_pointers);
+  EXPECT_EQ(batch.size(), scenarios.size());
+  for (std::size_t i = 0; i < std::min(batch.size(), scenarios.size()); ++i) {
+    ClosedLoopCommander alone(scenarios[i]);
+    const std::string what = "lane " + std::to_string(i);
+    try {
+      const RunSummary r = Simulator(scenarios[i]).run(alone, nullptr);
+      EXPECT_FALSE(batch[i].diverged) << what << ": " << batch[i].diverged->what();
+      expect_identical(batch[i].summary, r, what);
+    } catch (const SimulationDiverged& d) {
+      if (!batch[i].diverged) {
+        ADD_FAILURE() << what << " should have diverged: " << d.what();
+        continue;
+      }
+      EXPECT_EQ(std::string(batch[i].diverged->what()), std::string(d.what())) << what;
+      EXPECT_EQ(bits(batch[i].diverged->time_s()), bits(d.time_s())) << what;
+    }
+  }
+  return batch;
+}
+
+TEST(BatchRun, FourPaperForceVariantsGiveTheSummariesOfFourSingleRuns) {
+  expect_batch_equals_single_runs({
+      builtin("paper-force", {}),
+      builtin("paper-force", {"environment.ceiling.stiffness=3000"}),
+      builtin("paper-force-damped", {"environment.ceiling.yaw_friction_coefficient=0.02"}),
+      builtin("paper-force", {"vehicle.mass=1.2", "environment.ceiling.height=5.01"}),
+  });
+}
+
+TEST(BatchRun, ALaneThatDivergesStopsAloneWithTheSameMessage) {
+  // Lane 1 breaks the speed envelope during the climb, lane 3 the distance envelope when it
+  // presses into the ceiling; lanes 0 and 2 must run on unaffected.
+  const std::vector<Scenario> scenarios{
+      builtin("paper-force", {}),
+      builtin("paper-force", {"envelope.max_speed=0.05"}),
+      builtin("paper-force", {"environment.ceiling.stiffness=500"}),
+      builtin("paper-force", {"envelope.max_distance=5.003"}),
+  };
+  const std::vector<BatchRunResult> batch = expect_batch_equals_single_runs(scenarios);
+  ASSERT_EQ(batch.size(), 4u);
+  EXPECT_FALSE(batch[0].diverged);
+  ASSERT_TRUE(batch[1].diverged);
+  EXPECT_NE(std::string(batch[1].diverged->what()).find("speed"), std::string::npos);
+  EXPECT_FALSE(batch[2].diverged);
+  ASSERT_TRUE(batch[3].diverged);
+  EXPECT_NE(std::string(batch[3].diverged->what()).find("distance"), std::string::npos);
+  EXPECT_GT(batch[3].diverged->time_s(), batch[1].diverged->time_s());
+}
+
+TEST(BatchRun, MotorLagAndAPartBatch) {
+  expect_batch_equals_single_runs({
+      builtin("paper-force", {"vehicle.rotor.time_constant=0.02"}),
+      builtin("paper-force", {"vehicle.rotor.time_constant=0.05", "vehicle.rotor.thrust_max=6"}),
+  });
+}
+
+TEST(BatchRun, RefusesEpisodesThatCannotShareTheirSteps) {
+  const Scenario base = builtin("paper-force", {});
+  const Simulator a(base);
+  EXPECT_TRUE(a.batches_with(Simulator(builtin("paper-force", {"environment.ceiling.stiffness=9"}))));
+  EXPECT_FALSE(a.batches_with(Simulator(builtin("paper-force", {"duration=31"}))));
+  EXPECT_FALSE(a.batches_with(Simulator(builtin("paper-force", {"vehicle.rotor.time_constant=0.02"}))));
+  EXPECT_FALSE(a.batches_with(Simulator(builtin("paper-force", {"vehicle.tool_offset=[0, 0, 0.1]"}))));
+
+  const Simulator b(builtin("paper-force", {"duration=31"}));
+  ClosedLoopCommander ca(base), cb(base);
+  const std::vector<const Simulator*> sims{&a, &b};
+  const std::vector<Commander*> commanders{&ca, &cb};
+  EXPECT_THROW(Simulator::run_batch(sims, commanders), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace quadforce
