@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -152,19 +153,43 @@ int cmd_replay(const std::string& inputs, const std::string& scenario_arg,
 }
 
 int cmd_bench(const std::string& scenario_arg, const std::vector<std::string>& sets,
-              int episodes, bool json) {
+              int episodes, int lanes, bool json) {
   const Scenario s = load(scenario_arg, sets);
-  const Simulator sim(s);
-  ClosedLoopCommander commander(s);
+  // One simulator and commander per lane: batches of `lanes` episodes, as sweeps run them.
+  const std::vector<Simulator> sims(static_cast<std::size_t>(lanes), Simulator(s));
+  std::vector<ClosedLoopCommander> commanders(static_cast<std::size_t>(lanes),
+                                              ClosedLoopCommander(s));
+  if (lanes > 1 && !sims[0].batches_with(sims[0])) {
+    throw std::runtime_error("bench --lanes " + std::to_string(lanes) + ": scenario " + s.name +
+                             " cannot run in lanes (motor lag or a tool offset?); use --lanes 1");
+  }
   long long steps = 0;
   const auto start = Clock::now();
-  for (int i = 0; i < episodes; ++i) steps += sim.run(commander, nullptr).physics_steps;
+  for (int done = 0; done < episodes;) {
+    const std::size_t n = static_cast<std::size_t>(std::min(lanes, episodes - done));
+    if (n == 1) {
+      steps += sims[0].run(commanders[0], nullptr).physics_steps;
+    } else {
+      std::vector<const Simulator*> sim_pointers;
+      std::vector<Commander*> commander_pointers;
+      for (std::size_t i = 0; i < n; ++i) {
+        sim_pointers.push_back(&sims[i]);
+        commander_pointers.push_back(&commanders[i]);
+      }
+      for (const BatchRunResult& r : Simulator::run_batch(sim_pointers, commander_pointers)) {
+        if (r.diverged) throw *r.diverged;
+        steps += r.summary.physics_steps;
+      }
+    }
+    done += static_cast<int>(n);
+  }
   const double wall = seconds_since(start);
   const double rate = double(steps) / wall;
   if (json) {
     nlohmann::ordered_json j;
     j["scenario"] = s.name;
     j["episodes"] = episodes;
+    j["lanes"] = lanes;
     j["steps"] = steps;
     j["steps_per_episode"] = steps / episodes;
     j["wall_time_s"] = wall;
@@ -172,8 +197,8 @@ int cmd_bench(const std::string& scenario_arg, const std::vector<std::string>& s
     j["steps_per_second"] = rate;
     fmt::print("{}\n", j.dump(2));
   } else {
-    fmt::print("scenario {}: {} episodes of {} physics steps (output off)\n", s.name, episodes,
-               steps / episodes);
+    fmt::print("scenario {}: {} episodes of {} physics steps (output off, {} lane{})\n", s.name,
+               episodes, steps / episodes, lanes, lanes > 1 ? "s" : "");
     fmt::print("  wall time          {:.4f} s ({:.3f} ms per episode)\n", wall,
                1e3 * wall / episodes);
     fmt::print("  physics steps/s    {:.4g}\n", rate);
@@ -214,6 +239,7 @@ int main(int argc, char** argv) {
   std::string inputs;
   std::string trajectory_format = "csv";
   int episodes = 10;
+  int lanes = 1;
   bool json = false;
   bool print = false;
   const char* set_help = "Override a scenario value, e.g. --set vehicle.mass=1.2 (value as YAML)";
@@ -259,6 +285,9 @@ int main(int argc, char** argv) {
   CLI::App* bench = app.add_subcommand("bench", "Time whole episodes with output off");
   bench->add_option("scenario", scenario_arg, scenario_help)->required();
   bench->add_option("--episodes", episodes, "Number of episodes")->check(CLI::PositiveNumber);
+  bench->add_option("--lanes", lanes,
+                    "Episodes run at once, their physics in SIMD lanes as in sweeps: 1 or 4")
+      ->check(CLI::IsMember({1, 4}));
   add_set(bench);
   bench->add_flag("--json", json, "Print one JSON object");
 
@@ -276,7 +305,7 @@ int main(int argc, char** argv) {
     if (list->parsed()) return cmd_list();
     if (validate->parsed()) return cmd_validate(scenario_arg, sets, print);
     if (replay->parsed()) return cmd_replay(inputs, scenario_arg, sets, out, trajectory_format);
-    if (bench->parsed()) return cmd_bench(scenario_arg, sets, episodes, json);
+    if (bench->parsed()) return cmd_bench(scenario_arg, sets, episodes, lanes, json);
     if (plot->parsed()) return quadforce::cli::run_plot_command(plot_options);
     if (sweep->parsed()) return quadforce::cli::run_sweep_command(sweep_options);
     if (sweep_merge->parsed()) return quadforce::cli::run_sweep_merge_command(merge_options);

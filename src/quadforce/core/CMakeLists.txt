@@ -19,5 +19,6 @@ target_link_libraries(quadforce_core PUBLIC Eigen3::Eigen PRIVATE quadforce_warn
 # (IEEE sqrt is correctly rounded either way); no fast-math.
 target_compile_options(quadforce_core PRIVATE -fno-math-errno)
 # Lanes4 values pass between inline functions of this file only; GCC's note that their ABI
-# differs with and without AVX does not concern them.
-set_source_files_properties(batch_plant.cpp PROPERTIES COMPILE_OPTIONS -Wno-psabi)
+# differs with and without AVX does not concern them. No FMA contraction, whatever clone the
+# CPU gets: each lane must keep the bits of a single run.
+set_source_files_properties(batch_plant.cpp PROPERTIES COMPILE_OPTIONS "-Wno-psabi;-ffp-contract=off")

@@ -51,10 +51,15 @@ class Plant {
   ///   F_dot = (F_cmd - F) / tau_motor (only with motor lag)
   VehicleStateDerivative derivative(const VehicleState& x, const Vec4& saturated_command_N) const;
 
-  /// Contact with the ceiling at state x, whose attitude R_WB the caller has already formed.
-  ContactState contact(const VehicleState& x, const Mat3& R_WB) const {
+  /// Contact with the ceiling at state x. z_W_in_B: the last row of x's R_WB, which the caller
+  /// has already formed; the whole matrix is only needed for a tool away from the centre.
+  ContactState contact(const VehicleState& x, const Vec3& z_W_in_B) const {
+    if (tool_at_cg_) {  // the usual case, inline
+      return ceiling_contact_at_cg(model_.ceiling, x.p_W_m.z(), x.v_W_m_s.z(), z_W_in_B,
+                                   x.w_B_rad_s);
+    }
     return ceiling_contact(model_.ceiling, model_.vehicle.tool_offset_B_m, x.p_W_m, x.v_W_m_s,
-                           R_WB, x.w_B_rad_s);
+                           x.q_WB.toRotationMatrix(), x.w_B_rad_s);
   }
 
   /// One classical fourth-order Runge-Kutta step of length dt_s with the command held,

@@ -19,16 +19,13 @@ Schedule::Schedule(double initial_value, std::vector<ScheduleChange> changes)
 
 double Schedule::operator()(double t_s) const {
   std::size_t passed = 0;
-  return at(t_s, passed);
+  return search_from_passed(t_s, passed);
 }
 
-double Schedule::at(double t_s, std::size_t& passed) const {
+double Schedule::search_from_passed(double t_s, std::size_t& passed) const {
   // Changes end in order (the constructor checks it): if the last one counted as passed is
   // still over at t, so are all before it.
-  if (passed > changes_.size() ||
-      (passed > 0 && t_s < changes_[passed - 1].time_s + changes_[passed - 1].ramp_duration_s)) {
-    passed = 0;
-  }
+  if (passed > changes_.size() || (passed > 0 && t_s < end_of(passed - 1))) passed = 0;
   double value = passed == 0 ? initial_ : changes_[passed - 1].value;
   for (std::size_t i = passed; i < changes_.size(); ++i) {
     const ScheduleChange& c = changes_[i];

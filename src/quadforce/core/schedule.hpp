@@ -27,12 +27,24 @@ class Schedule {
   /// r(t) for callers whose t mostly grows (a control loop): `passed` counts the changes known
   /// to be over at t, and the search starts after them; it is updated, and reset when t has
   /// gone back. Start it at 0. The same value as operator(), in O(1) per call in time order.
-  double at(double t_s, std::size_t& passed) const;
+  /// Inline: its usual case, between changes, costs a few comparisons.
+  double at(double t_s, std::size_t& passed) const {
+    const std::size_t n = changes_.size();
+    if (passed <= n && (passed == n || t_s < changes_[passed].time_s) &&
+        (passed == 0 || t_s >= end_of(passed - 1))) {
+      return passed == 0 ? initial_ : changes_[passed - 1].value;
+    }
+    return search_from_passed(t_s, passed);
+  }
 
   double initial_value() const { return initial_; }
   const std::vector<ScheduleChange>& changes() const { return changes_; }
 
  private:
+  double end_of(std::size_t i) const { return changes_[i].time_s + changes_[i].ramp_duration_s; }
+  /// at() when t is in a ramp, has reached the next change, or has gone back.
+  double search_from_passed(double t_s, std::size_t& passed) const;
+
   double initial_ = 0.0;
   std::vector<ScheduleChange> changes_;
 };

@@ -49,7 +49,8 @@ class MetricsAccumulator {
  public:
   MetricsAccumulator(double duration_s) : final_window_start_s_(duration_s - 1.0) {}
 
-  void add(const Sample& s) {
+  /// The tick's sample, whose state the caller leaves unfilled when nothing records it: x.
+  void add(const Sample& s, const VehicleState& x) {
     const double f = s.contact.normal_force_N;
     const double f_d = s.control.f_desired_N;
     if (!summary_.contact_time_s && f > 0.0) summary_.contact_time_s = s.t_s;
@@ -72,12 +73,12 @@ class MetricsAccumulator {
     }
     summary_.max_penetration_m = std::max(summary_.max_penetration_m, s.contact.penetration_m);
     // The angle itself is taken once, at the end.
-    min_cos_tilt_ = std::min(min_cos_tilt_, cos_tilt(s.state.q_WB));
+    min_cos_tilt_ = std::min(min_cos_tilt_, cos_tilt(x.q_WB));
     // Wrapped like the yaw controller's error: a reference a full turn away is no error.
     const double yaw_error = wrap_angle(s.control.scheduled.yaw_rad - s.euler.yaw_rad);
     yaw_square_sum_ += yaw_error * yaw_error;
     ++count_;
-    summary_.final_z_m = s.state.p_W_m.z();
+    summary_.final_z_m = x.p_W_m.z();
   }
 
   RunSummary finish(long long physics_steps) {
@@ -181,11 +182,11 @@ class Simulator::Episode {
   /// Tick k's work before its physics step; true once k is the last tick (no step follows).
   bool tick(long long k) {
     Sample& s = s_;
-    s.t_s = sim_.time_of(k);
+    s.t_s = t_s_;
     const Mat3 R_WB = x_.q_WB.toRotationMatrix();
     s.euler = euler_from_rotation(R_WB);
     s.euler.yaw_rad = yaw_.update(s.euler.yaw_rad);
-    s.contact = sim_.plant_.contact(x_, R_WB);
+    s.contact = sim_.plant_.contact(x_, R_WB.row(2).transpose());
     s.f_measured_N = s.contact.normal_force_N;  // ideal force sensor
 
     if (k == next_control_) {
@@ -206,11 +207,10 @@ class Simulator::Episode {
       // Without lag the command acts at once; with lag the motors start at the first command.
       if (!has_lag_ || k == 0) x_.rotor_thrust_N = command_;
     }
-    s.state = x_;
-
-    metrics_.add(s);
+    metrics_.add(s, x_);
     if (sink_ != nullptr && k == next_output_) {
       next_output_ += sim_.ticks_.output_every;
+      s.state = x_;  // only a recorded sample needs its copy
       sink_->on_sample(s);
     }
     return k == sim_.ticks_.physics_steps;
@@ -219,7 +219,8 @@ class Simulator::Episode {
   /// The state after tick k's physics step.
   void advance(const VehicleState& next, long long k) {
     x_ = next;
-    sim_.check_envelope(x_, sim_.time_of(k + 1));
+    t_s_ = sim_.time_of(k + 1);
+    sim_.check_envelope(x_, t_s_);
   }
 
   const VehicleState& state() const { return x_; }
@@ -235,6 +236,7 @@ class Simulator::Episode {
   YawUnwrapper yaw_;
   MetricsAccumulator metrics_;
   Sample s_;
+  double t_s_ = 0.0;  ///< time of the next tick (s): time_of(0), then set by advance
   Vec4 command_ = Vec4::Zero();
   // Counters, not k % every: an integer division per tick is not free.
   long long next_control_ = 0;
