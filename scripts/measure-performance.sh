@@ -13,13 +13,15 @@ echo "compiler: $(c++ --version | head -1)"
 echo "flags: $(grep -E '^CMAKE_CXX_FLAGS_RELEASE:' $build/CMakeCache.txt | cut -d= -f2) -fno-math-errno (core)"
 echo
 
-echo "## Google Benchmark (median of 10 repetitions)"
+echo "## Google Benchmark (median and coefficient of variation of 10 repetitions)"
 $build/bench/quadforce_bench --benchmark_repetitions=10 --benchmark_report_aggregates_only=true \
-  2>/dev/null | grep -E 'median'
+  2>/dev/null | grep -E '_(median|cv) '
 echo
 
-echo "## quadforce bench (paper-force, 30 s at 1 kHz, output off, 200 episodes)"
-$q bench paper-force --set duration=30 --episodes 200
+echo "## quadforce bench (paper-force, 30 s at 1 kHz, output off, 200 episodes, 3 invocations)"
+for lanes in 1 4; do
+  for i in 1 2 3; do $q bench paper-force --set duration=30 --episodes 200 --lanes $lanes; done
+done
 echo
 
 echo "## cost against episode length (50 episodes each)"

@@ -101,7 +101,7 @@ TEST_F(Cli, HelpOnEverySubcommand) {
       {"list", {}},
       {"validate", {"--set", "--print"}},
       {"replay", {"--inputs", "--set", "--out"}},
-      {"bench", {"--episodes", "--json", "--set"}},
+      {"bench", {"--episodes", "--lanes", "--json", "--set"}},
       {"plot", {"--out", "--label"}}};
   for (const auto& [sub, options] : subcommands) {
     SCOPED_TRACE(sub);
@@ -398,6 +398,27 @@ TEST_F(Cli, BenchJson) {
   const Result text = run({"bench", "paper-force", "--episodes", "1", "--set", "duration=0.5"});
   EXPECT_EQ(text.exit_code, 0) << text.err;
   EXPECT_TRUE(contains(text.out, "1 episodes of 500 physics steps"));
+}
+
+TEST_F(Cli, BenchInLanes) {
+  // 6 episodes in lanes of 4: a batch of four, then one of two; every step is counted.
+  const Result r = run({"bench", "paper-force", "--episodes", "6", "--lanes", "4", "--json",
+                        "--set", "duration=0.5"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j.at("lanes"), 4);
+  EXPECT_EQ(j.at("steps"), 3000);
+
+  EXPECT_NE(run({"bench", "paper-force", "--lanes", "3"}).exit_code, 0);
+  // Motor lag in lanes works; a tool away from the centre of gravity cannot use them.
+  EXPECT_EQ(run({"bench", "paper-force", "--lanes", "4", "--episodes", "4", "--set",
+                 "duration=0.2", "--set", "vehicle.rotor.time_constant=0.02"})
+                .exit_code,
+            0);
+  const Result tool = run({"bench", "paper-force", "--lanes", "4", "--set", "duration=0.2",
+                           "--set", "vehicle.tool_offset=[0, 0, 0.1]"});
+  EXPECT_NE(tool.exit_code, 0);
+  EXPECT_TRUE(contains(tool.err, "cannot run in lanes")) << tool.err;
 }
 
 }  // namespace

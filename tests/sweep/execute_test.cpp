@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -97,6 +98,37 @@ TEST(SweepRun, DivergedAndRejectedRunsAreRows) {
   EXPECT_TRUE(quadforce::testing_support::starts_with(
       lines[4], "3,0.01,1" + empty_metrics + ",diverged,\"simulation diverged at t = "));
   EXPECT_TRUE(contains(lines[4], "exceeds envelope."));
+}
+
+TEST(SweepRun, RunsThatShareLanesGiveTheRowsOfRunsAlone) {
+  // Lag or none, two ceilings, a stable and a diverging control period: 8 runs.
+  const SweepPlan plan(short_sweep({"vehicle.rotor.time_constant=0,0.02",
+                                    "environment.ceiling.stiffness=500,3000",
+                                    "control_dt=0.001,0.01"},
+                                   {"duration=0.5", "initial.attitude=[0.01,0,0]"}));
+  std::vector<quadforce::sweep::RunOutcome> alone;
+  for (std::size_t r = 0; r < 8; ++r) alone.push_back(quadforce::sweep::run_one(plan, r));
+  // Groups of four as the workers take them, and groups that mix lag and no lag, so that two
+  // runs share lanes and two run alone.
+  for (const std::vector<std::size_t>& groups : {std::vector<std::size_t>{0, 1, 2, 3, 4, 5, 6, 7},
+                                                 std::vector<std::size_t>{0, 4, 1, 5, 2, 6, 3, 7}}) {
+    std::vector<quadforce::sweep::RunOutcome> together(8);
+    for (std::size_t g = 0; g < 8; g += 4) {
+      const std::span<const std::size_t> runs(groups.data() + g, 4);
+      const std::vector<quadforce::sweep::RunOutcome> outcomes =
+          quadforce::sweep::run_several(plan, runs);
+      ASSERT_EQ(outcomes.size(), 4u);
+      for (std::size_t i = 0; i < 4; ++i) together[runs[i]] = outcomes[i];
+    }
+    EXPECT_EQ(results_csv(plan, together), results_csv(plan, alone));
+  }
+  const auto count = [&](RunStatus status) {
+    return std::count_if(alone.begin(), alone.end(),
+                         [&](const auto& o) { return o.status == status; });
+  };
+  // Both outcomes are among the compared rows (10 ms control diverges without lag).
+  EXPECT_GT(count(RunStatus::kOk), 0);
+  EXPECT_GT(count(RunStatus::kDiverged), 0);
 }
 
 TEST(SweepRun, CsvQuoting) {

@@ -161,7 +161,7 @@ int cmd_bench(const std::string& scenario_arg, const std::vector<std::string>& s
                                               ClosedLoopCommander(s));
   if (lanes > 1 && !sims[0].batches_with(sims[0])) {
     throw std::runtime_error("bench --lanes " + std::to_string(lanes) + ": scenario " + s.name +
-                             " cannot run in lanes (motor lag or a tool offset?); use --lanes 1");
+                             " cannot run in lanes (its tool is away from the centre of gravity); use --lanes 1");
   }
   long long steps = 0;
   const auto start = Clock::now();
