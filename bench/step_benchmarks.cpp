@@ -79,7 +79,11 @@ void BM_ControllerUpdate(benchmark::State& state) {
   in.flight.z_m = 5.005;
   in.flight.euler = EulerZYX{0.001, -0.002, 0.5};
   in.f_measured_N = 4.9;
-  for (auto _ : state) benchmark::DoNotOptimize(commander.update(in, 0.001));
+  ControlOutputs out;
+  for (auto _ : state) {
+    commander.update(in, 0.001, out);
+    benchmark::DoNotOptimize(out);
+  }
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_ControllerUpdate);

@@ -71,10 +71,11 @@ TEST(NoAllocation, ControllerAndFilterUpdatesAllocateNothing) {
   AdmittanceFilter filter(AdmittanceParams{1.0, 400.0, 1.0}, 0.001);
   ControlInputs in;
   in.f_measured_N = 1.0;
+  ControlOutputs out;
   const long long before = g_allocations.load();
   for (int i = 0; i < 1000; ++i) {
     in.t_s = i * 0.001;
-    commander.update(in, 0.001);
+    commander.update(in, 0.001, out);
     filter.step(1.0);
   }
   EXPECT_EQ(g_allocations.load() - before, 0);

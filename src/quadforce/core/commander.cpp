@@ -47,8 +47,7 @@ void ClosedLoopCommander::reset() {
   force_.reset();
 }
 
-ControlOutputs ClosedLoopCommander::update(const ControlInputs& in, double dt_s) {
-  ControlOutputs out;
+void ClosedLoopCommander::update(const ControlInputs& in, double dt_s, ControlOutputs& out) {
   out.scheduled = references_.flight(in.t_s);
   out.f_desired_N = references_.force_N(in.t_s);
   const ForceControlOutput f = force_.update(in.t_s, out.scheduled.z_m, in.f_measured_N,
@@ -62,7 +61,6 @@ ControlOutputs ClosedLoopCommander::update(const ControlInputs& in, double dt_s)
   const FlightCommand c = flight_.update(tracked, in.flight, dt_s);
   out.U = c.U;
   out.rotor_command_N = c.rotor_forces_N;
-  return out;
 }
 
 OpenLoopCommander::OpenLoopCommander(std::vector<RotorInputRow> rows, const Scenario& scenario)
@@ -78,16 +76,15 @@ OpenLoopCommander::OpenLoopCommander(std::vector<RotorInputRow> rows, const Scen
   }
 }
 
-ControlOutputs OpenLoopCommander::update(const ControlInputs& in, double /*dt_s*/) {
+void OpenLoopCommander::update(const ControlInputs& in, double /*dt_s*/, ControlOutputs& out) {
   // Rows are consumed in time order; control updates come at increasing times.
   while (next_row_ + 1 < rows_.size() && rows_[next_row_ + 1].t_s <= in.t_s) ++next_row_;
-  ControlOutputs out;
+  out = ControlOutputs{};  // no force loop: z_c = 0, not engaged
   out.scheduled = scheduled_reference(references_, in.t_s);
   out.f_desired_N = references_.force_N(in.t_s);
   out.z_cmd_m = out.scheduled.z_m;
   out.rotor_command_N = rows_[next_row_].rotor_forces_N;
   out.U = mixer_.wrench(out.rotor_command_N);
-  return out;
 }
 
 }  // namespace quadforce

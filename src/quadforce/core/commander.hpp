@@ -34,8 +34,9 @@ class Commander {
  public:
   virtual ~Commander() = default;
   virtual void reset() = 0;
-  /// One control update with period dt_s. Implementations do not allocate or do I/O.
-  virtual ControlOutputs update(const ControlInputs& inputs, double dt_s) = 0;
+  /// One control update with period dt_s; sets every field of `out` (written in place: the
+  /// simulator's sample holds it). Implementations do not allocate or do I/O.
+  virtual void update(const ControlInputs& inputs, double dt_s, ControlOutputs& out) = 0;
 };
 
 /// Evaluates all reference schedules at t.
@@ -60,7 +61,7 @@ class ClosedLoopCommander final : public Commander {
  public:
   explicit ClosedLoopCommander(const Scenario& scenario);
   void reset() override;
-  ControlOutputs update(const ControlInputs& inputs, double dt_s) override;
+  void update(const ControlInputs& inputs, double dt_s, ControlOutputs& out) override;
 
  private:
   ReferenceTracker references_;
@@ -81,7 +82,7 @@ class OpenLoopCommander final : public Commander {
   /// rows: non-empty, first at t = 0, strictly increasing times (throws otherwise).
   OpenLoopCommander(std::vector<RotorInputRow> rows, const Scenario& scenario);
   void reset() override { next_row_ = 0; }
-  ControlOutputs update(const ControlInputs& inputs, double dt_s) override;
+  void update(const ControlInputs& inputs, double dt_s, ControlOutputs& out) override;
 
  private:
   std::vector<RotorInputRow> rows_;

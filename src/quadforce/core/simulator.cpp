@@ -199,7 +199,7 @@ class Simulator::Episode {
       in.flight.euler_rates_rad_s = euler_rates_from_body_rates(R_WB, x_.w_B_rad_s);
       in.flight.cos_roll_cos_pitch = R_WB(2, 2);
       in.f_measured_N = s.f_measured_N;
-      s.control = commander_.update(in, sim_.scenario_.time.control_dt_s);
+      commander_.update(in, sim_.scenario_.time.control_dt_s, s.control);
       if (!s.control.rotor_command_N.allFinite()) {
         throw SimulationDiverged(s.t_s, "the controller produced a non-finite rotor command");
       }
