@@ -57,6 +57,32 @@ TEST(NoAllocation, AWholeEpisodeWithOutputOffAllocatesNothing) {
   EXPECT_EQ(during, 0) << during << " allocations in " << r.physics_steps << " steps";
 }
 
+TEST(NoAllocation, ABatchOfFourAllocatesTheSameForAnyLength) {
+  // run_batch allocates its result vector and plant list up front, never per step: a batch
+  // of 12 s episodes allocates exactly what a batch of 1 s episodes does.
+  const auto allocations_of = [](double duration_s) {
+    Scenario s = pressing_scenario();
+    s.time.duration_s = duration_s;
+    const std::vector<Simulator> sims(4, Simulator(s));
+    std::vector<ClosedLoopCommander> commanders(4, ClosedLoopCommander(s));
+    std::vector<const Simulator*> sim_pointers;
+    std::vector<Commander*> commander_pointers;
+    for (std::size_t i = 0; i < 4; ++i) {
+      sim_pointers.push_back(&sims[i]);
+      commander_pointers.push_back(&commanders[i]);
+    }
+    const long long before = g_allocations.load();
+    const std::vector<BatchRunResult> results =
+        Simulator::run_batch(sim_pointers, commander_pointers);
+    const long long during = g_allocations.load() - before;
+    for (const BatchRunResult& r : results) EXPECT_FALSE(r.diverged);
+    return during;
+  };
+  const long long short_batch = allocations_of(1.0);
+  EXPECT_EQ(allocations_of(12.0), short_batch);
+  EXPECT_LE(short_batch, 4);  // the result and plant vectors
+}
+
 TEST(NoAllocation, TheCounterSeesAllocations) {
   // Guards the test above against a counter that counts nothing.
   const long long before = g_allocations.load();
