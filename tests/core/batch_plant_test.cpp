@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "quadforce/core/batch_plant.hpp"
+#include "quadforce/core/batch_plant_kernel.hpp"
 
 namespace quadforce {
 namespace {
@@ -62,13 +63,22 @@ std::vector<std::uint64_t> bits(const VehicleState& x) {
   return b;
 }
 
-void expect_lanes_equal_single_runs(double time_constant_s, std::size_t lanes) {
+/// Which copy of the lanes' RK4 runs: BatchPlant's (AVX2 where the CPU has it, chosen by
+/// target_clones), or the kernel compiled into this file for the baseline instruction set
+/// (SSE2), which target_clones' default copy is on a CPU without AVX2.
+enum class Copy { kDispatched, kBaseline };
+
+void expect_lanes_equal_single_runs(double time_constant_s, std::size_t lanes,
+                                    Copy copy = Copy::kDispatched) {
   const std::vector<PlantModel> models = four_models(time_constant_s);
   std::vector<Plant> plants;
   for (std::size_t i = 0; i < lanes; ++i) plants.emplace_back(models[i]);
   std::vector<const Plant*> pointers;
   for (const Plant& p : plants) pointers.push_back(&p);
   const BatchPlant batch(pointers);
+  std::array<const Plant*, kLaneCount> lane_plants;
+  for (std::size_t i = 0; i < kLaneCount; ++i) lane_plants[i] = pointers[i < lanes ? i : 0];
+  const PlantCoefficients<Lanes4> coefficients = batch_detail::gather(lane_plants);
 
   std::array<VehicleState, kLaneCount> x_batch;
   std::vector<VehicleState> x_single(lanes);
@@ -81,7 +91,13 @@ void expect_lanes_equal_single_runs(double time_constant_s, std::size_t lanes) {
     for (std::size_t i = 0; i < kLaneCount; ++i) {
       F[i] = plants[i < lanes ? i : 0].saturate(command(static_cast<int>(i), step));
     }
-    batch.rk4_step(x_batch, F, 1e-3);
+    if (copy == Copy::kDispatched) {
+      batch.rk4_step(x_batch, F, 1e-3);
+    } else if (time_constant_s > 0.0) {
+      batch_detail::rk4_step_in_lanes<true>(coefficients, lane_plants, x_batch, F, 1e-3);
+    } else {
+      batch_detail::rk4_step_in_lanes<false>(coefficients, lane_plants, x_batch, F, 1e-3);
+    }
     for (std::size_t i = 0; i < lanes; ++i) {
       x_single[i] = plants[i].rk4_step(x_single[i], F[i], 1e-3);
       ASSERT_EQ(bits(x_batch[i]), bits(x_single[i])) << "lane " << i << ", step " << step;
@@ -97,6 +113,11 @@ TEST(BatchPlant, FourLanesGiveTheBitsOfFourSingleRuns) { expect_lanes_equal_sing
 
 TEST(BatchPlant, FourLanesWithMotorLagGiveTheBitsOfFourSingleRuns) {
   expect_lanes_equal_single_runs(0.02, 4);
+}
+
+TEST(BatchPlant, TheBaselineInstructionSetCopyGivesTheSameBits) {
+  expect_lanes_equal_single_runs(0.0, 4, Copy::kBaseline);
+  expect_lanes_equal_single_runs(0.02, 4, Copy::kBaseline);
 }
 
 TEST(BatchPlant, APartBatchFillsTheRestWithTheFirstPlant) {
