@@ -7,10 +7,17 @@
 namespace quadforce {
 namespace {
 
-// Compiled for AVX2 and for the baseline, chosen at load time by the CPU. Plain AVX2, not
-// x86-64-v3: without FMA nothing can be contracted, so every lane keeps Plant's bits.
+// On x86-64, compiled for AVX2 and for the baseline, chosen at load time by the CPU. Plain
+// AVX2, not x86-64-v3: without FMA nothing can be contracted, so every lane keeps Plant's
+// bits. Elsewhere, one copy for the build's own instruction set.
+#if defined(__x86_64__) && defined(__GNUC__)
+#define QUADFORCE_LANE_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define QUADFORCE_LANE_CLONES
+#endif
+
 template <bool kLag>
-__attribute__((target_clones("avx2", "default"))) void step_lanes(
+QUADFORCE_LANE_CLONES void step_lanes(
     const PlantCoefficients<Lanes4>& c, const std::array<const Plant*, kLaneCount>& plants,
     std::array<VehicleState, kLaneCount>& x, const std::array<Vec4, kLaneCount>& F,
     double dt_s) {
