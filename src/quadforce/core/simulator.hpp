@@ -17,7 +17,7 @@ namespace quadforce {
 /// Everything recorded at one tick.
 struct Sample {
   double t_s = 0.0;
-  VehicleState state;
+  VehicleState state;               ///< filled for the samples a SampleSink receives
   EulerZYX euler;                   ///< roll, pitch, yaw (rad); yaw unwrapped (continuous)
   ContactState contact;             ///< true contact (f_contact = contact.normal_force_N)
   double f_measured_N = 0.0;        ///< force-sensor reading (N)
