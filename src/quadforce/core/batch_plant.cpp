@@ -43,13 +43,12 @@ BatchPlant::BatchPlant(std::span<const Plant* const> plants) {
     plants_[lane] = plants[lane < plants.size() ? lane : 0];
   }
   coefficients_ = batch_detail::gather(plants_);
-  has_lag_ = plants.front()->has_lag();
 }
 
 void BatchPlant::rk4_step(std::array<VehicleState, kLaneCount>& x,
                           const std::array<Vec4, kLaneCount>& saturated_command_N,
                           double dt_s) const {
-  if (has_lag_) {
+  if (plants_[0]->has_lag()) {  // the same in every lane (compatible)
     step_lanes<true>(coefficients_, plants_, x, saturated_command_N, dt_s);
   } else {
     step_lanes<false>(coefficients_, plants_, x, saturated_command_N, dt_s);

@@ -26,7 +26,6 @@ class BatchPlant {
  private:
   std::array<const Plant*, kLaneCount> plants_;
   PlantCoefficients<Lanes4> coefficients_;
-  bool has_lag_;
 };
 
 }  // namespace quadforce

@@ -32,17 +32,12 @@ inline void pack4(const std::array<Vec4, kLanes>& v, Lanes4 (&out)[4]) {
   }
 }
 
-/// Lane i of every coefficient is plants[i]'s, gathered in the one order for_each_coefficient
-/// visits.
+/// Lane i of every coefficient is plants[i]'s.
 inline PlantCoefficients<Lanes4> gather(const std::array<const Plant*, kLanes>& plants) {
   PlantCoefficients<Lanes4> lanes;
   for (std::size_t lane = 0; lane < kLanes; ++lane) {
-    PlantCoefficients<double> one = plants[lane]->coefficients();
-    double values[32];
-    std::size_t n = 0;
-    for_each_coefficient(one, [&](double& v) { values[n++] = v; });
-    n = 0;
-    for_each_coefficient(lanes, [&](Lanes4& v) { v[lane] = values[n++]; });
+    for_each_coefficient(lanes, plants[lane]->coefficients(),
+                         [lane](Lanes4& v, const double& one) { v[lane] = one; });
   }
   return lanes;
 }

@@ -23,23 +23,24 @@ struct PlantCoefficients {
   T rotor_time_constant_s;  ///< used with motor lag only
 };
 
-/// Calls f on every coefficient, always in the same order (to gather lanes from scalars).
-template <class C, class F>
-void for_each_coefficient(C& c, F f) {
-  f(c.inverse_mass_per_kg);
-  f(c.gravity_m_s2);
-  f(c.inertia_x_kg_m2);
-  f(c.inertia_y_kg_m2);
-  f(c.inertia_z_kg_m2);
-  f(c.inverse_inertia_x);
-  f(c.inverse_inertia_y);
-  f(c.inverse_inertia_z);
-  f(c.ceiling.height_m);
-  f(c.ceiling.stiffness_N_per_m);
-  f(c.ceiling.damping_N_s_per_m);
-  f(c.ceiling.yaw_friction_coefficient_m);
-  f(c.ceiling.yaw_friction_rate_scale_rad_s);
-  f(c.rotor_time_constant_s);
+/// Calls f(a's coefficient, b's coefficient) for every coefficient, always in the same order
+/// (to gather lanes from scalars).
+template <class A, class B, class F>
+void for_each_coefficient(A& a, B& b, F f) {
+  f(a.inverse_mass_per_kg, b.inverse_mass_per_kg);
+  f(a.gravity_m_s2, b.gravity_m_s2);
+  f(a.inertia_x_kg_m2, b.inertia_x_kg_m2);
+  f(a.inertia_y_kg_m2, b.inertia_y_kg_m2);
+  f(a.inertia_z_kg_m2, b.inertia_z_kg_m2);
+  f(a.inverse_inertia_x, b.inverse_inertia_x);
+  f(a.inverse_inertia_y, b.inverse_inertia_y);
+  f(a.inverse_inertia_z, b.inverse_inertia_z);
+  f(a.ceiling.height_m, b.ceiling.height_m);
+  f(a.ceiling.stiffness_N_per_m, b.ceiling.stiffness_N_per_m);
+  f(a.ceiling.damping_N_s_per_m, b.ceiling.damping_N_s_per_m);
+  f(a.ceiling.yaw_friction_coefficient_m, b.ceiling.yaw_friction_coefficient_m);
+  f(a.ceiling.yaw_friction_rate_scale_rad_s, b.ceiling.yaw_friction_rate_scale_rad_s);
+  f(a.rotor_time_constant_s, b.rotor_time_constant_s);
 }
 
 /// The integrator's state: p_W (0-2, m), v_W (3-5, m/s), q_WB as x, y, z, w (6-9), w_B (10-12,

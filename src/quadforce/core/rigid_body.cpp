@@ -45,8 +45,8 @@ Vec4 Plant::saturate(const Vec4& thrust_command_N) const {
 }
 
 template <std::size_t n>
-[[gnu::always_inline]] inline ContactWrench<double> Plant::contact_wrench(const std::array<double, n>& s,
-                                            const double (&z_W_in_B)[3]) const {
+[[gnu::always_inline]] inline ContactWrench<double> Plant::contact_wrench(
+    const std::array<double, n>& s, const double (&z_W_in_B)[3]) const {
   if (tool_at_cg_) {
     return ceiling_wrench_at_cg(coefficients_.ceiling, s[2], s[5], z_W_in_B, s[10], s[11], s[12]);
   }
@@ -55,11 +55,14 @@ template <std::size_t n>
   return {c.normal_force_N, c.torque_B_Nm.x(), c.torque_B_Nm.y(), c.torque_B_Nm.z()};
 }
 
+// plant_rates' contact argument for this plant.
+auto Plant::contact_law() const {
+  return [this](const auto& s, const double(&z_W_in_B)[3]) { return contact_wrench(s, z_W_in_B); };
+}
+
 VehicleStateDerivative Plant::derivative(const VehicleState& x,
                                          const Vec4& saturated_command_N) const {
-  const auto contact = [this](const auto& s, const double(&z_W_in_B)[3]) {
-    return contact_wrench(s, z_W_in_B);
-  };
+  const auto contact = contact_law();
   double F[4], U[4];
   copy_to(saturated_command_N, F);
   VehicleStateDerivative d;
@@ -96,11 +99,9 @@ VehicleState Plant::rk4_step_of(const VehicleState& x0, const Vec4& saturated_co
       copy_to(held_U, U);
     }
   };
-  const auto contact = [this](const auto& s, const double(&z_W_in_B)[3]) {
-    return contact_wrench(s, z_W_in_B);
-  };
   return unflatten<kLag>(
-      rk4_rates_step<double, kLag>(coefficients_, flatten<kLag>(x0), F, dt_s, wrench, contact),
+      rk4_rates_step<double, kLag>(coefficients_, flatten<kLag>(x0), F, dt_s, wrench,
+                                   contact_law()),
       saturated_command_N);
 }
 

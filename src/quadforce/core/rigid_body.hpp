@@ -89,6 +89,8 @@ class Plant {
   template <std::size_t n>
   ContactWrench<double> contact_wrench(const std::array<double, n>& s,
                                        const double (&z_W_in_B)[3]) const;
+  /// contact_wrench as the callable plant_rates takes (defined in the .cpp, its one user).
+  auto contact_law() const;
 
   template <bool kLag>
   VehicleState rk4_step_of(const VehicleState& x, const Vec4& saturated_command_N,

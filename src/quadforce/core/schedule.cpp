@@ -30,8 +30,7 @@ double Schedule::search_from_passed(double t_s, std::size_t& passed) const {
   for (std::size_t i = passed; i < changes_.size(); ++i) {
     const ScheduleChange& c = changes_[i];
     if (t_s < c.time_s) break;
-    const double end = c.time_s + c.ramp_duration_s;
-    if (t_s >= end) {
+    if (t_s >= end_of(i)) {
       value = c.value;
       passed = i + 1;
     } else {

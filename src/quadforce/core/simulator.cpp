@@ -171,7 +171,6 @@ class Simulator::Episode {
       : sim_(sim),
         commander_(commander),
         sink_(sink),
-        has_lag_(sim.scenario_.plant.vehicle.rotor.time_constant_s > 0.0),
         yaw_(sim.scenario_.initial.attitude.yaw_rad),
         metrics_(sim.scenario_.time.duration_s) {
     commander_.reset();
@@ -205,7 +204,7 @@ class Simulator::Episode {
       }
       command_ = sim_.plant_.saturate(s.control.rotor_command_N);
       // Without lag the command acts at once; with lag the motors start at the first command.
-      if (!has_lag_ || k == 0) x_.rotor_thrust_N = command_;
+      if (!sim_.plant_.has_lag() || k == 0) x_.rotor_thrust_N = command_;
     }
     metrics_.add(s, x_);
     if (sink_ != nullptr && k == next_output_) {
@@ -231,7 +230,6 @@ class Simulator::Episode {
   const Simulator& sim_;
   Commander& commander_;
   SampleSink* sink_;
-  bool has_lag_;
   VehicleState x_;
   YawUnwrapper yaw_;
   MetricsAccumulator metrics_;
@@ -263,7 +261,8 @@ std::vector<BatchRunResult> Simulator::run_batch(std::span<const Simulator* cons
                                                  std::span<Commander* const> commanders) {
   const std::size_t n = simulations.size();
   if (n == 0 || n > kLaneCount || commanders.size() != n) {
-    throw std::invalid_argument("Simulator::run_batch: needs 1 to 4 simulations, one commander each");
+    throw std::invalid_argument(
+        "Simulator::run_batch: needs 1 to 4 simulations, one commander each");
   }
   const Simulator& first = *simulations[0];
   std::vector<const Plant*> plants;
