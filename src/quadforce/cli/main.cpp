@@ -159,6 +159,7 @@ int cmd_bench(const std::string& scenario_arg, const std::vector<std::string>& s
   const std::vector<Simulator> sims(static_cast<std::size_t>(lanes), Simulator(s));
   std::vector<ClosedLoopCommander> commanders(static_cast<std::size_t>(lanes),
                                               ClosedLoopCommander(s));
+  // A simulator batches with a copy of itself unless its plant cannot use lanes at all.
   if (lanes > 1 && !sims[0].batches_with(sims[0])) {
     throw std::runtime_error("bench --lanes " + std::to_string(lanes) + ": scenario " + s.name +
                              " cannot run in lanes (its tool is away from the centre of gravity); use --lanes 1");

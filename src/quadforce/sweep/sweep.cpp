@@ -89,7 +89,8 @@ SweepPlan::SweepPlan(SweepDefinition definition) : def_(std::move(definition)) {
   run_count_ = static_cast<std::size_t>(runs);
 
   base_ = io::load_scenario(def_.base.source(), def_.base.overrides);
-  for (const Param& p : def_.params) check_key(p);
+  const YAML::Node resolved = YAML::Load(io::scenario_to_yaml(base_));
+  for (const Param& p : def_.params) check_key(p, resolved);
 
   // Every random value of the sweep, in run order, before any run starts.
   std::mt19937_64 rng(def_.seed);
@@ -99,8 +100,7 @@ SweepPlan::SweepPlan(SweepDefinition definition) : def_(std::move(definition)) {
   }
 }
 
-void SweepPlan::check_key(const Param& param) const {
-  const YAML::Node resolved = YAML::Load(io::scenario_to_yaml(base_));
+void SweepPlan::check_key(const Param& param, const YAML::Node& resolved) const {
   if (names_a_key(resolved, param.key)) return;
   // Not a key of the resolved scenario. The loader has the precise message (and accepts the
   // few keys that only a schedule written as a mapping has, such as references.z.initial).
@@ -196,17 +196,20 @@ void record_divergence(const SimulationDiverged& e, RunOutcome& out) {
   out.message = e.what();
 }
 
+/// Runs a prepared run by itself, its summary or divergence into `out`.
+void run_alone(PreparedRun& p, RunOutcome& out) {
+  try {
+    out.summary = p.simulator.run(p.commander, nullptr);
+  } catch (const SimulationDiverged& e) {
+    record_divergence(e, out);
+  }
+}
+
 }  // namespace
 
 RunOutcome run_one(const SweepPlan& plan, std::size_t run) {
   RunOutcome out;
-  const std::unique_ptr<PreparedRun> p = prepare(plan, run, out);
-  if (!p) return out;
-  try {
-    out.summary = p->simulator.run(p->commander, nullptr);
-  } catch (const SimulationDiverged& e) {
-    record_divergence(e, out);
-  }
+  if (const std::unique_ptr<PreparedRun> p = prepare(plan, run, out)) run_alone(*p, out);
   return out;
 }
 
@@ -239,12 +242,7 @@ std::vector<RunOutcome> run_several(const SweepPlan& plan, std::span<const std::
     }
   }
   for (std::size_t i = 0; i < runs.size(); ++i) {
-    if (!prepared[i]) continue;
-    try {
-      out[i].summary = prepared[i]->simulator.run(prepared[i]->commander, nullptr);
-    } catch (const SimulationDiverged& e) {
-      record_divergence(e, out[i]);
-    }
+    if (prepared[i]) run_alone(*prepared[i], out[i]);
   }
   return out;
 }

@@ -18,6 +18,10 @@
 #include "quadforce/io/scenario_yaml.hpp"
 #include "quadforce/sweep/param_spec.hpp"
 
+namespace YAML {
+class Node;
+}  // namespace YAML
+
 namespace quadforce::sweep {
 
 /// The most runs one sweep may have (all shards together).
@@ -71,7 +75,9 @@ class SweepPlan {
   Scenario scenario(std::size_t run) const;
 
  private:
-  void check_key(const Param& param) const;
+  /// `resolved`: the base scenario as YAML, every key written out (parsed once, in the
+  /// constructor).
+  void check_key(const Param& param, const YAML::Node& resolved) const;
 
   SweepDefinition def_;
   Scenario base_;
