@@ -19,13 +19,8 @@ AdmittanceFilter::AdmittanceFilter(const AdmittanceParams& params, double dt_s) 
       params.discretisation == FilterDiscretisation::kExactZoh
           ? Eigen::Matrix3d((augmented * dt_s).exp())
           : Eigen::Matrix3d(Eigen::Matrix3d::Identity() + augmented * dt_s);
-  phi_ = discrete.topLeftCorner<2, 2>();
-  gamma_ = discrete.topRightCorner<2, 1>();
-}
-
-double AdmittanceFilter::step(double input_N) {
-  x_ = phi_ * x_ + gamma_ * input_N;
-  return x_[0];
+  coefficients_ = {discrete(0, 0), discrete(0, 1), discrete(1, 0), discrete(1, 1),
+                   discrete(0, 2), discrete(1, 2)};
 }
 
 }  // namespace quadforce

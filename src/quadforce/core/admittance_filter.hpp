@@ -3,6 +3,8 @@
 
 #include <Eigen/Core>
 
+#include "quadforce/core/lanes.hpp"
+
 namespace quadforce {
 
 /// How the continuous filter becomes a difference equation.
@@ -18,6 +20,31 @@ struct AdmittanceParams {
   FilterDiscretisation discretisation = FilterDiscretisation::kExactZoh;
 };
 
+/// The discrete filter's numbers per lane: x+ = Phi x + Gamma u.
+template <class T>
+struct AdmittanceCoefficients {
+  T phi00, phi01, phi10, phi11;
+  T gamma0, gamma1;
+};
+
+/// The filter's state x = [y (m), y_dot (m/s)].
+template <class T>
+struct AdmittanceMemory {
+  T y_m{};
+  T y_rate_m_s{};
+};
+
+/// One step x+ = Phi x + Gamma u with u (N) held; returns y (m). The operations and their order
+/// of Eigen's Phi * x + Gamma * u, for one lane or several.
+template <class T>
+[[gnu::always_inline]] inline T admittance_step(const AdmittanceCoefficients<T>& c,
+                                                AdmittanceMemory<T>& x, const T& input_N) {
+  const T y = (c.phi00 * x.y_m + c.phi01 * x.y_rate_m_s) + c.gamma0 * input_N;
+  const T y_rate = (c.phi10 * x.y_m + c.phi11 * x.y_rate_m_s) + c.gamma1 * input_N;
+  x = {y, y_rate};
+  return y;
+}
+
 /// y = Q(s) u with the input held over each period (zero-order hold).
 ///
 /// State x = [y, y_dot] obeys x_dot = A x + B u, A = [0 1; -k/a -b/a], B = [0; 1/a]. The
@@ -32,19 +59,18 @@ class AdmittanceFilter {
   AdmittanceFilter(const AdmittanceParams& params, double dt_s);
 
   /// Holds input u (N) for one period and returns the output y (m) at its end.
-  double step(double input_N);
-  void reset() { x_.setZero(); }
+  double step(double input_N) { return admittance_step(coefficients_, x_, input_N); }
+  void reset() { x_ = {}; }
 
-  double output() const { return x_[0]; }
+  double output() const { return x_.y_m; }
   double dt() const { return dt_s_; }
-  const Eigen::Matrix2d& transition() const { return phi_; }
-  const Eigen::Vector2d& input_gain() const { return gamma_; }
+  /// Phi and Gamma.
+  const AdmittanceCoefficients<double>& coefficients() const { return coefficients_; }
 
  private:
   double dt_s_ = 0.0;
-  Eigen::Matrix2d phi_ = Eigen::Matrix2d::Identity();
-  Eigen::Vector2d gamma_ = Eigen::Vector2d::Zero();
-  Eigen::Vector2d x_ = Eigen::Vector2d::Zero();
+  AdmittanceCoefficients<double> coefficients_{1.0, 0.0, 0.0, 1.0, 0.0, 0.0};
+  AdmittanceMemory<double> x_;
 };
 
 }  // namespace quadforce

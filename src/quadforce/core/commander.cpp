@@ -37,30 +37,46 @@ FlightControllerModel controller_model(const PlantModel& plant) {
 }  // namespace
 
 ClosedLoopCommander::ClosedLoopCommander(const Scenario& scenario)
-    : references_(scenario.references),
-      flight_(scenario.gains, controller_model(scenario.plant)),
-      force_(scenario.force_control, scenario.time.control_dt_s) {}
+    : references_(scenario.references) {
+  // The controllers' constructors check their parameters and precompute their numbers.
+  const ForceController force(scenario.force_control, scenario.time.control_dt_s);
+  const FlightController flight(scenario.gains, controller_model(scenario.plant));
+  coefficients_ = {force.coefficients(), flight.coefficients()};
+  structure_ = {force.structure(), flight.derivative()};
+}
 
 void ClosedLoopCommander::reset() {
   references_.reset();
-  flight_.reset();
-  force_.reset();
+  memory_ = {};
 }
 
 void ClosedLoopCommander::update(const ControlInputs& in, double dt_s, ControlOutputs& out) {
   out.scheduled = references_.flight(in.t_s);
   out.f_desired_N = references_.force_N(in.t_s);
-  const ForceControlOutput f = force_.update(in.t_s, out.scheduled.z_m, in.f_measured_N,
-                                             out.f_desired_N);
-  out.z_c_m = f.z_c_m;
-  out.z_cmd_m = f.z_cmd_m;
-  out.force_control_engaged = f.engaged;
-
-  FlightReference tracked = out.scheduled;
-  tracked.z_m = f.z_cmd_m;  // eq. (12): z'_d = z_d + z_c
-  const FlightCommand c = flight_.update(tracked, in.flight, dt_s);
-  out.U = c.U;
-  out.rotor_command_N = c.rotor_forces_N;
+  const FlightMeasurement& m = in.flight;
+  const FlightReference& r = out.scheduled;
+  const FlightSignals<double> s{r.z_m,
+                                r.roll_rad,
+                                r.pitch_rad,
+                                r.yaw_rad,
+                                m.z_m,
+                                m.z_rate_m_s,
+                                m.euler.roll_rad,
+                                m.euler.pitch_rad,
+                                m.euler.yaw_rad,
+                                m.euler_rates_rad_s.x(),
+                                m.euler_rates_rad_s.y(),
+                                m.euler_rates_rad_s.z(),
+                                m.cos_roll_cos_pitch};
+  const ClosedLoopOutput<double> o = closed_loop_law(coefficients_, structure_, memory_, in.t_s,
+                                                     s, in.f_measured_N, out.f_desired_N, dt_s);
+  out.z_c_m = o.force.z_c_m;
+  out.z_cmd_m = o.force.z_cmd_m;
+  out.force_control_engaged = o.force.engaged;
+  const FlightLawOutput<double>& f = o.flight;
+  out.U = Vec4(f.U[0], f.U[1], f.U[2], f.U[3]);
+  out.rotor_command_N =
+      Vec4(f.rotor_forces_N[0], f.rotor_forces_N[1], f.rotor_forces_N[2], f.rotor_forces_N[3]);
 }
 
 OpenLoopCommander::OpenLoopCommander(std::vector<RotorInputRow> rows, const Scenario& scenario)

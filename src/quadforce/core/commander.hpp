@@ -56,17 +56,65 @@ class ReferenceTracker {
   std::array<std::size_t, 5> passed_{};  ///< z, roll, pitch, yaw, force
 };
 
-/// The paper's controller: force loop (section 3) around the flight controller (section 2).
+/// The paper's closed loop per lane: its numbers, structure and state.
+template <class T>
+struct ClosedLoopCoefficients {
+  ForceControlCoefficients<T> force;
+  FlightControllerCoefficients<T> flight;
+};
+
+/// What changes the closed loop's law rather than its numbers (the same in every lane).
+struct ClosedLoopStructure {
+  ForceControlStructure force;
+  DerivativeSource derivative = DerivativeSource::kError;
+  bool operator==(const ClosedLoopStructure&) const = default;
+};
+
+template <class T>
+struct ClosedLoopMemory {
+  ForceControlMemory<T> force;
+  FlightControllerMemory<T> flight;
+};
+
+template <class T>
+struct ClosedLoopOutput {
+  BasicForceControlOutput<T> force;
+  FlightLawOutput<T> flight;
+};
+
+/// One update of the force loop (section 3) around the flight controller (section 2) at time
+/// t_s: the force loop corrects the scheduled altitude s.z_ref_m (eq. 12, z'_d = z_d + z_c),
+/// which the altitude loop then tracks. Written once for one lane or several.
+template <class T>
+[[gnu::always_inline]] inline ClosedLoopOutput<T> closed_loop_law(
+    const ClosedLoopCoefficients<T>& c, const ClosedLoopStructure& structure,
+    ClosedLoopMemory<T>& m, double t_s, FlightSignals<T> s, const T& f_measured_N,
+    const T& f_desired_N, double dt_s) {
+  ClosedLoopOutput<T> out;
+  out.force = force_control_law(c.force, structure.force, m.force, t_s, s.z_ref_m, f_measured_N,
+                                f_desired_N);
+  s.z_ref_m = out.force.z_cmd_m;
+  out.flight = flight_control_law(c.flight, structure.derivative, m.flight, s, dt_s);
+  return out;
+}
+
+/// The paper's controller: closed_loop_law on one lane, with its reference schedules.
 class ClosedLoopCommander final : public Commander {
  public:
   explicit ClosedLoopCommander(const Scenario& scenario);
   void reset() override;
   void update(const ControlInputs& inputs, double dt_s, ControlOutputs& out) override;
 
+  const ClosedLoopCoefficients<double>& coefficients() const { return coefficients_; }
+  const ClosedLoopStructure& structure() const { return structure_; }
+  /// The schedules, for a batch that runs this commander's law in a lane.
+  ReferenceTracker& references() { return references_; }
+
  private:
   ReferenceTracker references_;
-  FlightController flight_;
-  ForceController force_;
+  ClosedLoopCoefficients<double> coefficients_;
+  ClosedLoopStructure structure_;
+  ClosedLoopMemory<double> memory_;
 };
 
 /// One row of an open-loop rotor input table: from t_s on, the rotors are commanded F_N.

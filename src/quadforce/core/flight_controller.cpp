@@ -4,32 +4,36 @@ namespace quadforce {
 
 FlightController::FlightController(const FlightControllerGains& gains,
                                    const FlightControllerModel& model)
-    : model_(model),
-      mixer_(model.arm_length_m, model.yaw_moment_coefficient_m),
-      altitude_(gains.altitude, gains.derivative, false),
-      roll_(gains.roll, gains.derivative, false),
-      pitch_(gains.pitch, gains.derivative, false),
-      yaw_(gains.yaw, gains.derivative, true) {}
-
-void FlightController::reset() {
-  altitude_.reset();
-  roll_.reset();
-  pitch_.reset();
-  yaw_.reset();
+    : derivative_(gains.derivative) {
+  coefficients_.mass_kg = model.mass_kg;
+  coefficients_.gravity_m_s2 = model.gravity_m_s2;
+  const RotorMixer mixer(model.arm_length_m, model.yaw_moment_coefficient_m);
+  const Mat4& C_R = mixer.rotor_matrix();
+  for (int i = 0; i < 4; ++i) {
+    for (int j = 0; j < 4; ++j) coefficients_.rotor_matrix[i][j] = C_R(i, j);
+  }
+  // A Pid precomputes its integral bound: take its numbers.
+  coefficients_.altitude = Pid(gains.altitude, gains.derivative, false).coefficients();
+  coefficients_.roll = Pid(gains.roll, gains.derivative, false).coefficients();
+  coefficients_.pitch = Pid(gains.pitch, gains.derivative, false).coefficients();
+  coefficients_.yaw = Pid(gains.yaw, gains.derivative, true).coefficients();
 }
 
 FlightCommand FlightController::update(const FlightReference& r, const FlightMeasurement& m,
                                        double dt_s) {
-  FlightCommand c;
   const Vec3& rates = m.euler_rates_rad_s;
-  c.u_z_m_s2 = altitude_.update(r.z_m, m.z_m, m.z_rate_m_s, dt_s);
-  // eq. (4): gravity compensation, and the tilt compensation that keeps the vertical component
-  // of thrust at m (u_z + g).
-  c.U[0] = model_.mass_kg * (c.u_z_m_s2 + model_.gravity_m_s2) / m.cos_roll_cos_pitch;
-  c.U[1] = roll_.update(r.roll_rad, m.euler.roll_rad, rates.x(), dt_s);
-  c.U[2] = pitch_.update(r.pitch_rad, m.euler.pitch_rad, rates.y(), dt_s);
-  c.U[3] = yaw_.update(r.yaw_rad, m.euler.yaw_rad, rates.z(), dt_s);
-  c.rotor_forces_N = mixer_.rotor_forces(c.U);
+  const FlightSignals<double> s{r.z_m,           r.roll_rad,       r.pitch_rad,
+                                r.yaw_rad,       m.z_m,            m.z_rate_m_s,
+                                m.euler.roll_rad, m.euler.pitch_rad, m.euler.yaw_rad,
+                                rates.x(),       rates.y(),        rates.z(),
+                                m.cos_roll_cos_pitch};
+  const FlightLawOutput<double> o = flight_control_law(coefficients_, derivative_, memory_, s,
+                                                       dt_s);
+  FlightCommand c;
+  c.u_z_m_s2 = o.u_z_m_s2;
+  c.U = Vec4(o.U[0], o.U[1], o.U[2], o.U[3]);
+  c.rotor_forces_N =
+      Vec4(o.rotor_forces_N[0], o.rotor_forces_N[1], o.rotor_forces_N[2], o.rotor_forces_N[3]);
   return c;
 }
 

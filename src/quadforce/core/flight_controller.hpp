@@ -47,19 +47,79 @@ struct FlightCommand {
   Vec4 rotor_forces_N = Vec4::Zero();  ///< [F_F, F_B, F_R, F_L] = C_R U, eq. (1)
 };
 
+/// The flight controller's numbers per lane.
+template <class T>
+struct FlightControllerCoefficients {
+  T mass_kg, gravity_m_s2;
+  T rotor_matrix[4][4];  ///< C_R of eq. (2): rows F_F, F_B, F_R, F_L; columns u_T .. u_psi
+  PidCoefficients<T> altitude, roll, pitch, yaw;
+};
+
+template <class T>
+struct FlightControllerMemory {
+  PidMemory<T> altitude, roll, pitch, yaw;
+};
+
+/// The references and measurements of one update, per lane (as FlightReference and
+/// FlightMeasurement).
+template <class T>
+struct FlightSignals {
+  T z_ref_m, roll_ref_rad, pitch_ref_rad, yaw_ref_rad;
+  T z_m, z_rate_m_s;
+  T roll_rad, pitch_rad, yaw_rad;  ///< yaw unwrapped
+  T roll_rate_rad_s, pitch_rate_rad_s, yaw_rate_rad_s;
+  T cos_roll_cos_pitch;  ///< R_WB(2,2), the denominator of eq. (4)
+};
+
+/// What FlightCommand holds, per lane.
+template <class T>
+struct FlightLawOutput {
+  T u_z_m_s2;
+  T U[4];
+  T rotor_forces_N[4];
+};
+
+/// PID on z, roll, pitch and yaw (eq. 3, 5, 6), eq. (4), and the mixer C_R U (eq. 1), with the
+/// products and sums in the order of Eigen's C_R * U. Written once for one lane or several.
+template <class T>
+[[gnu::always_inline]] inline FlightLawOutput<T> flight_control_law(
+    const FlightControllerCoefficients<T>& c, DerivativeSource derivative,
+    FlightControllerMemory<T>& m, const FlightSignals<T>& s, double dt_s) {
+  const PidStructure plain{derivative, false};
+  const PidStructure angle{derivative, true};  // yaw runs through turns
+  FlightLawOutput<T> out;
+  out.u_z_m_s2 = pid_law(c.altitude, plain, m.altitude, s.z_ref_m, s.z_m, s.z_rate_m_s, dt_s);
+  // eq. (4): gravity compensation, and the tilt compensation that keeps the vertical component
+  // of thrust at m (u_z + g).
+  out.U[0] = c.mass_kg * (out.u_z_m_s2 + c.gravity_m_s2) / s.cos_roll_cos_pitch;
+  out.U[1] = pid_law(c.roll, plain, m.roll, s.roll_ref_rad, s.roll_rad, s.roll_rate_rad_s, dt_s);
+  out.U[2] = pid_law(c.pitch, plain, m.pitch, s.pitch_ref_rad, s.pitch_rad, s.pitch_rate_rad_s,
+                     dt_s);
+  out.U[3] = pid_law(c.yaw, angle, m.yaw, s.yaw_ref_rad, s.yaw_rad, s.yaw_rate_rad_s, dt_s);
+  for (int i = 0; i < 4; ++i) {
+    const T(&row)[4] = c.rotor_matrix[i];
+    out.rotor_forces_N[i] =
+        ((row[0] * out.U[0] + row[1] * out.U[1]) + row[2] * out.U[2]) + row[3] * out.U[3];
+  }
+  return out;
+}
+
 class FlightController {
  public:
   FlightController(const FlightControllerGains& gains, const FlightControllerModel& model);
 
-  /// One control update of period dt_s. No allocation, no I/O.
+  /// One control update of period dt_s (flight_control_law on one lane). No allocation, no I/O.
   FlightCommand update(const FlightReference& reference, const FlightMeasurement& measurement,
                        double dt_s);
-  void reset();
+  void reset() { memory_ = {}; }
+
+  const FlightControllerCoefficients<double>& coefficients() const { return coefficients_; }
+  DerivativeSource derivative() const { return derivative_; }
 
  private:
-  FlightControllerModel model_;
-  RotorMixer mixer_;
-  Pid altitude_, roll_, pitch_, yaw_;
+  FlightControllerCoefficients<double> coefficients_;
+  DerivativeSource derivative_;
+  FlightControllerMemory<double> memory_;
 };
 
 }  // namespace quadforce

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "quadforce/core/admittance_filter.hpp"
+#include "quadforce/core/lanes.hpp"
 
 namespace quadforce {
 
@@ -53,11 +54,85 @@ struct ForceControlParams {
   double assumed_stiffness_N_per_m = 1000.0;
 };
 
-struct ForceControlOutput {
-  double z_c_m = 0.0;    ///< correction (m): filter output after the bounds
-  double z_cmd_m = 0.0;  ///< reference the altitude loop tracks (m)
-  bool engaged = false;
+/// A force loop's output per lane.
+template <class T>
+struct BasicForceControlOutput {
+  T z_c_m{};    ///< correction (m): filter output after the bounds
+  T z_cmd_m{};  ///< reference the altitude loop tracks (m)
+  Mask<T> engaged{};
 };
+using ForceControlOutput = BasicForceControlOutput<double>;
+
+/// What changes the force loop's law rather than its numbers (the same in every lane).
+struct ForceControlStructure {
+  ForceControlMode mode = ForceControlMode::kNone;
+  CorrectionSign correction_sign = CorrectionSign::kRaiseOnDeficit;
+  EngageMode engage = EngageMode::kOnContact;
+  bool operator==(const ForceControlStructure&) const = default;
+};
+
+/// The force loop's numbers per lane, SI units as in ForceControlParams.
+template <class T>
+struct ForceControlCoefficients {
+  AdmittanceCoefficients<T> filter;
+  T engage_threshold_N, engage_time_s;
+  T correction_min_m, correction_max_m;
+  T assumed_ceiling_height_m;
+  T k_eff_N_per_m;  ///< k k_e / (k + k_e) of eq. (8), the filter spring and the assumed ceiling
+};
+
+template <class T>
+struct ForceControlMemory {
+  AdmittanceMemory<T> filter;  ///< at rest until engaged
+  Mask<T> engaged{};
+};
+
+/// One control update of the outer loop at time t_s with scheduled altitude z_d (m), measured
+/// force f_e (N, compressive positive) and desired force f_d (N). Written once for one lane or
+/// several; a lane not yet engaged gives z_c = 0, z_cmd = z_d and leaves its filter at rest.
+template <class T>
+[[gnu::always_inline]] inline BasicForceControlOutput<T> force_control_law(
+    const ForceControlCoefficients<T>& c, ForceControlStructure structure,
+    ForceControlMemory<T>& m, double t_s, const T& z_d_m, const T& f_measured_N,
+    const T& f_desired_N) {
+  BasicForceControlOutput<T> out;
+  out.z_cmd_m = z_d_m;
+  if (structure.mode == ForceControlMode::kNone) return out;
+
+  if (!all(m.engaged)) {  // engagement latches
+    switch (structure.engage) {
+      case EngageMode::kOnContact: m.engaged |= f_measured_N > c.engage_threshold_N; break;
+      case EngageMode::kAtTime: m.engaged |= broadcast<T>(t_s) >= c.engage_time_s; break;
+      case EngageMode::kAlways: m.engaged = m.engaged == m.engaged; break;
+    }
+  }
+  out.engaged = m.engaged;
+  if (!any(m.engaged)) return out;
+
+  // Every mode yields: z_c = -Q(s) u. In kForce and kImpedanceReference u = f_e and Q's
+  // output is e_z = z_r - z (eq. 7, 9). In kForceError u = f_e - f_d and Q's output is
+  // eps_z = z_e - z (eq. 10, 13), so the position it asks for is z_e - eps_z.
+  T base_m = z_d_m;
+  T filter_input_N = f_measured_N;
+  if (structure.mode == ForceControlMode::kForceError) {
+    filter_input_N = f_measured_N - f_desired_N;
+  } else if (structure.mode == ForceControlMode::kImpedanceReference) {
+    base_m = c.assumed_ceiling_height_m + f_desired_N / c.k_eff_N_per_m;
+  }
+  AdmittanceMemory<T> filter = m.filter;
+  T raw = -admittance_step(c.filter, filter, filter_input_N);
+  if (structure.mode == ForceControlMode::kForceError &&
+      structure.correction_sign == CorrectionSign::kLiteralEpsilon) {
+    raw = -raw;
+  }
+  const T z_c_m = clamp_lanes(raw, c.correction_min_m, c.correction_max_m);
+  // Lanes not engaged keep their filter at rest and their outputs as above.
+  m.filter.y_m = select(m.engaged, filter.y_m, m.filter.y_m);
+  m.filter.y_rate_m_s = select(m.engaged, filter.y_rate_m_s, m.filter.y_rate_m_s);
+  out.z_c_m = select(m.engaged, z_c_m, out.z_c_m);
+  out.z_cmd_m = select(m.engaged, T(base_m + z_c_m), out.z_cmd_m);
+  return out;
+}
 
 class ForceController {
  public:
@@ -65,18 +140,21 @@ class ForceController {
   /// dt_s: the control period; the filter is discretised for it once.
   ForceController(const ForceControlParams& params, double dt_s);
 
-  /// One control update at time t_s with scheduled altitude z_d (m), measured force f_e (N,
-  /// compressive positive) and desired force f_d (N). No allocation, no I/O.
-  ForceControlOutput update(double t_s, double z_d_m, double f_measured_N, double f_desired_N);
-  void reset();
+  /// force_control_law on one lane. No allocation, no I/O.
+  ForceControlOutput update(double t_s, double z_d_m, double f_measured_N, double f_desired_N) {
+    return force_control_law(coefficients_, structure_, memory_, t_s, z_d_m, f_measured_N,
+                             f_desired_N);
+  }
+  void reset() { memory_ = {}; }
 
-  bool engaged() const { return engaged_; }
+  bool engaged() const { return memory_.engaged; }
+  const ForceControlCoefficients<double>& coefficients() const { return coefficients_; }
+  ForceControlStructure structure() const { return structure_; }
 
  private:
-  ForceControlParams params_;
-  AdmittanceFilter filter_;
-  bool engaged_ = false;
-  double k_eff_N_per_m_ = 0.0;
+  ForceControlStructure structure_;
+  ForceControlCoefficients<double> coefficients_{};
+  ForceControlMemory<double> memory_;
 };
 
 }  // namespace quadforce

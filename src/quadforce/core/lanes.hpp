@@ -3,7 +3,9 @@
 // (one episode) or Lanes4 (four), so that one code path serves both.
 #pragma once
 
+#include <algorithm>
 #include <type_traits>
+#include <utility>
 
 namespace quadforce {
 
@@ -38,6 +40,41 @@ template <class M>
       if (m[i] != 0) return true;
     }
     return false;
+  }
+}
+
+/// What a comparison of two T gives: bool for double, a vector of 64-bit integers (all ones
+/// where it holds) for lanes.
+template <class T>
+using Mask = decltype(std::declval<T>() < std::declval<T>());
+
+/// a where m holds, else b, lane by lane (GCC's ?: on vectors selects per lane).
+template <class M, class T>
+[[gnu::always_inline]] inline T select(const M& m, const T& a, const T& b) {
+  return m ? a : b;
+}
+
+/// Whether m holds in every lane.
+template <class M>
+[[gnu::always_inline]] inline bool all(M m) {
+  if constexpr (std::is_arithmetic_v<M>) {
+    return m != 0;
+  } else {
+    for (int i = 0; i < kLaneCount; ++i) {
+      if (m[i] == 0) return false;
+    }
+    return true;
+  }
+}
+
+/// std::clamp(v, lo, hi) lane by lane, with its exact choices: lo if v < lo, else hi if
+/// hi < v, else v (a NaN v stays NaN).
+template <class T>
+[[gnu::always_inline]] inline T clamp_lanes(const T& v, const T& lo, const T& hi) {
+  if constexpr (kIsLanes<T>) {
+    return v < lo ? lo : (hi < v ? hi : v);
+  } else {
+    return std::clamp(v, lo, hi);
   }
 }
 

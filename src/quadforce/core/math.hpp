@@ -17,6 +17,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "quadforce/core/lanes.hpp"
+
 namespace quadforce {
 
 using Vec3 = Eigen::Vector3d;
@@ -43,32 +45,98 @@ inline double wrap_angle(double angle_rad) {
   return wrap_angle_out_of_range(angle_rad);
 }
 
-/// Z-Y-X Euler angles of a rotation; yaw in [-pi, pi]. Inline: it reads 5 of the 9 entries.
-inline EulerZYX euler_from_rotation(const Mat3& R_WB) {
-  EulerZYX e;
-  e.roll_rad = std::atan2(R_WB(2, 1), R_WB(2, 2));
-  e.pitch_rad = std::asin(std::clamp(-R_WB(2, 0), -1.0, 1.0));
-  e.yaw_rad = std::atan2(R_WB(1, 0), R_WB(0, 0));
+/// wrap_angle in each lane; lanes out of range take the scalar path. (A template, so that only
+/// the code built for lanes instantiates it.)
+template <class T>
+  requires kIsLanes<T>
+[[gnu::always_inline]] inline T wrap_angle(const T& angle_rad) {
+  if (all((angle_rad >= broadcast<T>(-kPi)) & (angle_rad < broadcast<T>(kPi)))) {
+    return angle_rad;
+  }
+  return per_lane(angle_rad, [](double a) { return wrap_angle(a); });
+}
+
+/// The entries of R_WB that a tick reads, from the unit quaternion q_WB (coefficients x, y, z,
+/// w): the first column's first two entries (for yaw) and the last row (z_W in body axes).
+/// The products of Eigen's toRotationMatrix, in its order, so that both give the same bits.
+template <class T>
+struct RotationEntries {
+  T r00, r10, r20, r21, r22;
+};
+
+template <class T>
+[[gnu::always_inline]] inline RotationEntries<T> rotation_entries(const T& x, const T& y,
+                                                                  const T& z, const T& w) {
+  const T tx = 2.0 * x;
+  const T ty = 2.0 * y;
+  const T tz = 2.0 * z;
+  const T txx = tx * x, txy = ty * x, txz = tz * x;
+  const T tyy = ty * y, tyz = tz * y, tzz = tz * z;
+  const T twx = tx * w, twy = ty * w, twz = tz * w;
+  return {1.0 - (tyy + tzz), txy + twz, txz - twy, tyz + twx, 1.0 - (txx + tyy)};
+}
+
+/// Z-Y-X Euler angles (rad) of a rotation from its entries; yaw in [-pi, pi]. atan2 and asin
+/// run lane by lane (the library's results, for one lane or several).
+template <class T>
+struct EulerAngles {
+  T roll_rad, pitch_rad, yaw_rad;
+};
+
+template <class T>
+[[gnu::always_inline]] inline EulerAngles<T> euler_from_entries(const RotationEntries<T>& R) {
+  EulerAngles<T> e;
+  if constexpr (kIsLanes<T>) {
+    for (int i = 0; i < kLaneCount; ++i) {
+      e.roll_rad[i] = std::atan2(R.r21[i], R.r22[i]);
+      e.pitch_rad[i] = std::asin(std::clamp(-R.r20[i], -1.0, 1.0));
+      e.yaw_rad[i] = std::atan2(R.r10[i], R.r00[i]);
+    }
+  } else {
+    e.roll_rad = std::atan2(R.r21, R.r22);
+    e.pitch_rad = std::asin(std::clamp(-R.r20, -1.0, 1.0));
+    e.yaw_rad = std::atan2(R.r10, R.r00);
+  }
   return e;
+}
+
+/// Z-Y-X Euler angles of a rotation; yaw in [-pi, pi].
+inline EulerZYX euler_from_rotation(const Mat3& R_WB) {
+  const EulerAngles<double> e = euler_from_entries<double>(
+      {R_WB(0, 0), R_WB(1, 0), R_WB(2, 0), R_WB(2, 1), R_WB(2, 2)});
+  return {e.roll_rad, e.pitch_rad, e.yaw_rad};
 }
 
 /// Unit quaternion q_WB of the Z-Y-X Euler angles.
 Quat quaternion_from_euler(const EulerZYX& euler);
 
-/// Z-Y-X Euler-angle rates (rad/s) from body rates w_B (rad/s) at attitude R_WB, read from
-/// the matrix without trigonometry. Singular at pitch = +-pi/2; the simulation envelope stops
-/// a run long before that.
-inline Vec3 euler_rates_from_body_rates(const Mat3& R_WB, const Vec3& w_B) {
+/// Z-Y-X Euler-angle rates (rad/s) from body rates w_B (rad/s), given the last row of R_WB,
+/// read from the matrix without trigonometry. Singular at pitch = +-pi/2; the simulation
+/// envelope stops a run long before that.
+template <class T>
+struct EulerRates {
+  T roll_rad_s, pitch_rad_s, yaw_rad_s;
+};
+
+template <class T>
+[[gnu::always_inline]] inline EulerRates<T> euler_rates_from_row(const T& r20, const T& r21,
+                                                                  const T& r22, const T& wx,
+                                                                  const T& wy, const T& wz) {
   // For Z-Y-X angles: R(2,1) = sin(roll) cos(pitch), R(2,2) = cos(roll) cos(pitch),
   // R(2,0) = -sin(pitch); cos(pitch) >= 0 on the principal branch.
   // Entries of a rotation matrix are bounded by 1: no overflow for hypot to guard against.
-  const double cp = std::sqrt(R_WB(2, 1) * R_WB(2, 1) + R_WB(2, 2) * R_WB(2, 2));
-  const double sr = R_WB(2, 1) / cp;
-  const double cr = R_WB(2, 2) / cp;
-  const double tp = -R_WB(2, 0) / cp;
-  return {w_B.x() + sr * tp * w_B.y() + cr * tp * w_B.z(),  //
-          cr * w_B.y() - sr * w_B.z(),                     //
-          (sr * w_B.y() + cr * w_B.z()) / cp};
+  const T cp = per_lane(T(r21 * r21 + r22 * r22), [](double v) { return std::sqrt(v); });
+  const T sr = r21 / cp;
+  const T cr = r22 / cp;
+  const T tp = -r20 / cp;
+  return {wx + sr * tp * wy + cr * tp * wz, cr * wy - sr * wz, (sr * wy + cr * wz) / cp};
+}
+
+/// euler_rates_from_row on a whole matrix and vector.
+inline Vec3 euler_rates_from_body_rates(const Mat3& R_WB, const Vec3& w_B) {
+  const EulerRates<double> r = euler_rates_from_row<double>(R_WB(2, 0), R_WB(2, 1), R_WB(2, 2),
+                                                            w_B.x(), w_B.y(), w_B.z());
+  return {r.roll_rad_s, r.pitch_rad_s, r.yaw_rad_s};
 }
 
 /// Tilt (rad): the angle between body z and world z.

@@ -27,49 +27,78 @@ struct PidGains {
   double integral_limit = std::numeric_limits<double>::infinity();
 };
 
-/// u = kp e + ki int(e) dt + kd e_dot, with e = y_d - y.
+/// A PID's numbers, per lane (T = double or Lanes4): its gains and the bound on the integral.
+template <class T>
+struct PidCoefficients {
+  T kp, ki, kd;
+  /// |integral of e| <= integral_limit / |ki|; infinite without a limit or without ki.
+  T integral_bound;
+};
+
+/// What changes a PID's law rather than its numbers (the same in every lane of a batch).
+struct PidStructure {
+  DerivativeSource derivative = DerivativeSource::kError;
+  bool wrap_error_as_angle = false;
+};
+
+/// A PID's state between updates.
+template <class T>
+struct PidMemory {
+  T integral{};
+  T previous_reference{};
+  bool has_previous_reference = false;  ///< the same in every lane: lanes start together
+};
+
+/// u = kp e + ki int(e) dt + kd e_dot, with e = y_d - y: one update of period dt_s (> 0).
+/// `measurement_rate` is dy/dt from the sensor. Written once for one lane or several.
 ///
 /// The integral uses the rectangle rule including the current error and is clamped so that
-/// |ki * integral| <= integral_limit. On the first update after reset() the reference rate is
+/// |ki * integral| <= integral_limit. On the first update after a reset the reference rate is
 /// taken as zero, so that starting a run does not kick.
+template <class T>
+[[gnu::always_inline]] inline T pid_law(const PidCoefficients<T>& c, PidStructure structure,
+                                        PidMemory<T>& m, const T& reference,
+                                        const T& measurement, const T& measurement_rate,
+                                        double dt_s) {
+  T error = reference - measurement;
+  // A yaw reference may run through several turns: act on the shortest angular distance.
+  if (structure.wrap_error_as_angle) error = wrap_angle(error);
+
+  // An infinite bound (no limit, or ki = 0) leaves the integral as it is.
+  m.integral = clamp_lanes(T(m.integral + error * dt_s), T(-c.integral_bound), c.integral_bound);
+
+  T reference_rate = broadcast<T>(0.0);
+  if (structure.derivative == DerivativeSource::kError && m.has_previous_reference) {
+    reference_rate = (reference - m.previous_reference) / dt_s;
+  }
+  m.previous_reference = reference;
+  m.has_previous_reference = true;
+  const T error_rate = reference_rate - measurement_rate;
+
+  return c.kp * error + c.ki * m.integral + c.kd * error_rate;
+}
+
+/// One PID axis (pid_law on one lane).
 class Pid {
  public:
   Pid() = default;
   Pid(const PidGains& gains, DerivativeSource derivative, bool wrap_error_as_angle);
 
-  /// One control update of period dt_s (> 0). `measurement_rate` is dy/dt from the sensor.
-  /// Inline: four axes run every control period.
+  /// One control update of period dt_s (> 0); see pid_law.
   double update(double reference, double measurement, double measurement_rate, double dt_s) {
-    double error = reference - measurement;
-    // A yaw reference may run through several turns: act on the shortest angular distance.
-    if (wrap_error_as_angle_) error = wrap_angle(error);
-
-    // An infinite bound (no limit, or ki = 0) leaves the integral as it is.
-    integral_ = std::clamp(integral_ + error * dt_s, -integral_bound_, integral_bound_);
-
-    double reference_rate = 0.0;
-    if (derivative_ == DerivativeSource::kError && has_previous_reference_) {
-      reference_rate = (reference - previous_reference_) / dt_s;
-    }
-    previous_reference_ = reference;
-    has_previous_reference_ = true;
-    const double error_rate = reference_rate - measurement_rate;
-
-    return gains_.kp * error + gains_.ki * integral_ + gains_.kd * error_rate;
+    return pid_law(coefficients_, structure_, memory_, reference, measurement, measurement_rate,
+                   dt_s);
   }
-  void reset();
+  void reset() { memory_ = {}; }
 
-  double integral() const { return integral_; }
+  double integral() const { return memory_.integral; }
+  const PidCoefficients<double>& coefficients() const { return coefficients_; }
+  PidStructure structure() const { return structure_; }
 
  private:
-  PidGains gains_;
-  DerivativeSource derivative_ = DerivativeSource::kError;
-  bool wrap_error_as_angle_ = false;
-  /// |integral of e| <= integral_limit / |ki|; infinite without a limit or without ki.
-  double integral_bound_ = std::numeric_limits<double>::infinity();
-  double integral_ = 0.0;
-  double previous_reference_ = 0.0;
-  bool has_previous_reference_ = false;
+  PidCoefficients<double> coefficients_{0.0, 0.0, 0.0, std::numeric_limits<double>::infinity()};
+  PidStructure structure_;
+  PidMemory<double> memory_;
 };
 
 }  // namespace quadforce
