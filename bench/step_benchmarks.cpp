@@ -143,7 +143,7 @@ void BM_PaperForceBatchOfFour(benchmark::State& state) {
   std::vector<Simulator> sims(scenarios.begin(), scenarios.end());
   std::vector<ClosedLoopCommander> commanders(scenarios.begin(), scenarios.end());
   std::vector<const Simulator*> sim_pointers;
-  std::vector<Commander*> commander_pointers;
+  std::vector<ClosedLoopCommander*> commander_pointers;
   for (int i = 0; i < kLaneCount; ++i) {
     sim_pointers.push_back(&sims[static_cast<std::size_t>(i)]);
     commander_pointers.push_back(&commanders[static_cast<std::size_t>(i)]);

@@ -66,7 +66,7 @@ TEST(NoAllocation, ABatchOfFourAllocatesTheSameForAnyLength) {
     const std::vector<Simulator> sims(4, Simulator(s));
     std::vector<ClosedLoopCommander> commanders(4, ClosedLoopCommander(s));
     std::vector<const Simulator*> sim_pointers;
-    std::vector<Commander*> commander_pointers;
+    std::vector<ClosedLoopCommander*> commander_pointers;
     for (std::size_t i = 0; i < 4; ++i) {
       sim_pointers.push_back(&sims[i]);
       commander_pointers.push_back(&commanders[i]);

@@ -94,9 +94,9 @@ void expect_lanes_equal_single_runs(double time_constant_s, std::size_t lanes,
     if (copy == Copy::kDispatched) {
       batch.rk4_step(x_batch, F, 1e-3);
     } else if (time_constant_s > 0.0) {
-      batch_detail::rk4_step_in_lanes<true>(coefficients, lane_plants, x_batch, F, 1e-3);
+      batch_detail::rk4_step_in_lanes<true>(coefficients, x_batch, F, 1e-3);
     } else {
-      batch_detail::rk4_step_in_lanes<false>(coefficients, lane_plants, x_batch, F, 1e-3);
+      batch_detail::rk4_step_in_lanes<false>(coefficients, x_batch, F, 1e-3);
     }
     for (std::size_t i = 0; i < lanes; ++i) {
       x_single[i] = plants[i].rk4_step(x_single[i], F[i], 1e-3);

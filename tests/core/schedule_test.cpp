@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <vector>
 
+#include "quadforce/core/commander.hpp"
 #include "quadforce/core/schedule.hpp"
 
 namespace quadforce {
@@ -42,6 +44,45 @@ TEST(Schedule, AtWithAHintGivesOperatorsValueForwardAndBack) {
   passed = 0;
   EXPECT_EQ(s.at(8.0, passed), -1.0);
   EXPECT_EQ(passed, 4u);
+}
+
+TEST(Schedule, HeldUntilEndsAtTheNextChangeOrAtOnceInARamp) {
+  const Schedule s(4.98, {{1.0, 5.0, 0.0}, {2.0, 1.0, 3.0}});
+  std::size_t passed = 0;
+  s.at(0.5, passed);
+  EXPECT_EQ(s.held_until(0.5, passed), 1.0);
+  s.at(1.0, passed);  // the step has happened: held until the ramp starts
+  EXPECT_EQ(s.held_until(1.0, passed), 2.0);
+  s.at(3.0, passed);  // in the ramp
+  EXPECT_EQ(s.held_until(3.0, passed), 3.0);
+  s.at(5.0, passed);  // after the last change
+  EXPECT_EQ(s.held_until(5.0, passed), std::numeric_limits<double>::infinity());
+}
+
+TEST(ReferenceTracker, CachedReferencesEqualTheSchedulesForwardAndBack) {
+  // Each schedule changes at its own times, so that the stretch over which all of them hold
+  // ends at the earliest; ramps allow no cache at all.
+  References r;
+  r.z_m = Schedule(4.98, {{1.0, 5.0, 0.0}, {4.0, 5.01, 0.0}});
+  r.roll_rad = Schedule(0.0, {{2.5, 0.1, 0.5}});
+  r.pitch_rad = Schedule(0.0, {{3.0, -0.1, 0.0}});
+  r.yaw_rad = Schedule(0.0, {{2.0, 1.5, 1.0}, {6.0, 0.0, 0.0}});
+  r.force_N = Schedule(5.0, {{5.0, 7.0, 0.25}});
+  ReferenceTracker tracker(r);
+  tracker.reset();
+  std::vector<double> times;
+  for (int k = 0; k <= 8000; ++k) times.push_back(1e-3 * k);
+  for (int k = 8000; k >= 0; k -= 13) times.push_back(1e-3 * k);
+  for (double t : {2.75, 0.5, 5.1, 3.0, 2.999, 100.0, -1.0, 1.0}) times.push_back(t);
+  for (double t : times) {
+    const ReferencesAt& at = tracker.at(t);
+    const FlightReference expected = scheduled_reference(r, t);
+    ASSERT_EQ(at.flight.z_m, expected.z_m) << "t = " << t;
+    ASSERT_EQ(at.flight.roll_rad, expected.roll_rad) << "t = " << t;
+    ASSERT_EQ(at.flight.pitch_rad, expected.pitch_rad) << "t = " << t;
+    ASSERT_EQ(at.flight.yaw_rad, expected.yaw_rad) << "t = " << t;
+    ASSERT_EQ(at.force_N, r.force_N(t)) << "t = " << t;
+  }
 }
 
 TEST(Schedule, RejectsOverlapsAndNegativeRamps) {

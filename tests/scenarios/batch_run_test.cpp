@@ -52,7 +52,7 @@ std::vector<BatchRunResult> expect_batch_equals_single_runs(const std::vector<Sc
   std::vector<Simulator> sims(scenarios.begin(), scenarios.end());
   std::vector<ClosedLoopCommander> commanders(scenarios.begin(), scenarios.end());
   std::vector<const Simulator*> sim_pointers;
-  std::vector<Commander*> commander_pointers;
+  std::vector<ClosedLoopCommander*> commander_pointers;
   for (std::size_t i = 0; i < sims.size(); ++i) {
     sim_pointers.push_back(&sims[i]);
     commander_pointers.push_back(&commanders[i]);
@@ -114,6 +114,56 @@ TEST(BatchRun, MotorLagAndAPartBatch) {
   });
 }
 
+TEST(BatchRun, LanesDifferInGainsFiltersReferencesAndEnvelopes) {
+  // The controllers run in lanes too: every number of the closed loop, the schedules and the
+  // envelope may differ from lane to lane.
+  expect_batch_equals_single_runs({
+      builtin("paper-force", {"controller.altitude.kp=25", "controller.yaw.kd=6"}),
+      builtin("paper-force", {"force_control.filter.b=300", "force_control.filter.k=2",
+                              "references.force=7"}),
+      builtin("paper-force", {"force_control.correction_limits.max=0.004",
+                              "controller.altitude.integral_limit=0.05"}),
+      builtin("paper-force", {"references.yaw.changes=[{time: 12, value: -2.5, ramp: 6}]",
+                              "envelope.max_tilt=0.5", "initial.attitude=[0.01, -0.02, 3.1]"}),
+  });
+}
+
+TEST(BatchRun, EveryForceLoopModeAndEngagementInLanes) {
+  // Per mode and engagement rule, lanes with different numbers: the engagement latches per lane
+  // (here at different thresholds and times).
+  const std::vector<std::vector<std::string>> structures{
+      {"force_control.mode=force", "force_control.filter={a: 1, b: 400, k: 1000}"},
+      {"force_control.mode=impedance_reference", "force_control.filter={a: 1, b: 400, k: 1000}",
+       "force_control.engage.mode=always"},
+      {"force_control.correction_sign=literal_epsilon", "duration=12"},
+      {"force_control.engage.mode=at_time", "controller.derivative=measurement"},
+      {"force_control.mode=none"},
+  };
+  for (const std::vector<std::string>& structure : structures) {
+    std::vector<Scenario> lanes;
+    for (const char* per_lane : {"force_control.engage.threshold=0", "force_control.engage.threshold=2",
+                                 "force_control.engage.time=9.5", "force_control.engage.time=11"}) {
+      std::vector<std::string> sets = structure;
+      sets.push_back(per_lane);
+      lanes.push_back(builtin("paper-force", sets));
+    }
+    SCOPED_TRACE(structure.front());
+    expect_batch_equals_single_runs(lanes);
+  }
+}
+
+TEST(BatchRun, AControllerThatOverflowsStopsItsLaneWithTheControllersMessage) {
+  const std::vector<BatchRunResult> batch = expect_batch_equals_single_runs({
+      builtin("paper-force", {}),
+      builtin("paper-force", {"controller.altitude.kp=1e308"}),
+  });
+  ASSERT_EQ(batch.size(), 2u);
+  EXPECT_FALSE(batch[0].diverged);
+  ASSERT_TRUE(batch[1].diverged);
+  EXPECT_NE(std::string(batch[1].diverged->what()).find("non-finite rotor command"),
+            std::string::npos);
+}
+
 TEST(BatchRun, RefusesEpisodesThatCannotShareTheirSteps) {
   const Scenario base = builtin("paper-force", {});
   const Simulator a(base);
@@ -121,12 +171,24 @@ TEST(BatchRun, RefusesEpisodesThatCannotShareTheirSteps) {
   EXPECT_FALSE(a.batches_with(Simulator(builtin("paper-force", {"duration=31"}))));
   EXPECT_FALSE(a.batches_with(Simulator(builtin("paper-force", {"vehicle.rotor.time_constant=0.02"}))));
   EXPECT_FALSE(a.batches_with(Simulator(builtin("paper-force", {"vehicle.tool_offset=[0, 0, 0.1]"}))));
+  // A different branch of the loop: control period, derivative source, force-loop structure.
+  EXPECT_FALSE(a.batches_with(Simulator(builtin("paper-force", {"control_dt=0.002"}))));
+  EXPECT_FALSE(a.batches_with(Simulator(builtin("paper-force", {"controller.derivative=measurement"}))));
+  EXPECT_FALSE(a.batches_with(Simulator(builtin("paper-force", {"force_control.mode=force"}))));
+  EXPECT_FALSE(a.batches_with(Simulator(builtin("paper-force", {"force_control.engage.mode=always"}))));
+  EXPECT_FALSE(a.batches_with(
+      Simulator(builtin("paper-force", {"force_control.correction_sign=literal_epsilon"}))));
 
   const Simulator b(builtin("paper-force", {"duration=31"}));
   ClosedLoopCommander ca(base), cb(base);
   const std::vector<const Simulator*> sims{&a, &b};
-  const std::vector<Commander*> commanders{&ca, &cb};
+  const std::vector<ClosedLoopCommander*> commanders{&ca, &cb};
   EXPECT_THROW(Simulator::run_batch(sims, commanders), std::invalid_argument);
+  // Commanders must share the structure too.
+  ClosedLoopCommander other(builtin("paper-force", {"force_control.mode=force"}));
+  const std::vector<const Simulator*> same{&a, &a};
+  const std::vector<ClosedLoopCommander*> mixed{&ca, &other};
+  EXPECT_THROW(Simulator::run_batch(same, mixed), std::invalid_argument);
 }
 
 }  // namespace

@@ -172,7 +172,7 @@ int cmd_bench(const std::string& scenario_arg, const std::vector<std::string>& s
       steps += sims[0].run(commanders[0], nullptr).physics_steps;
     } else {
       std::vector<const Simulator*> sim_pointers;
-      std::vector<Commander*> commander_pointers;
+      std::vector<ClosedLoopCommander*> commander_pointers;
       for (std::size_t i = 0; i < n; ++i) {
         sim_pointers.push_back(&sims[i]);
         commander_pointers.push_back(&commanders[i]);

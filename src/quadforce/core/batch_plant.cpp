@@ -7,21 +7,11 @@
 namespace quadforce {
 namespace {
 
-// On x86-64, compiled for AVX2 and for the baseline, chosen at load time by the CPU. Plain
-// AVX2, not x86-64-v3: without FMA nothing can be contracted, so every lane keeps Plant's
-// bits. Elsewhere, one copy for the build's own instruction set.
-#if defined(__x86_64__) && defined(__GNUC__)
-#define QUADFORCE_LANE_CLONES __attribute__((target_clones("avx2", "default")))
-#else
-#define QUADFORCE_LANE_CLONES
-#endif
-
 template <bool kLag>
-QUADFORCE_LANE_CLONES void step_lanes(
-    const PlantCoefficients<Lanes4>& c, const std::array<const Plant*, kLaneCount>& plants,
-    std::array<VehicleState, kLaneCount>& x, const std::array<Vec4, kLaneCount>& F,
-    double dt_s) {
-  batch_detail::rk4_step_in_lanes<kLag>(c, plants, x, F, dt_s);
+QUADFORCE_LANE_CLONES void step_lanes(const PlantCoefficients<Lanes4>& c,
+                                      std::array<VehicleState, kLaneCount>& x,
+                                      const std::array<Vec4, kLaneCount>& F, double dt_s) {
+  batch_detail::rk4_step_in_lanes<kLag>(c, x, F, dt_s);
 }
 
 }  // namespace
@@ -49,9 +39,9 @@ void BatchPlant::rk4_step(std::array<VehicleState, kLaneCount>& x,
                           const std::array<Vec4, kLaneCount>& saturated_command_N,
                           double dt_s) const {
   if (plants_[0]->has_lag()) {  // the same in every lane (compatible)
-    step_lanes<true>(coefficients_, plants_, x, saturated_command_N, dt_s);
+    step_lanes<true>(coefficients_, x, saturated_command_N, dt_s);
   } else {
-    step_lanes<false>(coefficients_, plants_, x, saturated_command_N, dt_s);
+    step_lanes<false>(coefficients_, x, saturated_command_N, dt_s);
   }
 }
 

@@ -34,50 +34,56 @@ inline void pack4(const std::array<Vec4, kLanes>& v, Lanes4 (&out)[4]) {
 
 /// Lane i of every coefficient is plants[i]'s.
 inline PlantCoefficients<Lanes4> gather(const std::array<const Plant*, kLanes>& plants) {
-  PlantCoefficients<Lanes4> lanes;
-  for (std::size_t lane = 0; lane < kLanes; ++lane) {
-    for_each_coefficient(lanes, plants[lane]->coefficients(),
-                         [lane](Lanes4& v, const double& one) { v[lane] = one; });
-  }
-  return lanes;
+  std::array<const PlantCoefficients<double>*, kLanes> scalars;
+  for (std::size_t lane = 0; lane < kLanes; ++lane) scalars[lane] = &plants[lane]->coefficients();
+  return gather_lanes<PlantCoefficients>(scalars);
 }
 
-/// x[i] <- the RK4 step of lane i: plants[i]'s mixer, c's lane i, command F[i].
+/// Lane `lane` of a lane state as a VehicleState; held_thrust_N: that lane's held command
+/// (the rotor thrust without lag).
 template <bool kLag>
-[[gnu::always_inline]] inline void rk4_step_in_lanes(
-    const PlantCoefficients<Lanes4>& c, const std::array<const Plant*, kLanes>& plants,
-    std::array<VehicleState, kLanes>& x, const std::array<Vec4, kLanes>& F, double dt_s) {
-  Lanes4 F_lanes[4];
-  pack4(F, F_lanes);
-  std::array<Vec4, kLanes> held_U;
-  if constexpr (!kLag) {
-    for (std::size_t lane = 0; lane < kLanes; ++lane) {
-      held_U[lane] = plants[lane]->mixer().wrench(F[lane]);
-    }
-  }
+inline VehicleState lane_of(const LaneState<kLag>& s, std::size_t lane, const Vec4& held_thrust_N) {
+  FlatState<double, kLag> one;
+  for (std::size_t i = 0; i < one.size(); ++i) one[i] = s[i][lane];
+  return Plant::unflatten<kLag>(one, held_thrust_N);
+}
+
+/// The RK4 step of lane states x with commands F held, lane i with c's lane i. held_U:
+/// rotor_wrench of F, used without lag (with lag each stage forms its wrench from its thrust
+/// states).
+template <bool kLag>
+[[gnu::always_inline]] inline LaneState<kLag> rk4_lane_step(const PlantCoefficients<Lanes4>& c,
+                                                            const LaneState<kLag>& x,
+                                                            const Lanes4 (&F)[4],
+                                                            const Lanes4 (&held_U)[4],
+                                                            double dt_s) {
   const auto wrench = [&](const LaneState<kLag>& s, Lanes4 (&U)[4]) {
     if constexpr (kLag) {
-      std::array<Vec4, kLanes> u;
-      for (std::size_t lane = 0; lane < kLanes; ++lane) {
-        u[lane] = plants[lane]->mixer().wrench(
-            Vec4(s[13][lane], s[14][lane], s[15][lane], s[16][lane]));
-      }
-      pack4(u, U);
+      const Lanes4 thrust[4] = {s[13], s[14], s[15], s[16]};
+      rotor_wrench(c, thrust, U);
     } else {
       (void)s;
-      pack4(held_U, U);
+      for (int j = 0; j < 4; ++j) U[j] = held_U[j];
     }
   };
   const auto contact = [&c](const LaneState<kLag>& s, const Lanes4 (&z_W_in_B)[3]) {
     return ceiling_wrench_at_cg(c.ceiling, s[2], s[5], z_W_in_B, s[10], s[11], s[12]);
   };
-  const LaneState<kLag> y =
-      rk4_rates_step<Lanes4, kLag>(c, pack<kLag>(x), F_lanes, dt_s, wrench, contact);
-  for (std::size_t lane = 0; lane < kLanes; ++lane) {
-    FlatState<double, kLag> one;
-    for (std::size_t i = 0; i < one.size(); ++i) one[i] = y[i][lane];
-    x[lane] = Plant::unflatten<kLag>(one, F[lane]);
-  }
+  return rk4_rates_step<Lanes4, kLag>(c, x, F, dt_s, wrench, contact);
+}
+
+/// x[i] <- the RK4 step of lane i: c's lane i, command F[i].
+template <bool kLag>
+[[gnu::always_inline]] inline void rk4_step_in_lanes(const PlantCoefficients<Lanes4>& c,
+                                                     std::array<VehicleState, kLanes>& x,
+                                                     const std::array<Vec4, kLanes>& F,
+                                                     double dt_s) {
+  Lanes4 F_lanes[4];
+  pack4(F, F_lanes);
+  Lanes4 held_U[4] = {};
+  if constexpr (!kLag) rotor_wrench(c, F_lanes, held_U);
+  const LaneState<kLag> y = rk4_lane_step<kLag>(c, pack<kLag>(x), F_lanes, held_U, dt_s);
+  for (std::size_t lane = 0; lane < kLanes; ++lane) x[lane] = lane_of<kLag>(y, lane, F[lane]);
 }
 
 }  // namespace quadforce::batch_detail

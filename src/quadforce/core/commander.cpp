@@ -1,5 +1,6 @@
 #include "quadforce/core/commander.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 #include <utility>
 
@@ -14,13 +15,19 @@ FlightReference scheduled_reference(const References& references, double t_s) {
   return r;
 }
 
-FlightReference ReferenceTracker::flight(double t_s) {
-  FlightReference r;
-  r.z_m = references_.z_m.at(t_s, passed_[0]);
-  r.roll_rad = references_.roll_rad.at(t_s, passed_[1]);
-  r.pitch_rad = references_.pitch_rad.at(t_s, passed_[2]);
-  r.yaw_rad = references_.yaw_rad.at(t_s, passed_[3]);
-  return r;
+void ReferenceTracker::refresh(double t_s) {
+  valid_from_s_ = t_s;
+  valid_until_s_ = std::numeric_limits<double>::infinity();
+  const auto value_at = [&](const Schedule& schedule, std::size_t& passed) {
+    const double value = schedule.at(t_s, passed);
+    valid_until_s_ = std::min(valid_until_s_, schedule.held_until(t_s, passed));
+    return value;
+  };
+  current_.flight.z_m = value_at(references_.z_m, passed_[0]);
+  current_.flight.roll_rad = value_at(references_.roll_rad, passed_[1]);
+  current_.flight.pitch_rad = value_at(references_.pitch_rad, passed_[2]);
+  current_.flight.yaw_rad = value_at(references_.yaw_rad, passed_[3]);
+  current_.force_N = value_at(references_.force_N, passed_[4]);
 }
 
 namespace {
@@ -51,8 +58,9 @@ void ClosedLoopCommander::reset() {
 }
 
 void ClosedLoopCommander::update(const ControlInputs& in, double dt_s, ControlOutputs& out) {
-  out.scheduled = references_.flight(in.t_s);
-  out.f_desired_N = references_.force_N(in.t_s);
+  const ReferencesAt& references = references_.at(in.t_s);
+  out.scheduled = references.flight;
+  out.f_desired_N = references.force_N;
   const FlightMeasurement& m = in.flight;
   const FlightReference& r = out.scheduled;
   const FlightSignals<double> s{r.z_m,

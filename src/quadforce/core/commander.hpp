@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <limits>
 #include <utility>
 #include <vector>
 
@@ -42,18 +43,38 @@ class Commander {
 /// Evaluates all reference schedules at t.
 FlightReference scheduled_reference(const References& references, double t_s);
 
+/// All reference schedules at one time.
+struct ReferencesAt {
+  FlightReference flight;
+  double force_N = 0.0;
+};
+
 /// Evaluates the reference schedules at control times that mostly grow, each in O(1)
-/// (Schedule::at); the same values as scheduled_reference and references.force_N(t).
+/// (Schedule::at), and not at all while every schedule holds its value; the same values as
+/// scheduled_reference and references.force_N(t).
 class ReferenceTracker {
  public:
   explicit ReferenceTracker(References references) : references_(std::move(references)) {}
-  void reset() { passed_ = {}; }
-  FlightReference flight(double t_s);
-  double force_N(double t_s) { return references_.force_N.at(t_s, passed_[4]); }
+  void reset() {
+    passed_ = {};
+    valid_from_s_ = std::numeric_limits<double>::infinity();
+    valid_until_s_ = -std::numeric_limits<double>::infinity();
+  }
+  /// The references at t_s. Inline: between changes it is two comparisons.
+  const ReferencesAt& at(double t_s) {
+    if (!(t_s >= valid_from_s_ && t_s < valid_until_s_)) refresh(t_s);
+    return current_;
+  }
 
  private:
+  /// Evaluates every schedule at t_s; the values hold over [t_s, valid_until_s_).
+  void refresh(double t_s);
+
   References references_;
   std::array<std::size_t, 5> passed_{};  ///< z, roll, pitch, yaw, force
+  ReferencesAt current_;
+  double valid_from_s_ = std::numeric_limits<double>::infinity();
+  double valid_until_s_ = -std::numeric_limits<double>::infinity();
 };
 
 /// The paper's closed loop per lane: its numbers, structure and state.

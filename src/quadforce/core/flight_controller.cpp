@@ -10,7 +10,7 @@ FlightController::FlightController(const FlightControllerGains& gains,
   const RotorMixer mixer(model.arm_length_m, model.yaw_moment_coefficient_m);
   const Mat4& C_R = mixer.rotor_matrix();
   for (int i = 0; i < 4; ++i) {
-    for (int j = 0; j < 4; ++j) coefficients_.rotor_matrix[i][j] = C_R(i, j);
+    for (int j = 0; j < 4; ++j) coefficients_.rotor_matrix_columns[j][i] = C_R(i, j);
   }
   // A Pid precomputes its integral bound: take its numbers.
   coefficients_.altitude = Pid(gains.altitude, gains.derivative, false).coefficients();

@@ -51,7 +51,8 @@ struct FlightCommand {
 template <class T>
 struct FlightControllerCoefficients {
   T mass_kg, gravity_m_s2;
-  T rotor_matrix[4][4];  ///< C_R of eq. (2): rows F_F, F_B, F_R, F_L; columns u_T .. u_psi
+  /// C_R of eq. (2) by columns: column j that of U[j] (u_T .. u_psi), rows F_F, F_B, F_R, F_L.
+  T rotor_matrix_columns[4][4];
   PidCoefficients<T> altitude, roll, pitch, yaw;
 };
 
@@ -96,10 +97,10 @@ template <class T>
   out.U[2] = pid_law(c.pitch, plain, m.pitch, s.pitch_ref_rad, s.pitch_rad, s.pitch_rate_rad_s,
                      dt_s);
   out.U[3] = pid_law(c.yaw, angle, m.yaw, s.yaw_ref_rad, s.yaw_rad, s.yaw_rate_rad_s, dt_s);
+  const auto& C = c.rotor_matrix_columns;
   for (int i = 0; i < 4; ++i) {
-    const T(&row)[4] = c.rotor_matrix[i];
     out.rotor_forces_N[i] =
-        ((row[0] * out.U[0] + row[1] * out.U[1]) + row[2] * out.U[2]) + row[3] * out.U[3];
+        ((C[0][i] * out.U[0] + C[1][i] * out.U[1]) + C[2][i] * out.U[2]) + C[3][i] * out.U[3];
   }
   return out;
 }

@@ -4,6 +4,8 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
+#include <cstring>
 #include <type_traits>
 #include <utility>
 
@@ -15,6 +17,16 @@ namespace quadforce {
 /// copies could mix instruction sets at link time.
 using Lanes4 = double __attribute__((vector_size(4 * sizeof(double))));
 inline constexpr int kLaneCount = 4;
+
+// Marks a function that runs lanes (with every Lanes4 function it calls inlined into it): on
+// x86-64 it is compiled for AVX2 and for the baseline, and the loader picks by the CPU. Plain
+// AVX2, not x86-64-v3: without FMA nothing can be contracted, so every lane keeps the bits of
+// a single run. Elsewhere, one copy for the build's own instruction set.
+#if defined(__x86_64__) && defined(__GNUC__)
+#define QUADFORCE_LANE_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define QUADFORCE_LANE_CLONES
+#endif
 
 template <class T>
 inline constexpr bool kIsLanes = !std::is_same_v<T, double>;
@@ -83,12 +95,32 @@ template <class T>
 template <class T, class F>
 [[gnu::always_inline]] inline T per_lane(const T& x, F f) {
   if constexpr (kIsLanes<T>) {
-    T y;
+    T y = x;  // every lane is then overwritten
     for (int i = 0; i < kLaneCount; ++i) y[i] = f(x[i]);
     return y;
   } else {
     return f(x);
   }
+}
+
+/// The lane form of numbers held in a struct template S made only of T (nested structs and
+/// arrays of T, such as PlantCoefficients): lane i of every number is scalars[i]'s. S<double>
+/// and S<Lanes4> then list the same numbers in the same order, which the asserts check.
+template <template <class> class S>
+S<Lanes4> gather_lanes(const std::array<const S<double>*, kLaneCount>& scalars) {
+  constexpr std::size_t n = sizeof(S<double>) / sizeof(double);
+  static_assert(std::is_trivially_copyable_v<S<double>> && std::is_trivially_copyable_v<S<Lanes4>>);
+  static_assert(sizeof(S<double>) == n * sizeof(double) && sizeof(S<Lanes4>) == n * sizeof(Lanes4),
+                "S<T> must hold only T");
+  std::array<Lanes4, n> numbers;
+  for (std::size_t lane = 0; lane < scalars.size(); ++lane) {
+    std::array<double, n> one;
+    std::memcpy(one.data(), scalars[lane], sizeof(one));
+    for (std::size_t j = 0; j < n; ++j) numbers[j][lane] = one[j];
+  }
+  S<Lanes4> lanes;
+  std::memcpy(&lanes, numbers.data(), sizeof(lanes));
+  return lanes;
 }
 
 }  // namespace quadforce

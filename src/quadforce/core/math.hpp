@@ -85,7 +85,7 @@ struct EulerAngles {
 
 template <class T>
 [[gnu::always_inline]] inline EulerAngles<T> euler_from_entries(const RotationEntries<T>& R) {
-  EulerAngles<T> e;
+  EulerAngles<T> e{R.r21, R.r20, R.r10};  // every lane is then overwritten
   if constexpr (kIsLanes<T>) {
     for (int i = 0; i < kLaneCount; ++i) {
       e.roll_rad[i] = std::atan2(R.r21[i], R.r22[i]);

@@ -21,26 +21,30 @@ struct PlantCoefficients {
   T inverse_inertia_x, inverse_inertia_y, inverse_inertia_z;  ///< 1 / J (1 / (kg m^2))
   CeilingCoefficients<T> ceiling;
   T rotor_time_constant_s;  ///< used with motor lag only
+  T thrust_min_N, thrust_max_N;  ///< bounds on each rotor's thrust (N)
+  /// The rotor allocation A (RotorMixer::allocation_matrix) by columns: U = A F, column j
+  /// that of rotor j (F_F, F_B, F_R, F_L), rows u_T, u_phi, u_theta, u_psi.
+  T rotor_allocation_columns[4][4];
 };
 
-/// Calls f(a's coefficient, b's coefficient) for every coefficient, always in the same order
-/// (to gather lanes from scalars).
-template <class A, class B, class F>
-void for_each_coefficient(A& a, B& b, F f) {
-  f(a.inverse_mass_per_kg, b.inverse_mass_per_kg);
-  f(a.gravity_m_s2, b.gravity_m_s2);
-  f(a.inertia_x_kg_m2, b.inertia_x_kg_m2);
-  f(a.inertia_y_kg_m2, b.inertia_y_kg_m2);
-  f(a.inertia_z_kg_m2, b.inertia_z_kg_m2);
-  f(a.inverse_inertia_x, b.inverse_inertia_x);
-  f(a.inverse_inertia_y, b.inverse_inertia_y);
-  f(a.inverse_inertia_z, b.inverse_inertia_z);
-  f(a.ceiling.height_m, b.ceiling.height_m);
-  f(a.ceiling.stiffness_N_per_m, b.ceiling.stiffness_N_per_m);
-  f(a.ceiling.damping_N_s_per_m, b.ceiling.damping_N_s_per_m);
-  f(a.ceiling.yaw_friction_coefficient_m, b.ceiling.yaw_friction_coefficient_m);
-  f(a.ceiling.yaw_friction_rate_scale_rad_s, b.ceiling.yaw_friction_rate_scale_rad_s);
-  f(a.rotor_time_constant_s, b.rotor_time_constant_s);
+/// A rotor thrust command after the thrust limits (N): Eigen's cwiseMax(min).cwiseMin(max),
+/// that is std::max then std::min, for one lane or several.
+template <class T>
+[[gnu::always_inline]] inline T saturated_thrust(const PlantCoefficients<T>& c,
+                                                 const T& command_N) {
+  const T at_least_min = select(command_N < c.thrust_min_N, c.thrust_min_N, command_N);
+  return select(c.thrust_max_N < at_least_min, c.thrust_max_N, at_least_min);
+}
+
+/// U = [u_T (N), tau_B (N m)] = A F of rotor thrusts F (N), the products and sums in the order
+/// of Eigen's A * F (column by column), for one lane or several.
+template <class T>
+[[gnu::always_inline]] inline void rotor_wrench(const PlantCoefficients<T>& c, const T (&F)[4],
+                                                T (&U)[4]) {
+  const auto& a = c.rotor_allocation_columns;
+  for (int i = 0; i < 4; ++i) {
+    U[i] = ((a[0][i] * F[0] + a[1][i] * F[1]) + a[2][i] * F[2]) + a[3][i] * F[3];
+  }
 }
 
 /// The integrator's state: p_W (0-2, m), v_W (3-5, m/s), q_WB as x, y, z, w (6-9), w_B (10-12,

@@ -4,10 +4,10 @@ namespace quadforce {
 
 namespace {
 
-PlantCoefficients<double> coefficients_of(const PlantModel& m) {
+PlantCoefficients<double> coefficients_of(const PlantModel& m, const RotorMixer& mixer) {
   const Vec3& J = m.vehicle.inertia_kg_m2;
   const Vec3 inverse_J = J.cwiseInverse();
-  return {1.0 / m.vehicle.mass_kg,
+  PlantCoefficients<double> c{1.0 / m.vehicle.mass_kg,
           m.gravity_m_s2,
           J.x(),
           J.y(),
@@ -16,7 +16,14 @@ PlantCoefficients<double> coefficients_of(const PlantModel& m) {
           inverse_J.y(),
           inverse_J.z(),
           coefficients_of(m.ceiling),
-          m.vehicle.rotor.time_constant_s};
+          m.vehicle.rotor.time_constant_s,
+          m.vehicle.rotor.thrust_min_N,
+          m.vehicle.rotor.thrust_max_N,
+          {}};
+  for (int i = 0; i < 4; ++i) {
+    for (int j = 0; j < 4; ++j) c.rotor_allocation_columns[j][i] = mixer.allocation_matrix()(i, j);
+  }
+  return c;
 }
 
 void copy_to(const Vec4& v, double (&a)[4]) {
@@ -28,13 +35,14 @@ void copy_to(const Vec4& v, double (&a)[4]) {
 Plant::Plant(const PlantModel& model)
     : model_(model),
       mixer_(model.vehicle.arm_length_m, model.vehicle.yaw_moment_coefficient_m),
-      coefficients_(coefficients_of(model)),
+      coefficients_(coefficients_of(model, mixer_)),
       has_lag_(model.vehicle.rotor.time_constant_s > 0.0),
       tool_at_cg_(model.vehicle.tool_offset_B_m.isZero(0.0)) {}
 
 Vec4 Plant::saturate(const Vec4& thrust_command_N) const {
-  const RotorParams& r = model_.vehicle.rotor;
-  return thrust_command_N.cwiseMax(r.thrust_min_N).cwiseMin(r.thrust_max_N);
+  Vec4 F;
+  for (int i = 0; i < 4; ++i) F[i] = saturated_thrust(coefficients_, thrust_command_N[i]);
+  return F;
 }
 
 // Out of line: the hot path, a tool at the centre of gravity, stays small.
@@ -73,13 +81,15 @@ VehicleStateDerivative Plant::derivative(const VehicleState& x,
     d.w_dot = Vec3(k[10], k[11], k[12]);
   };
   if (has_lag_) {
-    copy_to(mixer_.wrench(x.rotor_thrust_N), U);
+    double thrust[4];
+    copy_to(x.rotor_thrust_N, thrust);
+    rotor_wrench(coefficients_, thrust, U);
     const FlatState<double, true> k =
         plant_rates<double, true>(coefficients_, flatten<true>(x), U, F, contact);
     unpack(k);
     d.thrust_dot = Vec4(k[13], k[14], k[15], k[16]);
   } else {
-    copy_to(mixer_.wrench(saturated_command_N), U);
+    rotor_wrench(coefficients_, F, U);
     unpack(plant_rates<double, false>(coefficients_, flatten<false>(x), U, F, contact));
   }
   return d;
@@ -90,13 +100,15 @@ VehicleState Plant::rk4_step_of(const VehicleState& x0, const Vec4& saturated_co
                                 double dt_s) const {
   double F[4];
   copy_to(saturated_command_N, F);
-  const Vec4 held_U = kLag ? Vec4::Zero() : mixer_.wrench(saturated_command_N);
+  double held_U[4] = {};
+  if constexpr (!kLag) rotor_wrench(coefficients_, F, held_U);
   const auto wrench = [&](const FlatState<double, kLag>& s, double (&U)[4]) {
     if constexpr (kLag) {
-      copy_to(mixer_.wrench(Vec4(s[13], s[14], s[15], s[16])), U);
+      const double thrust[4] = {s[13], s[14], s[15], s[16]};
+      rotor_wrench(coefficients_, thrust, U);
     } else {
       (void)s;
-      copy_to(held_U, U);
+      for (int i = 0; i < 4; ++i) U[i] = held_U[i];
     }
   };
   return unflatten<kLag>(

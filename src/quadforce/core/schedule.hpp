@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstddef>
+#include <limits>
 #include <vector>
 
 namespace quadforce {
@@ -35,6 +36,14 @@ class Schedule {
       return passed == 0 ? initial_ : changes_[passed - 1].value;
     }
     return search_from_passed(t_s, passed);
+  }
+
+  /// How long the value that at(t_s, passed) just returned stays: the time of the next change
+  /// (infinity after the last), or t_s itself while a ramp runs. `passed` as at() left it.
+  double held_until(double t_s, std::size_t passed) const {
+    if (passed >= changes_.size()) return std::numeric_limits<double>::infinity();
+    const double next_s = changes_[passed].time_s;
+    return t_s < next_s ? next_s : t_s;
   }
 
   double initial_value() const { return initial_; }

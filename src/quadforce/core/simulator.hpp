@@ -63,6 +63,16 @@ class SimulationDiverged : public std::runtime_error {
   std::string cause_;
 };
 
+/// The envelope's bounds per lane (T = double or Lanes4), squared where the test compares
+/// squared norms (no square root on the usual path).
+template <class T>
+struct EnvelopeLimits {
+  T max_distance_squared_m2;
+  T max_speed_squared_m2_s2;
+  T max_body_rate_squared_rad2_s2;
+  T cos_max_tilt;
+};
+
 /// One run of a batch: its summary, or the divergence that stopped it.
 struct BatchRunResult {
   RunSummary summary;
@@ -77,22 +87,33 @@ class Simulator {
   /// Runs the whole duration. `sink` may be null (no trajectory). Throws SimulationDiverged.
   RunSummary run(Commander& commander, SampleSink* sink) const;
 
-  /// Whether `other` can run in one batch with this simulator: the same physics step and
-  /// number of steps, and plants that BatchPlant can step together.
+  /// Whether `other` can run in one batch with this simulator: the same physics and control
+  /// steps and number of steps, plants that BatchPlant can step together, and the same
+  /// controller structure (derivative source; force-loop mode, engagement and sign), so that
+  /// every branch of the loop is the same in all lanes. Numbers may differ.
   bool batches_with(const Simulator& other) const;
 
-  /// Runs up to kLaneCount simulations at once, simulations[i] driven by commanders[i], their
-  /// RK4 steps in SIMD lanes (BatchPlant). Every result, summary or divergence, equals what
+  /// Runs up to kLaneCount simulations at once, simulations[i] driven by commanders[i] (each
+  /// built from simulations[i]'s scenario), the whole loop in SIMD lanes: plant, contact,
+  /// controllers, envelope. Every result, summary or divergence, equals what
   /// simulations[i].run(*commanders[i], nullptr) gives, bit for bit. All must batch with the
-  /// first (std::invalid_argument otherwise).
+  /// first, and the commanders must share its structure (std::invalid_argument otherwise).
+  /// The commanders' schedules are used and reset; their controllers' own state is not.
   static std::vector<BatchRunResult> run_batch(std::span<const Simulator* const> simulations,
-                                               std::span<Commander* const> commanders);
+                                               std::span<ClosedLoopCommander* const> commanders);
 
   const Plant& plant() const { return plant_; }
   const TickPlan& ticks() const { return ticks_; }
 
  private:
-  class Episode;  ///< the per-run state of the loop, shared by run and run_batch
+  class Episode;  ///< the per-run state of the loop of run
+
+  /// run_batch's loop, all lanes with or without motor lag (simulator_lanes.cpp); fills
+  /// `results` (one per simulation).
+  template <bool kLag>
+  static void run_lanes(std::span<const Simulator* const> simulations,
+                        std::span<ClosedLoopCommander* const> commanders,
+                        std::vector<BatchRunResult>& results);
 
   VehicleState initial_state() const;
   /// t_k (s) of tick k: k / rate when 1 / physics_dt is a whole number of ticks per second
@@ -105,10 +126,7 @@ class Simulator {
   Scenario scenario_;
   Plant plant_;
   TickPlan ticks_;
-  double cos_max_tilt_;
-  double max_distance_squared_;   ///< m^2
-  double max_speed_squared_;      ///< (m/s)^2
-  double max_body_rate_squared_;  ///< (rad/s)^2
+  EnvelopeLimits<double> envelope_;
   double ticks_per_second_;  ///< 1 / physics_dt if that is a whole number, else 0
 };
 

@@ -221,7 +221,7 @@ std::vector<RunOutcome> run_several(const SweepPlan& plan, std::span<const std::
   // The first loaded run and those that batch with it share the lanes; the rest run alone.
   std::vector<std::size_t> lanes;
   std::vector<const Simulator*> sims;
-  std::vector<Commander*> commanders;
+  std::vector<ClosedLoopCommander*> commanders;
   for (std::size_t i = 0; i < runs.size() && lanes.size() < kLaneCount; ++i) {
     if (prepared[i] && (sims.empty() || sims.front()->batches_with(prepared[i]->simulator))) {
       lanes.push_back(i);
