@@ -18,10 +18,10 @@ function(quadforce_test_suite name dir)
 endfunction()
 
 quadforce_test_suite(quadforce_core_tests core quadforce_core)
-# It runs the lanes' kernel compiled here, for the baseline instruction set; Lanes4 passes only
-# between its inline functions (see src/quadforce/core/CMakeLists.txt).
-set_source_files_properties(core/batch_plant_test.cpp PROPERTIES COMPILE_OPTIONS
-                            "-Wno-psabi;-ffp-contract=off")
+# They run the lanes' kernels compiled here, for the baseline instruction set; Lanes4 passes
+# only between their inline functions (see src/quadforce/core/CMakeLists.txt).
+set_source_files_properties(core/batch_plant_test.cpp core/lanes_laws_test.cpp PROPERTIES
+                            COMPILE_OPTIONS "-Wno-psabi;-ffp-contract=off")
 quadforce_test_suite(quadforce_io_tests io quadforce_io yaml-cpp fmt::fmt)
 quadforce_test_suite(quadforce_cli_tests cli quadforce_io fmt::fmt)
 quadforce_test_suite(quadforce_scenario_tests scenarios quadforce_io)
