@@ -10,7 +10,7 @@ q=$build/src/quadforce/cli/quadforce
 echo "## machine"
 lscpu | grep -E '^(Model name|CPU\(s\)|CPU MHz|L2 cache|L3 cache)' || true
 echo "compiler: $(c++ --version | head -1)"
-echo "flags: $(grep -E '^CMAKE_CXX_FLAGS_RELEASE:' $build/CMakeCache.txt | cut -d= -f2) -fno-math-errno (core)"
+echo "flags: $(grep -E '^CMAKE_CXX_FLAGS_RELEASE:' $build/CMakeCache.txt | cut -d= -f2) -fno-math-errno -ffp-contract=off (core)"
 echo
 
 echo "## Google Benchmark (median and coefficient of variation of 10 repetitions)"
@@ -24,10 +24,12 @@ for lanes in 1 4; do
 done
 echo
 
-echo "## cost against episode length (50 episodes each)"
-for d in 10 30 60 120; do
-  $q bench paper-force --set duration=$d --episodes 50 --json |
-    /usr/bin/python3 -c "import json,sys; j=json.load(sys.stdin); print(f'duration {$d:4d} s: {1e3*j[\"wall_time_per_episode_s\"]:8.3f} ms per episode, {j[\"steps_per_second\"]/1e6:.3f} M steps/s')"
+echo "## cost against episode length (52 episodes each, 1 and 4 lanes)"
+for lanes in 1 4; do
+  for d in 10 30 60 120; do
+    $q bench paper-force --set duration=$d --episodes 52 --lanes $lanes --json |
+      /usr/bin/python3 -c "import json,sys; j=json.load(sys.stdin); print(f'lanes $lanes, duration {$d:4d} s: {1e3*j[\"wall_time_per_episode_s\"]:8.3f} ms per episode, {j[\"steps_per_second\"]/1e6:.3f} M steps/s')"
+  done
 done
 echo
 
@@ -49,17 +51,19 @@ rm -rf "$sweeps"
 echo
 
 if command -v valgrind >/dev/null; then
-  echo "## callgrind: instructions per physics step (30 s minus 10 s episode, so setup cancels)"
+  echo "## callgrind: instructions per physics step (30 s minus 10 s episodes, so setup cancels)"
   tmp=$(mktemp -d)
-  for d in 10 30; do
-    valgrind --tool=callgrind --callgrind-out-file=$tmp/cg$d $q bench paper-force --episodes 1 \
-      --set duration=$d >/dev/null 2>$tmp/log$d
-  done
-  /usr/bin/python3 - "$tmp" <<'PY'
+  for lanes in 1 4; do
+    for d in 10 30; do
+      valgrind --tool=callgrind --callgrind-out-file=$tmp/cg$d $q bench paper-force \
+        --episodes $lanes --lanes $lanes --set duration=$d >/dev/null 2>$tmp/log$d
+    done
+    /usr/bin/python3 - "$tmp" "$lanes" <<'PY'
 import re, sys
-d = sys.argv[1]
+d, lanes = sys.argv[1], int(sys.argv[2])
 n = [int(re.search(r"Collected : (\d+)", open(f"{d}/log{k}").read()).group(1)) for k in (10, 30)]
-print(f"{(n[1] - n[0]) / 20000:.0f} instructions per step")
+print(f"{lanes} lane(s): {(n[1] - n[0]) / 20000 / lanes:.0f} instructions per episode step")
 PY
+  done
   rm -rf "$tmp"
 fi

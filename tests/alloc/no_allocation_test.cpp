@@ -58,7 +58,7 @@ TEST(NoAllocation, AWholeEpisodeWithOutputOffAllocatesNothing) {
 }
 
 TEST(NoAllocation, ABatchOfFourAllocatesTheSameForAnyLength) {
-  // run_batch allocates its result vector and plant list up front, never per step: a batch
+  // run_batch allocates its result vector up front, never per step: a batch
   // of 12 s episodes allocates exactly what a batch of 1 s episodes does.
   const auto allocations_of = [](double duration_s) {
     Scenario s = pressing_scenario();
@@ -80,7 +80,7 @@ TEST(NoAllocation, ABatchOfFourAllocatesTheSameForAnyLength) {
   };
   const long long short_batch = allocations_of(1.0);
   EXPECT_EQ(allocations_of(12.0), short_batch);
-  EXPECT_LE(short_batch, 4);  // the result and plant vectors
+  EXPECT_LE(short_batch, 1);  // the result vector
 }
 
 TEST(NoAllocation, TheCounterSeesAllocations) {
