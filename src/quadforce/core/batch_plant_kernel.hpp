@@ -34,9 +34,8 @@ inline void pack4(const std::array<Vec4, kLanes>& v, Lanes4 (&out)[4]) {
 
 /// Lane i of every coefficient is plants[i]'s.
 inline PlantCoefficients<Lanes4> gather(const std::array<const Plant*, kLanes>& plants) {
-  std::array<const PlantCoefficients<double>*, kLanes> scalars;
-  for (std::size_t lane = 0; lane < kLanes; ++lane) scalars[lane] = &plants[lane]->coefficients();
-  return gather_lanes<PlantCoefficients>(scalars);
+  return gather_lanes<PlantCoefficients>(plants,
+                                         [](const Plant& p) -> auto& { return p.coefficients(); });
 }
 
 /// Lane `lane` of a lane state as a VehicleState; held_thrust_N: that lane's held command

@@ -123,4 +123,12 @@ S<Lanes4> gather_lanes(const std::array<const S<double>*, kLaneCount>& scalars) 
   return lanes;
 }
 
+/// gather_lanes of the numbers that each lane's object holds: get(object) gives its S<double>.
+template <template <class> class S, class Object, class Get>
+S<Lanes4> gather_lanes(const std::array<Object*, kLaneCount>& objects, Get get) {
+  std::array<const S<double>*, kLaneCount> scalars;
+  for (std::size_t lane = 0; lane < objects.size(); ++lane) scalars[lane] = &get(*objects[lane]);
+  return gather_lanes<S>(scalars);
+}
+
 }  // namespace quadforce

@@ -11,19 +11,8 @@
 #include "quadforce/core/simulator.hpp"
 
 namespace quadforce {
-namespace {
 
 using batch_detail::kLanes;
-
-/// The lane form of a struct of numbers that each lane's object holds.
-template <template <class> class S, class Object, class Get>
-S<Lanes4> gather(const std::array<Object*, kLanes>& objects, Get get) {
-  std::array<const S<double>*, kLanes> scalars;
-  for (std::size_t lane = 0; lane < kLanes; ++lane) scalars[lane] = &get(*objects[lane]);
-  return gather_lanes<S>(scalars);
-}
-
-}  // namespace
 
 template <bool kLag>
 QUADFORCE_LANE_CLONES void Simulator::run_lanes(std::span<const Simulator* const> simulations,
@@ -42,11 +31,11 @@ QUADFORCE_LANE_CLONES void Simulator::run_lanes(std::span<const Simulator* const
   }
   const Simulator& first = *sim[0];
   const PlantCoefficients<L> plant =
-      gather<PlantCoefficients>(plants, [](const Plant& p) -> auto& { return p.coefficients(); });
-  const ClosedLoopCoefficients<L> law = gather<ClosedLoopCoefficients>(
+      gather_lanes<PlantCoefficients>(plants, [](const Plant& p) -> auto& { return p.coefficients(); });
+  const ClosedLoopCoefficients<L> law = gather_lanes<ClosedLoopCoefficients>(
       law_of, [](const ClosedLoopCommander& c) -> auto& { return c.coefficients(); });
   const EnvelopeLimits<L> envelope =
-      gather<EnvelopeLimits>(sim, [](const Simulator& s) -> auto& { return s.envelope_; });
+      gather_lanes<EnvelopeLimits>(sim, [](const Simulator& s) -> auto& { return s.envelope_; });
   const ClosedLoopStructure structure = commanders[0]->structure();
   ClosedLoopMemory<L> memory{};
 
