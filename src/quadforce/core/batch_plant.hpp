@@ -1,5 +1,6 @@
 // Four episodes' RK4 steps at once, one per SIMD lane (see lanes.hpp): the same equations as
-// Plant, instantiated on Lanes4, with each lane's parameters. Used by Simulator::run_batch.
+// Plant, instantiated on Lanes4, with each lane's parameters, on VehicleStates. (The batch loop,
+// Simulator::run_lanes, keeps its states in lanes and calls the same kernel directly.)
 #pragma once
 
 #include <array>

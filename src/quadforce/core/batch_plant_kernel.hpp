@@ -1,6 +1,7 @@
-// The body of BatchPlant::rk4_step, for its .cpp (which compiles it once per instruction set)
+// The lanes' RK4: the body of BatchPlant::rk4_step and of the batch loop's physics step, for
+// the files that compile it once per instruction set (batch_plant.cpp, simulator_lanes.cpp)
 // and for the test that runs it compiled for the baseline instruction set. Not for other use:
-// it passes Lanes4 by value, whose ABI differs with and without AVX.
+// its Lanes4 values must stay inside functions compiled for one instruction set.
 #pragma once
 
 #include <array>
