@@ -43,13 +43,18 @@ FlightControllerModel controller_model(const PlantModel& plant) {
 
 }  // namespace
 
+ClosedLoopStructure closed_loop_structure(const Scenario& scenario) {
+  const ForceControlParams& f = scenario.force_control;
+  return {{f.mode, f.correction_sign, f.engage}, scenario.gains.derivative};
+}
+
 ClosedLoopCommander::ClosedLoopCommander(const Scenario& scenario)
     : references_(scenario.references) {
   // The controllers' constructors check their parameters and precompute their numbers.
   const ForceController force(scenario.force_control, scenario.time.control_dt_s);
   const FlightController flight(scenario.gains, controller_model(scenario.plant));
   coefficients_ = {force.coefficients(), flight.coefficients()};
-  structure_ = {force.structure(), flight.derivative()};
+  structure_ = closed_loop_structure(scenario);
 }
 
 void ClosedLoopCommander::reset() {

@@ -91,6 +91,9 @@ struct ClosedLoopStructure {
   bool operator==(const ClosedLoopStructure&) const = default;
 };
 
+/// The closed loop's structure in a scenario.
+ClosedLoopStructure closed_loop_structure(const Scenario& scenario);
+
 template <class T>
 struct ClosedLoopMemory {
   ForceControlMemory<T> force;

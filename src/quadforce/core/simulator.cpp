@@ -178,14 +178,11 @@ RunSummary Simulator::run(Commander& commander, SampleSink* sink) const {
 bool Simulator::batches_with(const Simulator& other) const {
   const Scenario& a = scenario_;
   const Scenario& b = other.scenario_;
-  const auto structure = [](const Scenario& s) {
-    const ForceControlParams& f = s.force_control;
-    return ClosedLoopStructure{{f.mode, f.correction_sign, f.engage}, s.gains.derivative};
-  };
   return a.time.physics_dt_s == b.time.physics_dt_s &&
          a.time.control_dt_s == b.time.control_dt_s &&
          ticks_.physics_steps == other.ticks_.physics_steps &&
-         BatchPlant::compatible(plant_, other.plant_) && structure(a) == structure(b);
+         BatchPlant::compatible(plant_, other.plant_) &&
+         closed_loop_structure(a) == closed_loop_structure(b);
 }
 
 std::vector<BatchRunResult> Simulator::run_batch(std::span<const Simulator* const> simulations,
