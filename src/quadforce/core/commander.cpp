@@ -16,18 +16,22 @@ FlightReference scheduled_reference(const References& references, double t_s) {
 }
 
 void ReferenceTracker::refresh(double t_s) {
-  valid_from_s_ = t_s;
-  valid_until_s_ = std::numeric_limits<double>::infinity();
-  const auto value_at = [&](const Schedule& schedule, std::size_t& passed) {
-    const double value = schedule.at(t_s, passed);
-    valid_until_s_ = std::min(valid_until_s_, schedule.held_until(t_s, passed));
-    return value;
+  all_from_s_ = -kNever;
+  all_until_s_ = kNever;
+  const auto update = [&](const Schedule& schedule, Held& h, double& value) {
+    if (!(t_s >= h.from_s && t_s < h.until_s)) {
+      value = schedule.at(t_s, h.passed);
+      h.from_s = t_s;
+      h.until_s = schedule.held_until(t_s, h.passed);
+    }
+    all_from_s_ = std::max(all_from_s_, h.from_s);
+    all_until_s_ = std::min(all_until_s_, h.until_s);
   };
-  current_.flight.z_m = value_at(references_.z_m, passed_[0]);
-  current_.flight.roll_rad = value_at(references_.roll_rad, passed_[1]);
-  current_.flight.pitch_rad = value_at(references_.pitch_rad, passed_[2]);
-  current_.flight.yaw_rad = value_at(references_.yaw_rad, passed_[3]);
-  current_.force_N = value_at(references_.force_N, passed_[4]);
+  update(references_.z_m, held_[0], current_.flight.z_m);
+  update(references_.roll_rad, held_[1], current_.flight.roll_rad);
+  update(references_.pitch_rad, held_[2], current_.flight.pitch_rad);
+  update(references_.yaw_rad, held_[3], current_.flight.yaw_rad);
+  update(references_.force_N, held_[4], current_.force_N);
 }
 
 namespace {

@@ -50,31 +50,38 @@ struct ReferencesAt {
 };
 
 /// Evaluates the reference schedules at control times that mostly grow, each in O(1)
-/// (Schedule::at), and not at all while every schedule holds its value; the same values as
-/// scheduled_reference and references.force_N(t).
+/// (Schedule::at), and each only when the value it last gave has stopped holding; the same
+/// values as scheduled_reference and references.force_N(t).
 class ReferenceTracker {
  public:
   explicit ReferenceTracker(References references) : references_(std::move(references)) {}
   void reset() {
-    passed_ = {};
-    valid_from_s_ = std::numeric_limits<double>::infinity();
-    valid_until_s_ = -std::numeric_limits<double>::infinity();
+    held_ = {};
+    all_from_s_ = kNever;
+    all_until_s_ = -kNever;
   }
-  /// The references at t_s. Inline: between changes it is two comparisons.
+  /// The references at t_s. Inline: while every schedule holds, it is two comparisons.
   const ReferencesAt& at(double t_s) {
-    if (!(t_s >= valid_from_s_ && t_s < valid_until_s_)) refresh(t_s);
+    if (!(t_s >= all_from_s_ && t_s < all_until_s_)) refresh(t_s);
     return current_;
   }
 
  private:
-  /// Evaluates every schedule at t_s; the values hold over [t_s, valid_until_s_).
+  static constexpr double kNever = std::numeric_limits<double>::infinity();
+  /// What one schedule last gave holds over [from_s, until_s).
+  struct Held {
+    std::size_t passed = 0;  ///< Schedule::at's count of changes over
+    double from_s = kNever;
+    double until_s = -kNever;
+  };
+  /// Evaluates the schedules whose values no longer hold at t_s.
   void refresh(double t_s);
 
   References references_;
-  std::array<std::size_t, 5> passed_{};  ///< z, roll, pitch, yaw, force
+  std::array<Held, 5> held_{};  ///< z, roll, pitch, yaw, force
   ReferencesAt current_;
-  double valid_from_s_ = std::numeric_limits<double>::infinity();
-  double valid_until_s_ = -std::numeric_limits<double>::infinity();
+  double all_from_s_ = kNever;  ///< every value holds over [all_from_s_, all_until_s_)
+  double all_until_s_ = -kNever;
 };
 
 /// The paper's closed loop per lane: its numbers, structure and state.

@@ -31,9 +31,10 @@ class Schedule {
   /// Inline: its usual case, between changes, costs a few comparisons.
   double at(double t_s, std::size_t& passed) const {
     const std::size_t n = changes_.size();
-    if (passed <= n && (passed == n || t_s < changes_[passed].time_s) &&
-        (passed == 0 || t_s >= end_of(passed - 1))) {
-      return passed == 0 ? initial_ : changes_[passed - 1].value;
+    if (passed <= n && (passed == 0 || t_s >= end_of(passed - 1))) {
+      const double held = passed == 0 ? initial_ : changes_[passed - 1].value;
+      if (passed == n || t_s < changes_[passed].time_s) return held;
+      if (t_s < end_of(passed)) return ramp_value(held, changes_[passed], t_s);  // in a ramp
     }
     return search_from_passed(t_s, passed);
   }
@@ -51,6 +52,10 @@ class Schedule {
 
  private:
   double end_of(std::size_t i) const { return changes_[i].time_s + changes_[i].ramp_duration_s; }
+  /// The value at t_s in the ramp of change c, which starts from `from`.
+  static double ramp_value(double from, const ScheduleChange& c, double t_s) {
+    return from + (c.value - from) * (t_s - c.time_s) / c.ramp_duration_s;
+  }
   /// at() when t is in a ramp, has reached the next change, or has gone back.
   double search_from_passed(double t_s, std::size_t& passed) const;
 
