@@ -57,19 +57,10 @@ template <bool kLag>
                                                             const Lanes4 (&F)[4],
                                                             const Lanes4 (&held_U)[4],
                                                             double dt_s) {
-  const auto wrench = [&](const LaneState<kLag>& s, Lanes4 (&U)[4]) {
-    if constexpr (kLag) {
-      const Lanes4 thrust[4] = {s[13], s[14], s[15], s[16]};
-      rotor_wrench(c, thrust, U);
-    } else {
-      (void)s;
-      for (int j = 0; j < 4; ++j) U[j] = held_U[j];
-    }
-  };
   const auto contact = [&c](const LaneState<kLag>& s, const Lanes4 (&z_W_in_B)[3]) {
     return ceiling_wrench_at_cg(c.ceiling, s[2], s[5], z_W_in_B, s[10], s[11], s[12]);
   };
-  return rk4_rates_step<Lanes4, kLag>(c, x, F, dt_s, wrench, contact);
+  return rk4_rates_step<Lanes4, kLag>(c, x, F, held_U, dt_s, contact);
 }
 
 /// x[i] <- the RK4 step of lane i: c's lane i, command F[i].

@@ -154,9 +154,4 @@ inline Mat3 rotation_of(const Quat& q) {
   return R;
 }
 
-/// cos(tilt) = R_WB(2,2) = 1 - 2 (qx^2 + qy^2) of a unit quaternion, without the full matrix.
-inline double cos_tilt(const Quat& q_WB) {
-  return 1.0 - 2.0 * (q_WB.x() * q_WB.x() + q_WB.y() * q_WB.y());
-}
-
 }  // namespace quadforce

@@ -118,26 +118,37 @@ template <class T, std::size_t n>
   return y;
 }
 
-/// One classical RK4 step of length dt_s with the rotor command held. `wrench(state, U)` forms
-/// U for a stage (it differs between stages only with motor lag); `contact` as for plant_rates.
-/// The quaternion is then normalised as Eigen's normalize() does it: divided by the root of
-/// (x^2 + z^2) + (y^2 + w^2).
-template <class T, bool kLag, class Wrench, class Contact>
+/// One classical RK4 step of length dt_s with the rotor command F (N) held. Without lag every
+/// stage takes the rotor wrench held_U = rotor_wrench(F), formed once by the caller; with lag
+/// each stage forms its own from its thrust states (held_U is not read). `contact` as for
+/// plant_rates. The quaternion is then normalised as Eigen's normalize() does it: divided by
+/// the root of (x^2 + z^2) + (y^2 + w^2).
+template <class T, bool kLag, class Contact>
 [[gnu::always_inline]] inline FlatState<T, kLag> rk4_rates_step(const PlantCoefficients<T>& c,
                                                                 const FlatState<T, kLag>& x,
-                                                                const T (&F)[4], double dt_s,
-                                                                Wrench wrench, Contact contact) {
+                                                                const T (&F)[4],
+                                                                const T (&held_U)[4],
+                                                                double dt_s, Contact contact) {
   T U[4];
-  wrench(x, U);
+  const auto wrench = [&](const FlatState<T, kLag>& s) {
+    if constexpr (kLag) {
+      const T thrust[4] = {s[13], s[14], s[15], s[16]};
+      rotor_wrench(c, thrust, U);
+    } else {
+      (void)s;
+      for (int j = 0; j < 4; ++j) U[j] = held_U[j];
+    }
+  };
+  wrench(x);
   const FlatState<T, kLag> k1 = plant_rates<T, kLag>(c, x, U, F, contact);
   const FlatState<T, kLag> x2 = advanced(x, 0.5 * dt_s, k1);
-  if constexpr (kLag) wrench(x2, U);
+  if constexpr (kLag) wrench(x2);
   const FlatState<T, kLag> k2 = plant_rates<T, kLag>(c, x2, U, F, contact);
   const FlatState<T, kLag> x3 = advanced(x, 0.5 * dt_s, k2);
-  if constexpr (kLag) wrench(x3, U);
+  if constexpr (kLag) wrench(x3);
   const FlatState<T, kLag> k3 = plant_rates<T, kLag>(c, x3, U, F, contact);
   const FlatState<T, kLag> x4 = advanced(x, dt_s, k3);
-  if constexpr (kLag) wrench(x4, U);
+  if constexpr (kLag) wrench(x4);
   const FlatState<T, kLag> k4 = plant_rates<T, kLag>(c, x4, U, F, contact);
 
   FlatState<T, kLag> y;

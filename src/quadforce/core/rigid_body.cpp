@@ -102,17 +102,8 @@ VehicleState Plant::rk4_step_of(const VehicleState& x0, const Vec4& saturated_co
   copy_to(saturated_command_N, F);
   double held_U[4] = {};
   if constexpr (!kLag) rotor_wrench(coefficients_, F, held_U);
-  const auto wrench = [&](const FlatState<double, kLag>& s, double (&U)[4]) {
-    if constexpr (kLag) {
-      const double thrust[4] = {s[13], s[14], s[15], s[16]};
-      rotor_wrench(coefficients_, thrust, U);
-    } else {
-      (void)s;
-      for (int i = 0; i < 4; ++i) U[i] = held_U[i];
-    }
-  };
   return unflatten<kLag>(
-      rk4_rates_step<double, kLag>(coefficients_, flatten<kLag>(x0), F, dt_s, wrench,
+      rk4_rates_step<double, kLag>(coefficients_, flatten<kLag>(x0), F, held_U, dt_s,
                                    contact_law()),
       saturated_command_N);
 }
