@@ -1,5 +1,7 @@
 // Simulator::run_batch runs four episodes with their RK4 steps in SIMD lanes. Each lane's
-// summary, or its divergence, must be exactly what the episode gives when run alone.
+// summary, or its divergence, must be exactly what the episode gives when run alone: both
+// without output (the same loop on one episode) and with output (Simulator's Episode, which
+// runs with a trajectory sink or another commander).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -47,7 +49,30 @@ void expect_identical(const RunSummary& a, const RunSummary& b, const std::strin
   EXPECT_EQ(bits(a.yaw_rmse_rad), bits(b.yaw_rmse_rad));
 }
 
-/// Runs the scenarios alone and as one batch, compares every outcome, returns the batch's.
+/// Takes every sample and keeps none: a run with output, without the cost of keeping it.
+class DiscardingSink final : public SampleSink {
+ public:
+  void on_sample(const Sample&) override { ++samples; }
+  long long samples = 0;
+};
+
+/// The outcome of one run alone: its summary, or its divergence.
+struct AloneOutcome {
+  std::optional<RunSummary> summary;
+  std::optional<SimulationDiverged> diverged;
+};
+
+AloneOutcome run_alone(const Scenario& scenario, SampleSink* sink) {
+  ClosedLoopCommander commander(scenario);
+  try {
+    return {Simulator(scenario).run(commander, sink), std::nullopt};
+  } catch (const SimulationDiverged& d) {
+    return {std::nullopt, d};
+  }
+}
+
+/// Runs the scenarios alone (without and with output) and as one batch, compares every
+/// outcome, returns the batch's.
 std::vector<BatchRunResult> expect_batch_equals_single_runs(const std::vector<Scenario>& scenarios) {
   std::vector<Simulator> sims(scenarios.begin(), scenarios.end());
   std::vector<ClosedLoopCommander> commanders(scenarios.begin(), scenarios.end());
@@ -60,19 +85,24 @@ std::vector<BatchRunResult> expect_batch_equals_single_runs(const std::vector<Sc
   const std::vector<BatchRunResult> batch = Simulator::run_batch(sim_pointers, commander_pointers);
   EXPECT_EQ(batch.size(), scenarios.size());
   for (std::size_t i = 0; i < std::min(batch.size(), scenarios.size()); ++i) {
-    ClosedLoopCommander alone(scenarios[i]);
-    const std::string what = "lane " + std::to_string(i);
-    try {
-      const RunSummary r = Simulator(scenarios[i]).run(alone, nullptr);
-      EXPECT_FALSE(batch[i].diverged) << what << ": " << batch[i].diverged->what();
-      expect_identical(batch[i].summary, r, what);
-    } catch (const SimulationDiverged& d) {
-      if (!batch[i].diverged) {
-        ADD_FAILURE() << what << " should have diverged: " << d.what();
-        continue;
+    DiscardingSink sink;
+    for (SampleSink* output : {static_cast<SampleSink*>(nullptr), static_cast<SampleSink*>(&sink)}) {
+      const std::string what =
+          "lane " + std::to_string(i) + (output != nullptr ? ", alone with output" : ", alone");
+      const AloneOutcome alone = run_alone(scenarios[i], output);
+      if (alone.summary && output != nullptr) {
+        EXPECT_GT(sink.samples, 0) << what << ": recorded nothing";
       }
-      EXPECT_EQ(std::string(batch[i].diverged->what()), std::string(d.what())) << what;
-      EXPECT_EQ(bits(batch[i].diverged->time_s()), bits(d.time_s())) << what;
+      if (alone.summary) {
+        EXPECT_FALSE(batch[i].diverged) << what << ": " << batch[i].diverged->what();
+        expect_identical(batch[i].summary, *alone.summary, what);
+      } else if (!batch[i].diverged) {
+        ADD_FAILURE() << what << " should have diverged: " << alone.diverged->what();
+      } else {
+        EXPECT_EQ(std::string(batch[i].diverged->what()), std::string(alone.diverged->what()))
+            << what;
+        EXPECT_EQ(bits(batch[i].diverged->time_s()), bits(alone.diverged->time_s())) << what;
+      }
     }
   }
   return batch;

@@ -31,6 +31,32 @@ inline constexpr int kLaneCount = 4;
 template <class T>
 inline constexpr bool kIsLanes = !std::is_same_v<T, double>;
 
+/// How many episodes a T carries: kLaneCount for Lanes4, 1 for double.
+template <class T>
+inline constexpr std::size_t kLanesOf = kIsLanes<T> ? kLaneCount : 1;
+
+/// Lane i of a number or mask v; for a scalar (double or bool), v itself.
+template <class V>
+[[gnu::always_inline]] inline auto lane_value(const V& v, std::size_t i) {
+  if constexpr (std::is_arithmetic_v<V>) {
+    (void)i;
+    return v;
+  } else {
+    return v[i];
+  }
+}
+
+/// Sets lane i of v to x; for a scalar, v itself.
+template <class V>
+[[gnu::always_inline]] inline void set_lane(V& v, std::size_t i, double x) {
+  if constexpr (std::is_arithmetic_v<V>) {
+    (void)i;
+    v = x;
+  } else {
+    v[i] = x;
+  }
+}
+
 /// x in every lane.
 template <class T>
 [[gnu::always_inline]] inline T broadcast(double x) {
@@ -124,11 +150,16 @@ S<Lanes4> gather_lanes(const std::array<const S<double>*, kLaneCount>& scalars) 
 }
 
 /// gather_lanes of the numbers that each lane's object holds: get(object) gives its S<double>.
-template <template <class> class S, class Object, class Get>
-S<Lanes4> gather_lanes(const std::array<Object*, kLaneCount>& objects, Get get) {
-  std::array<const S<double>*, kLaneCount> scalars;
-  for (std::size_t lane = 0; lane < objects.size(); ++lane) scalars[lane] = &get(*objects[lane]);
-  return gather_lanes<S>(scalars);
+/// For T = double, the one object's own numbers.
+template <template <class> class S, class T = Lanes4, class Object, class Get>
+S<T> gather_lanes(const std::array<Object*, kLanesOf<T>>& objects, Get get) {
+  if constexpr (kIsLanes<T>) {
+    std::array<const S<double>*, kLaneCount> scalars;
+    for (std::size_t lane = 0; lane < objects.size(); ++lane) scalars[lane] = &get(*objects[lane]);
+    return gather_lanes<S>(scalars);
+  } else {
+    return get(*objects[0]);
+  }
 }
 
 }  // namespace quadforce

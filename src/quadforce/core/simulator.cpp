@@ -166,6 +166,21 @@ class Simulator::Episode {
 };
 
 RunSummary Simulator::run(Commander& commander, SampleSink* sink) const {
+  // A closed loop without output runs the loop that batches run (simulator_lanes.cpp) on one
+  // episode: the same bits, with the state and controller memory in registers from tick to
+  // tick rather than in this Episode's objects.
+  if (auto* closed_loop = dynamic_cast<ClosedLoopCommander*>(&commander);
+      closed_loop != nullptr && sink == nullptr && plant_.tool_at_cg()) {
+    commander.reset();
+    BatchRunResult result;
+    if (plant_.has_lag()) {
+      run_alone<true>(*this, *closed_loop, result);
+    } else {
+      run_alone<false>(*this, *closed_loop, result);
+    }
+    if (result.diverged) throw *result.diverged;
+    return result.summary;
+  }
   const double dt = scenario_.time.physics_dt_s;
   Episode e(*this, commander, sink);
   for (long long k = 0;; ++k) {

@@ -108,12 +108,22 @@ class Simulator {
  private:
   class Episode;  ///< the per-run state of the loop of run
 
-  /// run_batch's loop, all lanes with or without motor lag (simulator_lanes.cpp); fills
+  /// The loop of closed-loop runs without output (simulator_lanes.cpp) on the number type L:
+  /// Lanes4 for up to four simulations, double for one; all with or without motor lag. Fills
   /// `results` (one per simulation).
+  template <class L, bool kLag>
+  static void run_loop(std::span<const Simulator* const> simulations,
+                       std::span<ClosedLoopCommander* const> commanders,
+                       std::span<BatchRunResult> results);
+  /// run_batch's loop: run_loop in lanes, compiled once per instruction set.
   template <bool kLag>
   static void run_lanes(std::span<const Simulator* const> simulations,
                         std::span<ClosedLoopCommander* const> commanders,
-                        std::vector<BatchRunResult>& results);
+                        std::span<BatchRunResult> results);
+  /// run's loop for a closed loop without output: run_loop on one episode.
+  template <bool kLag>
+  static void run_alone(const Simulator& simulation, ClosedLoopCommander& commander,
+                        BatchRunResult& result);
 
   VehicleState initial_state() const;
   /// t_k (s) of tick k: k / rate when 1 / physics_dt is a whole number of ticks per second

@@ -1,8 +1,11 @@
-// Simulator::run_batch's loop: up to four episodes, one per SIMD lane (lanes.hpp), their whole
-// tick in lanes: attitude, contact, the closed loop, the thrust limits, RK4 and the envelope.
-// Per lane, in scalars, run only what has no lane form: the reference schedules, atan2 and
-// asin, the metrics, and the naming of a divergence. Each lane gives exactly the bits of
-// Simulator::run: the same templates (T = Lanes4 here, double there), in the same order.
+// The loop of a closed-loop run without output, written once on the number type L:
+// Simulator::run_batch's up to four episodes, one per SIMD lane (L = Lanes4, lanes.hpp), and
+// Simulator::run's single episode (L = double). The whole tick runs on L: attitude, contact,
+// the closed loop, the thrust limits, RK4 and the envelope. Per lane, in scalars, run only
+// what has no lane form: the reference schedules, atan2 and asin, the metrics, and the naming
+// of a divergence. So each lane gives exactly the bits of its episode run alone, and of
+// Simulator::Episode (runs with output, or with another commander): the same templates, in
+// the same order.
 #include <array>
 #include <optional>
 
@@ -12,13 +15,11 @@
 
 namespace quadforce {
 
-using batch_detail::kLanes;
-
-template <bool kLag>
-QUADFORCE_LANE_CLONES void Simulator::run_lanes(std::span<const Simulator* const> simulations,
-                                                std::span<ClosedLoopCommander* const> commanders,
-                                                std::vector<BatchRunResult>& results) {
-  using L = Lanes4;
+template <class L, bool kLag>
+[[gnu::always_inline]] inline void Simulator::run_loop(
+    std::span<const Simulator* const> simulations, std::span<ClosedLoopCommander* const> commanders,
+    std::span<BatchRunResult> results) {
+  constexpr std::size_t kLanes = kLanesOf<L>;
   const std::size_t n = simulations.size();
   // Lanes beyond n repeat lane 0: they run, and nothing reads them.
   std::array<const Simulator*, kLanes> sim;
@@ -31,11 +32,11 @@ QUADFORCE_LANE_CLONES void Simulator::run_lanes(std::span<const Simulator* const
   }
   const Simulator& first = *sim[0];
   const PlantCoefficients<L> plant =
-      gather_lanes<PlantCoefficients>(plants, [](const Plant& p) -> auto& { return p.coefficients(); });
-  const ClosedLoopCoefficients<L> law = gather_lanes<ClosedLoopCoefficients>(
+      gather_lanes<PlantCoefficients, L>(plants, [](const Plant& p) -> auto& { return p.coefficients(); });
+  const ClosedLoopCoefficients<L> law = gather_lanes<ClosedLoopCoefficients, L>(
       law_of, [](const ClosedLoopCommander& c) -> auto& { return c.coefficients(); });
   const EnvelopeLimits<L> envelope =
-      gather_lanes<EnvelopeLimits>(sim, [](const Simulator& s) -> auto& { return s.envelope_; });
+      gather_lanes<EnvelopeLimits, L>(sim, [](const Simulator& s) -> auto& { return s.envelope_; });
   const ClosedLoopStructure structure = commanders[0]->structure();
   ClosedLoopMemory<L> memory{};
 
@@ -49,7 +50,7 @@ QUADFORCE_LANE_CLONES void Simulator::run_lanes(std::span<const Simulator* const
   L initial_yaw;
   for (std::size_t lane = 0; lane < kLanes; ++lane) {
     initial[lane] = sim[lane]->initial_state();
-    initial_yaw[lane] = sim[lane]->scenario_.initial.attitude.yaw_rad;
+    set_lane(initial_yaw, lane, sim[lane]->scenario_.initial.attitude.yaw_rad);
   }
   for (std::size_t i = 0; i < n; ++i) {
     commanders[i]->references().reset();
@@ -61,7 +62,7 @@ QUADFORCE_LANE_CLONES void Simulator::run_lanes(std::span<const Simulator* const
     }
   }
 
-  batch_detail::LaneState<kLag> x = batch_detail::pack<kLag>(initial);
+  FlatState<L, kLag> x = batch_detail::pack<L, kLag>(initial);
   L command[4] = {};  // saturated rotor command (N), held between control updates
   L held_U[4] = {};   // its rotor wrench, for RK4 without lag
   L f_desired{};      // from the last control update (N)
@@ -89,11 +90,11 @@ QUADFORCE_LANE_CLONES void Simulator::run_lanes(std::span<const Simulator* const
       FlightSignals<L> s;
       for (std::size_t lane = 0; lane < kLanes; ++lane) {
         const ReferencesAt& r = law_of[lane]->references().at(t);
-        s.z_ref_m[lane] = r.flight.z_m;
-        s.roll_ref_rad[lane] = r.flight.roll_rad;
-        s.pitch_ref_rad[lane] = r.flight.pitch_rad;
-        s.yaw_ref_rad[lane] = r.flight.yaw_rad;
-        f_desired[lane] = r.force_N;
+        set_lane(s.z_ref_m, lane, r.flight.z_m);
+        set_lane(s.roll_ref_rad, lane, r.flight.roll_rad);
+        set_lane(s.pitch_ref_rad, lane, r.flight.pitch_rad);
+        set_lane(s.yaw_ref_rad, lane, r.flight.yaw_rad);
+        set_lane(f_desired, lane, r.force_N);
       }
       s.z_m = x[2];
       s.z_rate_m_s = x[5];
@@ -109,10 +110,10 @@ QUADFORCE_LANE_CLONES void Simulator::run_lanes(std::span<const Simulator* const
                                                     contact.normal_force_N, f_desired, control_dt);
       const L* rotor = o.flight.rotor_forces_N;
       const Mask<L> finite = ((rotor[0] - rotor[0]) + (rotor[1] - rotor[1]) +
-                              (rotor[2] - rotor[2]) + (rotor[3] - rotor[3])) == L{};
+                              (rotor[2] - rotor[2]) + (rotor[3] - rotor[3])) == broadcast<L>(0.0);
       if (!all(finite)) {
         for (std::size_t i = 0; i < n; ++i) {
-          if (metrics[i] && !finite[i]) {
+          if (metrics[i] && !lane_value(finite, i)) {
             stop(i, SimulationDiverged(t, "the controller produced a non-finite rotor command"));
           }
         }
@@ -132,13 +133,14 @@ QUADFORCE_LANE_CLONES void Simulator::run_lanes(std::span<const Simulator* const
     for (std::size_t i = 0; i < n; ++i) {
       if (!metrics[i]) continue;
       running = true;
-      metrics[i]->add({t, contact.normal_force_N[i], f_desired[i], penetration_m[i], cos_tilt[i],
-                       yaw_ref[i], euler.yaw_rad[i], x[2][i]});
+      metrics[i]->add({t, lane_value(contact.normal_force_N, i), lane_value(f_desired, i),
+                       lane_value(penetration_m, i), lane_value(cos_tilt, i),
+                       lane_value(yaw_ref, i), lane_value(euler.yaw_rad, i), lane_value(x[2], i)});
     }
     if (k == steps || !running) break;
 
     // The physics step, then the envelope (Simulator::Episode::advance).
-    x = batch_detail::rk4_lane_step<kLag>(plant, x, command, held_U, dt);
+    x = batch_detail::rk4_lane_step<L, kLag>(plant, x, command, held_U, dt);
     t = first.time_of(k + 1);
     const L* thrust = command;
     if constexpr (kLag) thrust = &x[13];
@@ -146,10 +148,11 @@ QUADFORCE_LANE_CLONES void Simulator::run_lanes(std::span<const Simulator* const
         envelope, episode::StateView<L>{&x[0], &x[3], &x[6], &x[10], thrust});
     if (!all(inside)) {
       for (std::size_t i = 0; i < n; ++i) {
-        if (!metrics[i] || inside[i]) continue;
-        const Vec4 held(command[0][i], command[1][i], command[2][i], command[3][i]);
+        if (!metrics[i] || lane_value(inside, i)) continue;
+        const Vec4 held(lane_value(command[0], i), lane_value(command[1], i),
+                        lane_value(command[2], i), lane_value(command[3], i));
         try {
-          sim[i]->throw_diverged(batch_detail::lane_of<kLag>(x, i, held), t);
+          sim[i]->throw_diverged(batch_detail::lane_of<L, kLag>(x, i, held), t);
         } catch (const SimulationDiverged& d) {
           stop(i, d);
         }
@@ -161,11 +164,28 @@ QUADFORCE_LANE_CLONES void Simulator::run_lanes(std::span<const Simulator* const
   }
 }
 
+template <bool kLag>
+QUADFORCE_LANE_CLONES void Simulator::run_lanes(std::span<const Simulator* const> simulations,
+                                                std::span<ClosedLoopCommander* const> commanders,
+                                                std::span<BatchRunResult> results) {
+  run_loop<Lanes4, kLag>(simulations, commanders, results);
+}
+
+template <bool kLag>
+void Simulator::run_alone(const Simulator& simulation, ClosedLoopCommander& commander,
+                          BatchRunResult& result) {
+  const Simulator* const simulations[1] = {&simulation};
+  ClosedLoopCommander* const commanders[1] = {&commander};
+  run_loop<double, kLag>(simulations, commanders, std::span<BatchRunResult>(&result, 1));
+}
+
 template void Simulator::run_lanes<true>(std::span<const Simulator* const>,
                                          std::span<ClosedLoopCommander* const>,
-                                         std::vector<BatchRunResult>&);
+                                         std::span<BatchRunResult>);
 template void Simulator::run_lanes<false>(std::span<const Simulator* const>,
                                           std::span<ClosedLoopCommander* const>,
-                                          std::vector<BatchRunResult>&);
+                                          std::span<BatchRunResult>);
+template void Simulator::run_alone<true>(const Simulator&, ClosedLoopCommander&, BatchRunResult&);
+template void Simulator::run_alone<false>(const Simulator&, ClosedLoopCommander&, BatchRunResult&);
 
 }  // namespace quadforce
