@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
 
 #include "quadforce/core/rigid_body.hpp"
 
@@ -99,6 +100,29 @@ TEST(RigidBody, QuaternionStaysUnit) {
   x.w_B_rad_s = Vec3(5.0, -3.0, 2.0);
   const VehicleState y = run(plant, x, Vec4::Zero(), 1e-2, 1000);
   EXPECT_NEAR(y.q_WB.norm(), 1.0, 1e-15);
+}
+
+// RK4 leaves |q|^2 = 1 + e. With |e| <= kNearUnitNorm2 the step scales q by (3 - |q|^2) / 2,
+// whose distance from 1 / |q| is 3 e^2 / 8 plus one rounding: within one ulp of 1.
+TEST(RigidBody, FirstOrderRenormalisationIsWithinAnUlpOfDividingByTheNorm) {
+  for (double e : {kNearUnitNorm2, -kNearUnitNorm2, 1e-12, -3e-15, 0.0}) {
+    const double n2 = 1.0 + e;
+    EXPECT_NEAR((3.0 - n2) * 0.5, 1.0 / std::sqrt(n2), 2.3e-16) << "e = " << e;
+  }
+}
+
+// Small steps take the first-order factor, a violent spin at a long step (|w| dt ~ 4 rad)
+// leaves |q| far from 1 and takes the division: both end on the unit sphere.
+TEST(RigidBody, QuaternionIsUnitAfterEveryStepNearAndFarFromUnitLength) {
+  const Plant plant(free_space_model());
+  for (const auto& [w, dt] : {std::pair{Vec3(0.3, -0.2, 0.1), 1e-3}, std::pair{Vec3(300.0, -200.0, 100.0), 1e-2}}) {
+    VehicleState x;
+    x.w_B_rad_s = w;
+    for (int i = 0; i < 100; ++i) {
+      x = plant.rk4_step(x, Vec4::Zero(), dt);
+      ASSERT_NEAR(x.q_WB.norm(), 1.0, 4.5e-16) << "|w| dt = " << w.norm() * dt << ", step " << i;
+    }
+  }
 }
 
 TEST(RigidBody, MotorLagIsFirstOrder) {

@@ -125,11 +125,13 @@ template <class T>
   // For Z-Y-X angles: R(2,1) = sin(roll) cos(pitch), R(2,2) = cos(roll) cos(pitch),
   // R(2,0) = -sin(pitch); cos(pitch) >= 0 on the principal branch.
   // Entries of a rotation matrix are bounded by 1: no overflow for hypot to guard against.
-  const T cp = per_lane(T(r21 * r21 + r22 * r22), [](double v) { return std::sqrt(v); });
-  const T sr = r21 / cp;
-  const T cr = r22 / cp;
-  const T tp = -r20 / cp;
-  return {wx + sr * tp * wy + cr * tp * wz, cr * wy - sr * wz, (sr * wy + cr * wz) / cp};
+  // With c2 = cos^2(pitch) = r21^2 + r22^2: yaw rate = (r21 wy + r22 wz) / c2, roll rate =
+  // wx - r20 * yaw rate, pitch rate = (r22 wy - r21 wz) / cos(pitch). Only the pitch rate
+  // waits for the square root, and no result waits for two divisions in a row.
+  const T c2 = r21 * r21 + r22 * r22;
+  const T cp = per_lane(c2, [](double v) { return std::sqrt(v); });
+  const T yaw_rate = (r21 * wy + r22 * wz) / c2;
+  return {wx - r20 * yaw_rate, (r22 * wy - r21 * wz) / cp, yaw_rate};
 }
 
 /// euler_rates_from_row on a whole matrix and vector.

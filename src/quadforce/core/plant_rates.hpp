@@ -118,11 +118,15 @@ template <class T, std::size_t n>
   return y;
 }
 
+/// How far |q|^2 may be from 1 for rk4_rates_step's first-order renormalisation.
+inline constexpr double kNearUnitNorm2 = 1e-8;
+
 /// One classical RK4 step of length dt_s with the rotor command F (N) held. Without lag every
 /// stage takes the rotor wrench held_U = rotor_wrench(F), formed once by the caller; with lag
 /// each stage forms its own from its thrust states (held_U is not read). `contact` as for
-/// plant_rates. The quaternion is then normalised as Eigen's normalize() does it: divided by
-/// the root of (x^2 + z^2) + (y^2 + w^2).
+/// plant_rates. The quaternion is then renormalised: |q|^2 = (x^2 + z^2) + (y^2 + w^2), and q is
+/// scaled by (3 - |q|^2) / 2 when |q|^2 is within kNearUnitNorm2 of 1 (always, in practice),
+/// else divided by |q| (left as it is if |q| = 0).
 template <class T, bool kLag, class Contact>
 [[gnu::always_inline]] inline FlatState<T, kLag> rk4_rates_step(const PlantCoefficients<T>& c,
                                                                 const FlatState<T, kLag>& x,
@@ -155,12 +159,22 @@ template <class T, bool kLag, class Contact>
   const double h6 = dt_s / 6.0;
   for (std::size_t i = 0; i < y.size(); ++i) y[i] = x[i] + h6 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
 
+  // Renormalise q. An RK4 step leaves |q|^2 = 1 + e with e tiny; then the first-order factor
+  // (3 - |q|^2) / 2 equals 1 / |q| up to 3 e^2 / 8 <= 4e-17 for |e| <= 1e-8, under half an ulp,
+  // and it keeps a square root and a division (about 25 cycles) off the chain from one step
+  // to the next. Further from unit length, divide by the root.
   const T n2 = (y[6] * y[6] + y[8] * y[8]) + (y[7] * y[7] + y[9] * y[9]);
-  const T zero = broadcast<T>(0.0);
-  const auto positive = n2 > zero;
-  if (any(positive)) {
+  const T deviation = n2 - 1.0;
+  const auto near_unit = (deviation <= kNearUnitNorm2) & (deviation >= -kNearUnitNorm2);
+  const T factor = (3.0 - n2) * 0.5;
+  if (all(near_unit)) {
+    for (std::size_t i = 6; i < 10; ++i) y[i] = y[i] * factor;
+  } else {
+    const auto positive = n2 > broadcast<T>(0.0);
     const T norm = per_lane(n2, [](double v) { return std::sqrt(v); });
-    for (std::size_t i = 6; i < 10; ++i) y[i] = positive ? T(y[i] / norm) : y[i];
+    for (std::size_t i = 6; i < 10; ++i) {
+      y[i] = near_unit ? T(y[i] * factor) : (positive ? T(y[i] / norm) : y[i]);
+    }
   }
   return y;
 }
