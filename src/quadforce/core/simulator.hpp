@@ -85,6 +85,8 @@ class Simulator {
   explicit Simulator(const Scenario& scenario);
 
   /// Runs the whole duration. `sink` may be null (no trajectory). Throws SimulationDiverged.
+  /// A ClosedLoopCommander without a sink, the tool at the centre of gravity, runs in
+  /// run_loop with its law's memory held there: the commander is reset, not advanced.
   RunSummary run(Commander& commander, SampleSink* sink) const;
 
   /// Whether `other` can run in one batch with this simulator: the same physics and control
