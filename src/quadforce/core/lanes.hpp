@@ -18,10 +18,11 @@ namespace quadforce {
 using Lanes4 = double __attribute__((vector_size(4 * sizeof(double))));
 inline constexpr int kLaneCount = 4;
 
-// Marks a function that runs lanes (with every Lanes4 function it calls inlined into it): on
-// x86-64 it is compiled for AVX2 and for the baseline, and the loader picks by the CPU. Plain
-// AVX2, not x86-64-v3: without FMA nothing can be contracted, so every lane keeps the bits of
-// a single run. Elsewhere, one copy for the build's own instruction set.
+// Marks a function that runs lanes (with every Lanes4 function it calls inlined into it), or
+// the loop of a lone episode: on x86-64 it is compiled for AVX2 and for the baseline, and the
+// loader picks by the CPU. Plain AVX2, not x86-64-v3: without FMA nothing can be contracted,
+// so every lane keeps the bits of a single run. Elsewhere, one copy for the build's own
+// instruction set.
 #if defined(__x86_64__) && defined(__GNUC__)
 #define QUADFORCE_LANE_CLONES __attribute__((target_clones("avx2", "default")))
 #else

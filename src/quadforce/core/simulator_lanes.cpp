@@ -171,8 +171,10 @@ QUADFORCE_LANE_CLONES void Simulator::run_lanes(std::span<const Simulator* const
   run_loop<Lanes4, kLag>(simulations, commanders, results);
 }
 
+// Cloned too: AVX's three-operand encoding saves register copies, 17 % of a lone step's
+// instructions (callgrind: 1724 to 1437). Without FMA its bits are the baseline copy's.
 template <bool kLag>
-void Simulator::run_alone(const Simulator& simulation, ClosedLoopCommander& commander,
+QUADFORCE_LANE_CLONES void Simulator::run_alone(const Simulator& simulation, ClosedLoopCommander& commander,
                           BatchRunResult& result) {
   const Simulator* const simulations[1] = {&simulation};
   ClosedLoopCommander* const commanders[1] = {&commander};
