@@ -113,6 +113,73 @@ TEST(Simulator, ANonFiniteStateStopsTheRunInsteadOfReachingTheOutput) {
   for (const Sample& x : rec.samples) EXPECT_TRUE(x.state.p_W_m.allFinite());
 }
 
+/// Runs s with commander c twice, without and with a recorder: the samples must not change the
+/// run, and the last sample is the state the metrics end on.
+void expect_output_leaves_the_run_unchanged(const Scenario& s, Commander& c) {
+  const Simulator sim(s);
+  const RunSummary quiet = sim.run(c, nullptr);
+  Recorder rec;
+  const RunSummary recorded = sim.run(c, &rec);
+  EXPECT_EQ(quiet.final_z_m, recorded.final_z_m);
+  EXPECT_EQ(quiet.peak_force_N, recorded.peak_force_N);
+  EXPECT_EQ(quiet.max_penetration_m, recorded.max_penetration_m);
+  EXPECT_EQ(quiet.max_tilt_rad, recorded.max_tilt_rad);
+  EXPECT_EQ(quiet.yaw_rmse_rad, recorded.yaw_rmse_rad);
+  EXPECT_EQ(quiet.contact_time_s, recorded.contact_time_s);
+  ASSERT_FALSE(rec.samples.empty());
+  EXPECT_EQ(rec.samples.back().t_s, s.time.duration_s);
+  EXPECT_EQ(rec.samples.back().state.p_W_m.z(), recorded.final_z_m);
+}
+
+TEST(Simulator, OutputLeavesAClosedLoopWithAToolOffsetAndMotorLagUnchanged) {
+  Scenario s = hover_scenario();
+  // The tool, 10 cm above the centre and 5 cm forward, reaches the ceiling as z_ref rises.
+  s.plant.vehicle.tool_offset_B_m = Vec3(0.05, 0.0, 0.1);
+  s.plant.vehicle.rotor.time_constant_s = 0.02;
+  s.plant.ceiling.height_m = 2.105;
+  s.references.z_m = Schedule(2.0, {{0.5, 2.02, 0.5}});
+  ClosedLoopCommander c(s);
+  expect_output_leaves_the_run_unchanged(s, c);
+  EXPECT_TRUE(Simulator(s).run(c, nullptr).contact_time_s.has_value());
+}
+
+TEST(Simulator, OutputLeavesAnOpenLoopReplayUnchangedAndRecordsItsInputs) {
+  const Scenario s = hover_scenario();
+  // Hover thrust, then the front rotor a little stronger: the vehicle pitches and drifts.
+  const Vec4 hover = Vec4::Constant(9.81 / 4.0);
+  const Vec4 tilting(9.81 / 4.0 + 0.01, 9.81 / 4.0, 9.81 / 4.0, 9.81 / 4.0);
+  OpenLoopCommander c({{0.0, hover}, {1.0, tilting}}, s);
+  expect_output_leaves_the_run_unchanged(s, c);
+  Recorder rec;
+  Simulator(s).run(c, &rec);
+  for (const Sample& x : rec.samples) {
+    EXPECT_EQ(x.control.rotor_command_N, x.t_s < 1.0 ? hover : tilting) << "t = " << x.t_s;
+  }
+}
+
+TEST(Simulator, ADivergingRunWithOutputRecordsOnlyTheTicksBeforeTheDivergence) {
+  // Two causes: the state leaves the envelope (found after a physics step), and the controller
+  // overflows (found in the middle of a tick, before that tick's sample).
+  Scenario envelope = hover_scenario();
+  envelope.envelope.max_speed_m_s = 0.05;
+  envelope.references.z_m = Schedule(2.0, {{0.1, 3.0, 0.0}});  // a 1 m step: too fast a climb
+  Scenario overflow = hover_scenario();
+  overflow.gains.altitude.kp = 1e308;
+  overflow.references.z_m = Schedule(2.0, {{0.1, 12.0, 0.0}});  // kp times 10 m overflows
+  for (const Scenario& s : {envelope, overflow}) {
+    Recorder rec;
+    ClosedLoopCommander c(s);
+    try {
+      Simulator(s).run(c, &rec);
+      ADD_FAILURE() << "expected SimulationDiverged";
+    } catch (const SimulationDiverged& e) {
+      ASSERT_FALSE(rec.samples.empty()) << e.what();
+      EXPECT_LT(rec.samples.back().t_s, e.time_s()) << e.what();
+      EXPECT_LE(rec.samples.back().state.v_W_m_s.norm(), s.envelope.max_speed_m_s) << e.what();
+    }
+  }
+}
+
 TEST(Simulator, RejectsPeriodsThatAreNotMultiplesOfThePhysicsStep) {
   Scenario s = hover_scenario();
   s.time.control_dt_s = 0.0025;
