@@ -84,10 +84,9 @@ class Simulator {
   /// Checks the time plan (throws std::invalid_argument).
   explicit Simulator(const Scenario& scenario);
 
-  /// Runs the whole duration. `sink` may be null (no trajectory); it receives every sample up
-  /// to a divergence. Throws SimulationDiverged. The commander is reset first; a
-  /// ClosedLoopCommander's law then runs inline with its memory held in the loop, so that its
-  /// own memory is not advanced.
+  /// Runs the whole duration. `sink` may be null (no trajectory). Throws SimulationDiverged.
+  /// A ClosedLoopCommander without a sink, the tool at the centre of gravity, runs in
+  /// run_loop with its law's memory held there: the commander is reset, not advanced.
   RunSummary run(Commander& commander, SampleSink* sink) const;
 
   /// Whether `other` can run in one batch with this simulator: the same physics and control
@@ -109,22 +108,23 @@ class Simulator {
   const TickPlan& ticks() const { return ticks_; }
 
  private:
-  /// The loop of every run (simulator_loop.cpp) on the number type L: double for one episode
-  /// (any commander, any tool offset, `sink` optional), Lanes4 for up to four closed-loop
-  /// simulations without output (sink null); all with or without motor lag. `control` runs the
-  /// control updates. Fills `results` (one per simulation).
-  template <class L, bool kLag, class Control>
-  static void run_loop(std::span<const Simulator* const> simulations, Control& control,
-                       SampleSink* sink, std::span<BatchRunResult> results);
+  class Episode;  ///< the per-run state of the loop of run
+
+  /// The loop of closed-loop runs without output (simulator_lanes.cpp) on the number type L:
+  /// Lanes4 for up to four simulations, double for one; all with or without motor lag. Fills
+  /// `results` (one per simulation).
+  template <class L, bool kLag>
+  static void run_loop(std::span<const Simulator* const> simulations,
+                       std::span<ClosedLoopCommander* const> commanders,
+                       std::span<BatchRunResult> results);
   /// run_batch's loop: run_loop in lanes, compiled once per instruction set.
   template <bool kLag>
   static void run_lanes(std::span<const Simulator* const> simulations,
                         std::span<ClosedLoopCommander* const> commanders,
                         std::span<BatchRunResult> results);
-  /// run's loop: run_loop on one episode, the closed loop's law inline, another commander
-  /// through its update.
+  /// run's loop for a closed loop without output: run_loop on one episode.
   template <bool kLag>
-  static void run_alone(const Simulator& simulation, Commander& commander, SampleSink* sink,
+  static void run_alone(const Simulator& simulation, ClosedLoopCommander& commander,
                         BatchRunResult& result);
 
   VehicleState initial_state() const;
