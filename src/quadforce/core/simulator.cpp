@@ -40,11 +40,6 @@ Simulator::Simulator(const Scenario& scenario)
                 std::cos(scenario.envelope.max_tilt_rad)},
       ticks_per_second_(double(whole_ratio(1.0, scenario.time.physics_dt_s))) {}
 
-double Simulator::time_of(long long k) const {
-  return ticks_per_second_ > 0.0 ? double(k) / ticks_per_second_
-                                 : double(k) * scenario_.time.physics_dt_s;
-}
-
 VehicleState Simulator::initial_state() const {
   const InitialState& init = scenario_.initial;
   VehicleState x;

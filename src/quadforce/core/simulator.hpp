@@ -129,8 +129,11 @@ class Simulator {
 
   VehicleState initial_state() const;
   /// t_k (s) of tick k: k / rate when 1 / physics_dt is a whole number of ticks per second
-  /// (so that t = 10.008 prints as 10.008), else k * physics_dt.
-  double time_of(long long k) const;
+  /// (so that t = 10.008 prints as 10.008), else k * physics_dt. Inline: every tick asks.
+  double time_of(long long k) const {
+    return ticks_per_second_ > 0.0 ? double(k) / ticks_per_second_
+                                   : double(k) * scenario_.time.physics_dt_s;
+  }
   void check_envelope(const VehicleState& x, double t_s) const;
   /// Names the first envelope bound that x breaks (out of line: the rare path).
   [[noreturn]] void throw_diverged(const VehicleState& x, double t_s) const;
