@@ -1,7 +1,7 @@
 // Simulator::run_batch runs four episodes with their RK4 steps in SIMD lanes. Each lane's
-// summary, or its divergence, must be exactly what the episode gives when run alone: both
-// without output (the same loop on one episode) and with output (Simulator's Episode, which
-// runs with a trajectory sink or another commander).
+// summary, or its divergence, must be exactly what the episode gives when run alone (the same
+// loop on one episode): both without output and with a trajectory sink, whose samples must
+// not disturb the run.
 #include <gtest/gtest.h>
 
 #include <algorithm>

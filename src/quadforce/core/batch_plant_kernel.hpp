@@ -1,6 +1,6 @@
 // The lanes' RK4: the body of BatchPlant::rk4_step and of Simulator::run_loop's physics step
 // (in lanes, or for one episode with T = double), for the files that compile it once per
-// instruction set (batch_plant.cpp, simulator_lanes.cpp) and for the test that runs it
+// instruction set (batch_plant.cpp, simulator_loop.cpp) and for the test that runs it
 // compiled for the baseline instruction set. Not for other use: its Lanes4 values must stay
 // inside functions compiled for one instruction set.
 #pragma once

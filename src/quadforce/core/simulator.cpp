@@ -75,114 +75,12 @@ void Simulator::throw_diverged(const VehicleState& x, double t_s) const {
                                          "max_tilt", e.max_tilt_rad));
 }
 
-/// Everything one run carries from tick to tick. tick(k) does a tick's work up to the physics
-/// step (measurements, control, metrics, output); the caller then integrates and calls
-/// advance. Throws SimulationDiverged.
-class Simulator::Episode {
- public:
-  Episode(const Simulator& sim, Commander& commander, SampleSink* sink)
-      : sim_(sim),
-        commander_(commander),
-        sink_(sink),
-        yaw_(sim.scenario_.initial.attitude.yaw_rad),
-        metrics_(sim.scenario_.time.duration_s) {
-    commander_.reset();
-    x_ = sim.initial_state();
-    sim.check_envelope(x_, 0.0);
-  }
-
-  /// Tick k's work before its physics step; true once k is the last tick (no step follows).
-  bool tick(long long k) {
-    Sample& s = s_;
-    s.t_s = t_s_;
-    const Vec4& q = x_.q_WB.coeffs();
-    const RotationEntries<double> R = rotation_entries(q[0], q[1], q[2], q[3]);
-    const EulerAngles<double> euler = euler_from_entries(R);
-    s.euler = {euler.roll_rad, euler.pitch_rad, yaw_.update(euler.yaw_rad)};
-    s.contact = sim_.plant_.contact(x_, Vec3(R.r20, R.r21, R.r22));
-    s.f_measured_N = s.contact.normal_force_N;  // ideal force sensor
-
-    if (k == next_control_) {
-      next_control_ += sim_.ticks_.control_every;
-      ControlInputs in;
-      in.t_s = s.t_s;
-      in.flight.z_m = x_.p_W_m.z();
-      in.flight.z_rate_m_s = x_.v_W_m_s.z();
-      in.flight.euler = s.euler;
-      const Vec3& w = x_.w_B_rad_s;
-      const EulerRates<double> rates =
-          euler_rates_from_row(R.r20, R.r21, R.r22, w.x(), w.y(), w.z());
-      in.flight.euler_rates_rad_s = Vec3(rates.roll_rad_s, rates.pitch_rad_s, rates.yaw_rad_s);
-      in.flight.cos_roll_cos_pitch = R.r22;
-      in.f_measured_N = s.f_measured_N;
-      commander_.update(in, sim_.scenario_.time.control_dt_s, s.control);
-      if (!s.control.rotor_command_N.allFinite()) {
-        throw SimulationDiverged(s.t_s, "the controller produced a non-finite rotor command");
-      }
-      command_ = sim_.plant_.saturate(s.control.rotor_command_N);
-      // Without lag the command acts at once; with lag the motors start at the first command.
-      if (!sim_.plant_.has_lag() || k == 0) x_.rotor_thrust_N = command_;
-    }
-    metrics_.add({s.t_s, s.contact.normal_force_N, s.control.f_desired_N, s.contact.penetration_m,
-                  episode::cos_tilt_of(q.data()), s.control.scheduled.yaw_rad, s.euler.yaw_rad,
-                  x_.p_W_m.z()});
-    if (sink_ != nullptr && k == next_output_) {
-      next_output_ += sim_.ticks_.output_every;
-      s.state = x_;  // only a recorded sample needs its copy
-      sink_->on_sample(s);
-    }
-    return k == sim_.ticks_.physics_steps;
-  }
-
-  /// The state after tick k's physics step.
-  void advance(const VehicleState& next, long long k) {
-    x_ = next;
-    t_s_ = sim_.time_of(k + 1);
-    sim_.check_envelope(x_, t_s_);
-  }
-
-  const VehicleState& state() const { return x_; }
-  const Vec4& command() const { return command_; }
-  RunSummary finish() { return metrics_.finish(sim_.ticks_.physics_steps); }
-
- private:
-  const Simulator& sim_;
-  Commander& commander_;
-  SampleSink* sink_;
-  VehicleState x_;
-  episode::YawUnwrapper<double> yaw_;
-  episode::MetricsAccumulator metrics_;
-  Sample s_;
-  double t_s_ = 0.0;  ///< time of the next tick (s): time_of(0), then set by advance
-  Vec4 command_ = Vec4::Zero();
-  // Counters, not k % every: an integer division per tick is not free.
-  long long next_control_ = 0;
-  long long next_output_ = 0;
-};
-
 RunSummary Simulator::run(Commander& commander, SampleSink* sink) const {
-  // A closed loop without output runs the loop that batches run (simulator_lanes.cpp) on one
-  // episode: the same bits, with the state and controller memory in registers from tick to
-  // tick rather than in this Episode's objects.
-  if (auto* closed_loop = dynamic_cast<ClosedLoopCommander*>(&commander);
-      closed_loop != nullptr && sink == nullptr && plant_.tool_at_cg()) {
-    commander.reset();
-    BatchRunResult result;
-    if (plant_.has_lag()) {
-      run_alone<true>(*this, *closed_loop, result);
-    } else {
-      run_alone<false>(*this, *closed_loop, result);
-    }
-    if (result.diverged) throw *result.diverged;
-    return result.summary;
-  }
-  const double dt = scenario_.time.physics_dt_s;
-  Episode e(*this, commander, sink);
-  for (long long k = 0;; ++k) {
-    if (e.tick(k)) break;
-    e.advance(plant_.rk4_step(e.state(), e.command(), dt), k);
-  }
-  return e.finish();
+  commander.reset();
+  BatchRunResult result;
+  run_one(*this, commander, sink, result);
+  if (result.diverged) throw *result.diverged;
+  return result.summary;
 }
 
 bool Simulator::batches_with(const Simulator& other) const {

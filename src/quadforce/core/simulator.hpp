@@ -84,9 +84,10 @@ class Simulator {
   /// Checks the time plan (throws std::invalid_argument).
   explicit Simulator(const Scenario& scenario);
 
-  /// Runs the whole duration. `sink` may be null (no trajectory). Throws SimulationDiverged.
-  /// A ClosedLoopCommander without a sink, the tool at the centre of gravity, runs in
-  /// run_loop with its law's memory held there: the commander is reset, not advanced.
+  /// Runs the whole duration. `sink` may be null (no trajectory); it receives every sample up
+  /// to a divergence. Throws SimulationDiverged. The commander is reset first; a
+  /// ClosedLoopCommander's law then runs inline with its memory held in the loop, so that its
+  /// own memory is not advanced.
   RunSummary run(Commander& commander, SampleSink* sink) const;
 
   /// Whether `other` can run in one batch with this simulator: the same physics and control
@@ -108,23 +109,28 @@ class Simulator {
   const TickPlan& ticks() const { return ticks_; }
 
  private:
-  class Episode;  ///< the per-run state of the loop of run
-
-  /// The loop of closed-loop runs without output (simulator_lanes.cpp) on the number type L:
-  /// Lanes4 for up to four simulations, double for one; all with or without motor lag. Fills
-  /// `results` (one per simulation).
-  template <class L, bool kLag>
-  static void run_loop(std::span<const Simulator* const> simulations,
-                       std::span<ClosedLoopCommander* const> commanders,
-                       std::span<BatchRunResult> results);
+  /// The loop of every run (simulator_loop.cpp) on the number type L: double for one episode
+  /// (any commander, any tool offset, `sink` optional), Lanes4 for up to four closed-loop
+  /// simulations without output (sink null); all with or without motor lag. `control` runs the
+  /// control updates. kPlain: no sink and the tool at the centre of gravity (every batch), a
+  /// loop without the calls those need. Fills `results` (one per simulation).
+  template <class L, bool kLag, bool kPlain, class Control>
+  static void run_loop(std::span<const Simulator* const> simulations, Control& control,
+                       SampleSink* sink, std::span<BatchRunResult> results);
   /// run_batch's loop: run_loop in lanes, compiled once per instruction set.
   template <bool kLag>
   static void run_lanes(std::span<const Simulator* const> simulations,
                         std::span<ClosedLoopCommander* const> commanders,
                         std::span<BatchRunResult> results);
-  /// run's loop for a closed loop without output: run_loop on one episode.
-  template <bool kLag>
-  static void run_alone(const Simulator& simulation, ClosedLoopCommander& commander,
+  /// run's loop: run_loop on one episode, the closed loop's law inline (kInlineLaw: the
+  /// commander is a ClosedLoopCommander), another commander through its update. One function
+  /// per case, compiled once per instruction set: a function holding all four loops took one
+  /// episode 5 % more instructions per step.
+  template <bool kLag, bool kPlain, bool kInlineLaw>
+  static void run_alone(const Simulator& simulation, Commander& commander, SampleSink* sink,
+                        BatchRunResult& result);
+  /// Picks run's run_alone: lag, plain, the commander's kind.
+  static void run_one(const Simulator& simulation, Commander& commander, SampleSink* sink,
                         BatchRunResult& result);
 
   VehicleState initial_state() const;
