@@ -20,8 +20,8 @@ namespace {
 template <class L>
 struct ControlStep {
   L rotor_command_N[4];  ///< [F_F, F_B, F_R, F_L] before the thrust limits (N)
-  L f_desired_N;             ///< the desired contact force (N), for the metrics
-  L yaw_ref_rad;             ///< the scheduled yaw (rad), for the metrics
+  L f_desired_N;         ///< the desired contact force (N), for the metrics
+  L yaw_ref_rad;         ///< the scheduled yaw (rad), for the metrics
 };
 
 /// The paper's closed loop with its law inline, one lane per commander: the law's memory lives
@@ -195,7 +195,7 @@ template <class L, bool kLag, bool kPlain, class Control>
     euler.yaw_rad = yaw.update(euler.yaw_rad);
     L f_contact{};
     L penetration_m{};
-    if (kPlain || tool_at_cg) [[likely]] {
+    if (tool_at_cg) [[likely]] {
       const L z_W_in_B[3] = {R.r20, R.r21, R.r22};
       f_contact = ceiling_wrench_at_cg(plant.ceiling, x[2], x[5], z_W_in_B, x[10], x[11], x[12])
                       .normal_force_N;
@@ -263,7 +263,7 @@ template <class L, bool kLag, bool kPlain, class Control>
     if (k == steps) break;
 
     // The physics step, then the envelope.
-    if (kPlain || tool_at_cg) [[likely]] {
+    if (tool_at_cg) [[likely]] {
       x = batch_detail::rk4_lane_step<L, kLag>(plant, x, command, held_U, dt);
     } else if constexpr (!kPlain) {
       x = Plant::flatten<kLag>(first.plant_.rk4_step(state_of_lane_0(), held_command(0), dt));
