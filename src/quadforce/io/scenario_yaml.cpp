@@ -5,11 +5,13 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <functional>
 #include <limits>
 #include <map>
+#include <mutex>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -210,8 +212,9 @@ class Section {
 
   double to_number(const YAML::Node& n, const std::string& path, const Range& range,
                    const std::string& unit) const {
-    double value = 0.0;
-    if (!n.IsScalar() || !YAML::convert<double>::decode(n, value)) {
+    const std::optional<double> number = n.IsScalar() ? yaml_number(n.Scalar()) : std::nullopt;
+    const double value = number.value_or(0.0);
+    if (!number) {
       ctx_->fail(path, n, "expected " + expected(range, unit) + ", got " + describe_node(n));
     }
     if (!std::isfinite(value) || !range.contains(value)) {
@@ -627,15 +630,46 @@ std::string name_of(Enum value, const NameTable<Enum>& options) {
 
 }  // namespace
 
+std::optional<double> yaml_number(const std::string& text) {
+  // Plain decimals take std::from_chars, which rounds correctly as the stringstream does: the
+  // same value, without the stream that was the largest part of reading a parsed scenario.
+  const char* p = text.data();
+  const char* const end = p + text.size();
+  const auto digits = [&] {
+    const char* start = p;
+    while (p != end && *p >= '0' && *p <= '9') ++p;
+    return p != start;
+  };
+  if (p != end && *p == '-') ++p;
+  bool plain = digits();
+  if (plain && p != end && *p == '.') {
+    ++p;
+    digits();
+  }
+  if (plain && p != end && (*p == 'e' || *p == 'E')) {
+    ++p;
+    if (p != end && (*p == '+' || *p == '-')) ++p;
+    plain = digits();
+  }
+  double value = 0.0;
+  if (plain && p == end) {
+    const auto [last, error] = std::from_chars(text.data(), end, value);
+    if (error == std::errc() && last == end) return value;
+  }
+  if (YAML::convert<double>::decode(YAML::Node(text), value)) return value;
+  return std::nullopt;
+}
+
 ScenarioSource read_scenario_file(const std::string& path) {
   std::optional<std::string> text = read_text_file(path);
   if (!text) throw ScenarioError(fmt::format("{}: cannot read the scenario file", path));
   return ScenarioSource{path, std::move(*text), std::filesystem::path(path).stem().string()};
 }
 
-Scenario load_scenario(const ScenarioSource& source, const std::vector<std::string>& overrides) {
-  Context ctx;
-  ctx.origin = source.origin;
+namespace {
+
+/// The text's tree, checked to be a mapping (ScenarioError otherwise).
+YAML::Node parse_root(const ScenarioSource& source) {
   YAML::Node root;
   try {
     root = YAML::Load(source.text);
@@ -651,6 +685,12 @@ Scenario load_scenario(const ScenarioSource& source, const std::vector<std::stri
                                     "got {}", source.origin, root.Mark().line + 1,
                                     describe_node(root)));
   }
+  return root;
+}
+
+/// Applies `overrides` to `root`, then reads and validates the scenario.
+Scenario read_with(YAML::Node& root, const std::vector<std::string>& overrides, Context& ctx,
+                   const ScenarioSource& source) {
   for (const std::string& o : overrides) apply_override(root, o, ctx);
   Section top(ctx, root, "");
   try {
@@ -659,6 +699,55 @@ Scenario load_scenario(const ScenarioSource& source, const std::vector<std::stri
     // Only reached on an unforeseen shape of input; still name the source.
     throw ScenarioError(fmt::format("{}: {}", source.origin, e.what()));
   }
+}
+
+}  // namespace
+
+Scenario load_scenario(const ScenarioSource& source, const std::vector<std::string>& overrides) {
+  Context ctx;
+  ctx.origin = source.origin;
+  YAML::Node root = parse_root(source);
+  return read_with(root, overrides, ctx, source);
+}
+
+struct ScenarioVariants::Parsed {
+  YAML::Node root;  ///< the text's tree with the base overrides applied; only copied
+  std::map<std::string, std::string> overrides;  ///< Context::overrides after them
+  // yaml-cpp promises nothing about concurrent reads of one tree (its const accessors update
+  // caches), so copies are taken one at a time. A copy is a small part of a run's set-up.
+  mutable std::mutex copying;
+};
+
+ScenarioVariants::ScenarioVariants(ScenarioSource source, std::vector<std::string> overrides)
+    : source_(std::move(source)), overrides_(std::move(overrides)), parsed_(new Parsed) {
+  Context ctx;
+  ctx.origin = source_.origin;
+  parsed_->root = parse_root(source_);
+  for (const std::string& o : overrides_) apply_override(parsed_->root, o, ctx);
+  parsed_->overrides = std::move(ctx.overrides);
+}
+
+ScenarioVariants::~ScenarioVariants() = default;
+ScenarioVariants::ScenarioVariants(ScenarioVariants&&) noexcept = default;
+ScenarioVariants& ScenarioVariants::operator=(ScenarioVariants&&) noexcept = default;
+
+Scenario ScenarioVariants::load(const std::vector<std::string>& more_overrides) const {
+  YAML::Node root;
+  {
+    const std::lock_guard<std::mutex> lock(parsed_->copying);
+    root = YAML::Clone(parsed_->root);
+  }
+  Context ctx;
+  ctx.origin = source_.origin;
+  ctx.overrides = parsed_->overrides;
+  try {
+    return read_with(root, more_overrides, ctx, source_);
+  } catch (const ScenarioError&) {
+    // The copy's nodes have no line numbers: load from the text, whose message has them.
+  }
+  std::vector<std::string> all = overrides_;
+  all.insert(all.end(), more_overrides.begin(), more_overrides.end());
+  return load_scenario(source_, all);
 }
 
 std::string scenario_to_yaml(const Scenario& s) {

@@ -3,6 +3,8 @@
 // The format, with every key and unit, is documented in docs/scenario-format.md.
 #pragma once
 
+#include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -24,11 +26,36 @@ struct ScenarioSource {
   std::string default_name;  ///< scenario name when the text has no `name:` key
 };
 
+/// The number a YAML scalar's text holds, as yaml-cpp's convert<double> reads it (decimals,
+/// exponents, .inf and the like), or nullopt if it holds none.
+std::optional<double> yaml_number(const std::string& text);
+
 /// Reads a file into a ScenarioSource (throws ScenarioError when it cannot be read).
 ScenarioSource read_scenario_file(const std::string& path);
 
 /// Parses, applies `key.path=value` overrides (values parsed as YAML) and validates.
 Scenario load_scenario(const ScenarioSource& source, const std::vector<std::string>& overrides = {});
+
+/// One scenario text parsed once, for loading many variants of it (a sweep's runs). load(o)
+/// gives what load_scenario(source, overrides + o) gives, its error messages included, but
+/// copies the parsed tree instead of parsing the text again, which costs several times less.
+/// load() may be called from several threads at once.
+class ScenarioVariants {
+ public:
+  /// Throws ScenarioError when the text does not parse or an override cannot be applied.
+  ScenarioVariants(ScenarioSource source, std::vector<std::string> overrides);
+  ~ScenarioVariants();
+  ScenarioVariants(ScenarioVariants&&) noexcept;
+  ScenarioVariants& operator=(ScenarioVariants&&) noexcept;
+
+  Scenario load(const std::vector<std::string>& more_overrides) const;
+
+ private:
+  struct Parsed;
+  ScenarioSource source_;
+  std::vector<std::string> overrides_;
+  std::unique_ptr<Parsed> parsed_;
+};
 
 /// The fully resolved scenario: every key with its value, so that loading the text again gives
 /// an identical Scenario (numbers are written in their shortest exact form).

@@ -89,6 +89,7 @@ SweepPlan::SweepPlan(SweepDefinition definition) : def_(std::move(definition)) {
   run_count_ = static_cast<std::size_t>(runs);
 
   base_ = io::load_scenario(def_.base.source(), def_.base.overrides);
+  variants_.emplace(def_.base.source(), def_.base.overrides);  // loads, so cannot throw now
   const YAML::Node resolved = YAML::Load(io::scenario_to_yaml(base_));
   for (const Param& p : def_.params) check_key(p, resolved);
 
@@ -142,18 +143,23 @@ std::vector<std::string> SweepPlan::values(std::size_t run) const {
   return values;
 }
 
-std::vector<std::string> SweepPlan::overrides(std::size_t run) const {
-  std::vector<std::string> overrides = def_.base.overrides;
+std::vector<std::string> SweepPlan::param_overrides(std::size_t run) const {
   const std::vector<std::string> v = values(run);
+  std::vector<std::string> overrides;
+  overrides.reserve(v.size());
   for (std::size_t i = 0; i < def_.params.size(); ++i) {
     overrides.push_back(def_.params[i].key + "=" + v[i]);
   }
   return overrides;
 }
 
-Scenario SweepPlan::scenario(std::size_t run) const {
-  return io::load_scenario(def_.base.source(), overrides(run));
+std::vector<std::string> SweepPlan::overrides(std::size_t run) const {
+  std::vector<std::string> overrides = def_.base.overrides;
+  for (std::string& o : param_overrides(run)) overrides.push_back(std::move(o));
+  return overrides;
 }
+
+Scenario SweepPlan::scenario(std::size_t run) const { return variants_->load(param_overrides(run)); }
 
 const char* status_name(RunStatus status) {
   switch (status) {

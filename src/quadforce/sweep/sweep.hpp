@@ -71,15 +71,20 @@ class SweepPlan {
   std::vector<std::string> values(std::size_t run) const;
   /// The base overrides, then "key=value" for every param.
   std::vector<std::string> overrides(std::size_t run) const;
-  /// The scenario of run `run` (throws io::ScenarioError if a value is rejected).
+  /// The scenario of run `run`, as io::load_scenario(base text, overrides(run)) gives it
+  /// (throws io::ScenarioError if a value is rejected).
   Scenario scenario(std::size_t run) const;
 
  private:
   /// `resolved`: the base scenario as YAML, every key written out (parsed once, in the
   /// constructor).
   void check_key(const Param& param, const YAML::Node& resolved) const;
+  /// "key=value" for every param of run `run`.
+  std::vector<std::string> param_overrides(std::size_t run) const;
 
   SweepDefinition def_;
+  /// The base text parsed once, its overrides applied (set once the base has loaded).
+  std::optional<io::ScenarioVariants> variants_;
   Scenario base_;
   std::vector<std::size_t> grid_;    ///< indices of the list and range params
   std::vector<std::size_t> random_;  ///< indices of the random params
