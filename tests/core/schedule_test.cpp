@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include "quadforce/core/commander.hpp"
@@ -61,9 +62,10 @@ TEST(Schedule, HeldUntilEndsAtTheNextChangeOrAtOnceInARamp) {
 
 TEST(ReferenceTracker, CachedReferencesEqualTheSchedulesForwardAndBack) {
   // Each schedule changes at its own times, so that the stretch over which all of them hold
-  // ends at the earliest; ramps allow no cache at all.
+  // ends at the earliest; ramps overlap, start and end while others hold, and z steps in the
+  // middle of the yaw ramp.
   References r;
-  r.z_m = Schedule(4.98, {{1.0, 5.0, 0.0}, {4.0, 5.01, 0.0}});
+  r.z_m = Schedule(4.98, {{1.0, 5.0, 0.0}, {2.7, 5.005, 0.0}, {4.0, 5.01, 0.0}});
   r.roll_rad = Schedule(0.0, {{2.5, 0.1, 0.5}});
   r.pitch_rad = Schedule(0.0, {{3.0, -0.1, 0.0}});
   r.yaw_rad = Schedule(0.0, {{2.0, 1.5, 1.0}, {6.0, 0.0, 0.0}});
@@ -81,6 +83,23 @@ TEST(ReferenceTracker, CachedReferencesEqualTheSchedulesForwardAndBack) {
     ASSERT_EQ(at.flight.roll_rad, expected.roll_rad) << "t = " << t;
     ASSERT_EQ(at.flight.pitch_rad, expected.pitch_rad) << "t = " << t;
     ASSERT_EQ(at.flight.yaw_rad, expected.yaw_rad) << "t = " << t;
+    ASSERT_EQ(at.force_N, r.force_N(t)) << "t = " << t;
+  }
+}
+
+TEST(ReferenceTracker, ACopyMadeInARampGoesOnByItself) {
+  References r;
+  r.yaw_rad = Schedule(0.0, {{1.0, 1.5, 2.0}});
+  r.force_N = Schedule(5.0, {{1.5, 7.0, 1.0}});
+  std::optional<ReferenceTracker> original(std::in_place, r);
+  original->reset();
+  for (int k = 0; k <= 1600; ++k) original->at(1e-3 * k);  // both ramps under way
+  ReferenceTracker copy = *original;
+  original.reset();
+  for (int k = 1601; k <= 4000; ++k) {
+    const double t = 1e-3 * k;
+    const ReferencesAt& at = copy.at(t);
+    ASSERT_EQ(at.flight.yaw_rad, r.yaw_rad(t)) << "t = " << t;
     ASSERT_EQ(at.force_N, r.force_N(t)) << "t = " << t;
   }
 }

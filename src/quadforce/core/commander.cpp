@@ -18,20 +18,24 @@ FlightReference scheduled_reference(const References& references, double t_s) {
 void ReferenceTracker::refresh(double t_s) {
   all_from_s_ = -kNever;
   all_until_s_ = kNever;
-  const auto update = [&](const Schedule& schedule, Held& h, double& value) {
+  ramp_count_ = 0;
+  for (std::size_t i = 0; i < kSchedules; ++i) {
+    Held& h = held_[i];
     if (!(t_s >= h.from_s && t_s < h.until_s)) {
-      value = schedule.at(t_s, h.passed);
+      const Schedule& s = schedule(i);
+      value(i) = s.at(t_s, h.passed);
+      const std::optional<Schedule::Ramp> ramp = s.ramp_at(t_s, h.passed);
+      h.ramping = ramp.has_value();
+      if (ramp) h.ramp = *ramp;
       h.from_s = t_s;
-      h.until_s = schedule.held_until(t_s, h.passed);
+      h.until_s = ramp ? ramp->end_s() : s.held_until(t_s, h.passed);
+    } else if (h.ramping) {
+      value(i) = h.ramp.value_at(t_s);
     }
+    if (h.ramping) ramping_[ramp_count_++] = i;
     all_from_s_ = std::max(all_from_s_, h.from_s);
     all_until_s_ = std::min(all_until_s_, h.until_s);
-  };
-  update(references_.z_m, held_[0], current_.flight.z_m);
-  update(references_.roll_rad, held_[1], current_.flight.roll_rad);
-  update(references_.pitch_rad, held_[2], current_.flight.pitch_rad);
-  update(references_.yaw_rad, held_[3], current_.flight.yaw_rad);
-  update(references_.force_N, held_[4], current_.force_N);
+  }
 }
 
 namespace {

@@ -34,7 +34,7 @@ double Schedule::search_from_passed(double t_s, std::size_t& passed) const {
       value = c.value;
       passed = i + 1;
     } else {
-      return ramp_value(value, c, t_s);
+      return Ramp(value, c).value_at(t_s);
     }
   }
   return value;

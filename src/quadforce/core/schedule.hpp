@@ -3,6 +3,7 @@
 
 #include <cstddef>
 #include <limits>
+#include <optional>
 #include <vector>
 
 namespace quadforce {
@@ -34,9 +35,32 @@ class Schedule {
     if (passed <= n && (passed == 0 || t_s >= end_of(passed - 1))) {
       const double held = passed == 0 ? initial_ : changes_[passed - 1].value;
       if (passed == n || t_s < changes_[passed].time_s) return held;
-      if (t_s < end_of(passed)) return ramp_value(held, changes_[passed], t_s);  // in a ramp
+      if (t_s < end_of(passed)) return Ramp(held, changes_[passed]).value_at(t_s);
     }
     return search_from_passed(t_s, passed);
+  }
+
+  /// A ramp in progress: from `from` to `to` over [start_s, start_s + duration_s). A copy of the
+  /// change's numbers, so that it stays valid whatever happens to the schedule.
+  struct Ramp {
+    double from = 0.0;
+    double to = 0.0;
+    double start_s = 0.0;
+    double duration_s = 1.0;
+    Ramp() = default;
+    Ramp(double from_value, const ScheduleChange& c)
+        : from(from_value), to(c.value), start_s(c.time_s), duration_s(c.ramp_duration_s) {}
+    /// r(t) for t in the ramp: the one formula of every ramp value.
+    double value_at(double t_s) const { return from + (to - from) * (t_s - start_s) / duration_s; }
+    double end_s() const { return start_s + duration_s; }
+  };
+
+  /// The ramp in which at(t_s, passed) just found t_s, if any (`passed` as at() left it).
+  std::optional<Ramp> ramp_at(double t_s, std::size_t passed) const {
+    if (passed >= changes_.size()) return std::nullopt;
+    const ScheduleChange& c = changes_[passed];
+    if (t_s < c.time_s || t_s >= end_of(passed)) return std::nullopt;
+    return Ramp(passed == 0 ? initial_ : changes_[passed - 1].value, c);
   }
 
   /// How long the value that at(t_s, passed) just returned stays: the time of the next change
@@ -52,10 +76,6 @@ class Schedule {
 
  private:
   double end_of(std::size_t i) const { return changes_[i].time_s + changes_[i].ramp_duration_s; }
-  /// The value at t_s in the ramp of change c, which starts from `from`.
-  static double ramp_value(double from, const ScheduleChange& c, double t_s) {
-    return from + (c.value - from) * (t_s - c.time_s) / c.ramp_duration_s;
-  }
   /// at() when t is in a ramp, has reached the next change, or has gone back.
   double search_from_passed(double t_s, std::size_t& passed) const;
 
