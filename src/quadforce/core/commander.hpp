@@ -88,6 +88,7 @@ class ReferenceTracker {
   };
   /// Evaluates the schedules whose values no longer hold at t_s.
   void refresh(double t_s);
+  /// Schedule i's current value, and the schedule, in held_'s order.
   double& value(std::size_t schedule) {
     switch (schedule) {
       case 0: return current_.flight.z_m;
