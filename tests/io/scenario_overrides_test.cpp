@@ -10,6 +10,7 @@
 
 #include "quadforce/io/builtin_scenarios.hpp"
 #include "quadforce/io/scenario_yaml.hpp"
+#include "support/scenario_texts.hpp"
 #include "support/text_assertions.hpp"
 
 namespace {
@@ -22,14 +23,7 @@ using quadforce::io::ScenarioSource;
 constexpr const char* kOrigin = "base.yaml";
 
 // No vehicle, envelope or force_control section: overrides must create them.
-const std::string kBase =
-    "duration: 1.0\n"
-    "physics_dt: 0.001\n"
-    "control_dt: 0.001\n"
-    "references:\n"
-    "  z: 1.0\n"
-    "initial:\n"
-    "  position: [0.0, 0.0, 0.5]\n";
+const std::string& kBase = quadforce::testing_support::kOverrideBase;
 
 Scenario load_with(const std::vector<std::string>& overrides) {
   return load_scenario(ScenarioSource{kOrigin, kBase, "base"}, overrides);

@@ -11,6 +11,7 @@
 
 #include "quadforce/io/builtin_scenarios.hpp"
 #include "quadforce/io/scenario_yaml.hpp"
+#include "support/scenario_texts.hpp"
 #include "support/text_assertions.hpp"
 
 namespace {
@@ -26,14 +27,7 @@ using quadforce::testing_support::starts_with;
 using Overrides = std::vector<std::string>;
 
 // No vehicle, envelope or force_control section: overrides must create them.
-const std::string kBase =
-    "duration: 1.0\n"
-    "physics_dt: 0.001\n"
-    "control_dt: 0.001\n"
-    "references:\n"
-    "  z: 1.0\n"
-    "initial:\n"
-    "  position: [0.0, 0.0, 0.5]\n";
+const std::string& kBase = quadforce::testing_support::kOverrideBase;
 
 /// What loading gives: the resolved scenario as text, or the error message.
 struct Outcome {
