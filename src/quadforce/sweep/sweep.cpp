@@ -88,8 +88,9 @@ SweepPlan::SweepPlan(SweepDefinition definition) : def_(std::move(definition)) {
   }
   run_count_ = static_cast<std::size_t>(runs);
 
-  base_ = io::load_scenario(def_.base.source(), def_.base.overrides);
-  variants_.emplace(def_.base.source(), def_.base.overrides);  // loads, so cannot throw now
+  // Throw as io::load_scenario(base text, base overrides) does, parsing the text once.
+  variants_.emplace(def_.base.source(), def_.base.overrides);
+  base_ = variants_->load({});
   const YAML::Node resolved = YAML::Load(io::scenario_to_yaml(base_));
   for (const Param& p : def_.params) check_key(p, resolved);
 

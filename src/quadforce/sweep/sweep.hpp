@@ -83,7 +83,8 @@ class SweepPlan {
   std::vector<std::string> param_overrides(std::size_t run) const;
 
   SweepDefinition def_;
-  /// The base text parsed once, its overrides applied (set once the base has loaded).
+  /// The base text parsed once, its overrides applied (set in the constructor, after the
+  /// checks of the params).
   std::optional<io::ScenarioVariants> variants_;
   Scenario base_;
   std::vector<std::size_t> grid_;    ///< indices of the list and range params
