@@ -5,16 +5,22 @@
 JOBS ?= $(shell nproc)
 QUADFORCE := build/release/src/quadforce/cli/quadforce
 
-.PHONY: deps build demo test reproduce clean
+.PHONY: deps configure build cli demo test reproduce clean
 
 deps:
 	scripts/install-deps.sh
 
-build: deps
+configure: deps
 	cmake --preset release
+
+build: configure
 	cmake --build --preset release -j $(JOBS)
 
-demo: build
+# Only the quadforce binary: what the demo runs (no tests, no benchmarks).
+cli: configure
+	cmake --build --preset release -j $(JOBS) --target quadforce
+
+demo: cli
 	$(QUADFORCE) run paper-altitude --out runs/paper-altitude
 	$(QUADFORCE) run paper-force --out runs/paper-force
 	$(QUADFORCE) plot runs/paper-altitude
@@ -23,7 +29,7 @@ demo: build
 test: build
 	ctest --preset release -j $(JOBS)
 
-reproduce: build
+reproduce: cli
 	/usr/bin/python3 scripts/reproduce.py --quadforce $(QUADFORCE)
 
 clean:
