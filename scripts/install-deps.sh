@@ -10,6 +10,7 @@ packages=(
   libfmt-dev                # number and text formatting
   nlohmann-json3-dev        # summary.json
   libcli11-dev              # command line
+  zlib1g-dev                # CRC-32 of a sweep's results.csv in sweep.yaml (sweep-merge, --resume)
   libgtest-dev libgmock-dev # tests
   libbenchmark-dev          # bench/ (Google Benchmark)
   python3-matplotlib        # `quadforce plot` (figures; brings numpy), for /usr/bin/python3

@@ -28,6 +28,8 @@ using quadforce::sweep::SweepDefinition;
 using quadforce::sweep::SweepError;
 using quadforce::sweep::SweepPlan;
 using quadforce::sweep_test::lines_of;
+using quadforce::sweep_test::output_of;
+using quadforce::sweep_test::yaml_of;
 using quadforce::sweep_test::results_of;
 using quadforce::sweep_test::short_sweep;
 using quadforce::testing_support::contains;
@@ -198,7 +200,7 @@ std::vector<ShardOutput> run_shards(SweepDefinition d, std::size_t count) {
   for (std::size_t i = 0; i < count; ++i) {
     d.shard = Shard{i, count};
     const SweepPlan plan(d);
-    shards.push_back({"shard-" + std::to_string(i), sweep_yaml(plan), results_of(plan, 2)});
+    shards.push_back(output_of("shard-" + std::to_string(i), plan, 2));
   }
   return shards;
 }
@@ -214,7 +216,7 @@ TEST(SweepShards, MergedShardsEqualTheWholeSweep) {
   std::swap(shards[0], shards[2]);
   const auto merged = merge_shards(shards);
   EXPECT_EQ(merged.results_csv, whole_csv);
-  EXPECT_EQ(merged.sweep_yaml, sweep_yaml(whole));
+  EXPECT_EQ(merged.sweep_yaml, yaml_of(whole, whole_csv));
   EXPECT_TRUE(contains(merged.sweep_yaml, "shard: null\n"));
   EXPECT_EQ(merged.runs, 12u);
   EXPECT_EQ(merged.shards, 3u);
@@ -256,25 +258,66 @@ TEST(SweepShards, MergeErrors) {
   SweepDefinition longer = d;
   longer.base.overrides[0] = "duration=0.4";
   mixed[1] = run_shards(longer, 3)[1];
-  EXPECT_TRUE(contains(merge_error(mixed), "other base overrides"));
+  EXPECT_EQ(merge_error(mixed),
+            "shard-1: a different sweep from shard-0: the base scenario resolves to duration: 0.4 "
+            "instead of duration: 0.3");
+  // Overrides spelled otherwise are the same sweep; another override that happens to resolve
+  // to the same base is not (it could change what follows a swept key).
+  SweepDefinition spelled = d;
+  spelled.base.overrides = {"duration=0.30", "initial.position=[0,0,5.001e0]"};
+  mixed[1] = run_shards(spelled, 3)[1];
+  EXPECT_EQ(merge_shards(mixed).results_csv, results_of(SweepPlan(d), 1));
+  SweepDefinition explicit_gravity = d;
+  explicit_gravity.base.overrides.push_back("gravity=9.81");
+  mixed[1] = run_shards(explicit_gravity, 3)[1];
+  EXPECT_EQ(merge_error(mixed),
+            "shard-1: a different sweep from shard-0: other base overrides: --set duration=0.3 "
+            "--set initial.position=[0, 0, 5.001] --set gravity=9.81 instead of --set "
+            "duration=0.3 --set initial.position=[0, 0, 5.001]");
 
-  // An interrupted shard (fewer rows) and a damaged one.
+  // Rows changed after the sweep wrote them: the CRC-32 in sweep.yaml no longer matches.
   std::vector<ShardOutput> cut = shards;
-  const std::vector<std::string> lines = lines_of(cut[1].results_csv);
-  cut[1].results_csv = lines[0] + "\n" + lines[1] + "\n";
+  const std::size_t ok = cut[1].results_csv.find(",ok,");
+  cut[1].results_csv[ok - 1] = cut[1].results_csv[ok - 1] == '0' ? '1' : '0';
+  EXPECT_EQ(merge_error(cut),
+            "shard-1/results.csv: does not match the CRC-32 recorded in shard-1/sweep.yaml (the "
+            "file was changed or damaged after the sweep wrote it); run the shard again");
+  // A shard whose files agree but hold too few rows, or rows out of order.
+  SweepDefinition one = d;
+  one.shard = Shard{1, 3};
+  const SweepPlan shard_1(one);
+  const std::vector<std::string> lines = lines_of(shards[1].results_csv);
+  const auto consistent = [&](const std::string& csv) {
+    return ShardOutput{"shard-1", yaml_of(shard_1, csv), csv};
+  };
+  cut[1] = consistent(lines[0] + "\n" + lines[1] + "\n");
   EXPECT_TRUE(contains(merge_error(cut),
                        "shard-1/results.csv: 1 rows, but shard 1/3 of this sweep "
-                       "has 4 runs (an interrupted shard? run it again)"));
-  cut[1].results_csv =
-      lines[0] + "\n" + lines[2] + "\n" + lines[1] + "\n" + lines[3] + "\n" + lines[4] + "\n";
+                       "has 4 runs (an interrupted shard? continue it with --resume)"));
+  cut[1] = consistent(lines[0] + "\n" + lines[2] + "\n" + lines[1] + "\n" + lines[3] + "\n" +
+                      lines[4] + "\n");
   EXPECT_TRUE(contains(merge_error(cut), "shard-1/results.csv: row 2 should be run 1"));
-  cut[1].results_csv = "run,x\n";
+  cut[1] = consistent("run,x\n");
   EXPECT_TRUE(
       contains(merge_error(cut), "shard-1/results.csv: its header is not that of this sweep"));
+  // An interrupted shard's record, and one of an older quadforce without a record.
+  cut[1] = shards[1];
+  const auto edit = [](std::string text, const std::string& from, const std::string& to) {
+    text.replace(text.find(from), from.size(), to);
+    return text;
+  };
+  cut[1].sweep_yaml = edit(cut[1].sweep_yaml, "  complete: true", "  complete: false");
+  EXPECT_TRUE(contains(merge_error(cut), "shard-1/sweep.yaml: results: complete: false (an "
+                                         "interrupted shard); continue it with its command and "
+                                         "--resume"));
+  const std::size_t from = shards[1].sweep_yaml.find("results:");
+  const std::size_t to = shards[1].sweep_yaml.find("scenario:");
+  cut[1].sweep_yaml = shards[1].sweep_yaml.substr(0, from) + shards[1].sweep_yaml.substr(to);
+  EXPECT_TRUE(contains(merge_error(cut), "shard-1/sweep.yaml: no results: record"));
 
   // A whole sweep is not a shard.
   const SweepPlan whole(d);
-  EXPECT_TRUE(contains(merge_error({{"whole", sweep_yaml(whole), results_of(whole, 1)}}),
+  EXPECT_TRUE(contains(merge_error({output_of("whole", whole, 1)}),
                        "whole: not a shard (its sweep.yaml has shard: null)"));
   EXPECT_TRUE(contains(merge_error({}), "no shard directories"));
 }
@@ -282,16 +325,19 @@ TEST(SweepShards, MergeErrors) {
 TEST(SweepFile, RepeatsTheSweepExactly) {
   SweepDefinition d = mixed_sweep();
   const SweepPlan plan(d);
-  const std::string yaml = sweep_yaml(plan);
+  const std::string yaml = sweep_yaml(plan, {true, 12, 0x1234abcd});
   EXPECT_TRUE(quadforce::sweep::is_sweep_file(yaml));
-  const SweepPlan again(parse_sweep_yaml(yaml, "dir/sweep.yaml"));
-  EXPECT_EQ(sweep_yaml(again), yaml);
+  const quadforce::sweep::SweepFile file = quadforce::sweep::read_sweep_file(yaml, "dir/sweep.yaml");
+  EXPECT_EQ(file.results, (quadforce::sweep::ResultsRecord{true, 12, 0x1234abcd}));
+  const SweepPlan again(file.definition);
+  EXPECT_EQ(sweep_yaml(again, *file.results), yaml);
   EXPECT_EQ(results_of(again, 2), results_of(plan, 1));
 
   // What it holds.
   for (const char* part :
        {"sweep_version: 1\n", "  - key: \"vehicle.mass\"\n    spec: \"0.9,1,1.1\"\n",
         "    spec: \"uniform:500:5000\"\n", "samples: 4\n", "seed: 7\n", "shard: null\n",
+        "\n  complete: true\n  rows: 12\n  crc32: \"1234abcd\"\n",
         "scenario:\n", "  name: paper-force\n", "  duration: 0.3  # s\n", "base:\n",
         "  origin: \"scenarios/paper-force.yaml (built-in)\"\n", "    - \"duration=0.3\"\n",
         "  text: |2\n"}) {
@@ -317,7 +363,7 @@ TEST(SweepFile, DerivedDefaultsAndMessagesRepeatToo) {
   EXPECT_EQ(plan.scenario(1).time.output_dt_s, 0.004);
   const std::string csv = results_of(plan, 1);
   EXPECT_TRUE(contains(csv, "2,0.003,0.001" + std::string(13, ',') + ",rejected,\"")) << csv;
-  const SweepPlan again(parse_sweep_yaml(sweep_yaml(plan), "elsewhere/sweep.yaml"));
+  const SweepPlan again(parse_sweep_yaml(sweep_yaml(plan, {}), "elsewhere/sweep.yaml"));
   EXPECT_EQ(results_of(again, 2), csv);
 }
 
@@ -333,14 +379,14 @@ TEST(SweepFile, BaseTextsOfAnyShapeRoundTrip) {
     d.base = {"odd.yaml", "odd", text, {}};
     d.params.push_back(quadforce::sweep::parse_param("vehicle.mass=1,2"));
     const SweepPlan plan(d);
-    const SweepDefinition back = parse_sweep_yaml(sweep_yaml(plan), "s.yaml");
+    const SweepDefinition back = parse_sweep_yaml(sweep_yaml(plan, {}), "s.yaml");
     EXPECT_EQ(back.base, d.base);
   }
 }
 
 TEST(SweepFile, StrictReading) {
   const SweepPlan plan(mixed_sweep());
-  const std::string yaml = sweep_yaml(plan);
+  const std::string yaml = sweep_yaml(plan, {true, 12, 0xfe});
   const auto error_of = [](const std::string& text) {
     return error_message<SweepError>([&] { parse_sweep_yaml(text, "s.yaml"); }).value_or("(read)");
   };
@@ -356,7 +402,7 @@ TEST(SweepFile, StrictReading) {
   EXPECT_EQ(error_of(replaced("seed: 7\n", "seed: 7\nthreads: 4\n")),
             "s.yaml:" + line_of("shard:") +
                 ": threads: unknown key 'threads'; the keys here are: "
-                "sweep_version, params, samples, seed, shard, scenario, base");
+                "sweep_version, params, samples, seed, shard, results, scenario, base");
   EXPECT_EQ(error_of(replaced("sweep_version: 1", "sweep_version: 2")),
             "s.yaml:" + line_of("sweep_version") +
                 ": sweep_version: expected 1 (the version this "
@@ -384,6 +430,15 @@ TEST(SweepFile, StrictReading) {
   EXPECT_TRUE(contains(error_of(replaced("sweep_version: 1\n", "")), ": sweep_version: missing"));
   EXPECT_TRUE(contains(error_of(yaml + "seed: 8\n"), "seed: duplicate key"));
   EXPECT_TRUE(contains(error_of("sweep_version: 1\nparams: [\n"), "s.yaml:3: malformed YAML"));
+  // The results record.
+  EXPECT_EQ(error_of(replaced("  complete: true", "  complete: yes")),
+            "s.yaml:" + line_of("  complete:") + ": results.complete: expected true or false");
+  EXPECT_EQ(error_of(replaced("  crc32: \"000000fe\"", "  crc32: \"fe\"")),
+            "s.yaml:" + line_of("  crc32:") +
+                ": results.crc32: expected 8 hexadecimal digits (0-9, a-f), got 'fe'");
+  EXPECT_TRUE(contains(error_of(replaced("  rows: 12\n", "")), "results.rows: missing"));
+  EXPECT_TRUE(contains(error_of(replaced("  rows: 12\n", "  rows: 12\n  file: x\n")),
+                       "results.file: unknown key 'file'; the keys here are: complete, rows, crc32"));
   // The resolved scenario is for reading: an edit there is refused, not silently ignored.
   EXPECT_TRUE(contains(error_of(replaced("  duration: 0.3", "  duration: 0.4")),
                        "s.yaml:" + line_of("scenario:") +

@@ -4,6 +4,7 @@
 
 #include "support/command_fixture.hpp"
 #include "support/text_assertions.hpp"
+#include "sweep/sweep_cli_fixture.hpp"
 #include "sweep/sweep_support.hpp"
 
 #include <chrono>
@@ -31,54 +32,9 @@ using quadforce::testing_support::contains;
 using quadforce::testing_support::names_in;
 using quadforce::testing_support::read_file;
 using quadforce::testing_support::write_file;
-using Result = quadforce::testing_support::CommandResult;
-
-/// Runs the binary with fork/exec (not a shell) so that a test can signal it by its pid.
-class SweepCli : public quadforce::testing_support::TempDirTest {
- protected:
-  /// Starts quadforce with these arguments in the test's directory, stdout and stderr to files.
-  pid_t start(const std::vector<std::string>& args) const {
-    std::vector<std::string> argv{QUADFORCE_CLI};
-    argv.insert(argv.end(), args.begin(), args.end());
-    const std::string out = (dir_ / "stdout.txt").string();
-    const std::string err = (dir_ / "stderr.txt").string();
-    const pid_t pid = ::fork();
-    if (pid == 0) {
-      if (::chdir(dir_.c_str()) != 0) ::_exit(127);
-      const int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      const int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      if (o < 0 || e < 0 || ::dup2(o, 1) < 0 || ::dup2(e, 2) < 0) ::_exit(127);
-      std::vector<char*> c;
-      for (std::string& a : argv) c.push_back(a.data());
-      c.push_back(nullptr);
-      ::execv(c[0], c.data());
-      ::_exit(127);
-    }
-    return pid;
-  }
-
-  Result wait(pid_t pid) const {
-    int status = 0;
-    ::waitpid(pid, &status, 0);
-    return collect(status);
-  }
-
-  Result run(const std::vector<std::string>& args) const { return wait(start(args)); }
-
-  /// A failed command: non-zero exit, the causes on stderr, nothing written.
-  void expect_failure(const std::vector<std::string>& args,
-                      const std::vector<std::string>& causes) {
-    SCOPED_TRACE(testing::PrintToString(args));
-    const Result r = run(args);
-    EXPECT_EQ(r.exit_code, 1);
-    EXPECT_TRUE(quadforce::testing_support::starts_with(r.err, "quadforce: error: "));
-    for (const std::string& c : causes) EXPECT_TRUE(contains(r.err, c));
-    EXPECT_TRUE(r.out.empty()) << r.out;
-    for (const char* dir : {"out", "out.partial", "runs"}) {
-      EXPECT_FALSE(fs::exists(path(dir))) << dir << " exists after a failed command";
-    }
-  }
-};
+using quadforce::sweep_test::Result;
+using quadforce::sweep_test::SweepCli;
+using quadforce::sweep_test::with;
 
 const std::vector<std::string> kSmall{"sweep",     "paper-force",
                                       "--set",     "duration=0.3",
@@ -87,11 +43,6 @@ const std::vector<std::string> kSmall{"sweep",     "paper-force",
                                       "--param",   "environment.ceiling.stiffness=uniform:500:5000",
                                       "--samples", "3",
                                       "--seed",    "11"};
-
-std::vector<std::string> with(std::vector<std::string> args, const std::vector<std::string>& more) {
-  args.insert(args.end(), more.begin(), more.end());
-  return args;
-}
 
 TEST_F(SweepCli, WritesResultsAndSweepFile) {
   const Result r = run(with(kSmall, {"--out", "out"}));
@@ -144,7 +95,7 @@ TEST_F(SweepCli, TheSweepFileRepeatsTheSweep) {
   expect_failure({"sweep", "edited.yaml", "--out", "out"},
                  {"edited.yaml:",
                   ": sead: unknown key 'sead'; the keys here are: sweep_version, "
-                  "params, samples, seed, shard, scenario, base"});
+                  "params, samples, seed, shard, results, scenario, base"});
 }
 
 TEST_F(SweepCli, DefaultOutputDirectory) {
@@ -245,9 +196,9 @@ TEST_F(SweepCli, ShardsMergeIntoTheWholeSweep) {
   EXPECT_NE(run({"sweep-merge", "shard-0"}).exit_code, 0);  // --out is required
 }
 
-TEST_F(SweepCli, InterruptWritesTheFinishedRows) {
-  // Many short runs; SIGINT after a moment: the runs in progress finish, then both files are
-  // written with the rows done so far, and the exit status is 128 + SIGINT.
+TEST_F(SweepCli, InterruptKeepsTheFinishedRowsInTheJournal) {
+  // Many short runs; SIGINT after a moment: the runs in progress finish, their rows are in the
+  // journal (not in results.csv: the sweep is not complete), and the exit status is 128 + SIGINT.
   const pid_t pid = start({"sweep", "paper-force", "--set", "duration=0.02", "--param",
                            "vehicle.mass=uniform:0.9:1.1", "--samples", "1000000", "--threads", "2",
                            "--out", "out"});
@@ -259,17 +210,22 @@ TEST_F(SweepCli, InterruptWritesTheFinishedRows) {
   ASSERT_TRUE(std::regex_search(r.err, m,
                                 std::regex("quadforce: interrupted: ([0-9]+) of 1000000 "
                                            "runs done \\(([0-9]+) ok, 0 diverged, 0 "
-                                           "rejected\\); wrote out/results.csv with "
-                                           "those rows, sweep.yaml\n")))
+                                           "rejected\\); their rows are in "
+                                           "out/results.partial.csv; continue with the same "
+                                           "command and --resume\n")))
       << r.err;
   const std::size_t done = std::stoul(m[1].str());
   EXPECT_LT(done, 1000000u);
-  const std::vector<std::string> lines = lines_of(read_file(path("out/results.csv")));
+  EXPECT_EQ(names_in(path("out")),
+            (std::set<std::string>{"results.partial.csv", "sweep.partial.yaml"}));
+  const std::vector<std::string> lines = lines_of(read_file(path("out/results.partial.csv")));
   ASSERT_EQ(lines.size(), done + 1);
   for (std::size_t i = 1; i < lines.size(); ++i) {
     ASSERT_TRUE(quadforce::testing_support::starts_with(lines[i], std::to_string(i - 1) + ","));
   }
-  EXPECT_TRUE(contains(read_file(path("out/sweep.yaml")), "samples: 1000000\n"));
+  const std::string record = read_file(path("out/sweep.partial.yaml"));
+  EXPECT_TRUE(contains(record, "samples: 1000000\n"));
+  EXPECT_TRUE(contains(record, "\n  complete: false\n  rows: " + std::to_string(done) + "\n"));
 }
 
 TEST_F(SweepCli, Help) {
@@ -279,7 +235,7 @@ TEST_F(SweepCli, Help) {
   const Result sweep = run({"sweep", "--help"});
   EXPECT_EQ(sweep.exit_code, 0);
   for (const char* o : {"--param", "--set", "--samples", "--threads", "--seed", "--shard", "--out",
-                        "uniform:lo:hi", "docs/sweeps.md"}) {
+                        "--resume", "uniform:lo:hi", "docs/sweeps.md"}) {
     EXPECT_TRUE(contains(sweep.out, o));
   }
   const Result merge = run({"sweep-merge", "--help"});

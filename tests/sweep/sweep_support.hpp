@@ -5,7 +5,9 @@
 #include <vector>
 
 #include "quadforce/io/builtin_scenarios.hpp"
+#include "quadforce/sweep/merge.hpp"
 #include "quadforce/sweep/sweep.hpp"
+#include "quadforce/sweep/sweep_file.hpp"
 
 namespace quadforce::sweep_test {
 
@@ -22,6 +24,19 @@ inline std::string results_of(const sweep::SweepPlan& plan, unsigned threads) {
   sweep::ExecuteOptions options;
   options.threads = threads;
   return sweep::results_csv(plan, sweep::execute(plan, options).outcomes);
+}
+
+/// The sweep.yaml that records `csv` as the complete results of `plan`.
+inline std::string yaml_of(const sweep::SweepPlan& plan, const std::string& csv) {
+  return sweep::sweep_yaml(
+      plan, {true, sweep::csv_records(csv).size() - 1, sweep::crc32_of(csv)});
+}
+
+/// The output directory `dir` of a complete sweep, as sweep-merge reads it.
+inline sweep::ShardOutput output_of(const std::string& dir, const sweep::SweepPlan& plan,
+                                    unsigned threads) {
+  const std::string csv = results_of(plan, threads);
+  return {dir, yaml_of(plan, csv), csv};
 }
 
 /// The lines of a text (without their newlines).

@@ -16,6 +16,8 @@
 
 #include "quadforce/io/builtin_scenarios.hpp"
 #include "quadforce/io/files.hpp"
+#include "quadforce/sweep/compare.hpp"
+#include "quadforce/sweep/journal.hpp"
 #include "quadforce/sweep/merge.hpp"
 #include "quadforce/sweep/sweep.hpp"
 #include "quadforce/sweep/sweep_file.hpp"
@@ -183,14 +185,19 @@ CLI::App* add_sweep_command(CLI::App& app, SweepOptions& o) {
       sub->add_option("--shard", o.shard, "Run only the runs with index % N == i (see sweep-merge)")
           ->type_name("i/N");
   sub->add_option("--out", o.out, "Output directory (default runs/sweep-NAME)")->type_name("DIR");
+  sub->add_flag("--resume", o.resume,
+                "Continue the interrupted sweep in the output directory from its finished rows "
+                "(the same command, checked against it); without one, run the sweep");
   sub->footer(
       "Examples:\n"
       "  quadforce sweep paper-force --param environment.ceiling.stiffness=500:5000:10 "
       "--set duration=30\n"
       "  quadforce sweep paper-force --param vehicle.mass=uniform:0.9:1.1 --samples 100 --seed 7\n"
       "  quadforce sweep runs/sweep-paper-force/sweep.yaml --out again   # the same results.csv\n"
-      "Ctrl-C stops starting runs, lets the running ones finish and writes the finished rows "
-      "(exit 130). Format: docs/sweeps.md.");
+      "  quadforce sweep ... --resume   # after Ctrl-C, SIGTERM or a kill: the same command\n"
+      "Finished rows go to DIR/results.partial.csv as they finish; results.csv appears when every "
+      "run is done. Ctrl-C stops starting runs and lets the running ones finish (exit 130). "
+      "Format: docs/sweeps.md.");
   return sub;
 }
 
@@ -206,17 +213,124 @@ CLI::App* add_sweep_merge_command(CLI::App& app, SweepMergeOptions& o) {
   return sub;
 }
 
+namespace {
+
+/// Counts of the rows' statuses: ok, diverged, rejected.
+std::array<std::size_t, 3> status_counts(std::string_view csv_text) {
+  std::array<std::size_t, 3> counts{0, 0, 0};
+  std::vector<std::string_view> records = sweep::csv_records(csv_text);
+  for (std::size_t i = 1; i < records.size(); ++i) {
+    if (const auto status = sweep::status_of_record(records[i])) {
+      ++counts[static_cast<std::size_t>(*status)];
+    }
+  }
+  return counts;
+}
+
+/// A sweep file in the output directory, read (nullopt when there is none).
+std::optional<sweep::SweepFile> sweep_file_in(const fs::path& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return std::nullopt;
+  const std::optional<std::string> text = io::read_text_file(path.string());
+  if (!text) throw io::OutputError(fmt::format("{}: cannot read it", path.string()));
+  return sweep::read_sweep_file(*text, path.string());
+}
+
+/// What the output directory says of this sweep before it runs: the rows to keep from an
+/// unfinished sweep of the same definition (with --resume), whether the sweep is complete there
+/// already (with --resume), or nothing. `plan` becomes the plan on disk when resuming, so that
+/// the rest runs exactly what the first part ran.
+struct Start {
+  sweep::KeptRows kept;
+  std::optional<sweep::SweepPlan> disk_plan;  ///< the journal's, when it is spelled otherwise
+  bool complete_already = false;
+};
+
+Start inspect(const sweep::SweepPlan& plan, const sweep::Journal& journal, bool resume) {
+  Start start;
+  start.kept.text = sweep::results_csv_header(plan.definition());
+  const std::string& out = journal.dir();
+  if (const std::optional<sweep::SweepFile> partial = sweep_file_in(journal.yaml_path())) {
+    const std::size_t rows = partial->results ? partial->results->rows : 0;
+    if (!resume) {
+      throw sweep::SweepError(fmt::format(
+          "{}: holds an unfinished sweep ({}, {} rows done): add --resume to continue it (with "
+          "the same command), or remove {} and {} to start again",
+          out, journal.yaml_path(), rows, journal.yaml_path(), journal.csv_path()));
+    }
+    const std::string why =
+        sweep::sweep_difference(partial->definition, partial->base, plan.definition(),
+                                plan.base_scenario(), sweep::ShardMatch::kCountAndIndex);
+    if (!why.empty()) {
+      throw sweep::SweepError(
+          fmt::format("--resume: {} is another sweep: {}", journal.yaml_path(), why));
+    }
+    if (!partial->results || partial->results->complete) {
+      throw sweep::SweepError(fmt::format(
+          "--resume: {}: expected results: complete: false with its rows and CRC-32", journal.yaml_path()));
+    }
+    const sweep::SweepPlan* run_plan = &plan;
+    if (sweep::sweep_yaml(partial->definition, partial->base, {}) !=
+        sweep::sweep_yaml(plan, {})) {  // the same sweep spelled otherwise: run the disk's
+      start.disk_plan.emplace(partial->definition);
+      run_plan = &*start.disk_plan;
+    }
+    const std::optional<std::string> csv = io::read_text_file(journal.csv_path());
+    if (!csv) throw io::OutputError(fmt::format("{}: cannot read it", journal.csv_path()));
+    start.kept = sweep::checkpointed_rows(*run_plan, *csv, *partial->results, journal.csv_path(),
+                                          journal.yaml_path());
+    return start;
+  }
+  if (!resume) return start;
+  // No unfinished sweep: the complete one, if it is this sweep and intact, is left as it is.
+  const fs::path yaml = fs::path(out) / "sweep.yaml";
+  const std::optional<sweep::SweepFile> done = sweep_file_in(yaml);
+  if (!done || !done->results || !done->results->complete ||
+      done->results->rows != plan.runs().size() ||
+      !sweep::sweep_difference(done->definition, done->base, plan.definition(),
+                               plan.base_scenario(), sweep::ShardMatch::kCountAndIndex)
+           .empty()) {
+    return start;
+  }
+  const std::string csv_path = (fs::path(out) / "results.csv").string();
+  const std::optional<std::string> csv = io::read_text_file(csv_path);
+  if (!csv || sweep::crc32_of(*csv) != done->results->crc32) {
+    throw sweep::SweepError(fmt::format(
+        "--resume: {} is this sweep, complete, but {} does not match the CRC-32 it records (it "
+        "was changed or damaged); remove both to run the sweep again",
+        yaml.string(), csv_path));
+  }
+  start.complete_already = true;
+  return start;
+}
+
+}  // namespace
+
 int run_sweep_command(const SweepOptions& o) {
   sweep::SweepDefinition d = definition(o);
   const unsigned threads =
       given(o.threads_option)
           ? static_cast<unsigned>(sweep::parse_count(o.threads, 1, 4096, "--threads " + o.threads))
           : sweep::default_threads();
-  const sweep::SweepPlan plan(std::move(d));
-  const std::string out = o.out.empty() ? "runs/sweep-" + plan.base_scenario().name : o.out;
-  std::error_code ec;
-  if (fs::exists(out, ec) && !fs::is_directory(out, ec)) {
-    throw io::OutputError(fmt::format("{}: exists and is not a directory", out));
+  const sweep::SweepPlan command_plan(std::move(d));
+  const std::string out = o.out.empty() ? "runs/sweep-" + command_plan.base_scenario().name : o.out;
+
+  // The journal is opened (and locked) before the directory is looked at, so that what is seen
+  // there is not changed by another sweep meanwhile. An error before start() removes it again.
+  sweep::Journal journal(out);
+  Start start = inspect(command_plan, journal, o.resume);
+  const sweep::SweepPlan& plan = start.disk_plan ? *start.disk_plan : command_plan;
+  const sweep::SweepDefinition& def = plan.definition();
+  const std::size_t shard_runs = plan.runs().size();
+  const std::string scope =
+      def.shard ? fmt::format(", shard {}: {} of {} runs", def.shard->text(), shard_runs,
+                              plan.run_count())
+                : fmt::format(": {} runs", plan.run_count());
+  if (start.complete_already) {
+    fmt::print("sweep {}: complete already in {} ({} runs; results.csv matches its CRC-32 in "
+               "sweep.yaml): nothing to run\n",
+               plan.base_scenario().name, out, shard_runs);
+    return 0;
   }
 
   sweep::SweepResults results;
@@ -226,43 +340,58 @@ int run_sweep_command(const SweepOptions& o) {
     // Also while writing: a Ctrl-C then is too late to stop anything and is ignored.
     const StopSignals signals;
     ProgressLine progress;
+    const std::size_t kept = start.kept.rows;
+    journal.start(plan, std::move(start.kept));
     sweep::ExecuteOptions options;
     options.threads = threads;
+    options.skip = kept;
     options.stop = &g_stop;
-    options.progress = [&](std::size_t done, std::size_t total) { progress.update(done, total); };
-    const auto start = Clock::now();
+    options.finished = [&](const sweep::RunOutcome& r) { journal.append(r); };
+    options.progress = [&](std::size_t done, std::size_t total) {
+      journal.flush();
+      progress.update(done, total);
+    };
+    const auto start_time = Clock::now();
     results = sweep::execute(plan, options);
-    wall = std::chrono::duration<double>(Clock::now() - start).count();
+    wall = std::chrono::duration<double>(Clock::now() - start_time).count();
     progress.clear();
+    journal.checkpoint();
     if (g_stop) stop_signal = g_signal != 0 ? static_cast<int>(g_signal) : SIGINT;
-    io::write_output_files(out, {{"results.csv", sweep::results_csv(plan, results.outcomes)},
-                                 {"sweep.yaml", sweep::sweep_yaml(plan)}});
+    if (!results.interrupted()) {
+      // Complete: results.csv and sweep.yaml appear (replacing an earlier sweep's), then the
+      // journal goes.
+      io::write_output_files(
+          out, {{"results.csv", journal.text()},
+                {"sweep.yaml", sweep::sweep_yaml(plan, sweep::ResultsRecord{
+                                                           true, journal.rows(), journal.crc32()})}});
+      journal.remove();
+    }
   }
 
-  std::size_t counts[3] = {0, 0, 0};
-  for (const sweep::RunOutcome& r : results.outcomes) ++counts[static_cast<int>(r.status)];
-  const sweep::SweepDefinition& def = plan.definition();
-  const std::string scope = def.shard ? fmt::format(", shard {}: {} of {} runs", def.shard->text(),
-                                                    results.planned, plan.run_count())
-                                      : fmt::format(": {} runs", plan.run_count());
+  const std::array<std::size_t, 3> counts = status_counts(journal.text());
   if (results.interrupted()) {
     std::cerr << fmt::format(
-        "quadforce: interrupted: {} of {} runs done ({} ok, {} diverged, {} "
-        "rejected); wrote {}/results.csv with those rows, sweep.yaml\n",
-        results.outcomes.size(), results.planned, counts[0], counts[1], counts[2], out);
+        "quadforce: interrupted: {} of {} runs done ({} ok, {} diverged, {} rejected); their "
+        "rows are in {}; continue with the same command and --resume\n",
+        results.done(), results.planned, counts[0], counts[1], counts[2], journal.csv_path());
     return 128 + stop_signal;
   }
+  const std::size_t ran = results.outcomes.size();
+  const std::string kept =
+      results.skipped == 0 ? std::string()
+                           : fmt::format(" ({} kept from {}, {} run now)", results.skipped,
+                                         journal.csv_path(), ran);
   fmt::print(
-      "sweep {}{} on {} thread{} in {:.2f} s ({:.1f} runs/s): {} ok, {} diverged, {} "
+      "sweep {}{}{} on {} thread{} in {:.2f} s ({:.1f} runs/s): {} ok, {} diverged, {} "
       "rejected\n",
-      plan.base_scenario().name, scope, threads, threads == 1 ? "" : "s", wall,
-      wall > 0.0 ? static_cast<double>(results.planned) / wall : 0.0, counts[0], counts[1],
-      counts[2]);
+      plan.base_scenario().name, scope, kept, threads, threads == 1 ? "" : "s", wall,
+      wall > 0.0 ? static_cast<double>(ran) / wall : 0.0, counts[0], counts[1], counts[2]);
   fmt::print("wrote {}/results.csv, sweep.yaml\n", out);
   return 0;
 }
 
 int run_sweep_merge_command(const SweepMergeOptions& o) {
+  sweep::check_merge_output(o.out, o.dirs);
   std::vector<sweep::ShardOutput> shards;
   for (const std::string& dir : o.dirs) shards.push_back(sweep::read_shard_output(dir));
   const sweep::MergedSweep merged = sweep::merge_shards(shards);

@@ -18,6 +18,8 @@ struct SweepOptions {
   std::string threads;
   std::string shard;
   std::string out;
+  /// Continue the unfinished sweep in `out` from its journal (see docs/sweeps.md).
+  bool resume = false;
   /// Set by add_sweep_command: which of the options above were given.
   const CLI::Option* samples_option = nullptr;
   const CLI::Option* seed_option = nullptr;
@@ -34,7 +36,8 @@ CLI::App* add_sweep_command(CLI::App& app, SweepOptions& options);
 CLI::App* add_sweep_merge_command(CLI::App& app, SweepMergeOptions& options);
 
 /// Runs the sweep; returns the exit status (0, or 128 + the signal when interrupted by SIGINT
-/// or SIGTERM). Throws on errors (nothing is written then).
+/// or SIGTERM: the finished rows are then in the journal, DIR/results.partial.csv). Throws on
+/// errors (nothing is written then, but for the journal of a sweep that had started).
 int run_sweep_command(const SweepOptions& options);
 int run_sweep_merge_command(const SweepMergeOptions& options);
 

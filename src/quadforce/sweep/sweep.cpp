@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <charconv>
 #include <condition_variable>
 #include <exception>
 #include <memory>
@@ -255,7 +256,9 @@ std::vector<RunOutcome> run_several(const SweepPlan& plan, std::span<const std::
 }
 
 SweepResults execute(const SweepPlan& plan, const ExecuteOptions& options) {
-  const std::vector<std::size_t> runs = plan.runs();
+  const std::vector<std::size_t> all = plan.runs();
+  const std::size_t skip = std::min(options.skip, all.size());
+  const std::span<const std::size_t> runs = std::span<const std::size_t>(all).subspan(skip);
   const std::size_t total = runs.size();
   std::vector<std::unique_ptr<RunOutcome>> slots(total);  // 8 bytes per run until it is done
   const unsigned threads = static_cast<unsigned>(
@@ -280,8 +283,7 @@ SweepResults execute(const SweepPlan& plan, const ExecuteOptions& options) {
       const std::size_t count = std::min<std::size_t>(kLaneCount, total - first);
       std::vector<std::unique_ptr<RunOutcome>> outcomes;
       try {
-        for (RunOutcome& o :
-             run_several(plan, std::span<const std::size_t>(runs).subspan(first, count))) {
+        for (RunOutcome& o : run_several(plan, runs.subspan(first, count))) {
           outcomes.push_back(std::make_unique<RunOutcome>(std::move(o)));
         }
       } catch (...) {  // not a run's outcome (out of memory, say): the sweep fails
@@ -298,6 +300,21 @@ SweepResults execute(const SweepPlan& plan, const ExecuteOptions& options) {
     const std::lock_guard<std::mutex> lock(mutex);
     --running;
     changed.notify_all();
+  };
+
+  // The finished runs before which every run is finished: handed to `finished` in order. A
+  // filled slot is never touched by a worker again, so it is read here without the lock.
+  std::size_t reported = 0;
+  const auto report_finished = [&](std::unique_lock<std::mutex>& lock) {
+    std::size_t ready = reported;
+    while (ready < total && slots[ready]) ++ready;
+    if (!options.finished || ready == reported) {
+      reported = ready;
+      return;
+    }
+    lock.unlock();
+    for (; reported < ready; ++reported) options.finished(*slots[reported]);
+    lock.lock();
   };
 
   std::vector<std::thread> pool;
@@ -317,20 +334,26 @@ SweepResults execute(const SweepPlan& plan, const ExecuteOptions& options) {
       changed.wait_until(lock, next_report, [&] { return running == 0; });
       if (running == 0) break;
       next_report = std::chrono::steady_clock::now() + options.progress_period;
+      report_finished(lock);
       if (options.progress) {
         const std::size_t now_done = done;
         lock.unlock();
-        options.progress(now_done, total);
+        options.progress(skip + now_done, all.size());
         lock.lock();
       }
     }
   }
   for (std::thread& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);
-  if (options.progress) options.progress(done, total);
+  {
+    std::unique_lock<std::mutex> lock(mutex);
+    report_finished(lock);
+  }
+  if (options.progress) options.progress(skip + done, all.size());
 
   SweepResults results;
-  results.planned = total;
+  results.skipped = skip;
+  results.planned = all.size();
   for (std::unique_ptr<RunOutcome>& slot : slots) {
     if (!slot) break;  // the runs handed out are a prefix, and every one of them finished
     results.outcomes.push_back(std::move(*slot));
@@ -380,35 +403,80 @@ std::string results_csv_header(const SweepDefinition& definition) {
   return header + ",status,message\n";
 }
 
+std::string results_row(const SweepPlan& plan, const RunOutcome& o) {
+  const std::size_t metrics = metric_names().size();
+  std::string row = fmt::format("{}", o.run);
+  for (const std::string& v : plan.values(o.run)) {
+    row += ',';
+    row += csv_field(v);
+  }
+  if (o.status == RunStatus::kOk) {
+    const RunSummary& r = o.summary;
+    for (const std::string& field :
+         {optional_field(r.contact_time_s), format_number(r.peak_force_N),
+          format_number(r.peak_force_time_s), format_number(r.force_overshoot_N),
+          format_number(r.impact_peak_force_N), optional_field(r.impact_peak_time_s),
+          optional_field(r.force_settling_time_s), format_number(r.final_force_N),
+          format_number(r.final_z_m), format_number(r.max_penetration_m),
+          format_number(r.max_tilt_rad), format_number(r.yaw_rmse_rad),
+          fmt::format("{}", r.physics_steps)}) {
+      row += ',';
+      row += field;
+    }
+  } else {
+    row += std::string(metrics, ',');
+  }
+  row += fmt::format(",{},{}\n", status_name(o.status), csv_field(o.message, true));
+  return row;
+}
+
 std::string results_csv(const SweepPlan& plan, const std::vector<RunOutcome>& outcomes) {
   std::string csv = results_csv_header(plan.definition());
-  const std::size_t metrics = metric_names().size();
-  for (const RunOutcome& o : outcomes) {
-    std::string row = fmt::format("{}", o.run);
-    for (const std::string& v : plan.values(o.run)) {
-      row += ',';
-      row += csv_field(v);
-    }
-    if (o.status == RunStatus::kOk) {
-      const RunSummary& r = o.summary;
-      for (const std::string& field :
-           {optional_field(r.contact_time_s), format_number(r.peak_force_N),
-            format_number(r.peak_force_time_s), format_number(r.force_overshoot_N),
-            format_number(r.impact_peak_force_N), optional_field(r.impact_peak_time_s),
-            optional_field(r.force_settling_time_s), format_number(r.final_force_N),
-            format_number(r.final_z_m), format_number(r.max_penetration_m),
-            format_number(r.max_tilt_rad), format_number(r.yaw_rmse_rad),
-            fmt::format("{}", r.physics_steps)}) {
-        row += ',';
-        row += field;
-      }
-    } else {
-      row += std::string(metrics, ',');
-    }
-    row += fmt::format(",{},{}\n", status_name(o.status), csv_field(o.message, true));
-    csv += row;
-  }
+  for (const RunOutcome& o : outcomes) csv += results_row(plan, o);
   return csv;
+}
+
+std::vector<std::string_view> csv_records(std::string_view text) {
+  std::vector<std::string_view> records;
+  bool quoted = false;
+  std::size_t start = 0;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text[i] == '"') quoted = !quoted;
+    if (text[i] == '\n' && !quoted) {
+      records.push_back(text.substr(start, i + 1 - start));
+      start = i + 1;
+    }
+  }
+  if (start < text.size()) records.push_back(text.substr(start));  // no final newline
+  return records;
+}
+
+std::optional<std::size_t> run_of_record(std::string_view record) {
+  const std::string_view field = record.substr(0, record.find(','));
+  std::size_t run = 0;
+  const auto [ptr, ec] = std::from_chars(field.data(), field.data() + field.size(), run);
+  if (ec != std::errc{} || ptr != field.data() + field.size() || field.empty()) return std::nullopt;
+  return run;
+}
+
+std::optional<RunStatus> status_of_record(std::string_view record) {
+  // The fields, split at the commas outside quotes; the status is the one before the message.
+  std::vector<std::string_view> fields;
+  bool quoted = false;
+  std::size_t start = 0;
+  for (std::size_t i = 0; i < record.size(); ++i) {
+    if (record[i] == '"') quoted = !quoted;
+    if (!quoted && (record[i] == ',' || record[i] == '\n')) {
+      fields.push_back(record.substr(start, i - start));
+      start = i + 1;
+    }
+  }
+  if (fields.size() < 2) return std::nullopt;
+  const std::string_view status = fields[fields.size() - 2];
+  for (RunStatus s : {RunStatus::kOk, RunStatus::kDiverged, RunStatus::kRejected}) {
+    if (status == status_name(s)) return s;
+  }
+  return std::nullopt;
 }
 
 unsigned default_threads() {

@@ -113,30 +113,47 @@ std::vector<RunOutcome> run_several(const SweepPlan& plan, std::span<const std::
 
 struct ExecuteOptions {
   unsigned threads = 1;
+  /// The first `skip` runs of the shard are done already (a resumed sweep): they are not run.
+  std::size_t skip = 0;
   /// Once true, no further run starts; the runs in progress finish.
   const std::atomic<bool>* stop = nullptr;
-  /// Called on the calling thread about every progress_period, and once at the end.
+  /// Called on the calling thread for every finished run, in run order, as soon as the runs
+  /// before it are finished too (at each progress report and at the end, before `progress`).
+  std::function<void(const RunOutcome&)> finished;
+  /// Called on the calling thread about every progress_period, and once at the end. `done`
+  /// counts the skipped runs.
   std::function<void(std::size_t done, std::size_t total)> progress;
   std::chrono::milliseconds progress_period{100};
 };
 
 struct SweepResults {
-  std::vector<RunOutcome> outcomes;  ///< the finished runs, in run order
-  std::size_t planned = 0;           ///< this shard's runs
-  bool interrupted() const { return outcomes.size() < planned; }
+  std::vector<RunOutcome> outcomes;  ///< the runs finished here, in run order, after the skipped
+  std::size_t skipped = 0;           ///< ExecuteOptions::skip
+  std::size_t planned = 0;           ///< this shard's runs, the skipped ones included
+  std::size_t done() const { return skipped + outcomes.size(); }
+  bool interrupted() const { return done() < planned; }
 };
 
-/// Runs this shard's runs on `threads` workers, each taking the next run from a shared
-/// counter. The outcomes do not depend on the number of threads. When stopped, the finished
-/// runs are the first ones of the shard, in order.
+/// Runs this shard's runs (after the skipped ones) on `threads` workers, each taking the next
+/// runs from a shared counter. The outcomes do not depend on the number of threads. When
+/// stopped, the finished runs are the next ones of the shard, in order.
 SweepResults execute(const SweepPlan& plan, const ExecuteOptions& options);
 
 /// summary.json's metrics in results.csv, in order (wall_time_s and the scenario's constants
 /// left out).
 const std::vector<std::string>& metric_names();
 std::string results_csv_header(const SweepDefinition& definition);
+/// One row of results.csv, its newline included.
+std::string results_row(const SweepPlan& plan, const RunOutcome& outcome);
 /// results.csv: the header, then one row per outcome.
 std::string results_csv(const SweepPlan& plan, const std::vector<RunOutcome>& outcomes);
+/// The records of a CSV text, each with its line ending (quoted fields may hold newlines); a
+/// last record without one (a line cut short) is included as it is.
+std::vector<std::string_view> csv_records(std::string_view text);
+/// The run index in the first field of a results.csv row, if it is one.
+std::optional<std::size_t> run_of_record(std::string_view record);
+/// The status of a results.csv row (its second-last field), if it is one.
+std::optional<RunStatus> status_of_record(std::string_view record);
 /// A CSV field per RFC 4180: quoted (inner quotes doubled) if it holds , " CR or LF, or if
 /// `always` and it is not empty.
 std::string csv_field(std::string_view text, bool always = false);

@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <zlib.h>
+
 #include <limits>
 #include <set>
 #include <sstream>
@@ -61,7 +63,8 @@ std::string text_entry(const std::string& key, const std::string& text, const st
   return indent + key + ": " + quoted(text) + "\n";
 }
 
-std::string definition_yaml(const SweepDefinition& d, const Scenario& base) {
+std::string definition_yaml(const SweepDefinition& d, const Scenario& base,
+                            const ResultsRecord& results) {
   std::string y;
   y += "# quadforce sweep: every run of it is defined here. `quadforce sweep THIS_FILE` repeats\n"
        "# it (the same results.csv, byte for byte); see docs/sweeps.md.\n";
@@ -74,6 +77,10 @@ std::string definition_yaml(const SweepDefinition& d, const Scenario& base) {
   y += fmt::format("samples: {}\n", d.samples);
   y += fmt::format("seed: {}\n", d.seed);
   y += fmt::format("shard: {}\n", d.shard ? quoted(d.shard->text()) : std::string("null"));
+  y += "results:  # of the results file beside this one: every run in it or not, its rows after\n"
+       "          # the header, the CRC-32 (zlib) of its bytes (to notice damage, not a signature)\n";
+  y += fmt::format("  complete: {}\n  rows: {}\n  crc32: \"{:08x}\"\n",
+                   results.complete ? "true" : "false", results.rows, results.crc32);
   y += "# The base scenario resolved, for reading (every key; checked against base below).\n";
   y += "scenario:\n" + indented(io::scenario_to_yaml(base), "  ");
   y += "# What each run loads: base.text, then base.overrides and the run's own values as --set.\n";
@@ -171,12 +178,18 @@ class Reader {
 
 }  // namespace
 
-std::string sweep_yaml(const SweepPlan& plan) {
-  return definition_yaml(plan.definition(), plan.base_scenario());
+std::uint32_t crc32_of(std::string_view bytes, std::uint32_t crc) {
+  return static_cast<std::uint32_t>(
+      ::crc32_z(crc, reinterpret_cast<const Bytef*>(bytes.data()), bytes.size()));
 }
 
-std::string sweep_yaml(const SweepDefinition& definition, const Scenario& base) {
-  return definition_yaml(definition, base);
+std::string sweep_yaml(const SweepPlan& plan, const ResultsRecord& results) {
+  return definition_yaml(plan.definition(), plan.base_scenario(), results);
+}
+
+std::string sweep_yaml(const SweepDefinition& definition, const Scenario& base,
+                       const ResultsRecord& results) {
+  return definition_yaml(definition, base, results);
 }
 
 bool is_sweep_file(const std::string& text) {
@@ -189,6 +202,10 @@ bool is_sweep_file(const std::string& text) {
 }
 
 SweepDefinition parse_sweep_yaml(const std::string& text, const std::string& origin) {
+  return read_sweep_file(text, origin).definition;
+}
+
+SweepFile read_sweep_file(const std::string& text, const std::string& origin) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -198,7 +215,8 @@ SweepDefinition parse_sweep_yaml(const std::string& text, const std::string& ori
   if (!root.IsDefined() || root.IsNull())
     throw SweepError(origin + ": empty; expected a sweep file");
   const Reader top(origin, root, "",
-                   {"sweep_version", "params", "samples", "seed", "shard", "scenario", "base"});
+                   {"sweep_version", "params", "samples", "seed", "shard", "results", "scenario",
+                    "base"});
   const YAML::Node version = top.required("sweep_version");
   if (!version.IsScalar() || version.Scalar() != std::to_string(kVersion)) {
     top.fail("sweep_version", version,
@@ -230,6 +248,26 @@ SweepDefinition parse_sweep_yaml(const std::string& text, const std::string& ori
     } catch (const SweepError& e) {
       top.fail("shard", shard, std::string(e.what()).substr(7));  // drop the "shard: "
     }
+  }
+
+  std::optional<ResultsRecord> results;
+  if (top.has("results")) {
+    const Reader r(origin, root["results"], "results", {"complete", "rows", "crc32"});
+    ResultsRecord record;
+    const YAML::Node complete = r.required("complete");
+    if (!complete.IsScalar() || (complete.Scalar() != "true" && complete.Scalar() != "false")) {
+      r.fail("results.complete", complete, "expected true or false");
+    }
+    record.complete = complete.Scalar() == "true";
+    r.required("rows");
+    record.rows = r.count("rows", 0, 0, kMaxRuns);
+    const std::string crc = r.text("crc32");
+    if (crc.size() != 8 || crc.find_first_not_of("0123456789abcdef") != std::string::npos) {
+      r.fail("results.crc32", root["results"]["crc32"],
+             fmt::format("expected 8 hexadecimal digits (0-9, a-f), got '{}'", crc));
+    }
+    record.crc32 = static_cast<std::uint32_t>(std::stoul(crc, nullptr, 16));
+    results = record;
   }
 
   const Reader base(origin, top.required("base"), "base",
@@ -266,7 +304,7 @@ SweepDefinition parse_sweep_yaml(const std::string& text, const std::string& ori
   }
   if (shown_yaml != io::scenario_to_yaml(resolved))
     top.fail("scenario", top.key_node("scenario"), mismatch);
-  return d;
+  return SweepFile{std::move(d), resolved, results};
 }
 
 }  // namespace quadforce::sweep
