@@ -176,6 +176,32 @@ TEST(SweepResumeRuns, SkippedRunsAreNotRunAndTheRestFollowInOrder) {
   }
 }
 
+TEST(SweepResumeRuns, ACallbackThatThrowsStopsTheSweepAndIsRethrown) {
+  // A journal that cannot be written throws from `finished` on the calling thread while the
+  // workers run: the sweep stops, the workers end, and the error comes out of execute.
+  SweepDefinition d = small_sweep();
+  d.samples = 400;
+  const SweepPlan plan(d);
+  for (int which = 0; which < 2; ++which) {
+    ExecuteOptions options;
+    options.threads = 2;
+    options.progress_period = std::chrono::milliseconds(1);
+    std::size_t calls = 0;
+    const auto fail = [&calls] {
+      ++calls;
+      throw OutputError("out/results.partial.csv: cannot write: No space left on device");
+    };
+    if (which == 0) {
+      options.finished = [&](const RunOutcome&) { fail(); };
+    } else {
+      options.progress = [&](std::size_t, std::size_t) { fail(); };
+    }
+    EXPECT_EQ(error_message<OutputError>([&] { execute(plan, options); }),
+              "out/results.partial.csv: cannot write: No space left on device");
+    EXPECT_EQ(calls, 1u);
+  }
+}
+
 TEST(SweepCompare, SpellingDoesNotMakeAnotherSweep) {
   const auto diff = [](const SweepDefinition& a, const SweepDefinition& b,
                        ShardMatch m = ShardMatch::kCount) {

@@ -302,19 +302,34 @@ SweepResults execute(const SweepPlan& plan, const ExecuteOptions& options) {
     changed.notify_all();
   };
 
+  // The caller's callbacks run on this thread while the workers run: one that throws (a
+  // journal that cannot be written, say) stops the sweep like a failed run, and is rethrown
+  // once the workers have ended.
+  const auto call = [&](std::unique_lock<std::mutex>& lock, const auto& callback) {
+    lock.unlock();
+    try {
+      callback();
+    } catch (...) {
+      lock.lock();
+      if (!failure) failure = std::current_exception();
+      failed = true;
+      return;
+    }
+    lock.lock();
+  };
   // The finished runs before which every run is finished: handed to `finished` in order. A
   // filled slot is never touched by a worker again, so it is read here without the lock.
   std::size_t reported = 0;
   const auto report_finished = [&](std::unique_lock<std::mutex>& lock) {
     std::size_t ready = reported;
     while (ready < total && slots[ready]) ++ready;
-    if (!options.finished || ready == reported) {
-      reported = ready;
+    if (!options.finished || ready == reported || failure) {
+      if (!options.finished) reported = ready;
       return;
     }
-    lock.unlock();
-    for (; reported < ready; ++reported) options.finished(*slots[reported]);
-    lock.lock();
+    call(lock, [&] {
+      for (; reported < ready; ++reported) options.finished(*slots[reported]);
+    });
   };
 
   std::vector<std::thread> pool;
@@ -335,11 +350,9 @@ SweepResults execute(const SweepPlan& plan, const ExecuteOptions& options) {
       if (running == 0) break;
       next_report = std::chrono::steady_clock::now() + options.progress_period;
       report_finished(lock);
-      if (options.progress) {
+      if (options.progress && !failure) {
         const std::size_t now_done = done;
-        lock.unlock();
-        options.progress(skip + now_done, all.size());
-        lock.lock();
+        call(lock, [&] { options.progress(skip + now_done, all.size()); });
       }
     }
   }
@@ -349,6 +362,7 @@ SweepResults execute(const SweepPlan& plan, const ExecuteOptions& options) {
     std::unique_lock<std::mutex> lock(mutex);
     report_finished(lock);
   }
+  if (failure) std::rethrow_exception(failure);
   if (options.progress) options.progress(skip + done, all.size());
 
   SweepResults results;
