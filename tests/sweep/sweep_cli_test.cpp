@@ -197,12 +197,19 @@ TEST_F(SweepCli, ShardsMergeIntoTheWholeSweep) {
 }
 
 TEST_F(SweepCli, InterruptKeepsTheFinishedRowsInTheJournal) {
-  // Many short runs; SIGINT after a moment: the runs in progress finish, their rows are in the
-  // journal (not in results.csv: the sweep is not complete), and the exit status is 128 + SIGINT.
+  // Many short runs; SIGINT once the journal has checkpointed rows (the handler is installed
+  // before the journal is begun): the runs in progress finish, their rows are in the journal
+  // (not in results.csv: the sweep is not complete), and the exit status is 128 + SIGINT.
   const pid_t pid = start({"sweep", "paper-force", "--set", "duration=0.02", "--param",
                            "vehicle.mass=uniform:0.9:1.1", "--samples", "1000000", "--threads", "2",
                            "--out", "out"});
-  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  const auto started = [&] {
+    const std::string record = read_file(path("out/sweep.partial.yaml"));
+    return !record.empty() && !contains(record, "\n  rows: 0\n");
+  };
+  for (int i = 0; i < 6000 && !started(); ++i) {  // a minute at most: not a timing
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
   ASSERT_EQ(::kill(pid, SIGINT), 0);
   const Result r = wait(pid);
   EXPECT_EQ(r.exit_code, 130) << r.err;

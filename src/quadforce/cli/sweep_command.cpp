@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <chrono>
@@ -70,12 +71,15 @@ std::string clock_text(double seconds) {
 /// One line on stderr, redrawn in place, only when stderr is a terminal.
 class ProgressLine {
  public:
-  ProgressLine() : enabled_(::isatty(STDERR_FILENO) == 1), start_(Clock::now()) {}
+  /// `kept`: runs done before this process (a resumed sweep), not counted in the rate.
+  explicit ProgressLine(std::size_t kept)
+      : enabled_(::isatty(STDERR_FILENO) == 1), kept_(kept), start_(Clock::now()) {}
 
   void update(std::size_t done, std::size_t total) {
     if (!enabled_) return;
     const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
-    const double rate = elapsed > 0.0 ? static_cast<double>(done) / elapsed : 0.0;
+    const double rate =
+        elapsed > 0.0 ? static_cast<double>(done - std::min(done, kept_)) / elapsed : 0.0;
     constexpr std::size_t kWidth = 24;
     const std::size_t filled = total == 0 ? kWidth : done * kWidth / total;
     std::string line =
@@ -83,7 +87,7 @@ class ProgressLine {
                     std::string(kWidth - filled, '.'), rate);
     if (g_stop) {
       line += "  stopping: the runs in progress finish";
-    } else if (done > 0 && done < total) {
+    } else if (rate > 0.0 && done < total) {
       line += "  " + clock_text(static_cast<double>(total - done) / rate) + " left";
     }
     std::fputs((line + "\x1b[K").c_str(), stderr);
@@ -98,6 +102,7 @@ class ProgressLine {
 
  private:
   bool enabled_;
+  std::size_t kept_;
   Clock::time_point start_;
 };
 
@@ -339,8 +344,8 @@ int run_sweep_command(const SweepOptions& o) {
   {
     // Also while writing: a Ctrl-C then is too late to stop anything and is ignored.
     const StopSignals signals;
-    ProgressLine progress;
     const std::size_t kept = start.kept.rows;
+    ProgressLine progress(kept);
     journal.start(plan, std::move(start.kept));
     sweep::ExecuteOptions options;
     options.threads = threads;

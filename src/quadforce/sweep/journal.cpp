@@ -206,6 +206,7 @@ void Journal::remove() {
   if (ec) throw io::OutputError(fmt::format("{}: cannot remove: {}", yaml_path(), ec.message()));
   fs::remove(csv_path(), ec);
   if (ec) throw io::OutputError(fmt::format("{}: cannot remove: {}", csv_path(), ec.message()));
+  fs::remove(yaml_path() + ".new", ec);  // left by a process killed mid-checkpoint, if any
 }
 
 }  // namespace quadforce::sweep
