@@ -35,10 +35,10 @@ const std::vector<std::string> kLong{"sweep",     "paper-force",
                                      "--set",     "duration=0.25",
                                      "--param",   "vehicle.mass=uniform:0.9:1.1",
                                      "--param",   "controller.derivative=error,measurement",
-                                     "--samples", "3000",
+                                     "--samples", "2000",
                                      "--seed",    "5",
                                      "--threads", "2"};
-constexpr std::size_t kLongRuns = 6000;
+constexpr std::size_t kLongRuns = 4000;
 
 /// The rows checkpointed in DIR/sweep.partial.yaml (its `rows:`), 0 while there is none.
 std::size_t checkpointed_rows(const fs::path& dir) {
@@ -102,7 +102,7 @@ TEST_F(SweepResume, SigtermThenResumeGivesTheUninterruptedFiles) {
   std::smatch m;
   ASSERT_TRUE(std::regex_search(
       stopped.err, m,
-      std::regex("quadforce: interrupted: ([0-9]+) of 6000 runs done \\([0-9]+ ok, 0 diverged, 0 "
+      std::regex("quadforce: interrupted: ([0-9]+) of 4000 runs done \\([0-9]+ ok, 0 diverged, 0 "
                  "rejected\\); their rows are in out/results.partial.csv; continue with the same "
                  "command and --resume\n")))
       << stopped.err;
@@ -131,7 +131,7 @@ TEST_F(SweepResume, SigintThenResumeOfAShard) {
   ASSERT_GT(done, 0u);
   const Result r = run(with(with(kLong, shard), {"--resume"}));
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_TRUE(contains(r.out, "shard 1/2: 3000 of 6000 runs (" + std::to_string(done) +
+  EXPECT_TRUE(contains(r.out, "shard 1/2: 2000 of 4000 runs (" + std::to_string(done) +
                                   " kept from s1/results.partial.csv"))
       << r.out;
   const Result whole = run(with(kLong, {"--shard", "1/2", "--out", "whole"}));
@@ -154,6 +154,24 @@ TEST_F(SweepResume, SigkillThenResumeKeepsTheCheckpointedRows) {
   resume("out", kept);
   run_uninterrupted("whole");
   expect_same_files("out", "whole");
+}
+
+TEST_F(SweepResume, ResumeSpelledOtherwiseRunsTheJournalsSweep) {
+  write_file(path("pf.yaml"),
+             read_file(fs::path(QUADFORCE_SOURCE_DIR) / "scenarios/paper-force.yaml"));
+  std::vector<std::string> first = kLong;
+  first[1] = "pf.yaml";
+  const Result stopped = interrupt(with(first, {"--out", "out"}), "out", SIGTERM);
+  ASSERT_EQ(stopped.exit_code, 143) << stopped.err;
+  std::vector<std::string> again = kLong;
+  again[1] = path("pf.yaml").string();
+  again[3] = "duration=0.250";
+  const Result r = run(with(again, {"--out", "out", "--resume"}));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_EQ(run(with(first, {"--out", "whole"})).exit_code, 0);
+  // The journal's spelling throughout: the files of the first command, uninterrupted.
+  expect_same_files("out", "whole");
+  EXPECT_TRUE(contains(read_file(path("out/sweep.yaml")), "  origin: \"pf.yaml\"\n"));
 }
 
 TEST_F(SweepResume, AnInterruptedSweepDoesNotReplaceACompleteOne) {

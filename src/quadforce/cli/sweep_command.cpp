@@ -243,11 +243,12 @@ std::optional<sweep::SweepFile> sweep_file_in(const fs::path& path) {
 
 /// What the output directory says of this sweep before it runs: the rows to keep from an
 /// unfinished sweep of the same definition (with --resume), whether the sweep is complete there
-/// already (with --resume), or nothing. `plan` becomes the plan on disk when resuming, so that
-/// the rest runs exactly what the first part ran.
+/// already (with --resume), or nothing.
 struct Start {
   sweep::KeptRows kept;
-  std::optional<sweep::SweepPlan> disk_plan;  ///< the journal's, when it is spelled otherwise
+  /// The journal's sweep when the command spells the same sweep otherwise: the rest then runs
+  /// exactly what the first part ran (the same sweep.yaml, the same messages).
+  std::optional<sweep::SweepPlan> disk_plan;
   bool complete_already = false;
 };
 
