@@ -2,10 +2,12 @@
 #   make demo  - run both paper studies; data and figures in runs/paper-altitude and runs/paper-force
 #   make test  - run every test
 #   make reproduce - regenerate docs/reproduction/ (tables and figures of docs/reproduction.md)
+#   make test-slurm - run docs/sweeps.md's SLURM job array on a one-node SLURM started here (root)
 JOBS ?= $(shell nproc)
+SLURM_STAGES ?= recipe,preempt
 QUADFORCE := build/release/src/quadforce/cli/quadforce
 
-.PHONY: deps configure build cli demo test reproduce clean
+.PHONY: deps configure build cli demo test test-slurm reproduce clean
 
 deps:
 	scripts/install-deps.sh
@@ -28,6 +30,12 @@ demo: cli
 
 test: build
 	ctest --preset release -j $(JOBS)
+
+# Not part of `test`: the script installs slurm-wlm and munge (scripts/install-deps.sh slurm)
+# and starts SLURM's daemons, as root. SLURM_STAGES=recipe runs the job array and its merge
+# without the preempted tasks (which need sweep --resume).
+test-slurm: cli
+	tests/slurm/run-slurm-test.sh --stages $(SLURM_STAGES) $(QUADFORCE)
 
 reproduce: cli
 	/usr/bin/python3 scripts/reproduce.py --quadforce $(QUADFORCE)

@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # Installs, from Debian 12's packages, whatever quadforce needs to build and test and is not
 # installed yet. Safe to run again: it does nothing when everything is there.
+#   scripts/install-deps.sh         what the build, `make test` and `make demo` need
+#   scripts/install-deps.sh slurm   that, plus a SLURM controller, daemon and clients for
+#                                   `make test-slurm` (tests/slurm/run-slurm-test.sh)
 set -euo pipefail
 
 packages=(
@@ -14,6 +17,21 @@ packages=(
   libbenchmark-dev          # bench/ (Google Benchmark)
   python3-matplotlib        # `quadforce plot` (figures; brings numpy), for /usr/bin/python3
 )
+
+for group in "$@"; do
+  case "$group" in
+    slurm)
+      # `make test-slurm` runs docs/sweeps.md's job array on a real one-node SLURM:
+      # slurm-wlm brings slurmctld, slurmd and the clients (sbatch, squeue, scontrol, scancel);
+      # munge is its authentication daemon (a dependency; named because the test starts it).
+      packages+=(slurm-wlm munge)
+      ;;
+    *)
+      echo "install-deps: unknown group '$group' (expected: slurm, or none)" >&2
+      exit 1
+      ;;
+  esac
+done
 
 missing=()
 for p in "${packages[@]}"; do

@@ -1,0 +1,401 @@
+#!/usr/bin/env bash
+# Runs docs/sweeps.md's SLURM recipe for real (`make test-slurm`): installs Debian's slurm-wlm
+# and munge (scripts/install-deps.sh slurm), starts munged, slurmctld and slurmd for one node on
+# localhost from a slurm.conf in a temporary directory, and
+#   recipe:  submits the doc's job array and its merge as written (scaled down) and checks that
+#            the merged results.csv is byte for byte the unsharded sweep's;
+#   preempt: cancels one array task mid-run (scancel), resubmits that shard with the same
+#            command plus --resume, and checks the merge again.
+# Everything it starts is stopped at the end, on failure too; a failure prints the daemons'
+# logs and the jobs' outputs. Needs root (it re-runs itself through sudo).
+#
+# usage: tests/slurm/run-slurm-test.sh [--stages recipe,preempt] [--keep] [QUADFORCE]
+#   QUADFORCE  the CLI to test (default build/release/src/quadforce/cli/quadforce)
+#   --stages   which stages to run, comma-separated (default: recipe,preempt)
+#   --keep     keep the temporary directory (configuration, logs, job outputs, results)
+set -euo pipefail
+
+repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
+stages=recipe,preempt
+keep=0
+quadforce=$repo/build/release/src/quadforce/cli/quadforce
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --stages) stages=${2:?--stages needs a value}; shift 2 ;;
+    --stages=*) stages=${1#--stages=}; shift ;;
+    --keep) keep=1; shift ;;
+    -h|--help) sed -n '2,15p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -*) echo "run-slurm-test: unknown option '$1'" >&2; exit 1 ;;
+    *) quadforce=$1; shift ;;
+  esac
+done
+for s in ${stages//,/ }; do
+  case "$s" in
+    recipe|preempt) ;;
+    *) echo "run-slurm-test: --stages: unknown stage '$s' (expected recipe, preempt)" >&2; exit 1 ;;
+  esac
+done
+if [ ! -x "$quadforce" ]; then
+  echo "run-slurm-test: $quadforce: no such executable (build it: make test-slurm does)" >&2
+  exit 1
+fi
+quadforce=$(cd "$(dirname "$quadforce")" && pwd)/$(basename "$quadforce")
+
+# slurmd runs jobs as their submitter and must be root; so must the test that starts it.
+if [ "$(id -u)" -ne 0 ]; then
+  if command -v sudo >/dev/null 2>&1; then
+    exec sudo -- "${BASH_SOURCE[0]}" --stages "$stages" $([ "$keep" = 1 ] && echo --keep) "$quadforce"
+  fi
+  echo "run-slurm-test: needs root (slurmd runs jobs as their user) and there is no sudo" >&2
+  exit 1
+fi
+
+# The sizes. The doc's array has 16 shards of 8 CPUs and 10000 samples of 30 s; this machine
+# may have 2 CPUs, so each test sweep is small, its shards one CPU each.
+recipe_shards=4 recipe_samples=40 recipe_duration=2
+# preempt: shards long enough (several seconds each on one CPU) to be cancelled mid-run.
+preempt_shards=2 preempt_samples=3000 preempt_duration=30
+# Bounds of every wait, in seconds: nothing here may hang.
+daemon_timeout=30 recipe_timeout=120 preempt_timeout=240
+ports=(16817 16818)  # slurmctld, slurmd: not SLURM's defaults, so a real SLURM is left alone
+
+log() { printf '[slurm-test %3ds] %s\n' "$SECONDS" "$*"; }
+fail() { printf '[slurm-test %3ds] FAIL: %s\n' "$SECONDS" "$*" >&2; exit 1; }
+
+# --- 1. packages --------------------------------------------------------------------------
+log "installing what is missing (scripts/install-deps.sh slurm)"
+"$repo/scripts/install-deps.sh" slurm
+
+# --- 2. a one-node cluster in a temporary directory ---------------------------------------
+tmp=$(mktemp -d /tmp/quadforce-slurm.XXXXXX)
+mkdir -p "$tmp"/{etc,log,run,state,spool,munge,recipe,preempt}
+# munged: its socket's directories must be searchable by all, its key readable by root only.
+chmod 0755 "$tmp" "$tmp/munge"
+export SLURM_CONF=$tmp/etc/slurm.conf  # every client (sbatch, squeue, ...) and job uses it
+daemon_pids=()
+slurm_started=0  # the slurm clients wait up to a minute for a controller that is not there
+
+print_diagnostics() {
+  echo "=============== diagnostics (temporary directory $tmp) ===============" >&2
+  if [ "$slurm_started" = 1 ]; then
+    for cmd in "sinfo -N -l" "squeue -l" "scontrol show jobs"; do
+      echo "--- $cmd" >&2
+      timeout 10 $cmd >&2 2>&1 || true
+    done
+  fi
+  # The daemons' logs, the jobs' outputs; then the daemons' stderr (the same lines as their
+  # logs, but also what they said before they could open them).
+  for f in "$tmp"/log/*.log "$tmp"/recipe/*.out "$tmp"/preempt/*.out "$tmp"/log/*.stderr; do
+    [ -f "$f" ] || continue
+    local lines=60
+    case "$f" in *.stderr) lines=15 ;; esac
+    echo "--- $f (last $lines lines)" >&2
+    tail -n "$lines" "$f" >&2
+  done
+}
+
+teardown() {
+  local status=$?
+  set +e
+  if [ "$status" -ne 0 ]; then
+    print_diagnostics
+  fi
+  if [ "$slurm_started" = 1 ] && [ -n "$(timeout 10 squeue -h -o %i 2>/dev/null)" ]; then
+    timeout 10 scancel --quiet $(timeout 10 squeue -h -o %A | sort -u) 2>/dev/null
+    for _ in $(seq 20); do  # let slurmd end the jobs' steps before it stops itself
+      [ -z "$(timeout 10 squeue -h -o %i 2>/dev/null)" ] && break
+      sleep 1
+    done
+  fi
+  local pid
+  for pid in "${daemon_pids[@]}"; do kill -TERM "$pid" 2>/dev/null; done
+  for pid in "${daemon_pids[@]}"; do
+    for _ in $(seq 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.2; done
+    kill -KILL "$pid" 2>/dev/null
+    wait "$pid" 2>/dev/null
+  done
+  if [ "$keep" = 1 ] || [ "$status" -ne 0 ]; then
+    echo "run-slurm-test: kept $tmp" >&2
+  else
+    rm -rf "$tmp"
+  fi
+  if [ "$status" -eq 0 ]; then log "PASS ($SECONDS s)"; fi
+  exit "$status"
+}
+trap teardown EXIT
+trap 'exit 130' INT
+trap 'exit 143' TERM
+
+# Waits until "$@" succeeds, at most $1 seconds (then fails naming $2); fails at once if a
+# daemon started here has died.
+wait_for() {
+  local seconds=$1 what=$2
+  shift 2
+  local deadline=$((SECONDS + seconds)) pid
+  until "$@"; do
+    for pid in "${daemon_pids[@]}"; do
+      kill -0 "$pid" 2>/dev/null || fail "a daemon (pid $pid: $(daemon_name "$pid")) has exited, waiting for $what"
+    done
+    [ "$SECONDS" -lt "$deadline" ] || fail "no $what after $seconds s"
+    sleep 0.5
+  done
+}
+declare -A daemon_names=()
+daemon_name() { echo "${daemon_names[$1]:-?}"; }
+started() { daemon_pids+=("$1"); daemon_names[$1]=$2; }
+
+log "starting munged (socket $tmp/munge/munge.socket.2)"
+mungekey --create --keyfile="$tmp/munge/munge.key"
+munged --foreground --socket="$tmp/munge/munge.socket.2" --key-file="$tmp/munge/munge.key" \
+  --log-file="$tmp/log/munged.log" --pid-file="$tmp/run/munged.pid" \
+  --seed-file="$tmp/munge/munged.seed" >>"$tmp/log/munged.stderr" 2>&1 &
+started $! munged
+munge_works() { munge -n -S "$tmp/munge/munge.socket.2" 2>/dev/null | unmunge -S "$tmp/munge/munge.socket.2" >/dev/null 2>&1; }
+wait_for "$daemon_timeout" "working munged (munge -n | unmunge)" munge_works
+
+# The node as slurmd sees it (CPUs, sockets, cores, threads, memory), so slurmd accepts it.
+node_hardware=$(slurmd -C | head -n 1 | tr ' ' '\n' | grep -E '^(CPUs|Boards|SocketsPerBoard|CoresPerSocket|ThreadsPerCore|RealMemory)=' | tr '\n' ' ')
+host=$(hostname -s)
+cat >"$SLURM_CONF" <<EOF
+# A one-node SLURM for tests/slurm/run-slurm-test.sh; everything under $tmp.
+ClusterName=quadforce-test
+SlurmctldHost=$host(127.0.0.1)
+SlurmctldPort=${ports[0]}
+SlurmdPort=${ports[1]}
+SlurmUser=root
+SlurmdUser=root
+AuthType=auth/munge
+CredType=cred/munge
+AuthInfo=socket=$tmp/munge/munge.socket.2
+StateSaveLocation=$tmp/state
+SlurmdSpoolDir=$tmp/spool
+SlurmctldPidFile=$tmp/run/slurmctld.pid
+SlurmdPidFile=$tmp/run/slurmd.pid
+SlurmctldLogFile=$tmp/log/slurmctld.log
+SlurmdLogFile=$tmp/log/slurmd.log
+SlurmctldDebug=info
+SlurmdDebug=info
+# No systemd and no cgroups here: track processes through /proc; bind each task to its CPUs
+# with sched_setaffinity (task/affinity), as a cluster does, so --cpus-per-task reaches quadforce.
+ProctrackType=proctrack/linuxproc
+TaskPlugin=task/affinity
+JobAcctGatherType=jobacct_gather/none
+# No accounting database (so no sacct); each finished job gets a line in jobcomp.log instead.
+AccountingStorageType=accounting_storage/none
+JobCompType=jobcomp/filetxt
+JobCompLoc=$tmp/log/jobcomp.log
+SelectType=select/cons_tres
+SelectTypeParameters=CR_CPU
+SchedulerType=sched/backfill
+MpiDefault=none
+MailProg=/bin/true
+ReturnToService=2
+# scancel: SIGTERM, then SIGKILL after KillWait seconds (SLURM's preemption and time limit too).
+KillWait=5
+NodeName=qfnode NodeHostname=$host NodeAddr=127.0.0.1 ${node_hardware}State=UNKNOWN
+PartitionName=qftest Nodes=qfnode Default=YES MaxTime=INFINITE State=UP
+EOF
+log "slurm.conf: node qfnode with ${node_hardware}"
+
+log "starting slurmctld and slurmd"
+slurmctld -D -c -f "$SLURM_CONF" >>"$tmp/log/slurmctld.stderr" 2>&1 &
+started $! slurmctld
+slurm_started=1
+wait_for "$daemon_timeout" "answer from slurmctld (scontrol ping)" \
+  bash -c 'scontrol ping 2>/dev/null | grep -q "is UP"'
+slurmd -D -N qfnode -f "$SLURM_CONF" >>"$tmp/log/slurmd.stderr" 2>&1 &
+started $! slurmd
+node_idle() { [ "$(sinfo -h -n qfnode -o %T 2>/dev/null)" = idle ]; }
+wait_for "$daemon_timeout" "idle node (sinfo -n qfnode)" node_idle
+log "node qfnode is idle"
+
+# --- the recipe, as docs/sweeps.md writes it ----------------------------------------------
+doc=$repo/docs/sweeps.md
+
+# Prints the fenced sh block of docs/sweeps.md that contains the fixed string $1.
+doc_block() {
+  awk -v needle="$1" '
+    /^```sh$/ { inside = 1; text = ""; next }
+    /^```$/ && inside { inside = 0; if (index(text, needle)) { printf "%s", text; found = 1; exit } next }
+    inside { text = text $0 "\n" }
+    END { exit found ? 0 : 1 }' "$doc" ||
+    fail "docs/sweeps.md has no sh block with '$1' (the SLURM recipe this test runs)"
+}
+
+# Replaces the fixed string $2 by $3 in the text $1, which must hold it exactly once.
+replace_once() {
+  local text=$1 from=$2 to=$3
+  local count
+  count=$(grep -oF -- "$from" <<<"$text" | wc -l)
+  [ "$count" -eq 1 ] ||
+    fail "docs/sweeps.md's SLURM recipe holds '$from' $count times, expected once (scaling it down needs it)"
+  printf '%s' "${text/"$from"/"$to"}"
+}
+
+doc_array=$(doc_block '#SBATCH --array=')
+doc_submit=$(doc_block 'sbatch --dependency=afterok:')
+
+# The doc's array script with its sizes replaced: shards, CPUs per task, samples, duration.
+scaled_array() {
+  local shards=$1 samples=$2 duration=$3 text=$doc_array
+  text=$(replace_once "$text" '#SBATCH --array=0-15' "#SBATCH --array=0-$((shards - 1))")
+  text=$(replace_once "$text" '#SBATCH --cpus-per-task=8' '#SBATCH --cpus-per-task=1')
+  text=$(replace_once "$text" '--samples 10000' "--samples $samples")
+  text=$(replace_once "$text" '--set duration=30' "--set duration=$duration")
+  text=$(replace_once "$text" '${SLURM_ARRAY_TASK_ID}/16' "\${SLURM_ARRAY_TASK_ID}/$shards")
+  printf '%s\n' "$text"
+}
+
+# The array script's quadforce command without its shard: the whole sweep, into DIR ($2).
+unsharded_command() {
+  local text=$1 out=$2
+  text=$(grep -v '^#' <<<"$text" | sed -e ':a' -e '/\\$/N; s/\\\n//; ta')  # one line
+  text=$(sed -E 's| --shard \$\{SLURM_ARRAY_TASK_ID\}/[0-9]+||' <<<"$text")
+  replace_once "$text" '--out shard-${SLURM_ARRAY_TASK_ID}' "--out $out"
+}
+
+# The ids in sbatch's answer "Submitted batch job N" (or --parsable's "N[;cluster]").
+job_id_of() { grep -oE '^(Submitted batch job )?[0-9]+' <<<"$1" | grep -oE '[0-9]+$' | head -n 1; }
+
+job_states() {  # one line per job (array tasks one each): id, state, exit code, reason
+  scontrol -o show job "$1" 2>/dev/null |
+    sed -E 's/^JobId=([0-9]+) (ArrayJobId=([0-9]+) ArrayTaskId=([0-9]+) )?.*JobState=([A-Z_]+) Reason=([^ ]*) .*ExitCode=([0-9:]+).*/job \1 \3_\4 \5 exit \7 reason \6/; s/ _ / /'
+}
+
+# Waits until job $1 (and, for an array, each of its tasks) has left the queue.
+wait_job_done() {
+  local id=$1 seconds=$2
+  job_gone() { [ -z "$(squeue -h -j "$id" -o %i 2>/dev/null)" ]; }
+  wait_for "$seconds" "end of job $id" job_gone
+}
+
+# Checks that every job or task of $1 is COMPLETED with exit code 0:0, printing their states.
+expect_completed() {
+  local states
+  states=$(job_states "$1")
+  [ -n "$states" ] || fail "scontrol knows no job $1"
+  printf '%s\n' "$states" | sed 's/^/    /'
+  if grep -v ' COMPLETED exit 0:0 ' <<<"$states" >/dev/null; then
+    fail "job $1 did not complete with exit 0 (above)"
+  fi
+}
+
+expect_same_file() {
+  cmp -- "$1" "$2" || fail "$1 differs from $2 (the unsharded sweep's)"
+  log "  $(basename "$(dirname "$1")")/$(basename "$1") == $(basename "$(dirname "$2")")/$(basename "$2") ($(wc -l <"$1") lines, $(md5sum <"$1" | cut -c1-32))"
+}
+
+# quadforce on PATH, as the doc's commands call it; jobs inherit this environment (sbatch's
+# default --export=ALL).
+export PATH=$(dirname "$quadforce"):$PATH
+
+# --- 3. the job array and its merge, then the unsharded sweep -----------------------------
+stage_recipe() {
+  local dir=$tmp/recipe
+  log "recipe: docs/sweeps.md's job array ($recipe_shards shards of $recipe_samples samples, duration $recipe_duration) and its merge"
+  cd "$dir"
+  scaled_array "$recipe_shards" "$recipe_samples" "$recipe_duration" >sweep.sh
+  sed 's/^/    /' sweep.sh
+  # The doc's two submit lines as written; then the ids, to wait for them.
+  printf '%s\necho "array job: ${jobid}"\n' "$doc_submit" >submit.sh
+  local answer array_id merge_id
+  answer=$(bash submit.sh) || fail "submitting (submit.sh from docs/sweeps.md) failed: $answer"
+  printf '%s\n' "$answer" | sed 's/^/    /'
+  array_id=$(sed -n 's/^array job: //p' <<<"$answer")
+  merge_id=$(job_id_of "$(grep '^Submitted batch job' <<<"$answer")")
+  [ -n "$array_id" ] && [ -n "$merge_id" ] || fail "no job ids in sbatch's answer: $answer"
+
+  log "recipe: the unsharded sweep, run directly, meanwhile"
+  local whole
+  whole=$(unsharded_command "$(cat sweep.sh)" unsharded)
+  echo "    $whole"
+  bash -c "$whole" || fail "the unsharded sweep failed: $whole"
+
+  # The array first: if a task failed, the merge waits forever (DependencyNeverSatisfied).
+  wait_job_done "$array_id" "$recipe_timeout"
+  log "recipe: job states"
+  expect_completed "$array_id"
+  wait_job_done "$merge_id" "$recipe_timeout"
+  expect_completed "$merge_id"
+  log "recipe: the tasks' and the merge's outputs"
+  local f tasks=0
+  for f in slurm-"${array_id}"_*.out slurm-"${merge_id}".out; do
+    sed "s|^|    $f: |" "$f"
+  done
+  # docs/sweeps.md: "Threads default to the CPUs SLURM gives the task".
+  for f in slurm-"${array_id}"_*.out; do
+    grep -q ' on 1 thread in ' "$f" || fail "$f: not 'on 1 thread' (--cpus-per-task=1)"
+    tasks=$((tasks + 1))
+  done
+  [ "$tasks" -eq "$recipe_shards" ] || fail "$tasks outputs of array tasks, expected $recipe_shards"
+  expect_same_file merged/results.csv unsharded/results.csv
+  expect_same_file merged/sweep.yaml unsharded/sweep.yaml
+}
+
+# --- 4. a preempted task, resumed -----------------------------------------------------------
+# Relies on `quadforce sweep --resume`: the same command line plus --resume, after the process
+# was stopped (SIGTERM or SIGKILL), continues from the finished rows, exits 0 when complete and
+# writes the results.csv of an uninterrupted run. While a sweep runs its finished rows reach
+# DIR/$journal (header first), so that is where a task's progress shows.
+journal=results.partial.csv
+stage_preempt() {
+  local dir=$tmp/preempt victim=1
+  "$quadforce" sweep --help | grep -q -- '--resume' ||
+    fail "preempt: '$quadforce sweep' has no --resume option (run only '--stages recipe' with this build)"
+  log "preempt: the job array ($preempt_shards shards of $preempt_samples samples, duration $preempt_duration); task $victim will be cancelled mid-run"
+  cd "$dir"
+  scaled_array "$preempt_shards" "$preempt_samples" "$preempt_duration" >sweep.sh
+  local array_id
+  array_id=$(job_id_of "$(sbatch --parsable sweep.sh)") || fail "sbatch sweep.sh failed"
+  [ -n "$array_id" ] || fail "no job id from sbatch --parsable sweep.sh"
+  log "preempt: array job $array_id; waiting for rows in shard-$victim/$journal"
+  shows_progress() { [ "$(wc -l <"shard-$victim/$journal" 2>/dev/null || echo 0)" -ge 2 ]; }
+  wait_for "$preempt_timeout" "row in shard-$victim/$journal (is --resume's journal named so?)" shows_progress
+  local task_state
+  task_state=$(squeue -h -j "${array_id}_${victim}" -o %T 2>/dev/null)
+  [ "$task_state" = RUNNING ] ||
+    fail "preempt: task ${array_id}_${victim} is '$task_state', not RUNNING, when its rows show: make its shard longer"
+  log "preempt: $(($(wc -l <"shard-$victim/$journal") - 1)) rows in shard-$victim/$journal; scancel ${array_id}_${victim}"
+  scancel "${array_id}_${victim}"
+  wait_job_done "$array_id" "$preempt_timeout"
+  log "preempt: job states after scancel"
+  job_states "$array_id" | sed 's/^/    /'
+  job_states "${array_id}_${victim}" | grep -q ' CANCELLED ' ||
+    fail "preempt: task ${array_id}_${victim} is not CANCELLED (it ended before scancel reached it: make its shard longer)"
+  # The shard cut short is noticed: no merge yet.
+  if quadforce sweep-merge shard-* --out merged-too-early >merge-too-early.out 2>&1; then
+    fail "preempt: sweep-merge accepted the shards with task $victim cancelled"
+  fi
+  log "preempt: sweep-merge refuses the cut shard: $(tail -n 1 merge-too-early.out)"
+
+  # The same script, its command plus --resume, for the cancelled task only.
+  sed '$ s/$/ --resume/' sweep.sh >resume.sh
+  local resume_id merge_id
+  resume_id=$(job_id_of "$(sbatch --parsable --array="$victim" resume.sh)")
+  [ -n "$resume_id" ] || fail "no job id from sbatch --array=$victim resume.sh"
+  merge_id=$(job_id_of "$(sbatch --parsable --dependency=afterok:"$resume_id" \
+    --wrap 'quadforce sweep-merge shard-* --out merged')")
+  [ -n "$merge_id" ] || fail "no job id for the merge"
+  log "preempt: resumed task as job $resume_id, merge job $merge_id"
+  sed 's/^/    /' resume.sh | tail -n 3
+
+  log "preempt: the unsharded sweep, run directly, meanwhile"
+  local whole
+  whole=$(unsharded_command "$(cat sweep.sh)" unsharded)
+  bash -c "$whole" || fail "the unsharded sweep failed: $whole"
+
+  wait_job_done "$resume_id" "$preempt_timeout"
+  wait_job_done "$merge_id" "$preempt_timeout"
+  log "preempt: job states"
+  expect_completed "$resume_id"
+  expect_completed "$merge_id"
+  for f in slurm-"${resume_id}"_*.out; do sed "s|^|    $f: |" "$f"; done
+  expect_same_file merged/results.csv unsharded/results.csv
+  expect_same_file merged/sweep.yaml unsharded/sweep.yaml
+}
+
+for s in ${stages//,/ }; do
+  "stage_$s"
+done
+log "job completions (jobcomp.log)"
+sed -E 's/^JobId=([0-9]+) .*Name=([^ ]*) JobState=([A-Z_]+) .*ExitCode=([0-9:]+).*/    \1 \2 \3 \4/' "$tmp/log/jobcomp.log" 2>/dev/null || true
