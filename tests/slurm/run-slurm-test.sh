@@ -4,8 +4,9 @@
 # localhost from a slurm.conf in a temporary directory, and
 #   recipe:  submits the doc's job array and its merge as written (scaled down) and checks that
 #            the merged results.csv is byte for byte the unsharded sweep's;
-#   preempt: cancels one array task mid-run (scancel), resubmits that shard with the same
-#            command plus --resume, and checks the merge again.
+#   preempt: stops the tasks of a longer array mid-run (scancel: one with SIGKILL, one as
+#            SLURM preempts, SIGTERM), resubmits them with the same command plus --resume,
+#            and checks the merge again.
 # Everything it starts is stopped at the end, on failure too; a failure prints the daemons'
 # logs and the jobs' outputs. Needs root (it re-runs itself through sudo).
 #
@@ -40,6 +41,11 @@ if [ ! -x "$quadforce" ]; then
   exit 1
 fi
 quadforce=$(cd "$(dirname "$quadforce")" && pwd)/$(basename "$quadforce")
+# The preempt stage needs `quadforce sweep --resume`: say so before starting anything.
+if [[ ",$stages," == *,preempt,* ]] && ! "$quadforce" sweep --help | grep -q -- '--resume'; then
+  echo "run-slurm-test: '$quadforce sweep' has no --resume, which the preempt stage needs (--stages recipe runs without it)" >&2
+  exit 1
+fi
 
 # slurmd runs jobs as their submitter and must be root; so must the test that starts it.
 if [ "$(id -u)" -ne 0 ]; then
@@ -54,7 +60,7 @@ fi
 # may have 2 CPUs, so each test sweep is small, its shards one CPU each.
 recipe_shards=4 recipe_samples=40 recipe_duration=2
 # preempt: shards long enough (several seconds each on one CPU) to be cancelled mid-run.
-preempt_shards=2 preempt_samples=3000 preempt_duration=30
+preempt_shards=2 preempt_samples=4000 preempt_duration=30
 # Bounds of every wait, in seconds: nothing here may hang.
 daemon_timeout=30 recipe_timeout=120 preempt_timeout=240
 ports=(16817 16818)  # slurmctld, slurmd: not SLURM's defaults, so a real SLURM is left alone
@@ -332,51 +338,82 @@ stage_recipe() {
   expect_same_file merged/sweep.yaml unsharded/sweep.yaml
 }
 
-# --- 4. a preempted task, resumed -----------------------------------------------------------
+# --- 4. preempted tasks, resumed -----------------------------------------------------------
 # Relies on `quadforce sweep --resume`: the same command line plus --resume, after the process
 # was stopped (SIGTERM or SIGKILL), continues from the finished rows, exits 0 when complete and
 # writes the results.csv of an uninterrupted run. While a sweep runs its finished rows reach
 # DIR/$journal (header first), so that is where a task's progress shows.
 journal=results.partial.csv
+
+# Stops task $2 of array job $1 once its shard shows rows: with `scancel` ($3 = cancel), as
+# SLURM preempts or ends a job at its time limit (SIGTERM, then SIGKILL after KillWait); or
+# ($3 = kill) with SIGKILL to its quadforce, as the OOM killer or a node that dies would.
+preempt_task() {
+  local array_id=$1 task=$2 how=$3
+  local rows=shard-$task/$journal
+  shows_progress() { [ -f "$rows" ] && [ "$(wc -l <"$rows")" -ge 2 ]; }
+  wait_for "$preempt_timeout" "row in $rows (is --resume's journal named so?)" shows_progress
+  local state
+  state=$(squeue -h -j "${array_id}_${task}" -o %T 2>/dev/null)
+  [ "$state" = RUNNING ] ||
+    fail "preempt: task ${array_id}_${task} is '$state', not RUNNING, when its rows show: make the shards longer"
+  local done_rows=$(($(wc -l <"$rows") - 1))
+  if [ "$how" = cancel ]; then
+    log "preempt: $done_rows rows in $rows; scancel ${array_id}_${task}"
+    scancel "${array_id}_${task}"
+    return
+  fi
+  # `scancel --signal=KILL` is a plain cancel (SIGTERM first), and `--batch --signal=KILL`
+  # kills only the batch shell, leaving its quadforce running outside the job (proctrack/
+  # linuxproc loses a process whose parent dies). So: the job's processes by scontrol listpids.
+  local job pid pids=()
+  job=$(squeue -h -j "${array_id}_${task}" -o %A)
+  for pid in $(scontrol listpids "$job" 2>/dev/null | awk 'NR > 1 { print $1 }'); do
+    [ "$(cat "/proc/$pid/comm" 2>/dev/null)" = quadforce ] && pids+=("$pid")
+  done
+  [ ${#pids[@]} -eq 1 ] || fail "preempt: job $job (task ${array_id}_${task}) runs ${#pids[@]} quadforce processes (scontrol listpids), expected 1"
+  log "preempt: $done_rows rows in $rows; kill -KILL ${pids[0]} (quadforce of job $job, task ${array_id}_${task})"
+  kill -KILL "${pids[0]}"
+}
+
 stage_preempt() {
-  local dir=$tmp/preempt victim=1
-  "$quadforce" sweep --help | grep -q -- '--resume' ||
-    fail "preempt: '$quadforce sweep' has no --resume option (run only '--stages recipe' with this build)"
-  log "preempt: the job array ($preempt_shards shards of $preempt_samples samples, duration $preempt_duration); task $victim will be cancelled mid-run"
+  local dir=$tmp/preempt
+  log "preempt: the job array ($preempt_shards shards of $preempt_samples samples, duration $preempt_duration); both tasks will be stopped mid-run"
   cd "$dir"
   scaled_array "$preempt_shards" "$preempt_samples" "$preempt_duration" >sweep.sh
   local array_id
-  array_id=$(job_id_of "$(sbatch --parsable sweep.sh)") || fail "sbatch sweep.sh failed"
+  array_id=$(job_id_of "$(sbatch --parsable sweep.sh)")
   [ -n "$array_id" ] || fail "no job id from sbatch --parsable sweep.sh"
-  log "preempt: array job $array_id; waiting for rows in shard-$victim/$journal"
-  shows_progress() { [ "$(wc -l <"shard-$victim/$journal" 2>/dev/null || echo 0)" -ge 2 ]; }
-  wait_for "$preempt_timeout" "row in shard-$victim/$journal (is --resume's journal named so?)" shows_progress
-  local task_state
-  task_state=$(squeue -h -j "${array_id}_${victim}" -o %T 2>/dev/null)
-  [ "$task_state" = RUNNING ] ||
-    fail "preempt: task ${array_id}_${victim} is '$task_state', not RUNNING, when its rows show: make its shard longer"
-  log "preempt: $(($(wc -l <"shard-$victim/$journal") - 1)) rows in shard-$victim/$journal; scancel ${array_id}_${victim}"
-  scancel "${array_id}_${victim}"
+  log "preempt: array job $array_id"
+  # One after the other, so that this also works when only one task runs at a time.
+  preempt_task "$array_id" 0 kill
+  preempt_task "$array_id" 1 cancel
   wait_job_done "$array_id" "$preempt_timeout"
   log "preempt: job states after scancel"
-  job_states "$array_id" | sed 's/^/    /'
-  job_states "${array_id}_${victim}" | grep -q ' CANCELLED ' ||
-    fail "preempt: task ${array_id}_${victim} is not CANCELLED (it ended before scancel reached it: make its shard longer)"
-  # The shard cut short is noticed: no merge yet.
-  if quadforce sweep-merge shard-* --out merged-too-early >merge-too-early.out 2>&1; then
-    fail "preempt: sweep-merge accepted the shards with task $victim cancelled"
+  local states
+  states=$(job_states "$array_id")
+  printf '%s\n' "$states" | sed 's/^/    /'
+  if grep ' COMPLETED ' <<<"$states" >/dev/null; then
+    fail "preempt: a task ended before scancel reached it: make the shards longer"
   fi
-  log "preempt: sweep-merge refuses the cut shard: $(tail -n 1 merge-too-early.out)"
+  grep -q " ${array_id}_0 FAILED exit 137:0 " <<<"$states" || fail "preempt: task ${array_id}_0 did not fail with exit 137 (its quadforce killed)"
+  grep -q " ${array_id}_1 CANCELLED " <<<"$states" || fail "preempt: task ${array_id}_1 is not CANCELLED"
+  for f in slurm-"${array_id}"_*.out; do sed "s|^|    $f: |" "$f"; done
+  # The shards cut short are noticed: no merge yet.
+  if quadforce sweep-merge shard-* --out merged-too-early >merge-too-early.out 2>&1; then
+    fail "preempt: sweep-merge accepted the shards of the stopped tasks"
+  fi
+  log "preempt: sweep-merge refuses the cut shards: $(tail -n 1 merge-too-early.out)"
 
-  # The same script, its command plus --resume, for the cancelled task only.
+  # The same script, its command plus --resume, for the stopped tasks.
   sed '$ s/$/ --resume/' sweep.sh >resume.sh
   local resume_id merge_id
-  resume_id=$(job_id_of "$(sbatch --parsable --array="$victim" resume.sh)")
-  [ -n "$resume_id" ] || fail "no job id from sbatch --array=$victim resume.sh"
+  resume_id=$(job_id_of "$(sbatch --parsable --array=0-$((preempt_shards - 1)) resume.sh)")
+  [ -n "$resume_id" ] || fail "no job id from sbatch resume.sh"
   merge_id=$(job_id_of "$(sbatch --parsable --dependency=afterok:"$resume_id" \
     --wrap 'quadforce sweep-merge shard-* --out merged')")
   [ -n "$merge_id" ] || fail "no job id for the merge"
-  log "preempt: resumed task as job $resume_id, merge job $merge_id"
+  log "preempt: resubmitted as array job $resume_id (sbatch --array=0-$((preempt_shards - 1)) resume.sh), merge job $merge_id"
   sed 's/^/    /' resume.sh | tail -n 3
 
   log "preempt: the unsharded sweep, run directly, meanwhile"
@@ -385,11 +422,11 @@ stage_preempt() {
   bash -c "$whole" || fail "the unsharded sweep failed: $whole"
 
   wait_job_done "$resume_id" "$preempt_timeout"
-  wait_job_done "$merge_id" "$preempt_timeout"
   log "preempt: job states"
   expect_completed "$resume_id"
+  wait_job_done "$merge_id" "$preempt_timeout"
   expect_completed "$merge_id"
-  for f in slurm-"${resume_id}"_*.out; do sed "s|^|    $f: |" "$f"; done
+  for f in slurm-"${resume_id}"_*.out slurm-"${merge_id}".out; do sed "s|^|    $f: |" "$f"; done
   expect_same_file merged/results.csv unsharded/results.csv
   expect_same_file merged/sweep.yaml unsharded/sweep.yaml
 }
