@@ -4,9 +4,9 @@
 # localhost from a slurm.conf in a temporary directory, and
 #   recipe:  submits the doc's job array and its merge as written (scaled down) and checks that
 #            the merged results.csv is byte for byte the unsharded sweep's;
-#   preempt: stops the tasks of a longer array mid-run (scancel: one with SIGKILL, one as
-#            SLURM preempts, SIGTERM), resubmits them with the same command plus --resume,
-#            and checks the merge again.
+#   preempt: stops both tasks of a longer array mid-run (one's quadforce killed with SIGKILL,
+#            one scancelled: SIGTERM, as SLURM preempts), resubmits them with the same command
+#            plus --resume, and checks the merge again.
 # Everything it starts is stopped at the end, on failure too; a failure prints the daemons'
 # logs and the jobs' outputs. Needs root (it re-runs itself through sudo).
 #
@@ -25,7 +25,7 @@ while [ $# -gt 0 ]; do
     --stages) stages=${2:?--stages needs a value}; shift 2 ;;
     --stages=*) stages=${1#--stages=}; shift ;;
     --keep) keep=1; shift ;;
-    -h|--help) sed -n '2,15p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,16p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
     -*) echo "run-slurm-test: unknown option '$1'" >&2; exit 1 ;;
     *) quadforce=$1; shift ;;
   esac
@@ -47,6 +47,70 @@ if [[ ",$stages," == *,preempt,* ]] && ! "$quadforce" sweep --help | grep -q -- 
   exit 1
 fi
 
+# The sizes. The doc's array has 16 shards of 8 CPUs and 10000 samples of 30 s; this machine
+# may have 2 CPUs, so each test sweep is small, its shards one CPU each.
+recipe_shards=4 recipe_samples=40 recipe_duration=2
+# preempt: shards long enough (several seconds each on one CPU) to be cancelled mid-run.
+preempt_shards=2 preempt_samples=4000 preempt_duration=30
+# Bounds of every wait, in seconds, and of the whole test: nothing here may hang.
+daemon_timeout=30 recipe_timeout=120 preempt_timeout=240 total_timeout=540
+ports=(16817 16818)  # slurmctld, slurmd: not SLURM's defaults, so a real SLURM is left alone
+
+log() { printf '[slurm-test %3ds] %s\n' "$SECONDS" "$*"; }
+fail() { printf '[slurm-test %3ds] FAIL: %s\n' "$SECONDS" "$*" >&2; exit 1; }
+
+# --- the recipe, as docs/sweeps.md writes it ----------------------------------------------
+doc=$repo/docs/sweeps.md
+
+# Prints the fenced sh block of docs/sweeps.md that contains the fixed string $1.
+doc_block() {
+  awk -v needle="$1" '
+    /^```sh$/ { inside = 1; text = ""; next }
+    /^```$/ && inside { inside = 0; if (index(text, needle)) { printf "%s", text; found = 1; exit } next }
+    inside { text = text $0 "\n" }
+    END { exit found ? 0 : 1 }' "$doc" ||
+    fail "docs/sweeps.md has no sh block with '$1' (the SLURM recipe this test runs)"
+}
+
+# Replaces the fixed string $2 by $3 in the text $1, which must hold it exactly once.
+replace_once() {
+  local text=$1 from=$2 to=$3
+  local count
+  count=$(grep -oF -- "$from" <<<"$text" | wc -l)
+  [ "$count" -eq 1 ] ||
+    fail "docs/sweeps.md's SLURM recipe holds '$from' $count times, expected once (scaling it down needs it)"
+  printf '%s' "${text/"$from"/"$to"}"
+}
+
+
+# The doc's array script with its sizes replaced: shards, CPUs per task, samples, duration.
+scaled_array() {
+  local shards=$1 samples=$2 duration=$3 text=$doc_array
+  text=$(replace_once "$text" '#SBATCH --array=0-15' "#SBATCH --array=0-$((shards - 1))")
+  text=$(replace_once "$text" '#SBATCH --cpus-per-task=8' '#SBATCH --cpus-per-task=1')
+  text=$(replace_once "$text" '--samples 10000 ' "--samples $samples ")
+  text=$(replace_once "$text" '--set duration=30 ' "--set duration=$duration ")
+  text=$(replace_once "$text" '${SLURM_ARRAY_TASK_ID}/16 ' "\${SLURM_ARRAY_TASK_ID}/$shards ")
+  printf '%s\n' "$text"
+}
+
+# The array script's quadforce command without its shard: the whole sweep, into DIR ($2).
+unsharded_command() {
+  local text=$1 out=$2
+  text=$(grep -v '^#' <<<"$text" | sed -e ':a' -e '/\\$/N; s/\\\n//; ta')  # one line
+  text=$(sed -E 's| --shard \$\{SLURM_ARRAY_TASK_ID\}/[0-9]+||' <<<"$text")
+  if grep -q -- '--shard' <<<"$text"; then
+    fail "docs/sweeps.md's SLURM recipe: no '--shard \${SLURM_ARRAY_TASK_ID}/N' to drop for the unsharded sweep"
+  fi
+  replace_once "$text" '--out shard-${SLURM_ARRAY_TASK_ID}' "--out $out"
+}
+
+# Read and scale the recipe now, so that a changed doc fails before anything is installed.
+doc_array=$(doc_block '#SBATCH --array=')
+doc_submit=$(doc_block 'sbatch --dependency=afterok:')
+scaled_array "$recipe_shards" "$recipe_samples" "$recipe_duration" >/dev/null
+unsharded_command "$doc_array" unsharded >/dev/null
+
 # slurmd runs jobs as their submitter and must be root; so must the test that starts it.
 if [ "$(id -u)" -ne 0 ]; then
   if command -v sudo >/dev/null 2>&1; then
@@ -56,30 +120,19 @@ if [ "$(id -u)" -ne 0 ]; then
   exit 1
 fi
 
-# The sizes. The doc's array has 16 shards of 8 CPUs and 10000 samples of 30 s; this machine
-# may have 2 CPUs, so each test sweep is small, its shards one CPU each.
-recipe_shards=4 recipe_samples=40 recipe_duration=2
-# preempt: shards long enough (several seconds each on one CPU) to be cancelled mid-run.
-preempt_shards=2 preempt_samples=4000 preempt_duration=30
-# Bounds of every wait, in seconds: nothing here may hang.
-daemon_timeout=30 recipe_timeout=120 preempt_timeout=240
-ports=(16817 16818)  # slurmctld, slurmd: not SLURM's defaults, so a real SLURM is left alone
-
-log() { printf '[slurm-test %3ds] %s\n' "$SECONDS" "$*"; }
-fail() { printf '[slurm-test %3ds] FAIL: %s\n' "$SECONDS" "$*" >&2; exit 1; }
-
 # --- 1. packages --------------------------------------------------------------------------
 log "installing what is missing (scripts/install-deps.sh slurm)"
 "$repo/scripts/install-deps.sh" slurm
 
 # --- 2. a one-node cluster in a temporary directory ---------------------------------------
+daemon_pids=()
+slurm_started=0  # the slurm clients wait up to a minute for a controller that is not there
 tmp=$(mktemp -d /tmp/quadforce-slurm.XXXXXX)
+trap teardown EXIT
 mkdir -p "$tmp"/{etc,log,run,state,spool,munge,recipe,preempt}
 # munged: its socket's directories must be searchable by all, its key readable by root only.
 chmod 0755 "$tmp" "$tmp/munge"
 export SLURM_CONF=$tmp/etc/slurm.conf  # every client (sbatch, squeue, ...) and job uses it
-daemon_pids=()
-slurm_started=0  # the slurm clients wait up to a minute for a controller that is not there
 
 print_diagnostics() {
   echo "=============== diagnostics (temporary directory $tmp) ===============" >&2
@@ -128,7 +181,6 @@ teardown() {
   if [ "$status" -eq 0 ]; then log "PASS ($SECONDS s)"; fi
   exit "$status"
 }
-trap teardown EXIT
 trap 'exit 130' INT
 trap 'exit 143' TERM
 
@@ -143,6 +195,7 @@ wait_for() {
       kill -0 "$pid" 2>/dev/null || fail "a daemon (pid $pid: $(daemon_name "$pid")) has exited, waiting for $what"
     done
     [ "$SECONDS" -lt "$deadline" ] || fail "no $what after $seconds s"
+    [ "$SECONDS" -lt "$total_timeout" ] || fail "no $what, and the test has run for $total_timeout s"
     sleep 0.5
   done
 }
@@ -214,51 +267,6 @@ started $! slurmd
 node_idle() { [ "$(sinfo -h -n qfnode -o %T 2>/dev/null)" = idle ]; }
 wait_for "$daemon_timeout" "idle node (sinfo -n qfnode)" node_idle
 log "node qfnode is idle"
-
-# --- the recipe, as docs/sweeps.md writes it ----------------------------------------------
-doc=$repo/docs/sweeps.md
-
-# Prints the fenced sh block of docs/sweeps.md that contains the fixed string $1.
-doc_block() {
-  awk -v needle="$1" '
-    /^```sh$/ { inside = 1; text = ""; next }
-    /^```$/ && inside { inside = 0; if (index(text, needle)) { printf "%s", text; found = 1; exit } next }
-    inside { text = text $0 "\n" }
-    END { exit found ? 0 : 1 }' "$doc" ||
-    fail "docs/sweeps.md has no sh block with '$1' (the SLURM recipe this test runs)"
-}
-
-# Replaces the fixed string $2 by $3 in the text $1, which must hold it exactly once.
-replace_once() {
-  local text=$1 from=$2 to=$3
-  local count
-  count=$(grep -oF -- "$from" <<<"$text" | wc -l)
-  [ "$count" -eq 1 ] ||
-    fail "docs/sweeps.md's SLURM recipe holds '$from' $count times, expected once (scaling it down needs it)"
-  printf '%s' "${text/"$from"/"$to"}"
-}
-
-doc_array=$(doc_block '#SBATCH --array=')
-doc_submit=$(doc_block 'sbatch --dependency=afterok:')
-
-# The doc's array script with its sizes replaced: shards, CPUs per task, samples, duration.
-scaled_array() {
-  local shards=$1 samples=$2 duration=$3 text=$doc_array
-  text=$(replace_once "$text" '#SBATCH --array=0-15' "#SBATCH --array=0-$((shards - 1))")
-  text=$(replace_once "$text" '#SBATCH --cpus-per-task=8' '#SBATCH --cpus-per-task=1')
-  text=$(replace_once "$text" '--samples 10000' "--samples $samples")
-  text=$(replace_once "$text" '--set duration=30' "--set duration=$duration")
-  text=$(replace_once "$text" '${SLURM_ARRAY_TASK_ID}/16' "\${SLURM_ARRAY_TASK_ID}/$shards")
-  printf '%s\n' "$text"
-}
-
-# The array script's quadforce command without its shard: the whole sweep, into DIR ($2).
-unsharded_command() {
-  local text=$1 out=$2
-  text=$(grep -v '^#' <<<"$text" | sed -e ':a' -e '/\\$/N; s/\\\n//; ta')  # one line
-  text=$(sed -E 's| --shard \$\{SLURM_ARRAY_TASK_ID\}/[0-9]+||' <<<"$text")
-  replace_once "$text" '--out shard-${SLURM_ARRAY_TASK_ID}' "--out $out"
-}
 
 # The ids in sbatch's answer "Submitted batch job N" (or --parsable's "N[;cluster]").
 job_id_of() { grep -oE '^(Submitted batch job )?[0-9]+' <<<"$1" | grep -oE '[0-9]+$' | head -n 1; }
