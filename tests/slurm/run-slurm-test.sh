@@ -127,12 +127,6 @@ log "installing what is missing (scripts/install-deps.sh slurm)"
 # --- 2. a one-node cluster in a temporary directory ---------------------------------------
 daemon_pids=()
 slurm_started=0  # the slurm clients wait up to a minute for a controller that is not there
-tmp=$(mktemp -d /tmp/quadforce-slurm.XXXXXX)
-trap teardown EXIT
-mkdir -p "$tmp"/{etc,log,run,state,spool,munge,recipe,preempt}
-# munged: its socket's directories must be searchable by all, its key readable by root only.
-chmod 0755 "$tmp" "$tmp/munge"
-export SLURM_CONF=$tmp/etc/slurm.conf  # every client (sbatch, squeue, ...) and job uses it
 
 print_diagnostics() {
   echo "=============== diagnostics (temporary directory $tmp) ===============" >&2
@@ -202,6 +196,13 @@ wait_for() {
 declare -A daemon_names=()
 daemon_name() { echo "${daemon_names[$1]:-?}"; }
 started() { daemon_pids+=("$1"); daemon_names[$1]=$2; }
+
+tmp=$(mktemp -d /tmp/quadforce-slurm.XXXXXX)
+trap teardown EXIT
+mkdir -p "$tmp"/{etc,log,run,state,spool,munge,recipe,preempt}
+# munged: its socket's directories must be searchable by all, its key readable by root only.
+chmod 0755 "$tmp" "$tmp/munge"
+export SLURM_CONF=$tmp/etc/slurm.conf  # every client (sbatch, squeue, ...) and job uses it
 
 log "starting munged (socket $tmp/munge/munge.socket.2)"
 mungekey --create --keyfile="$tmp/munge/munge.key"
