@@ -57,7 +57,12 @@ daemon_timeout=30 recipe_timeout=120 preempt_timeout=240 total_timeout=540
 ports=(16817 16818)  # slurmctld, slurmd: not SLURM's defaults, so a real SLURM is left alone
 
 log() { printf '[slurm-test %3ds] %s\n' "$SECONDS" "$*"; }
-fail() { printf '[slurm-test %3ds] FAIL: %s\n' "$SECONDS" "$*" >&2; exit 1; }
+failed=0
+fail() { printf '[slurm-test %3ds] FAIL: %s\n' "$SECONDS" "$*" >&2; failed=1; exit 1; }
+# A command that stops the test through set -e says which one it was (in teardown).
+set -E
+trap 'error_at="line $LINENO: $BASH_COMMAND (exit status $?)"' ERR
+error_at=
 
 # --- the recipe, as docs/sweeps.md writes it ----------------------------------------------
 doc=$repo/docs/sweeps.md
@@ -127,6 +132,18 @@ log "installing what is missing (scripts/install-deps.sh slurm)"
 # --- 2. a one-node cluster in a temporary directory ---------------------------------------
 daemon_pids=()
 slurm_started=0  # the slurm clients wait up to a minute for a controller that is not there
+child=           # the unsharded sweep while it runs
+
+# Runs "$@" in the background and waits for it: a signal to the test then stops it at once
+# (bash runs traps only between foreground commands), and the teardown stops the child.
+run_child() {
+  "$@" &
+  child=$!
+  local status=0
+  wait "$child" || status=$?
+  child=
+  return "$status"
+}
 
 print_diagnostics() {
   echo "=============== diagnostics (temporary directory $tmp) ===============" >&2
@@ -150,8 +167,16 @@ print_diagnostics() {
 teardown() {
   local status=$?
   set +e
+  trap '' INT TERM  # a second Ctrl-C must not leave the daemons running
   if [ "$status" -ne 0 ]; then
     print_diagnostics
+    if [ "$failed" = 0 ] && [ -n "$error_at" ]; then
+      printf '[slurm-test %3ds] FAIL: %s\n' "$SECONDS" "$error_at" >&2
+    fi
+  fi
+  if [ -n "$child" ]; then
+    kill -TERM "$child" 2>/dev/null
+    wait "$child" 2>/dev/null
   fi
   if [ "$slurm_started" = 1 ] && [ -n "$(timeout 10 squeue -h -o %i 2>/dev/null)" ]; then
     timeout 10 scancel --quiet $(timeout 10 squeue -h -o %A | sort -u) 2>/dev/null
@@ -166,6 +191,16 @@ teardown() {
     for _ in $(seq 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.2; done
     kill -KILL "$pid" 2>/dev/null
     wait "$pid" 2>/dev/null
+  done
+  # What the jobs left (a slurmstepd, a job's shell or quadforce whose job could not be
+  # cancelled): every process working in $tmp is this test's.
+  cd /
+  for pid in $(ls /proc | grep -E '^[0-9]+$'); do
+    [ "$pid" = $$ ] && continue
+    case "$(readlink "/proc/$pid/cwd" 2>/dev/null)" in
+      "$tmp"|"$tmp"/*) echo "run-slurm-test: killing leftover $(cat "/proc/$pid/comm" 2>/dev/null) (pid $pid)" >&2
+                       kill -KILL "$pid" 2>/dev/null ;;
+    esac
   done
   if [ "$keep" = 1 ] || [ "$status" -ne 0 ]; then
     echo "run-slurm-test: kept $tmp" >&2
@@ -258,12 +293,13 @@ EOF
 log "slurm.conf: node qfnode with ${node_hardware}"
 
 log "starting slurmctld and slurmd"
-slurmctld -D -c -f "$SLURM_CONF" >>"$tmp/log/slurmctld.stderr" 2>&1 &
+# Started in $tmp/run: what they fork (slurmstepd) works there, so the teardown can find it.
+(cd "$tmp/run" && exec slurmctld -D -c -f "$SLURM_CONF") >>"$tmp/log/slurmctld.stderr" 2>&1 &
 started $! slurmctld
 slurm_started=1
 wait_for "$daemon_timeout" "answer from slurmctld (scontrol ping)" \
   bash -c 'scontrol ping 2>/dev/null | grep -q "is UP"'
-slurmd -D -N qfnode -f "$SLURM_CONF" >>"$tmp/log/slurmd.stderr" 2>&1 &
+(cd "$tmp/run" && exec slurmd -D -N qfnode -f "$SLURM_CONF") >>"$tmp/log/slurmd.stderr" 2>&1 &
 started $! slurmd
 node_idle() { [ "$(sinfo -h -n qfnode -o %T 2>/dev/null)" = idle ]; }
 wait_for "$daemon_timeout" "idle node (sinfo -n qfnode)" node_idle
@@ -280,14 +316,21 @@ job_states() {  # one line per job (array tasks one each): id, state, exit code,
 # Waits until job $1 (and, for an array, each of its tasks) has left the queue.
 wait_job_done() {
   local id=$1 seconds=$2
-  job_gone() { [ -z "$(squeue -h -j "$id" -o %i 2>/dev/null)" ]; }
+  job_gone() {  # squeue's error when the controller does not answer is not "gone"
+    local out
+    out=$(squeue -h -j "$id" -o %i 2>&1) || {
+      grep -q 'Invalid job id' <<<"$out" || fail "squeue -j $id: $out"
+      return 0
+    }
+    [ -z "$out" ]
+  }
   wait_for "$seconds" "end of job $id" job_gone
 }
 
 # Checks that every job or task of $1 is COMPLETED with exit code 0:0, printing their states.
 expect_completed() {
   local states
-  states=$(job_states "$1")
+  states=$(job_states "$1") || fail "scontrol show job $1 failed"
   [ -n "$states" ] || fail "scontrol knows no job $1"
   printf '%s\n' "$states" | sed 's/^/    /'
   if grep -v ' COMPLETED exit 0:0 ' <<<"$states" >/dev/null; then
@@ -324,7 +367,7 @@ stage_recipe() {
   local whole
   whole=$(unsharded_command "$(cat sweep.sh)" unsharded)
   echo "    $whole"
-  bash -c "$whole" || fail "the unsharded sweep failed: $whole"
+  run_child bash -c "$whole" || fail "the unsharded sweep failed: $whole"
 
   # The array first: if a task failed, the merge waits forever (DependencyNeverSatisfied).
   wait_job_done "$array_id" "$recipe_timeout"
@@ -400,7 +443,7 @@ stage_preempt() {
   wait_job_done "$array_id" "$preempt_timeout"
   log "preempt: job states after scancel"
   local states
-  states=$(job_states "$array_id")
+  states=$(job_states "$array_id") || fail "scontrol show job $array_id failed"
   printf '%s\n' "$states" | sed 's/^/    /'
   if grep ' COMPLETED ' <<<"$states" >/dev/null; then
     fail "preempt: a task ended before scancel reached it: make the shards longer"
@@ -428,7 +471,7 @@ stage_preempt() {
   log "preempt: the unsharded sweep, run directly, meanwhile"
   local whole
   whole=$(unsharded_command "$(cat sweep.sh)" unsharded)
-  bash -c "$whole" || fail "the unsharded sweep failed: $whole"
+  run_child bash -c "$whole" || fail "the unsharded sweep failed: $whole"
 
   wait_job_done "$resume_id" "$preempt_timeout"
   log "preempt: job states"
