@@ -14,6 +14,7 @@
 #   QUADFORCE  the CLI to test (default build/release/src/quadforce/cli/quadforce)
 #   --stages   which stages to run, comma-separated (default: recipe,preempt)
 #   --keep     keep the temporary directory (configuration, logs, job outputs, results)
+# The temporary directory is made in $TMPDIR (default /tmp), which must allow executables.
 set -euo pipefail
 
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
@@ -25,7 +26,7 @@ while [ $# -gt 0 ]; do
     --stages) stages=${2:?--stages needs a value}; shift 2 ;;
     --stages=*) stages=${1#--stages=}; shift ;;
     --keep) keep=1; shift ;;
-    -h|--help) sed -n '2,16p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,17p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; exit 0 ;;
     -*) echo "run-slurm-test: unknown option '$1'" >&2; exit 1 ;;
     *) quadforce=$1; shift ;;
   esac
@@ -232,7 +233,7 @@ declare -A daemon_names=()
 daemon_name() { echo "${daemon_names[$1]:-?}"; }
 started() { daemon_pids+=("$1"); daemon_names[$1]=$2; }
 
-tmp=$(mktemp -d /tmp/quadforce-slurm.XXXXXX)
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/quadforce-slurm.XXXXXX")  # jobs' scripts run from it: not noexec
 trap teardown EXIT
 mkdir -p "$tmp"/{etc,log,run,state,spool,munge,recipe,preempt}
 # munged: its socket's directories must be searchable by all, its key readable by root only.
