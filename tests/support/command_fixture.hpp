@@ -37,11 +37,14 @@ inline void write_file(const fs::path& path, const std::string& text) {
   out << text;
 }
 
-/// The names of the entries of a directory, sorted.
+/// The names of the entries of a directory, sorted; without the manifest that every output
+/// directory holds (.quadforce-manifest.json, checked by tests/io/files_test.cpp), so that a
+/// test lists the outputs themselves. Any other file, hidden or not, is listed.
 inline std::set<std::string> names_in(const fs::path& dir) {
   std::set<std::string> names;
   for (const fs::directory_entry& e : fs::directory_iterator(dir)) {
-    names.insert(e.path().filename().string());
+    const std::string name = e.path().filename().string();
+    if (name != ".quadforce-manifest.json") names.insert(name);
   }
   return names;
 }

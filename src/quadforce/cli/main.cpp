@@ -107,7 +107,8 @@ class TrajectoryOutput {
   std::optional<io::TrajectoryNpy> npy_;
 };
 
-void write_run(const std::string& dir, const Scenario& s, TrajectoryOutput& trajectory,
+/// Publishes the run's files into `out`, which was claimed before the simulation.
+void write_run(io::OutputDir& out, const Scenario& s, TrajectoryOutput& trajectory,
                const RunSummary& r, double wall_time_s) {
   const std::string summary = io::summary_json(s, r, wall_time_s).dump(2) + "\n";
   const std::string scenario = io::scenario_to_yaml(s);
@@ -119,8 +120,8 @@ void write_run(const std::string& dir, const Scenario& s, TrajectoryOutput& traj
   }
   files.push_back({"summary.json", summary});
   files.push_back({"scenario.yaml", scenario});
-  io::write_output_file_views(dir, files, trajectory.superseded());
-  fmt::print("wrote {}/{}summary.json, scenario.yaml\n", dir, listed);
+  out.commit(files, trajectory.superseded());
+  fmt::print("wrote {}{}summary.json, scenario.yaml\n", out.path(""), listed);
 }
 
 int cmd_run(const std::string& scenario_arg, const std::vector<std::string>& sets,
@@ -129,11 +130,13 @@ int cmd_run(const std::string& scenario_arg, const std::vector<std::string>& set
   const Simulator sim(s);
   ClosedLoopCommander commander(s);
   TrajectoryOutput trajectory(trajectory_format, sim);
+  // Claimed before simulating: a bad or busy --out fails now, with nothing written.
+  io::OutputDir out_dir(out.empty() ? default_out(s) : out);
   const auto start = Clock::now();
   const RunSummary r = sim.run(commander, trajectory.sink());
   const double wall = seconds_since(start);
   print_metrics(s, r, wall);
-  write_run(out.empty() ? default_out(s) : out, s, trajectory, r, wall);
+  write_run(out_dir, s, trajectory, r, wall);
   return 0;
 }
 
@@ -144,11 +147,12 @@ int cmd_replay(const std::string& inputs, const std::string& scenario_arg,
   OpenLoopCommander commander(io::read_rotor_inputs(inputs), s);
   const Simulator sim(s);
   TrajectoryOutput trajectory(trajectory_format, sim);
+  io::OutputDir out_dir(out.empty() ? default_out(s) + "-replay" : out);
   const auto start = Clock::now();
   const RunSummary r = sim.run(commander, trajectory.sink());
   const double wall = seconds_since(start);
   print_metrics(s, r, wall);
-  write_run(out.empty() ? default_out(s) + "-replay" : out, s, trajectory, r, wall);
+  write_run(out_dir, s, trajectory, r, wall);
   return 0;
 }
 

@@ -2,9 +2,23 @@
 
 #include <fmt/format.h>
 
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <climits>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <sstream>
+
+#include <dirent.h>
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 namespace quadforce::io {
 
@@ -19,6 +33,403 @@ std::optional<std::string> read_text_file(const std::string& path) {
   return text.str();
 }
 
+namespace {
+
+// Everything the program keeps in an output directory besides the outputs starts with
+// ".quadforce": the names a caller may not use for its files.
+constexpr const char* kLockName = ".quadforce.lock";
+constexpr const char* kManifestName = ".quadforce-manifest.json";
+constexpr std::string_view kStagingPrefix = ".quadforce-staging-";
+constexpr std::string_view kReserved = ".quadforce";
+constexpr const char* kManifestFormat = "quadforce output manifest 1";
+// Room kept under PATH_MAX for the names below DIR (staging directory and file name), so that
+// the path of every file written is a valid path too.
+constexpr std::size_t kRoomForNames = 128;
+constexpr std::size_t kMaxDirPath = PATH_MAX - 1 - kRoomForNames;
+
+std::string errno_text(int error) { return std::strerror(error); }
+
+/// A name or path shortened for a message: a 10 kB argument is not echoed whole.
+std::string shortened(std::string_view text) {
+  constexpr std::size_t kKeep = 60;
+  if (text.size() <= 2 * kKeep) return std::string(text);
+  return fmt::format("{}...{}", text.substr(0, kKeep), text.substr(text.size() - kKeep));
+}
+
+void close_fd(int& fd) noexcept {
+  if (fd >= 0) ::close(fd);
+  fd = -1;
+}
+
+/// Removes `name` below `parent_fd` and everything in it; errors are ignored (best effort, for
+/// clean-up only).
+void remove_tree(int parent_fd, const std::string& name) noexcept {
+  const int fd = ::openat(parent_fd, name.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+  if (fd >= 0) {
+    if (DIR* d = ::fdopendir(fd)) {
+      std::vector<std::string> entries;
+      while (const dirent* e = ::readdir(d)) {
+        const std::string_view n(e->d_name);
+        if (n != "." && n != "..") entries.emplace_back(n);
+      }
+      for (const std::string& n : entries) {
+        if (::unlinkat(fd, n.c_str(), 0) != 0 && errno == EISDIR) remove_tree(fd, n);
+      }
+      ::closedir(d);  // closes fd
+    } else {
+      ::close(fd);
+    }
+  }
+  ::unlinkat(parent_fd, name.c_str(), AT_REMOVEDIR);
+}
+
+/// The names in the directory `fd` (without . and ..), in directory order.
+std::vector<std::string> entries_of(int fd) {
+  std::vector<std::string> names;
+  const int own = ::dup(fd);  // fdopendir takes the descriptor; the caller keeps its own
+  DIR* d = own >= 0 ? ::fdopendir(own) : nullptr;
+  if (d == nullptr) {
+    if (own >= 0) ::close(own);
+    return names;
+  }
+  ::rewinddir(d);
+  while (const dirent* e = ::readdir(d)) {
+    const std::string_view n(e->d_name);
+    if (n != "." && n != "..") names.emplace_back(n);
+  }
+  ::closedir(d);
+  return names;
+}
+
+std::string random_letters(std::size_t count) {
+  static constexpr std::string_view kLetters =
+      "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789";
+  std::random_device device;
+  std::string text;
+  for (std::size_t i = 0; i < count; ++i) text += kLetters[device() % kLetters.size()];
+  return text;
+}
+
+std::string host_name() {
+  char host[256] = {};
+  if (::gethostname(host, sizeof host - 1) != 0) return "unknown";
+  return host;
+}
+
+/// Writes all of `bytes` to `fd`; false with errno set on failure.
+bool write_all(int fd, std::string_view bytes) {
+  while (!bytes.empty()) {
+    const ssize_t n = ::write(fd, bytes.data(), bytes.size());
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      return false;
+    }
+    bytes.remove_prefix(static_cast<std::size_t>(n));
+  }
+  return true;
+}
+
+}  // namespace
+
+OutputDir::OutputDir(std::string dir) : dir_(std::move(dir)) {
+  try {
+    open_path();
+    lock();
+    // Every live writer holds the lock while its staging directory exists: those left now
+    // are of writers that were killed.
+    for (const std::string& name : entries_of(dir_fd_)) {
+      if (std::string_view(name).substr(0, kStagingPrefix.size()) == kStagingPrefix) {
+        remove_tree(dir_fd_, name);
+      }
+    }
+    make_staging();
+  } catch (...) {
+    release();
+    throw;
+  }
+}
+
+OutputDir::~OutputDir() { release(); }
+
+void OutputDir::fail(const std::string& why) const {
+  throw OutputError(fmt::format("{}: {}", shortened(dir_), why));
+}
+
+void OutputDir::open_path() {
+  if (dir_.empty()) throw OutputError("output directory: the path is empty");
+  if (dir_.size() > kMaxDirPath) {
+    fail(fmt::format("the path is {} bytes, over the limit of {} bytes (PATH_MAX = {}, less room "
+                     "for the names of the files in it)",
+                     dir_.size(), kMaxDirPath, PATH_MAX));
+  }
+  // Every name first, so that nothing is created for a path that cannot be used.
+  for (std::size_t begin = 0; begin < dir_.size();) {
+    const std::size_t end = std::min(dir_.find('/', begin), dir_.size());
+    const std::string_view name(dir_.data() + begin, end - begin);
+    if (name.size() > NAME_MAX) {
+      fail(fmt::format("the name '{}' is {} bytes, over the limit of {} (NAME_MAX)",
+                       shortened(name), name.size(), NAME_MAX));
+    }
+    begin = end + 1;
+  }
+  int fd = ::open(dir_[0] == '/' ? "/" : ".", O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) fail("cannot open the " + std::string(dir_[0] == '/' ? "root" : "current") +
+                   " directory: " + errno_text(errno));
+  for (std::size_t begin = 0; begin < dir_.size();) {
+    const std::size_t end = std::min(dir_.find('/', begin), dir_.size());
+    const std::string name = dir_.substr(begin, end - begin);
+    const std::string so_far = dir_.substr(0, end);  // for messages: the path up to `name`
+    begin = end + 1;
+    if (name.empty() || name == ".") continue;
+    const auto open_next = [&] {
+      return ::openat(fd, name.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    };
+    int next = open_next();
+    if (next < 0 && errno == ENOENT) {
+      if (::mkdirat(fd, name.c_str(), 0777) == 0) {
+        created_.push_back({::dup(fd), name});
+      } else if (errno != EEXIST) {  // EEXIST: another process made it meanwhile
+        const int error = errno;
+        ::close(fd);
+        throw OutputError(fmt::format("{}: cannot create: {}", shortened(so_far),
+                                      errno_text(error)));
+      }
+      next = open_next();
+    }
+    if (next < 0) {
+      const int error = errno;
+      ::close(fd);
+      if (error == ENOTDIR) {
+        throw OutputError(fmt::format("{}: exists and is not a directory", shortened(so_far)));
+      }
+      throw OutputError(fmt::format("{}: cannot open: {}", shortened(so_far), errno_text(error)));
+    }
+    ::close(fd);
+    fd = next;
+  }
+  dir_fd_ = fd;
+}
+
+void OutputDir::lock() {
+  // The lock file is removed by its holder when it is done. A process that opened it just
+  // before may then lock the removed file, so a lock counts only if the file it locked is
+  // still the one at that name.
+  for (int attempt = 0;; ++attempt) {
+    int fd = ::openat(dir_fd_, kLockName, O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0666);
+    if (fd < 0) fail("cannot write into this directory: " + errno_text(errno));
+    if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+      const int error = errno;
+      if (error != EWOULDBLOCK) {
+        ::close(fd);
+        fail(fmt::format("cannot lock {}: {}", kLockName, errno_text(error)));
+      }
+      char holder[256] = {};
+      const ssize_t n = ::pread(fd, holder, sizeof holder - 1, 0);
+      ::close(fd);
+      std::string who(holder, n > 0 ? static_cast<std::size_t>(n) : 0);
+      while (!who.empty() && (who.back() == '\n' || who.back() == ' ')) who.pop_back();
+      fail(fmt::format("another quadforce process is writing into it ({}); wait for it to "
+                       "finish, or write elsewhere",
+                       who.empty() ? "its pid is not known yet" : who));
+    }
+    struct stat locked {};
+    struct stat named {};
+    if (::fstat(fd, &locked) == 0 &&
+        ::fstatat(dir_fd_, kLockName, &named, AT_SYMLINK_NOFOLLOW) == 0 &&
+        locked.st_dev == named.st_dev && locked.st_ino == named.st_ino) {
+      lock_fd_ = fd;
+      break;
+    }
+    ::close(fd);
+    if (attempt == 100) fail(fmt::format("cannot lock {}: it keeps being replaced", kLockName));
+  }
+  const std::string holder = fmt::format("pid {} on host {}\n", ::getpid(), host_name());
+  if (::ftruncate(lock_fd_, 0) != 0 || ::pwrite(lock_fd_, holder.data(), holder.size(), 0) < 0) {
+    fail(fmt::format("cannot write {}: {}", kLockName, errno_text(errno)));
+  }
+}
+
+void OutputDir::make_staging() {
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    std::string name = fmt::format("{}{}-{}", kStagingPrefix, ::getpid(), random_letters(6));
+    if (::mkdirat(dir_fd_, name.c_str(), 0700) != 0) {
+      if (errno == EEXIST) continue;
+      fail("cannot write into this directory: " + errno_text(errno));
+    }
+    staging_fd_ = ::openat(dir_fd_, name.c_str(), O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+    staging_name_ = std::move(name);
+    if (staging_fd_ < 0) fail("cannot open the staging directory: " + errno_text(errno));
+    return;
+  }
+  fail("cannot make a staging directory: every name tried exists");
+}
+
+std::string OutputDir::path(std::string_view name) const {
+  std::string p = dir_;
+  while (p.size() > 1 && p.back() == '/') p.pop_back();
+  if (p != "/") p += '/';
+  return p.append(name);
+}
+
+std::string OutputDir::staging_path() const { return path(staging_name_); }
+
+void OutputDir::stage(std::string_view name, std::string_view content) {
+  if (done_) fail("stage() after commit()");
+  if (name.empty() || name == "." || name == ".." || name.find('/') != std::string_view::npos ||
+      name.substr(0, kReserved.size()) == kReserved) {
+    fail(fmt::format("'{}' is not a valid output file name", shortened(name)));
+  }
+  const std::string n(name);
+  const int fd = ::openat(staging_fd_, n.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+  if (fd < 0) fail(fmt::format("cannot write {}: {}", n, errno_text(errno)));
+  // Flushed to the disk before the manifest names it: after a crash, a listed file is whole.
+  const bool ok = write_all(fd, content) && ::fsync(fd) == 0;
+  const int error = errno;
+  if (::close(fd) != 0 || !ok) fail(fmt::format("cannot write {}: {}", n, errno_text(ok ? errno : error)));
+  staged_.push_back(n);
+}
+
+std::vector<std::string> OutputDir::commit(const std::vector<OutputFileView>& files,
+                                           const std::vector<std::string>& stale,
+                                           Manifest manifest) {
+  for (const OutputFileView& f : files) stage(f.name, f.content);
+  return commit_staged(stale, manifest);
+}
+
+std::vector<std::string> OutputDir::commit_staged(const std::vector<std::string>& stale,
+                                                  Manifest manifest) {
+  if (done_) fail("commit() called twice");
+  // What is in the staging directory: the files staged here, then those another process
+  // (the plot script) wrote, sorted.
+  std::vector<std::string> names = staged_;
+  std::vector<std::string> others;
+  for (const std::string& n : entries_of(staging_fd_)) {
+    if (std::find(names.begin(), names.end(), n) == names.end()) others.push_back(n);
+  }
+  std::sort(others.begin(), others.end());
+  names.insert(names.end(), others.begin(), others.end());
+
+  nlohmann::ordered_json listed = nlohmann::ordered_json::array();
+  for (const std::string& n : names) {
+    struct stat st {};
+    if (::fstatat(staging_fd_, n.c_str(), &st, AT_SYMLINK_NOFOLLOW) != 0 || !S_ISREG(st.st_mode) ||
+        std::string_view(n).substr(0, kReserved.size()) == kReserved) {
+      fail(fmt::format("the staged '{}' is not a file to publish", shortened(n)));
+    }
+    listed.push_back({{"name", n}, {"bytes", static_cast<std::uint64_t>(st.st_size)}});
+  }
+  if (manifest == Manifest::kAdd) {
+    // The files already listed stay listed if they are still there, unchanged in size, and
+    // neither rewritten nor superseded now.
+    if (const std::optional<OutputManifest> before = read_output_manifest(dir_)) {
+      for (const ManifestEntry& e : before->files) {
+        const auto in = [&](const std::vector<std::string>& v) {
+          return std::find(v.begin(), v.end(), e.name) != v.end();
+        };
+        struct stat st {};
+        if (in(names) || in(stale) ||
+            ::fstatat(dir_fd_, e.name.c_str(), &st, AT_SYMLINK_NOFOLLOW) != 0 ||
+            !S_ISREG(st.st_mode) || static_cast<std::uint64_t>(st.st_size) != e.bytes) {
+          continue;
+        }
+        listed.push_back({{"name", e.name}, {"bytes", e.bytes}});
+      }
+    }
+  }
+  nlohmann::ordered_json m;
+  m["format"] = kManifestFormat;
+  m["commit"] = fmt::format(
+      "{}-{}-{}-{}", host_name(), ::getpid(),
+      std::chrono::duration_cast<std::chrono::nanoseconds>(
+          std::chrono::system_clock::now().time_since_epoch()).count(),
+      random_letters(8));
+  m["files"] = std::move(listed);
+  const std::string manifest_text = m.dump(2) + "\n";
+  {
+    const int fd = ::openat(staging_fd_, kManifestName, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    const bool ok = fd >= 0 && write_all(fd, manifest_text) && ::fsync(fd) == 0;
+    const int error = errno;
+    if (fd >= 0 && ::close(fd) != 0 && ok) fail(fmt::format("cannot write {}: {}", kManifestName, errno_text(errno)));
+    if (!ok) fail(fmt::format("cannot write {}: {}", kManifestName, errno_text(error)));
+  }
+
+  // The manifest goes first and comes back last: while it is missing, readers know that the
+  // directory is not a complete set.
+  if (::unlinkat(dir_fd_, kManifestName, 0) != 0 && errno != ENOENT) {
+    fail(fmt::format("cannot remove the old {}: {}", kManifestName, errno_text(errno)));
+  }
+  for (const std::string& n : names) {
+    if (::renameat(staging_fd_, n.c_str(), dir_fd_, n.c_str()) != 0) {
+      fail(fmt::format("cannot move {} into place: {} (the directory has no manifest now: its "
+                       "files may be a mix of two runs)",
+                       n, errno_text(errno)));
+    }
+  }
+  for (const std::string& n : stale) {
+    if (std::find(names.begin(), names.end(), n) != names.end()) continue;
+    if (::unlinkat(dir_fd_, n.c_str(), 0) != 0 && errno != ENOENT) {
+      fail(fmt::format("cannot remove {} of an earlier run: {}", n, errno_text(errno)));
+    }
+  }
+  if (::renameat(staging_fd_, kManifestName, dir_fd_, kManifestName) != 0) {
+    fail(fmt::format("cannot move {} into place: {}", kManifestName, errno_text(errno)));
+  }
+  ::fsync(dir_fd_);  // the renames on disk, before the lock is released
+  done_ = true;
+  release();
+  return names;
+}
+
+void OutputDir::release() noexcept {
+  if (staging_fd_ >= 0 || !staging_name_.empty()) {
+    close_fd(staging_fd_);
+    if (dir_fd_ >= 0 && !staging_name_.empty()) remove_tree(dir_fd_, staging_name_);
+    staging_name_.clear();
+  }
+  if (lock_fd_ >= 0) {
+    ::unlinkat(dir_fd_, kLockName, 0);  // while still holding it (see lock())
+    close_fd(lock_fd_);
+  }
+  close_fd(dir_fd_);
+  // Innermost first; rmdir removes only an empty directory, so what another process put in
+  // one meanwhile stays.
+  for (auto it = created_.rbegin(); it != created_.rend(); ++it) {
+    if (!done_) ::unlinkat(it->parent_fd, it->name.c_str(), AT_REMOVEDIR);
+    close_fd(it->parent_fd);
+  }
+  created_.clear();
+}
+
+std::optional<OutputManifest> read_output_manifest(const std::string& dir) {
+  const std::string file = (fs::path(dir) / kManifestName).string();
+  std::ifstream in(file, std::ios::binary);
+  if (!in) {
+    if (errno == ENOENT) return std::nullopt;
+    throw OutputError(fmt::format("{}: cannot read: {}", file, errno_text(errno)));
+  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  const auto bad = [&](const std::string& why) {
+    return OutputError(fmt::format("{}: {} (expected the manifest that quadforce writes)", file, why));
+  };
+  const nlohmann::json j = nlohmann::json::parse(text.str(), nullptr, /*allow_exceptions=*/false);
+  if (!j.is_object() || !j.contains("format") || j["format"] != kManifestFormat) {
+    throw bad(fmt::format("not a '{}'", kManifestFormat));
+  }
+  OutputManifest m;
+  if (!j.contains("commit") || !j["commit"].is_string()) throw bad("no string 'commit'");
+  m.commit = j["commit"].get<std::string>();
+  if (!j.contains("files") || !j["files"].is_array()) throw bad("no list 'files'");
+  for (const nlohmann::json& f : j["files"]) {
+    if (!f.is_object() || !f.contains("name") || !f["name"].is_string() || !f.contains("bytes") ||
+        !f["bytes"].is_number_unsigned()) {
+      throw bad("an entry of 'files' without a string 'name' and an unsigned 'bytes'");
+    }
+    m.files.push_back({f["name"].get<std::string>(), f["bytes"].get<std::uint64_t>()});
+  }
+  return m;
+}
+
 void write_output_files(const std::string& dir,
                         const std::vector<std::pair<std::string, std::string>>& files) {
   std::vector<OutputFileView> views;
@@ -29,47 +440,8 @@ void write_output_files(const std::string& dir,
 
 void write_output_file_views(const std::string& dir, const std::vector<OutputFileView>& files,
                              const std::vector<std::string>& stale) {
-  std::error_code ec;
-  const fs::path target(dir);
-  const bool existed = fs::exists(target, ec);
-  if (existed && !fs::is_directory(target, ec)) {
-    throw OutputError(fmt::format("{}: exists and is not a directory", dir));
-  }
-  // Everything is written into a staging directory beside the target first.
-  const fs::path staging = target.string() + ".partial";
-  fs::remove_all(staging, ec);
-  if (!fs::create_directories(staging, ec)) {
-    throw OutputError(fmt::format("{}: cannot create the output directory: {}", dir,
-                                  ec ? ec.message() : std::string("it already exists")));
-  }
-  const auto fail = [&](const std::string& why) {
-    std::error_code ignored;
-    fs::remove_all(staging, ignored);
-    throw OutputError(fmt::format("{}: {}", dir, why));
-  };
-  for (const auto& [name, content] : files) {
-    std::ofstream out(staging / name, std::ios::binary | std::ios::trunc);
-    out.write(content.data(), static_cast<std::streamsize>(content.size()));
-    out.close();
-    if (!out) fail("cannot write " + name);
-  }
-  if (!existed) {
-    // One rename: the directory appears complete or not at all.
-    fs::rename(staging, target, ec);
-    if (ec) fail("cannot move the output into place: " + ec.message());
-    return;
-  }
-  // Into an existing directory: one rename per file, all within one file system.
-  for (const auto& entry : files) {
-    fs::rename(staging / entry.name, target / entry.name, ec);
-    if (ec) fail("cannot move " + entry.name + " into place: " + ec.message());
-  }
-  fs::remove(staging, ec);
-  for (const std::string& name : stale) {
-    fs::remove(target / name, ec);  // false without error if it does not exist
-    if (ec) throw OutputError(fmt::format("{}: cannot remove {} of an earlier run: {}", dir, name,
-                                          ec.message()));
-  }
+  OutputDir out(dir);
+  out.commit(files, stale);
 }
 
 }  // namespace quadforce::io

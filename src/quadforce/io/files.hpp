@@ -1,6 +1,7 @@
 // Whole-file reads, and output written all-or-nothing.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -18,22 +19,103 @@ class OutputError : public std::runtime_error {
 /// The file's bytes, or nullopt if it cannot be opened or read.
 std::optional<std::string> read_text_file(const std::string& path);
 
-/// Writes each (file name, content) into directory `dir`. All files are first written into the
-/// staging directory `dir.partial`; a new `dir` then appears by one rename, complete or not at
-/// all, and into an existing `dir` the files are moved one rename each. A failure while writing
-/// removes the staging directory and leaves `dir` as it was.
-void write_output_files(const std::string& dir,
-                        const std::vector<std::pair<std::string, std::string>>& files);
-
 /// A file to write: its name and its bytes, which must stay valid during the call.
 struct OutputFileView {
   std::string name;
   std::string_view content;
 };
 
-/// The same, from contents held elsewhere (no copy). Then, if all went well, the files named in
-/// `stale` are removed from `dir` (those that exist): outputs of an earlier run into the same
-/// directory that the new files supersede.
+/// An output directory, claimed before the work that fills it and published all at once.
+///
+/// The constructor runs before the simulation, so that a bad directory fails in milliseconds:
+/// it checks the path (each name at most NAME_MAX bytes, the whole under PATH_MAX, no
+/// component a non-directory), creates the missing directories (remembering which), takes an
+/// exclusive lock on DIR (flock on DIR/.quadforce.lock, which names the holder's pid and host),
+/// removes the staging directories of dead writers, and makes its own staging directory inside
+/// DIR (.quadforce-staging-PID-XXXXXX: on DIR's file system, so every final rename is
+/// atomic). A second writer into DIR fails at its constructor, naming the holder.
+///
+/// commit() publishes the staged files: it removes DIR/.quadforce-manifest.json, renames each
+/// file into place, removes `stale` files of an earlier run, and writes a new manifest last
+/// (see read_output_manifest). Without commit, the destructor removes the staging directory,
+/// the lock file and the directories this object created (if empty), nothing else. The lock
+/// is held until then, so a long job may write its own files (e.g. a checkpoint) at path().
+class OutputDir {
+ public:
+  /// Whether the manifest lists only this commit's files (a run: files of an earlier run that
+  /// it does not rewrite are no longer its files) or adds them to those already listed
+  /// (figures drawn from the run in the same directory).
+  enum class Manifest { kReplace, kAdd };
+
+  explicit OutputDir(std::string dir);
+  OutputDir(const OutputDir&) = delete;
+  OutputDir& operator=(const OutputDir&) = delete;
+  ~OutputDir();
+
+  /// DIR as given (for messages).
+  const std::string& dir() const { return dir_; }
+  /// The final path of file `name` in DIR ("DIR/name", one slash).
+  std::string path(std::string_view name) const;
+  /// The staging directory, where another process (the plot script) may write files to commit.
+  std::string staging_path() const;
+
+  /// Writes one file into the staging directory.
+  void stage(std::string_view name, std::string_view content);
+  /// Stages `files`, then publishes every file in the staging directory (see the class
+  /// comment) and releases DIR. Returns the names published: those staged here in order, then
+  /// any others (written into staging_path() by another process) sorted.
+  std::vector<std::string> commit(const std::vector<OutputFileView>& files,
+                                  const std::vector<std::string>& stale = {},
+                                  Manifest manifest = Manifest::kReplace);
+  /// The same for files already in the staging directory.
+  std::vector<std::string> commit_staged(const std::vector<std::string>& stale = {},
+                                         Manifest manifest = Manifest::kReplace);
+
+ private:
+  struct Created {
+    int parent_fd;
+    std::string name;
+  };
+  void open_path();
+  void lock();
+  void make_staging();
+  void release() noexcept;
+  [[noreturn]] void fail(const std::string& why) const;
+
+  std::string dir_;
+  int dir_fd_ = -1;
+  int lock_fd_ = -1;
+  int staging_fd_ = -1;
+  std::string staging_name_;
+  std::vector<std::string> staged_;
+  std::vector<Created> created_;  // outermost first
+  bool done_ = false;
+};
+
+/// A file of a committed output, as listed in its manifest.
+struct ManifestEntry {
+  std::string name;
+  std::uint64_t bytes = 0;
+};
+
+/// DIR/.quadforce-manifest.json: the files of the last commit into DIR, written after them.
+struct OutputManifest {
+  std::string commit;  ///< unique to one commit: host, pid, time, random
+  std::vector<ManifestEntry> files;
+};
+
+/// The manifest of `dir`, or nullopt if there is none (DIR is being written, or a write was
+/// interrupted: its files are not a complete set). A reader that must not see a mix of two
+/// commits reads the manifest, then the files, then the manifest again: the same `commit`
+/// both times means the files are that commit's. Throws OutputError if it is malformed.
+std::optional<OutputManifest> read_output_manifest(const std::string& dir);
+
+/// Writes each (file name, content) into directory `dir`: an OutputDir and its commit.
+void write_output_files(const std::string& dir,
+                        const std::vector<std::pair<std::string, std::string>>& files);
+
+/// The same, from contents held elsewhere (no copy); `stale`: files of an earlier run into
+/// the same directory that the new files supersede, removed if they exist.
 void write_output_file_views(const std::string& dir, const std::vector<OutputFileView>& files,
                              const std::vector<std::string>& stale = {});
 

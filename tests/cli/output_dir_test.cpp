@@ -1,0 +1,142 @@
+// The output directory of `quadforce run` and `replay`, as a user meets it: a bad --out fails
+// before the simulation (nothing printed, nothing written), odd but valid places work (a
+// trailing slash, a mount point), and concurrent runs into one directory end with one complete
+// run or a clear failure, never a success over missing files.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "support/command_fixture.hpp"
+#include "support/filesystems.hpp"
+#include "support/text_assertions.hpp"
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+using quadforce::testing_support::contains;
+using quadforce::testing_support::names_in;
+using quadforce::testing_support::read_file;
+using quadforce::testing_support::shell_quoted;
+using quadforce::testing_support::TmpfsMount;
+using quadforce::testing_support::write_file;
+using Result = quadforce::testing_support::CommandResult;
+
+const std::set<std::string> kRunFiles{"scenario.yaml", "summary.json", "trajectory.csv"};
+
+std::size_t lines_in(const std::string& text) {
+  return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
+}
+
+class OutputDirCli : public quadforce::testing_support::TempDirTest {
+ protected:
+  Result run(const std::vector<std::string>& args) const { return command(QUADFORCE_CLI, args); }
+
+  /// A failure found before simulating: exit 1, the cause on stderr, no metrics printed.
+  static void expect_early_failure(const Result& r, const std::vector<std::string>& causes) {
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_TRUE(contains(r.err, "quadforce: error: "));
+    for (const std::string& c : causes) EXPECT_TRUE(contains(r.err, c));
+    EXPECT_EQ(r.out, "") << "the simulation ran before the output directory was checked";
+  }
+};
+
+TEST_F(OutputDirCli, AFileInTheWayFailsBeforeSimulating) {
+  write_file(path("taken"), "x");
+  expect_early_failure(run({"run", "paper-force", "--out", "taken"}),
+                       {"taken: exists and is not a directory"});
+  expect_early_failure(run({"run", "paper-force", "--out", "taken/sub"}),
+                       {"taken: exists and is not a directory"});
+  EXPECT_EQ(read_file(path("taken")), "x");
+  write_file(path("rotors.csv"), "t,F_F,F_B,F_R,F_L\n0,2.5,2.5,2.5,2.5\n");
+  expect_early_failure(run({"replay", "--inputs", "rotors.csv", "--out", "taken"}),
+                       {"taken: exists and is not a directory"});
+}
+
+TEST_F(OutputDirCli, ALongNameFailsBeforeSimulating) {
+  expect_early_failure(run({"run", "paper-force", "--out", "runs/" + std::string(256, 'x')}),
+                       {"256 bytes, over the limit of 255"});
+  EXPECT_FALSE(fs::exists(path("runs")));  // nothing created, not even the parent
+}
+
+TEST_F(OutputDirCli, AReadOnlyFileSystemFailsBeforeSimulating) {
+  const TmpfsMount mount(path("ro"), /*read_only=*/true);
+  if (!mount.mounted()) GTEST_SKIP() << mount.error();
+  expect_early_failure(run({"run", "paper-force", "--out", "ro"}),
+                       {"ro: cannot write into this directory: ", "Read-only file system"});
+  expect_early_failure(run({"run", "paper-force", "--out", "ro/new"}),
+                       {"ro/new: cannot create: ", "Read-only file system"});
+}
+
+TEST_F(OutputDirCli, TrailingSlash) {
+  const Result r = run({"run", "paper-force", "--set", "duration=2", "--out", "new/"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "wrote new/trajectory.csv, summary.json, scenario.yaml\n"));
+  EXPECT_EQ(names_in(path("new")), kRunFiles);
+  EXPECT_EQ(lines_in(read_file(path("new/trajectory.csv"))), 2002u);
+}
+
+TEST_F(OutputDirCli, IntoAMountPoint) {
+  const TmpfsMount mount(path("mnt"));
+  if (!mount.mounted()) GTEST_SKIP() << mount.error();
+  const Result r = run({"run", "paper-force", "--set", "duration=2", "--out", "mnt"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(names_in(path("mnt")), kRunFiles);
+}
+
+TEST_F(OutputDirCli, UsersPartialDirectoryIsKept) {
+  fs::create_directories(path("out.partial"));
+  write_file(path("out.partial/notes.txt"), "mine");
+  const Result r = run({"run", "paper-force", "--set", "duration=2", "--out", "out"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(read_file(path("out.partial/notes.txt")), "mine");
+}
+
+TEST_F(OutputDirCli, ConcurrentRunsIntoOneDirectory) {
+  const std::string q = shell_quoted(QUADFORCE_CLI);
+  for (int round = 0; round < 20; ++round) {
+    const std::string out = "shared-" + std::to_string(round);
+    // Both start together; each writes its stdout, stderr and exit status to files.
+    const std::string line = "cd " + shell_quoted(dir_.string()) + " && { { " + q +
+           " run paper-force --set duration=2 --out " + out + " >out0 2>err0; echo $? >rc0; } & { " +
+           q + " run paper-force --set duration=2 --out " + out +
+           " >out1 2>err1; echo $? >rc1; } & wait; }";
+    ASSERT_EQ(std::system(line.c_str()), 0);
+    int successes = 0;
+    for (int k = 0; k < 2; ++k) {
+      const std::string n = std::to_string(k);
+      const std::string rc = read_file(path("rc" + n));
+      const std::string err = read_file(path("err" + n));
+      const std::string stdout_text = read_file(path("out" + n));
+      if (rc == "0\n") {
+        ++successes;
+        EXPECT_TRUE(contains(stdout_text, "wrote " + out + "/trajectory.csv")) << round;
+      } else {
+        EXPECT_EQ(rc, "1\n") << "round " << round << ": " << err;
+        EXPECT_TRUE(contains(err, "quadforce: error: " + out +
+                                      ": another quadforce process is writing into it"))
+            << "round " << round;
+        EXPECT_EQ(stdout_text, "") << "round " << round << ": it failed after simulating";
+      }
+    }
+    ASSERT_GE(successes, 1) << "round " << round;
+    // The successes' files are all there, complete, with nothing of the staging left.
+    EXPECT_EQ(names_in(path(out)), kRunFiles) << "round " << round;
+    EXPECT_EQ(lines_in(read_file(path(out + "/trajectory.csv"))), 2002u) << "round " << round;
+    EXPECT_TRUE(nlohmann::json::accept(read_file(path(out + "/summary.json"))))
+        << "round " << round;
+  }
+}
+
+}  // namespace
