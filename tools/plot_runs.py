@@ -93,6 +93,9 @@ def parse_args(argv):
                    help="output directory (default: the run directory; required with several runs)")
     p.add_argument("--label", action="append", default=[], metavar="NAME",
                    help="legend name of the next run, in order (default: the directory's name)")
+    # From `quadforce plot`: the staging directory it made inside the output directory; the
+    # figures are written there and quadforce publishes them.
+    p.add_argument("--stage", help=argparse.SUPPRESS)
     args = p.parse_args(argv)
     if len(args.run_dirs) > 1 and not args.out:
         raise PlotError(f"{len(args.run_dirs)} runs to overlay need --out DIR: "
@@ -567,32 +570,45 @@ def render(ctx, runs):
 
 
 def write_outputs(out_dir, files):
-    """All files into a staging directory beside out_dir, then moved into it."""
+    """Run by itself: all files into a staging directory inside out_dir (so on its file
+    system), then moved into place one rename each. A failure removes the staging directory
+    and the directories made here. (`quadforce plot` does this itself, with a lock and the
+    manifest of docs/outputs.md; this script then only writes into its staging directory.)"""
     if os.path.exists(out_dir) and not os.path.isdir(out_dir):
         raise PlotError(f"{out_dir}: exists and is not a directory")
     target = os.path.abspath(out_dir)
-    parent = os.path.dirname(target)
+    created = []  # the directories made here, outermost first
+    missing = target
+    while not os.path.exists(missing):
+        created.insert(0, missing)
+        missing = os.path.dirname(missing)
     stage = None
     try:
-        os.makedirs(parent, exist_ok=True)
-        stage = tempfile.mkdtemp(prefix=f".{os.path.basename(target)}.plot-", dir=parent)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(stage, 0o777 & ~umask)
-        for name, data in files:
-            with open(os.path.join(stage, name), "wb") as f:
-                f.write(data)
-        if not os.path.exists(target):
-            os.rename(stage, target)
-            stage = None
-        else:
-            for name, _ in files:
-                os.replace(os.path.join(stage, name), os.path.join(target, name))
+        for d in created:
+            os.mkdir(d)
+        stage = tempfile.mkdtemp(prefix=".plot-staging-", dir=target)
+        write_staged(stage, files)
+        for name, _ in files:
+            os.replace(os.path.join(stage, name), os.path.join(target, name))
     except OSError as e:
+        if stage is not None:
+            shutil.rmtree(stage, ignore_errors=True)
+            stage = None
+        for d in reversed(created):
+            try:
+                os.rmdir(d)
+            except OSError:
+                break
         raise PlotError(f"{out_dir}: cannot write the figures: {e.strerror or e}") from None
     finally:
         if stage is not None:
             shutil.rmtree(stage, ignore_errors=True)
+
+
+def write_staged(stage, files):
+    for name, data in files:
+        with open(os.path.join(stage, name), "wb") as f:
+            f.write(data)
 
 
 class Context:
@@ -617,6 +633,13 @@ def main(argv):
     for run in runs:
         run.load(ctx.np)
     files = render(ctx, runs)
+    if args.stage:
+        try:
+            write_staged(args.stage, files)
+        except OSError as e:
+            raise PlotError(f"{args.out or args.run_dirs[0]}: cannot write the figures: "
+                            f"{e.strerror or e}") from None
+        return 0  # quadforce publishes them and says so
     out_dir = args.out or args.run_dirs[0]
     write_outputs(out_dir, files)
     for name, _ in files:

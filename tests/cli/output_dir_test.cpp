@@ -139,4 +139,33 @@ TEST_F(OutputDirCli, ConcurrentRunsIntoOneDirectory) {
   }
 }
 
+TEST_F(OutputDirCli, PlotIntoAFileFailsBeforePythonStarts) {
+  // The interpreter leaves a mark when it starts.
+  const fs::path wrapper = path("python-wrapper");
+  write_file(wrapper, "#!/bin/sh\ntouch " + shell_quoted(path("python-started").string()) +
+                          "\nexec /usr/bin/python3 \"$@\"\n");
+  fs::permissions(wrapper, fs::perms::owner_all);
+  write_file(path("taken"), "x");
+  const Result r = command(QUADFORCE_CLI, {"plot", "run", "--out", "taken"},
+                           {"QUADFORCE_PYTHON=" + wrapper.string()});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_TRUE(contains(r.err, "quadforce: error: taken: exists and is not a directory")) << r.err;
+  EXPECT_FALSE(fs::exists(path("python-started"))) << "Python ran before --out was checked";
+}
+
+TEST_F(OutputDirCli, PlotIntoAMountPoint) {
+  const TmpfsMount mount(path("mnt"));
+  if (!mount.mounted()) GTEST_SKIP() << mount.error();
+  const Result made = run({"run", "paper-force", "--set", "duration=11", "--set",
+                           "output.dt=0.01", "--out", "run"});
+  ASSERT_EQ(made.exit_code, 0) << made.err;
+  const Result r = run({"plot", "run", "--out", "mnt"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "wrote mnt/fig6c_yaw.svg\n"));
+  EXPECT_EQ(names_in(path("mnt")).size(), 8u);
+  const nlohmann::json manifest =
+      nlohmann::json::parse(read_file(path("mnt/.quadforce-manifest.json")));
+  EXPECT_EQ(manifest.at("files").size(), 8u);
+}
+
 }  // namespace

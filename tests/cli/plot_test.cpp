@@ -4,6 +4,8 @@
 // figures only five times, as each takes about a second.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include "support/command_fixture.hpp"
 #include "support/text_assertions.hpp"
 
@@ -123,6 +125,12 @@ TEST_F(Plot, OneRunWritesTheEightFilesIntoItsDirectory) {
   EXPECT_EQ(names_in(path("run")), expected);
   expect_figures(path("run"));
   expect_entries({"run"});  // no staging directory left beside it
+  // The figures join the run's files in its manifest (docs/outputs.md).
+  std::set<std::string> in_manifest;
+  const nlohmann::json manifest =
+      nlohmann::json::parse(read_file(path("run/.quadforce-manifest.json")));
+  for (const auto& f : manifest.at("files")) in_manifest.insert(f.at("name").get<std::string>());
+  EXPECT_EQ(in_manifest, expected);
   // Titled by the scenario's name, and first contact is marked with its time.
   const std::string svg = read_file(path("run/fig6a_force.svg"));
   EXPECT_TRUE(contains(svg, "Contact force: paper-force"));

@@ -6,7 +6,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <iostream>
+#include <optional>
 #include <string_view>
 
 #include <spawn.h>
@@ -14,6 +16,7 @@
 #include <unistd.h>
 
 #include "quadforce/cli/plot_script.hpp"
+#include "quadforce/io/files.hpp"
 
 extern char** environ;
 
@@ -26,10 +29,12 @@ constexpr const char* kAdvice =
     "(scripts/install-deps.sh does it), or set QUADFORCE_PYTHON";
 
 /// The script's arguments: options first, in the --name=value form (values may start with
-/// '-'), then "--" and the run directories (which may too).
-std::vector<std::string> script_arguments(const PlotOptions& o) {
+/// '-'), then "--" and the run directories (which may too). With `staging`, the script writes
+/// the figures there and this process publishes them.
+std::vector<std::string> script_arguments(const PlotOptions& o, const io::OutputDir* staging) {
   std::vector<std::string> args;
   if (!o.out.empty()) args.push_back("--out=" + o.out);
+  if (staging != nullptr) args.push_back("--stage=" + staging->staging_path());
   for (const std::string& label : o.labels) args.push_back("--label=" + label);
   args.emplace_back("--");
   args.insert(args.end(), o.run_dirs.begin(), o.run_dirs.end());
@@ -91,10 +96,27 @@ std::string plot_interpreter() {
   return "python3";
 }
 
+/// The directory the figures go to, if it can be claimed before drawing: --out, or the one
+/// run directory if it exists (if not, the script reports it, and nothing is created).
+std::optional<std::string> figures_directory(const PlotOptions& o) {
+  if (!o.out.empty()) return o.out;
+  std::error_code ec;
+  if (o.run_dirs.size() == 1 && std::filesystem::is_directory(o.run_dirs[0], ec)) {
+    return o.run_dirs[0];
+  }
+  return std::nullopt;  // several runs without --out: the script says so
+}
+
 int run_plot_command(const PlotOptions& options) {
+  // Claimed before Python starts, so that a bad or busy --out fails before the drawing; the
+  // figures are staged inside it and published only if the script succeeds.
+  std::optional<io::OutputDir> out;
+  if (const std::optional<std::string> dir = figures_directory(options)) out.emplace(*dir);
   const std::string interpreter = plot_interpreter();
   std::vector<std::string> argv{interpreter, "-c", std::string(plot_script())};
-  for (std::string& a : script_arguments(options)) argv.push_back(std::move(a));
+  for (std::string& a : script_arguments(options, out ? &*out : nullptr)) {
+    argv.push_back(std::move(a));
+  }
   std::vector<std::string> env = child_environment(interpreter);
   std::vector<char*> argv_c = c_strings(argv);
   std::vector<char*> env_c = c_strings(env);
@@ -122,7 +144,14 @@ int run_plot_command(const PlotOptions& options) {
       throw PlotError(fmt::format("waiting for {}: {}", interpreter, std::strerror(errno)));
     }
   }
-  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  if (WIFEXITED(status)) {
+    if (WEXITSTATUS(status) != 0 || !out) return WEXITSTATUS(status);
+    // Added to the manifest: the figures belong with the run they were drawn from.
+    for (const std::string& name : out->commit_staged({}, io::OutputDir::Manifest::kAdd)) {
+      fmt::print("wrote {}\n", out->path(name));
+    }
+    return 0;
+  }
   if (WIFSIGNALED(status)) {
     throw PlotError(fmt::format("{} was stopped by signal {} ({})", interpreter, WTERMSIG(status),
                                 ::strsignal(WTERMSIG(status))));
