@@ -19,7 +19,11 @@
 #include <string>
 #include <vector>
 
+#include <csignal>
+
+#include <fcntl.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 namespace {
@@ -42,6 +46,46 @@ std::size_t lines_in(const std::string& text) {
 class OutputDirCli : public quadforce::testing_support::TempDirTest {
  protected:
   Result run(const std::vector<std::string>& args) const { return command(QUADFORCE_CLI, args); }
+
+  /// Starts quadforce with `args` in the test's directory, its output discarded; its pid.
+  pid_t start(const std::vector<std::string>& args) const {
+    std::vector<std::string> words{QUADFORCE_CLI};
+    words.insert(words.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (std::string& w : words) argv.push_back(w.data());
+    argv.push_back(nullptr);
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+      const int null = ::open("/dev/null", O_WRONLY);
+      if (::chdir(dir_.c_str()) != 0 || null < 0) ::_exit(127);
+      ::dup2(null, 1);
+      ::dup2(null, 2);
+      ::execv(argv[0], argv.data());
+      ::_exit(127);
+    }
+    return pid;
+  }
+
+  /// Waits until a run has claimed `dir` (its staging directory exists: the lock is taken and
+  /// names the holder); false if the process `pid` ended first (then reaped).
+  static bool wait_for_claim(const fs::path& dir, pid_t pid) {
+    for (;;) {
+      std::error_code ec;
+      for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
+        if (e.path().filename().string().rfind(".quadforce-staging-", 0) == 0) return true;
+      }
+      int status = 0;
+      if (::waitpid(pid, &status, WNOHANG) != 0) return false;
+      ::usleep(2000);
+    }
+  }
+
+  /// The signal that ended process `pid` (0 if it exited).
+  static int end_signal(pid_t pid) {
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    return WIFSIGNALED(status) ? WTERMSIG(status) : 0;
+  }
 
   /// A failure found before simulating: exit 1, the cause on stderr, no metrics printed.
   static void expect_early_failure(const Result& r, const std::vector<std::string>& causes) {
@@ -166,6 +210,49 @@ TEST_F(OutputDirCli, PlotIntoAMountPoint) {
   const nlohmann::json manifest =
       nlohmann::json::parse(read_file(path("mnt/.quadforce-manifest.json")));
   EXPECT_EQ(manifest.at("files").size(), 8u);
+}
+
+// A run long enough to be stopped while it simulates (an hour of flight, no trajectory kept).
+const std::vector<std::string> kLongRun{"run", "paper-force", "--set", "duration=3600",
+                                        "--trajectory", "none", "--out"};
+
+std::vector<std::string> long_run_into(const std::string& dir) {
+  std::vector<std::string> args = kLongRun;
+  args.push_back(dir);
+  return args;
+}
+
+TEST_F(OutputDirCli, AnInterruptedRunLeavesNothing) {
+  fs::create_directories(path("kept"));
+  for (const int signal : {SIGINT, SIGTERM}) {
+    SCOPED_TRACE(signal);
+    const pid_t created = start(long_run_into("new/run"));
+    ASSERT_TRUE(wait_for_claim(path("new/run"), created));
+    ::kill(created, signal);
+    EXPECT_EQ(end_signal(created), signal);  // it still ends by the signal
+    EXPECT_FALSE(fs::exists(path("new"))) << "the directories it created are left";
+
+    const pid_t existing = start(long_run_into("kept"));
+    ASSERT_TRUE(wait_for_claim(path("kept"), existing));
+    ::kill(existing, signal);
+    EXPECT_EQ(end_signal(existing), signal);
+    EXPECT_EQ(names_in(path("kept")), std::set<std::string>{});
+  }
+}
+
+TEST_F(OutputDirCli, ARunWhileAnotherWritesTheDirectoryFailsAtOnceAndAKilledOneBreaksNothing) {
+  const pid_t first = start(long_run_into("shared"));
+  ASSERT_TRUE(wait_for_claim(path("shared"), first));
+  expect_early_failure(run({"run", "paper-force", "--set", "duration=2", "--out", "shared"}),
+                       {"shared: another quadforce process is writing into it (pid " +
+                        std::to_string(first) + " on host "});
+  ::kill(first, SIGKILL);
+  EXPECT_EQ(end_signal(first), SIGKILL);
+  EXPECT_EQ(names_in(path("shared")).size(), 2u);  // its lock file and staging directory
+
+  const Result next = run({"run", "paper-force", "--set", "duration=2", "--out", "shared"});
+  ASSERT_EQ(next.exit_code, 0) << next.err;
+  EXPECT_EQ(names_in(path("shared")), kRunFiles);
 }
 
 }  // namespace

@@ -130,8 +130,9 @@ int cmd_run(const std::string& scenario_arg, const std::vector<std::string>& set
   const Simulator sim(s);
   ClosedLoopCommander commander(s);
   TrajectoryOutput trajectory(trajectory_format, sim);
-  // Claimed before simulating: a bad or busy --out fails now, with nothing written.
-  io::OutputDir out_dir(out.empty() ? default_out(s) : out);
+  // Claimed before simulating: a bad or busy --out fails now, with nothing written; and a
+  // Ctrl-C while it runs leaves nothing either.
+  io::OutputDir out_dir(out.empty() ? default_out(s) : out, io::OutputDir::OnSignal::kRemove);
   const auto start = Clock::now();
   const RunSummary r = sim.run(commander, trajectory.sink());
   const double wall = seconds_since(start);
@@ -147,7 +148,8 @@ int cmd_replay(const std::string& inputs, const std::string& scenario_arg,
   OpenLoopCommander commander(io::read_rotor_inputs(inputs), s);
   const Simulator sim(s);
   TrajectoryOutput trajectory(trajectory_format, sim);
-  io::OutputDir out_dir(out.empty() ? default_out(s) + "-replay" : out);
+  io::OutputDir out_dir(out.empty() ? default_out(s) + "-replay" : out,
+                       io::OutputDir::OnSignal::kRemove);
   const auto start = Clock::now();
   const RunSummary r = sim.run(commander, trajectory.sink());
   const double wall = seconds_since(start);

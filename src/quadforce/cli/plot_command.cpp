@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cerrno>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -60,6 +61,39 @@ std::vector<char*> c_strings(std::vector<std::string>& strings) {
   pointers.push_back(nullptr);
   return pointers;
 }
+
+/// SIGINT and SIGQUIT ignored here for its lifetime, and spawn attributes that give a child
+/// their default actions.
+class SignalsIgnoredWhileWaiting {
+ public:
+  SignalsIgnoredWhileWaiting() {
+    struct sigaction ignore {};
+    ignore.sa_handler = SIG_IGN;
+    sigemptyset(&ignore.sa_mask);
+    ::sigaction(SIGINT, &ignore, &interrupt_);
+    ::sigaction(SIGQUIT, &ignore, &quit_);
+    ::posix_spawnattr_init(&attr_);
+    sigset_t defaults;
+    sigemptyset(&defaults);
+    sigaddset(&defaults, SIGINT);
+    sigaddset(&defaults, SIGQUIT);
+    ::posix_spawnattr_setsigdefault(&attr_, &defaults);
+    ::posix_spawnattr_setflags(&attr_, POSIX_SPAWN_SETSIGDEF);
+  }
+  SignalsIgnoredWhileWaiting(const SignalsIgnoredWhileWaiting&) = delete;
+  SignalsIgnoredWhileWaiting& operator=(const SignalsIgnoredWhileWaiting&) = delete;
+  ~SignalsIgnoredWhileWaiting() {
+    ::posix_spawnattr_destroy(&attr_);
+    ::sigaction(SIGINT, &interrupt_, nullptr);
+    ::sigaction(SIGQUIT, &quit_, nullptr);
+  }
+  const posix_spawnattr_t* attr() const { return &attr_; }
+
+ private:
+  struct sigaction interrupt_ {};
+  struct sigaction quit_ {};
+  posix_spawnattr_t attr_{};
+};
 
 }  // namespace
 
@@ -123,12 +157,16 @@ int run_plot_command(const PlotOptions& options) {
 
   std::cout.flush();
   std::fflush(nullptr);
+  // As system() does: while the script draws, a Ctrl-C (sent to both) stops the script, and
+  // this process, which ignores it meanwhile, then removes the staged figures. The script
+  // gets the default actions back.
+  SignalsIgnoredWhileWaiting ignored;
   pid_t pid = 0;
   // A bare name is looked up in PATH; a path (with a '/') is run as it is.
   const bool search = interpreter.find('/') == std::string::npos;
-  const int failed = search ? ::posix_spawnp(&pid, interpreter.c_str(), nullptr, nullptr,
+  const int failed = search ? ::posix_spawnp(&pid, interpreter.c_str(), nullptr, ignored.attr(),
                                              argv_c.data(), env_c.data())
-                            : ::posix_spawn(&pid, interpreter.c_str(), nullptr, nullptr,
+                            : ::posix_spawn(&pid, interpreter.c_str(), nullptr, ignored.attr(),
                                             argv_c.data(), env_c.data());
   if (failed != 0) {
     const char* chosen = std::getenv("QUADFORCE_PYTHON");

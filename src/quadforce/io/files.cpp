@@ -5,7 +5,9 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
+#include <csignal>
 #include <chrono>
 #include <climits>
 #include <cstring>
@@ -16,6 +18,7 @@
 
 #include <dirent.h>
 #include <fcntl.h>
+#include <pthread.h>
 #include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -129,9 +132,59 @@ bool write_all(int fd, std::string_view bytes) {
   return true;
 }
 
+/// The signals that end a command from outside: a commit holds them until it is done, so
+/// that none leaves a directory half renamed.
+sigset_t ending_signals() {
+  sigset_t set;
+  sigemptyset(&set);
+  for (int s : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&set, s);
+  return set;
+}
+
+/// Holds the ending signals for its lifetime (they are delivered after it).
+class HeldSignals {
+ public:
+  HeldSignals() {
+    const sigset_t set = ending_signals();
+    ::pthread_sigmask(SIG_BLOCK, &set, &before_);
+  }
+  HeldSignals(const HeldSignals&) = delete;
+  HeldSignals& operator=(const HeldSignals&) = delete;
+  ~HeldSignals() { ::pthread_sigmask(SIG_SETMASK, &before_, nullptr); }
+
+ private:
+  sigset_t before_{};
+};
+
+// The output that OnSignal::kRemove removes; one at a time.
+std::atomic<const OutputDir*> g_removed_on_signal{nullptr};
+struct sigaction g_previous_actions[3];
+constexpr int kEndingSignals[3] = {SIGINT, SIGTERM, SIGHUP};
+
 }  // namespace
 
-OutputDir::OutputDir(std::string dir) : dir_(std::move(dir)) {
+void OutputDir::on_signal(int signal) noexcept {
+  if (const OutputDir* out = g_removed_on_signal.load()) out->remove_in_signal_handler();
+  // Then as if it had not been caught: the process ends by the signal (exit status 128 + n).
+  ::signal(signal, SIG_DFL);
+  ::raise(signal);
+}
+
+void OutputDir::remove_in_signal_handler() const noexcept {
+  // Only system calls on what is already at hand: nothing here may allocate. The staging
+  // directory is empty outside a commit (which holds the signals); the lock itself ends with
+  // the process.
+  if (done_ || dir_fd_ < 0) return;
+  if (!staging_name_.empty()) ::unlinkat(dir_fd_, staging_name_.c_str(), AT_REMOVEDIR);
+  if (lock_fd_ >= 0) ::unlinkat(dir_fd_, kLockName, 0);
+  for (auto it = created_.rbegin(); it != created_.rend(); ++it) {
+    ::unlinkat(it->parent_fd, it->name.c_str(), AT_REMOVEDIR);
+  }
+}
+
+OutputDir::OutputDir(std::string dir, OnSignal on_signal) : dir_(std::move(dir)) {
+  // A signal meanwhile comes after, when what exists is known (and removed, with kRemove).
+  const HeldSignals held;
   try {
     open_path();
     lock();
@@ -143,13 +196,33 @@ OutputDir::OutputDir(std::string dir) : dir_(std::move(dir)) {
       }
     }
     make_staging();
+    if (on_signal == OnSignal::kRemove) {
+      const OutputDir* none = nullptr;
+      if (!g_removed_on_signal.compare_exchange_strong(none, this)) {
+        fail("OnSignal::kRemove: another output is removed on a signal already");
+      }
+      removed_on_signal_ = true;
+      struct sigaction action {};
+      action.sa_handler = &OutputDir::on_signal;
+      sigemptyset(&action.sa_mask);
+      for (std::size_t i = 0; i < 3; ++i) {
+        ::sigaction(kEndingSignals[i], &action, &g_previous_actions[i]);
+      }
+    }
   } catch (...) {
     release();
     throw;
   }
 }
 
-OutputDir::~OutputDir() { release(); }
+OutputDir::~OutputDir() {
+  const HeldSignals held;  // the handler must not see the clean-up half done
+  if (removed_on_signal_) {
+    for (std::size_t i = 0; i < 3; ++i) ::sigaction(kEndingSignals[i], &g_previous_actions[i], nullptr);
+    g_removed_on_signal = nullptr;
+  }
+  release();
+}
 
 void OutputDir::fail(const std::string& why) const {
   throw OutputError(fmt::format("{}: {}", shortened(dir_), why));
@@ -292,6 +365,7 @@ void OutputDir::stage(std::string_view name, std::string_view content) {
 std::vector<std::string> OutputDir::commit(const std::vector<OutputFileView>& files,
                                            const std::vector<std::string>& stale,
                                            Manifest manifest) {
+  const HeldSignals held;
   for (const OutputFileView& f : files) stage(f.name, f.content);
   return commit_staged(stale, manifest);
 }
@@ -299,6 +373,7 @@ std::vector<std::string> OutputDir::commit(const std::vector<OutputFileView>& fi
 std::vector<std::string> OutputDir::commit_staged(const std::vector<std::string>& stale,
                                                   Manifest manifest) {
   if (done_) fail("commit() called twice");
+  const HeldSignals held;
   // What is in the staging directory: the files staged here, then those another process
   // (the plot script) wrote, sorted.
   std::vector<std::string> names = staged_;

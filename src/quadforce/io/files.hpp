@@ -47,7 +47,14 @@ class OutputDir {
   /// (figures drawn from the run in the same directory).
   enum class Manifest { kReplace, kAdd };
 
-  explicit OutputDir(std::string dir);
+  /// kRemove: until destroyed, SIGINT, SIGTERM and SIGHUP remove this uncommitted output (an
+  /// empty staging directory, the lock file, the directories created) and then end the
+  /// process as the signal would: for a command that does not handle them itself (run,
+  /// replay), so that a Ctrl-C during the simulation leaves nothing behind. One such
+  /// OutputDir at a time. Either way, a commit holds these signals until it is done.
+  enum class OnSignal { kDefault, kRemove };
+
+  explicit OutputDir(std::string dir, OnSignal on_signal = OnSignal::kDefault);
   OutputDir(const OutputDir&) = delete;
   OutputDir& operator=(const OutputDir&) = delete;
   ~OutputDir();
@@ -71,6 +78,7 @@ class OutputDir {
   std::vector<std::string> commit_staged(const std::vector<std::string>& stale = {},
                                          Manifest manifest = Manifest::kReplace);
 
+
  private:
   struct Created {
     int parent_fd;
@@ -80,6 +88,8 @@ class OutputDir {
   void lock();
   void make_staging();
   void release() noexcept;
+  void remove_in_signal_handler() const noexcept;
+  static void on_signal(int signal) noexcept;
   [[noreturn]] void fail(const std::string& why) const;
 
   std::string dir_;
@@ -90,6 +100,7 @@ class OutputDir {
   std::vector<std::string> staged_;
   std::vector<Created> created_;  // outermost first
   bool done_ = false;
+  bool removed_on_signal_ = false;
 };
 
 /// A file of a committed output, as listed in its manifest.
