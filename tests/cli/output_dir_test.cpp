@@ -152,10 +152,12 @@ TEST_F(OutputDirCli, ConcurrentRunsIntoOneDirectory) {
   for (int round = 0; round < 20; ++round) {
     const std::string out = "shared-" + std::to_string(round);
     // Both start together; each writes its stdout, stderr and exit status to files.
-    const std::string line = "cd " + shell_quoted(dir_.string()) + " && { { " + q +
-           " run paper-force --set duration=2 --out " + out + " >out0 2>err0; echo $? >rc0; } & { " +
-           q + " run paper-force --set duration=2 --out " + out +
-           " >out1 2>err1; echo $? >rc1; } & wait; }";
+    const auto one = [&](const std::string& n) {
+      return "{ " + q + " run paper-force --set duration=2 --out " + out + " >out" + n +
+             " 2>err" + n + "; echo $? >rc" + n + "; } &";
+    };
+    const std::string line =
+        "cd " + shell_quoted(dir_.string()) + " && { " + one("0") + " " + one("1") + " wait; }";
     ASSERT_EQ(std::system(line.c_str()), 0);
     int successes = 0;
     for (int k = 0; k < 2; ++k) {

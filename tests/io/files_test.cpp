@@ -115,7 +115,8 @@ TEST_F(OutputFiles, PathOverPathMax) {
   const std::optional<std::string> e =
       error_message<OutputError>([&] { write_output_files(path_of_length(3968), kFiles); });
   ASSERT_TRUE(e);
-  EXPECT_TRUE(contains(*e, "the path is 3968 bytes, over the limit of 3967 bytes (PATH_MAX = 4096"));
+  EXPECT_TRUE(
+      contains(*e, "the path is 3968 bytes, over the limit of 3967 bytes (PATH_MAX = 4096"));
   EXPECT_LT(e->size(), 400u);
   EXPECT_EQ(names_in(dir_), std::set<std::string>{});
 }
@@ -237,7 +238,8 @@ TEST_F(OutputFiles, StagingIsInsideTheDestination) {
   OutputDir out(path("out").string() + "/");
   const fs::path staging = out.staging_path();
   EXPECT_EQ(staging.parent_path(), path("out"));
-  EXPECT_EQ(staging.filename().string().rfind(".quadforce-staging-" + std::to_string(::getpid()) + "-", 0), 0u);
+  const std::string prefix = ".quadforce-staging-" + std::to_string(::getpid()) + "-";
+  EXPECT_EQ(staging.filename().string().rfind(prefix, 0), 0u);
   EXPECT_TRUE(fs::is_directory(staging));
   EXPECT_EQ(out.path("a.txt"), path("out/a.txt").string());  // one slash
   EXPECT_FALSE(fs::exists(path("out/a.txt")));  // nothing is published before the commit
@@ -278,18 +280,18 @@ TEST_F(OutputFiles, AnUnwritableDirectoryIsFoundAtOnce) {
   ASSERT_EQ(::chmod(path("locked").c_str(), 0555), 0);
   const int status = in_child([&] {
     if (::getuid() == 0 && (::setgid(65534) != 0 || ::setuid(65534) != 0)) return 10;
-    int found = 0;
-    try {
-      OutputDir out(path("locked").string());
-    } catch (const OutputError& e) {
-      found += std::string(e.what()).find("locked: cannot write into this directory: Permission denied") != std::string::npos ? 1 : 0;
-    }
-    try {
-      OutputDir out(path("locked/new").string());
-    } catch (const OutputError& e) {
-      found += std::string(e.what()).find("locked/new: cannot create: Permission denied") != std::string::npos ? 1 : 0;
-    }
-    return found == 2 ? 0 : 1;
+    const auto refused = [&](const std::string& dir, const std::string& why) {
+      try {
+        OutputDir out(path(dir).string());
+      } catch (const OutputError& e) {
+        return std::string(e.what()).find(why) != std::string::npos;
+      }
+      return false;
+    };
+    const bool existing =
+        refused("locked", "locked: cannot write into this directory: Permission denied");
+    const bool created = refused("locked/new", "locked/new: cannot create: Permission denied");
+    return existing && created ? 0 : 1;
   });
   if (status == 10) GTEST_SKIP() << "cannot drop root privileges to test permissions";
   EXPECT_EQ(status, 0);
@@ -353,7 +355,8 @@ TEST_F(OutputFiles, TheManifestListsTheFilesOfTheCommit) {
   {
     OutputDir out(path("out").string());
     write_file(fs::path(out.staging_path()) / "fig.svg", "<svg/>");
-    EXPECT_EQ(out.commit_staged({}, OutputDir::Manifest::kAdd), std::vector<std::string>{"fig.svg"});
+    EXPECT_EQ(out.commit_staged({}, OutputDir::Manifest::kAdd),
+              std::vector<std::string>{"fig.svg"});
   }
   const auto third = read_output_manifest(path("out").string());
   ASSERT_TRUE(third);

@@ -119,17 +119,23 @@ std::string host_name() {
   return host;
 }
 
-/// Writes all of `bytes` to `fd`; false with errno set on failure.
-bool write_all(int fd, std::string_view bytes) {
-  while (!bytes.empty()) {
+/// Writes the new file `name` in directory `dir_fd` with `bytes`, flushed to the disk (so that
+/// after a crash a file the manifest lists is whole); 0, or the errno of the failure.
+int write_synced(int dir_fd, const char* name, std::string_view bytes) {
+  const int fd = ::openat(dir_fd, name, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+  if (fd < 0) return errno;
+  int error = 0;
+  while (!bytes.empty() && error == 0) {
     const ssize_t n = ::write(fd, bytes.data(), bytes.size());
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      return false;
+    if (n >= 0) {
+      bytes.remove_prefix(static_cast<std::size_t>(n));
+    } else if (errno != EINTR) {
+      error = errno;
     }
-    bytes.remove_prefix(static_cast<std::size_t>(n));
   }
-  return true;
+  if (error == 0 && ::fsync(fd) != 0) error = errno;
+  if (::close(fd) != 0 && error == 0) error = errno;
+  return error;
 }
 
 /// The signals that end a command from outside: a commit holds them until it is done, so
@@ -218,7 +224,9 @@ OutputDir::OutputDir(std::string dir, OnSignal on_signal) : dir_(std::move(dir))
 OutputDir::~OutputDir() {
   const HeldSignals held;  // the handler must not see the clean-up half done
   if (removed_on_signal_) {
-    for (std::size_t i = 0; i < 3; ++i) ::sigaction(kEndingSignals[i], &g_previous_actions[i], nullptr);
+    for (std::size_t i = 0; i < 3; ++i) {
+      ::sigaction(kEndingSignals[i], &g_previous_actions[i], nullptr);
+    }
     g_removed_on_signal = nullptr;
   }
   release();
@@ -352,14 +360,11 @@ void OutputDir::stage(std::string_view name, std::string_view content) {
       name.substr(0, kReserved.size()) == kReserved) {
     fail(fmt::format("'{}' is not a valid output file name", shortened(name)));
   }
-  const std::string n(name);
-  const int fd = ::openat(staging_fd_, n.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-  if (fd < 0) fail(fmt::format("cannot write {}: {}", n, errno_text(errno)));
-  // Flushed to the disk before the manifest names it: after a crash, a listed file is whole.
-  const bool ok = write_all(fd, content) && ::fsync(fd) == 0;
-  const int error = errno;
-  if (::close(fd) != 0 || !ok) fail(fmt::format("cannot write {}: {}", n, errno_text(ok ? errno : error)));
-  staged_.push_back(n);
+  std::string n(name);
+  if (const int error = write_synced(staging_fd_, n.c_str(), content)) {
+    fail(fmt::format("cannot write {}: {}", n, errno_text(error)));
+  }
+  staged_.push_back(std::move(n));
 }
 
 std::vector<std::string> OutputDir::commit(const std::vector<OutputFileView>& files,
@@ -420,12 +425,8 @@ std::vector<std::string> OutputDir::commit_staged(const std::vector<std::string>
       random_letters(8));
   m["files"] = std::move(listed);
   const std::string manifest_text = m.dump(2) + "\n";
-  {
-    const int fd = ::openat(staging_fd_, kManifestName, O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-    const bool ok = fd >= 0 && write_all(fd, manifest_text) && ::fsync(fd) == 0;
-    const int error = errno;
-    if (fd >= 0 && ::close(fd) != 0 && ok) fail(fmt::format("cannot write {}: {}", kManifestName, errno_text(errno)));
-    if (!ok) fail(fmt::format("cannot write {}: {}", kManifestName, errno_text(error)));
+  if (const int error = write_synced(staging_fd_, kManifestName, manifest_text)) {
+    fail(fmt::format("cannot write {}: {}", kManifestName, errno_text(error)));
   }
 
   // The manifest goes first and comes back last: while it is missing, readers know that the
@@ -485,7 +486,8 @@ std::optional<OutputManifest> read_output_manifest(const std::string& dir) {
   std::ostringstream text;
   text << in.rdbuf();
   const auto bad = [&](const std::string& why) {
-    return OutputError(fmt::format("{}: {} (expected the manifest that quadforce writes)", file, why));
+    return OutputError(
+        fmt::format("{}: {} (expected the manifest that quadforce writes)", file, why));
   };
   const nlohmann::json j = nlohmann::json::parse(text.str(), nullptr, /*allow_exceptions=*/false);
   if (!j.is_object() || !j.contains("format") || j["format"] != kManifestFormat) {

@@ -78,7 +78,6 @@ class OutputDir {
   std::vector<std::string> commit_staged(const std::vector<std::string>& stale = {},
                                          Manifest manifest = Manifest::kReplace);
 
-
  private:
   struct Created {
     int parent_fd;
