@@ -3,10 +3,13 @@
 #include <fmt/format.h>
 
 #include <cerrno>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <iostream>
+#include <optional>
 #include <string_view>
 
 #include <spawn.h>
@@ -14,6 +17,7 @@
 #include <unistd.h>
 
 #include "quadforce/cli/plot_script.hpp"
+#include "quadforce/io/files.hpp"
 
 extern char** environ;
 
@@ -26,10 +30,12 @@ constexpr const char* kAdvice =
     "(scripts/install-deps.sh does it), or set QUADFORCE_PYTHON";
 
 /// The script's arguments: options first, in the --name=value form (values may start with
-/// '-'), then "--" and the run directories (which may too).
-std::vector<std::string> script_arguments(const PlotOptions& o) {
+/// '-'), then "--" and the run directories (which may too). With `staging`, the script writes
+/// the figures there and this process publishes them.
+std::vector<std::string> script_arguments(const PlotOptions& o, const io::OutputDir* staging) {
   std::vector<std::string> args;
   if (!o.out.empty()) args.push_back("--out=" + o.out);
+  if (staging != nullptr) args.push_back("--stage=" + staging->staging_path());
   for (const std::string& label : o.labels) args.push_back("--label=" + label);
   args.emplace_back("--");
   args.insert(args.end(), o.run_dirs.begin(), o.run_dirs.end());
@@ -55,6 +61,39 @@ std::vector<char*> c_strings(std::vector<std::string>& strings) {
   pointers.push_back(nullptr);
   return pointers;
 }
+
+/// SIGINT and SIGQUIT ignored here for its lifetime, and spawn attributes that give a child
+/// their default actions.
+class SignalsIgnoredWhileWaiting {
+ public:
+  SignalsIgnoredWhileWaiting() {
+    struct sigaction ignore {};
+    ignore.sa_handler = SIG_IGN;
+    sigemptyset(&ignore.sa_mask);
+    ::sigaction(SIGINT, &ignore, &interrupt_);
+    ::sigaction(SIGQUIT, &ignore, &quit_);
+    ::posix_spawnattr_init(&attr_);
+    sigset_t defaults;
+    sigemptyset(&defaults);
+    sigaddset(&defaults, SIGINT);
+    sigaddset(&defaults, SIGQUIT);
+    ::posix_spawnattr_setsigdefault(&attr_, &defaults);
+    ::posix_spawnattr_setflags(&attr_, POSIX_SPAWN_SETSIGDEF);
+  }
+  SignalsIgnoredWhileWaiting(const SignalsIgnoredWhileWaiting&) = delete;
+  SignalsIgnoredWhileWaiting& operator=(const SignalsIgnoredWhileWaiting&) = delete;
+  ~SignalsIgnoredWhileWaiting() {
+    ::posix_spawnattr_destroy(&attr_);
+    ::sigaction(SIGINT, &interrupt_, nullptr);
+    ::sigaction(SIGQUIT, &quit_, nullptr);
+  }
+  const posix_spawnattr_t* attr() const { return &attr_; }
+
+ private:
+  struct sigaction interrupt_ {};
+  struct sigaction quit_ {};
+  posix_spawnattr_t attr_{};
+};
 
 }  // namespace
 
@@ -91,22 +130,43 @@ std::string plot_interpreter() {
   return "python3";
 }
 
+/// The directory the figures go to, if it can be claimed before drawing: --out, or the one
+/// run directory if it exists (if not, the script reports it, and nothing is created).
+std::optional<std::string> figures_directory(const PlotOptions& o) {
+  if (!o.out.empty()) return o.out;
+  std::error_code ec;
+  if (o.run_dirs.size() == 1 && std::filesystem::is_directory(o.run_dirs[0], ec)) {
+    return o.run_dirs[0];
+  }
+  return std::nullopt;  // several runs without --out: the script says so
+}
+
 int run_plot_command(const PlotOptions& options) {
+  // Claimed before Python starts, so that a bad or busy --out fails before the drawing; the
+  // figures are staged inside it and published only if the script succeeds.
+  std::optional<io::OutputDir> out;
+  if (const std::optional<std::string> dir = figures_directory(options)) out.emplace(*dir);
   const std::string interpreter = plot_interpreter();
   std::vector<std::string> argv{interpreter, "-c", std::string(plot_script())};
-  for (std::string& a : script_arguments(options)) argv.push_back(std::move(a));
+  for (std::string& a : script_arguments(options, out ? &*out : nullptr)) {
+    argv.push_back(std::move(a));
+  }
   std::vector<std::string> env = child_environment(interpreter);
   std::vector<char*> argv_c = c_strings(argv);
   std::vector<char*> env_c = c_strings(env);
 
   std::cout.flush();
   std::fflush(nullptr);
+  // As system() does: while the script draws, a Ctrl-C (sent to both) stops the script, and
+  // this process, which ignores it meanwhile, then removes the staged figures. The script
+  // gets the default actions back.
+  SignalsIgnoredWhileWaiting ignored;
   pid_t pid = 0;
   // A bare name is looked up in PATH; a path (with a '/') is run as it is.
   const bool search = interpreter.find('/') == std::string::npos;
-  const int failed = search ? ::posix_spawnp(&pid, interpreter.c_str(), nullptr, nullptr,
+  const int failed = search ? ::posix_spawnp(&pid, interpreter.c_str(), nullptr, ignored.attr(),
                                              argv_c.data(), env_c.data())
-                            : ::posix_spawn(&pid, interpreter.c_str(), nullptr, nullptr,
+                            : ::posix_spawn(&pid, interpreter.c_str(), nullptr, ignored.attr(),
                                             argv_c.data(), env_c.data());
   if (failed != 0) {
     const char* chosen = std::getenv("QUADFORCE_PYTHON");
@@ -122,7 +182,14 @@ int run_plot_command(const PlotOptions& options) {
       throw PlotError(fmt::format("waiting for {}: {}", interpreter, std::strerror(errno)));
     }
   }
-  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  if (WIFEXITED(status)) {
+    if (WEXITSTATUS(status) != 0 || !out) return WEXITSTATUS(status);
+    // Added to the manifest: the figures belong with the run they were drawn from.
+    for (const std::string& name : out->commit_staged({}, io::OutputDir::Manifest::kAdd)) {
+      fmt::print("wrote {}\n", out->path(name));
+    }
+    return 0;
+  }
   if (WIFSIGNALED(status)) {
     throw PlotError(fmt::format("{} was stopped by signal {} ({})", interpreter, WTERMSIG(status),
                                 ::strsignal(WTERMSIG(status))));
