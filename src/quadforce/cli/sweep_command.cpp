@@ -321,8 +321,11 @@ int run_sweep_command(const SweepOptions& o) {
   const sweep::SweepPlan command_plan(std::move(d));
   const std::string out = o.out.empty() ? "runs/sweep-" + command_plan.base_scenario().name : o.out;
 
-  // The journal is opened (and locked) before the directory is looked at, so that what is seen
-  // there is not changed by another sweep meanwhile. An error before start() removes it again.
+  // DIR is claimed (checked, created, locked against every other writer: io::OutputDir) and the
+  // journal opened before the directory is looked at or any run starts, so that a bad --out
+  // fails at once and what is seen there is not changed meanwhile. An error before start()
+  // removes what they created.
+  io::OutputDir out_dir(out);
   sweep::Journal journal(out);
   Start start = inspect(command_plan, journal, o.resume);
   const sweep::SweepPlan& plan = start.disk_plan ? *start.disk_plan : command_plan;
@@ -366,10 +369,9 @@ int run_sweep_command(const SweepOptions& o) {
     if (!results.interrupted()) {
       // Complete: results.csv and sweep.yaml appear (replacing an earlier sweep's), then the
       // journal goes.
-      io::write_output_files(
-          out, {{"results.csv", journal.text()},
-                {"sweep.yaml", sweep::sweep_yaml(plan, sweep::ResultsRecord{
-                                                           true, journal.rows(), journal.crc32()})}});
+      const std::string yaml =
+          sweep::sweep_yaml(plan, sweep::ResultsRecord{true, journal.rows(), journal.crc32()});
+      out_dir.commit({{"results.csv", journal.text()}, {"sweep.yaml", yaml}});
       journal.remove();
     }
   }
