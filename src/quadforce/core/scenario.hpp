@@ -26,12 +26,33 @@ struct TickPlan {
   long long output_every = 1;
 };
 
-/// numerator / denominator if it is a whole number >= 1 within a relative 1e-9, else 0. The one
-/// rule for "a multiple of the physics step" (and for a whole number of ticks per second).
+/// The most physics steps one run may have: 10^10. At the 3 to 20 M steps/s one core reaches
+/// (docs/performance.md) that is 10 minutes to an hour of CPU for one run, and with the default
+/// physics_dt = 1 ms it is 116 days of simulated time: a larger count is a typing error (a
+/// duration in ms, a physics_dt in s for ms), not a study. Counts this small also keep every
+/// tick index exact in a double (2^53 = 9e15), and so every t = k dt repeatable.
+inline constexpr long long kMaxPhysicsSteps = 10'000'000'000;
+
+/// Accepted physics step (s). Below 1 us the step resolves nothing the model has (the fastest
+/// dynamics, a rotor lag or a stiff ceiling, are in ms) and steps of rounding noise pile up;
+/// above 1 s RK4 cannot follow the attitude loop at all. The bounds also keep the tick rate
+/// 1 / physics_dt a plain number (no denormal periods, no overflowing counts).
+inline constexpr double kMinPhysicsDt_s = 1e-6;
+inline constexpr double kMaxPhysicsDt_s = 1.0;
+
+/// numerator / denominator if it is a whole number in [1, kMaxPhysicsSteps] within a relative
+/// 1e-9, else 0. The one rule for "a multiple of the physics step" (and for a whole number of
+/// ticks per second). A ratio beyond the limit (or not finite) gives 0 without being converted
+/// to an integer, so that no double outside the range of long long is ever cast.
 long long whole_ratio(double numerator, double denominator);
 
-/// Ticks of a TimeSettings; throws std::invalid_argument if a period is not a positive
-/// integer multiple of the physics step (whole_ratio).
+/// Whether numerator / denominator is more than kMaxPhysicsSteps (or not a finite number): a
+/// count of physics steps past the limit.
+bool exceeds_step_limit(double numerator, double denominator);
+
+/// Ticks of a TimeSettings; throws std::invalid_argument if physics_dt is outside
+/// [kMinPhysicsDt_s, kMaxPhysicsDt_s], if a count exceeds kMaxPhysicsSteps, or if a period is
+/// not a positive integer multiple of the physics step (whole_ratio).
 TickPlan tick_plan(const TimeSettings& time);
 
 /// Bounds past which a run is declared diverged and stopped.
