@@ -16,6 +16,7 @@
 #include <sstream>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <sys/wait.h>
@@ -422,3 +423,29 @@ TEST_F(Cli, BenchInLanes) {
 }
 
 }  // namespace
+
+TEST_F(Cli, ValidateRefusesAStepCountPastTheLimit) {
+  // It said "ok" with -9223372036854775808 physics steps, and run never ended.
+  const Result r = run({"validate", "paper-force", "--set", "duration=1e20"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_TRUE(contains(r.err, "quadforce: error: --set duration=1e20: duration: expected at most "
+                              "10000000000 physics steps"));
+  EXPECT_EQ(r.out, "");
+  const Result big = run({"validate", "paper-force", "--set", "duration=1e9"});
+  EXPECT_EQ(big.exit_code, 1);
+  EXPECT_TRUE(contains(big.err, "got 1000000000 s / 0.001 s = 1e+12 steps"));
+}
+
+TEST_F(Cli, ValidateRefusesAnEndlessFile) {
+  // It read /dev/zero until the memory ran out.
+  const Result r = run({"validate", "/dev/zero"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_TRUE(contains(r.err, "quadforce: error: /dev/zero: the scenario file is larger than the "
+                              "limit of 1048576 bytes"));
+}
+
+TEST_F(Cli, ReplayReadErrorsCarryTheCause) {
+  const Result r = run({"replay", "--inputs", "none.csv", "--out", "out"});
+  expect_failure(r, path("out"), {"none.csv: cannot read the rotor input file: No such file or "
+                                  "directory"});
+}

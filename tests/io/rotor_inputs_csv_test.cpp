@@ -20,6 +20,8 @@ using quadforce::Vec4;
 using quadforce::io::InputError;
 using quadforce::io::parse_rotor_inputs;
 
+using quadforce::testing_support::contains;
+
 constexpr const char* kOrigin = "in/rotors.csv";
 
 std::optional<std::string> rejection(const std::string& text) {
@@ -159,8 +161,50 @@ TEST(RotorInputsCsv, ReadFromAFile) {
     quadforce::io::read_rotor_inputs(path.string());
     ADD_FAILURE() << "read a missing file";
   } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), path.string() + ": cannot read the rotor input file");
+    EXPECT_EQ(std::string(e.what()),
+              path.string() + ": cannot read the rotor input file: No such file or directory");
   }
+}
+
+TEST(RotorInputsCsv, AnEndlessFileIsRefusedAtTheLimit) {
+  // Read up to the limit of 256 MiB and no further (it grew memory until killed).
+  try {
+    quadforce::io::read_rotor_inputs("/dev/zero");
+    ADD_FAILURE() << "read /dev/zero";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "/dev/zero: the rotor input file is larger than the limit of 268435456 bytes");
+  }
+}
+
+TEST(RotorInputsCsv, AUtf8ByteOrderMarkIsAccepted) {
+  // Spreadsheets write one before the header; it was reported as a header mismatch whose two
+  // texts looked the same.
+  const std::vector<RotorInputRow> rows =
+      parse_rotor_inputs("\xEF\xBB\xBF" + kHeader + "0,1,2,3,4\n", kOrigin);
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].rotor_forces_N, Vec4(1, 2, 3, 4));
+  // Anywhere else it is no part of the header.
+  expect_rejected("\n\xEF\xBB\xBF" + kHeader + "0,1,2,3,4\n", 2,
+                  "got '\\xef\\xbb\\xbft,F_F,F_B,F_R,F_L'");
+}
+
+TEST(RotorInputsCsv, AHeaderMismatchShowsInvisibleBytes) {
+  // A zero-width space and a control character, escaped so that the difference can be seen.
+  expect_rejected("t,F_F,F_B,\xE2\x80\x8B" "F_R,F_L\n0,1,1,1,1\n", 1,
+                  "got 't,F_F,F_B,\\xe2\\x80\\x8bF_R,F_L'");
+  expect_rejected("t,F_F,F_B,F_R,F_L\x01\n0,1,1,1,1\n", 1, "got 't,F_F,F_B,F_R,F_L\\x01'");
+}
+
+TEST(RotorInputsCsv, ALongBadValueIsEchoedBounded) {
+  const std::string huge(10'000'000, '7');
+  const std::optional<std::string> m = rejection(kHeader + "0,1,1,1,1\n1,1,1,1," + huge + "x\n");
+  ASSERT_TRUE(m.has_value());
+  EXPECT_LT(m->size(), 300u) << m->substr(0, 300);
+  EXPECT_TRUE(contains(*m, "got '" + std::string(60, '7') + "... (10000001 bytes)'")) << *m;
+  const std::optional<std::string> header = rejection(huge + "\n");
+  ASSERT_TRUE(header.has_value());
+  EXPECT_LT(header->size(), 300u) << header->substr(0, 300);
 }
 
 }  // namespace

@@ -177,7 +177,7 @@ TEST(ScenarioRejection, MissingRequiredKeys) {
       "control_dt: 0.001\n"
       "references:\n"
       "  z: 1.0\n",
-      1, "physics_dt", {"missing; expected a number > 0 (s)"});
+      1, "physics_dt", {"missing; expected a number in [1e-06, 1] (s"});
   expect_rejected(
       "duration: 1.0\n"
       "physics_dt: 0.001\n"
@@ -263,14 +263,14 @@ TEST(ScenarioRejection, TimeStepNotPositive) {
       "control_dt: 0.001\n"
       "references:\n"
       "  z: 1.0\n",
-      2, "physics_dt", {"expected a number > 0 (s)", "got 0"});
+      2, "physics_dt", {"expected a number in [1e-06, 1] (s", "got 0"});
   expect_rejected(
       "duration: 1.0\n"
       "physics_dt: -0.001\n"
       "control_dt: 0.001\n"
       "references:\n"
       "  z: 1.0\n",
-      2, "physics_dt", {"expected a number > 0 (s)", "got -0.001"});
+      2, "physics_dt", {"expected a number in [1e-06, 1] (s", "got -0.001"});
   expect_rejected(
       "duration: 1.0\n"
       "physics_dt: 0.001\n"

@@ -241,3 +241,20 @@ TEST(SweepParamSpec, Shards) {
 }
 
 }  // namespace
+
+TEST(ParamSpec, ALongSpecIsEchoedBounded) {
+  // A SPEC of megabytes was quoted whole, twice, in its error.
+  const std::string huge(1'000'000, '9');
+  for (const std::string& argument :
+       {"vehicle.mass=1:2:" + huge, "vehicle.mass=uniform:x" + huge + ":1",
+        "vehicle.mass=" + huge + "a:2:3", "=" + huge, "vehicle.mass=1:2:3:" + huge}) {
+    try {
+      quadforce::sweep::parse_param(argument);
+      ADD_FAILURE() << "accepted";
+    } catch (const quadforce::sweep::SweepError& e) {
+      const std::string m = e.what();
+      EXPECT_LT(m.size(), 500u) << m.substr(0, 500);
+      EXPECT_NE(m.find("... ("), std::string::npos) << m.substr(0, 500);
+    }
+  }
+}

@@ -14,12 +14,14 @@ add_custom_command(
 add_library(quadforce_io
   builtin_scenarios.cpp
   files.cpp
+  input_limits.cpp
   rotor_inputs_csv.cpp
   scenario_yaml.cpp
   summary_json.cpp
   trajectory_columns.cpp
   trajectory_csv.cpp
   trajectory_npy.cpp
+  yaml_bounded.cpp
   ${builtin_cpp})
 add_library(quadforce::io ALIAS quadforce_io)
 target_link_libraries(quadforce_io

@@ -2,21 +2,66 @@
 
 #include <fmt/format.h>
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
+#include <system_error>
 
 namespace quadforce::io {
 
 namespace fs = std::filesystem;
 
+std::string read_text_file(const std::string& path, std::uint64_t max_bytes,
+                           std::string_view what) {
+  const auto failure = [&](int error) {
+    return FileReadError(fmt::format("{}: cannot read the {}: {}", path, what,
+                                     std::generic_category().message(error)));
+  };
+  const auto too_large = [&] {
+    return FileReadError(fmt::format("{}: the {} is larger than the limit of {} bytes", path,
+                                     what, max_bytes));
+  };
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw failure(errno);
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } const closer{fd};  // closed on every way out
+  struct stat info {};
+  if (::fstat(fd, &info) != 0) throw failure(errno);
+  if (S_ISDIR(info.st_mode)) throw failure(EISDIR);
+  std::string text;
+  if (S_ISREG(info.st_mode)) {
+    // A regular file states its size: refused before reading, or read with one allocation.
+    if (static_cast<std::uint64_t>(info.st_size) > max_bytes) throw too_large();
+    text.reserve(static_cast<std::size_t>(info.st_size));
+  }
+  // Devices, pipes and files that grow while read: a chunk at a time, up to one byte past the
+  // limit.
+  char chunk[65536];
+  for (;;) {
+    const ssize_t got = ::read(fd, chunk, sizeof chunk);
+    if (got < 0 && errno == EINTR) continue;
+    if (got < 0) throw failure(errno);
+    if (got == 0) break;
+    if (static_cast<std::uint64_t>(got) > max_bytes - text.size()) throw too_large();
+    text.append(chunk, static_cast<std::size_t>(got));
+  }
+  return text;
+}
+
 std::optional<std::string> read_text_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return std::nullopt;
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) return std::nullopt;
-  return text.str();
+  try {
+    return read_text_file(path, std::numeric_limits<std::uint64_t>::max(), "file");
+  } catch (const FileReadError&) {
+    return std::nullopt;
+  }
 }
 
 void write_output_files(const std::string& dir,

@@ -1,6 +1,7 @@
 // Whole-file reads, and output written all-or-nothing.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -15,7 +16,21 @@ class OutputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// The file's bytes, or nullopt if it cannot be opened or read.
+/// A file that cannot be read, or is over its size limit. what() is the whole message.
+class FileReadError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// The bytes of the file at `path`, read a chunk at a time and never more than `max_bytes`
+/// (so that /dev/zero or a FIFO cannot grow memory without end). Throws FileReadError:
+/// "PATH: cannot read the WHAT: CAUSE" with the system's reason (errno: "No such file or
+/// directory", "Permission denied", "Is a directory"), or "PATH: the WHAT is larger than the
+/// limit of N bytes". `what` names the file's role, e.g. "scenario file".
+std::string read_text_file(const std::string& path, std::uint64_t max_bytes, std::string_view what);
+
+/// The file's bytes without a size limit, or nullopt if it cannot be opened or read (the cause
+/// is lost: prefer the form above).
 std::optional<std::string> read_text_file(const std::string& path);
 
 /// Writes each (file name, content) into directory `dir`. All files are first written into the

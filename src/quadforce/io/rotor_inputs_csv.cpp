@@ -1,17 +1,21 @@
 #include "quadforce/io/rotor_inputs_csv.hpp"
 
 #include "quadforce/io/files.hpp"
+#include "quadforce/io/input_limits.hpp"
 
 #include <fmt/format.h>
 
 #include <charconv>
 #include <cmath>
 #include <sstream>
+#include <string_view>
 
 namespace quadforce::io {
 namespace {
 
 constexpr const char* kHeader = "t,F_F,F_B,F_R,F_L";
+/// The UTF-8 byte order mark that spreadsheets write at the start of a CSV export.
+constexpr std::string_view kUtf8Bom = "\xEF\xBB\xBF";
 
 std::vector<std::string> split(const std::string& line) {
   std::vector<std::string> fields;
@@ -31,7 +35,11 @@ std::string trimmed(const std::string& s) {
 
 std::vector<RotorInputRow> parse_rotor_inputs(const std::string& text, const std::string& origin) {
   std::vector<RotorInputRow> rows;
-  std::stringstream in(text);
+  // A leading BOM is no part of the header (spreadsheets write one): skipped.
+  const std::string_view body = std::string_view(text).starts_with(kUtf8Bom)
+                                    ? std::string_view(text).substr(kUtf8Bom.size())
+                                    : std::string_view(text);
+  std::stringstream in{std::string(body)};
   std::string line;
   long line_number = 0;
   bool header_seen = false;
@@ -46,7 +54,7 @@ std::vector<RotorInputRow> parse_rotor_inputs(const std::string& text, const std
       }
       if (compact != kHeader) {
         throw InputError(fmt::format("{}:{}: expected the header '{}', got '{}'", origin,
-                                     line_number, kHeader, line));
+                                     line_number, kHeader, echoed(line)));
       }
       header_seen = true;
       continue;
@@ -64,7 +72,8 @@ std::vector<RotorInputRow> parse_rotor_inputs(const std::string& text, const std
       const auto [ptr, ec] = std::from_chars(f.data(), end, values[i]);
       if (f.empty() || ec != std::errc() || ptr != end || !std::isfinite(values[i])) {
         throw InputError(fmt::format("{}:{}: column {}: expected a finite number ({}), got '{}'",
-                                     origin, line_number, names[i], i == 0 ? "s" : "N", f));
+                                     origin, line_number, names[i], i == 0 ? "s" : "N",
+                                     echoed(f)));
       }
     }
     RotorInputRow row;
@@ -86,9 +95,13 @@ std::vector<RotorInputRow> parse_rotor_inputs(const std::string& text, const std
 }
 
 std::vector<RotorInputRow> read_rotor_inputs(const std::string& path) {
-  const std::optional<std::string> text = read_text_file(path);
-  if (!text) throw InputError(fmt::format("{}: cannot read the rotor input file", path));
-  return parse_rotor_inputs(*text, path);
+  std::string text;
+  try {
+    text = read_text_file(path, kMaxCsvFileBytes, "rotor input file");
+  } catch (const FileReadError& e) {
+    throw InputError(e.what());
+  }
+  return parse_rotor_inputs(text, path);
 }
 
 }  // namespace quadforce::io

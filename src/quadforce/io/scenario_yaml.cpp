@@ -1,6 +1,8 @@
 #include "quadforce/io/scenario_yaml.hpp"
 
 #include "quadforce/io/files.hpp"
+#include "quadforce/io/input_limits.hpp"
+#include "quadforce/io/yaml_bounded.hpp"
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
@@ -31,14 +33,16 @@ struct Context {
     // The override that set this key, or a key above it, or (for a section that only an
     // override created) a key below it.
     for (std::string p = path;;) {
-      if (auto it = overrides.find(p); it != overrides.end()) return "--set " + it->second;
+      if (auto it = overrides.find(p); it != overrides.end()) {
+        return "--set " + echoed_option(it->second);
+      }
       const auto parent = p.find_last_of(".[");  // "a.b[2]" -> "a.b" -> "a"
       if (parent == std::string::npos) break;
       p.resize(parent);
     }
     if (!node.IsDefined() || node.Mark().line < 0) {
       for (const auto& [key, text] : overrides) {
-        if (key.rfind(path + ".", 0) == 0) return "--set " + text;
+        if (key.rfind(path + ".", 0) == 0) return "--set " + echoed_option(text);
       }
     }
     if (node.IsDefined() && node.Mark().line >= 0) {
@@ -62,7 +66,7 @@ std::string describe_node(const YAML::Node& n) {
     case YAML::NodeType::Null: return "null";
     case YAML::NodeType::Sequence: return "a list";
     case YAML::NodeType::Map: return "a mapping";
-    case YAML::NodeType::Scalar: return "'" + n.Scalar() + "'";
+    case YAML::NodeType::Scalar: return fmt::format("'{}'", echoed(n.Scalar()));
     default: return "nothing";
   }
 }
@@ -120,6 +124,14 @@ class Section {
   Section(const Context& ctx, YAML::Node node, std::string path)
       : ctx_(&ctx), node_(std::move(node)), path_(std::move(path)) {
     // "section:" with nothing under it is an empty section: all its keys take their defaults.
+    // Not so from --set: `--set vehicle=` would silently reset every key of the file's section.
+    if (node_.IsNull() && !path_.empty() && ctx_->overrides.count(path_) != 0) {
+      ctx_->fail(path_, node_,
+                 fmt::format("an empty value would reset the whole section to its defaults; "
+                             "set its keys one by one (--set {}.KEY=VALUE), or write --set {}={{}} "
+                             "to reset it on purpose",
+                             path_, path_));
+    }
     if (node_.IsNull()) node_ = YAML::Node(YAML::NodeType::Undefined);
     if (node_.IsDefined() && !node_.IsMap()) {
       ctx_->fail(path_.empty() ? "(top level)" : path_, node_,
@@ -218,7 +230,7 @@ class Section {
       ctx_->fail(path, n, "expected " + expected(range, unit) + ", got " + describe_node(n));
     }
     if (!std::isfinite(value) || !range.contains(value)) {
-      ctx_->fail(path, n, "expected " + expected(range, unit) + ", got " + n.Scalar());
+      ctx_->fail(path, n, "expected " + expected(range, unit) + ", got " + echoed(n.Scalar()));
     }
     return value;
   }
@@ -229,12 +241,13 @@ class Section {
     std::set<std::string> seen;
     for (const auto& kv : node_) {
       const std::string key = kv.first.Scalar();
-      if (!seen.insert(key).second) ctx_->fail(path_of(key), kv.first, "duplicate key");
+      const std::string shown = path_of(echoed(key));  // a key may be any length
+      if (!seen.insert(key).second) ctx_->fail(shown, kv.first, "duplicate key");
       if (known_.count(key) == 0) {
         std::string names;
         for (const std::string& k : known_) names += (names.empty() ? "" : ", ") + k;
-        ctx_->fail(path_of(key), kv.first,
-                   fmt::format("unknown key '{}'; the keys here are: {}", key, names));
+        ctx_->fail(shown, kv.first,
+                   fmt::format("unknown key '{}'; the keys here are: {}", echoed(key), names));
       }
     }
   }
@@ -306,22 +319,29 @@ Schedule read_schedule(Section& parent, const std::string& key, std::optional<do
 void apply_override(YAML::Node& root, const std::string& text, Context& ctx) {
   const auto eq = text.find('=');
   if (eq == std::string::npos || eq == 0) {
-    throw ScenarioError(fmt::format("--set {}: expected key.path=value", text));
+    throw ScenarioError(fmt::format("--set {}: expected key.path=value", echoed_option(text)));
   }
   const std::string path = text.substr(0, eq);
   YAML::Node value;
   try {
-    value = YAML::Load(text.substr(eq + 1));
-  } catch (const YAML::Exception& e) {
-    throw ScenarioError(fmt::format("--set {}: the value is not valid YAML: {}", text, e.msg));
+    value = parse_yaml_bounded(text.substr(eq + 1), "--set");
+  } catch (const YamlInputError& e) {
+    throw ScenarioError(fmt::format("--set {}: the value is not valid YAML: {}",
+                                    echoed_option(text), e.detail()));
   }
   std::vector<std::string> keys;
   std::stringstream parts(path);
   for (std::string part; std::getline(parts, part, '.');) {
-    if (part.empty()) throw ScenarioError(fmt::format("--set {}: empty key in '{}'", text, path));
+    if (part.empty()) {
+      throw ScenarioError(
+          fmt::format("--set {}: empty key in '{}'", echoed_option(text), echoed(path)));
+    }
     keys.push_back(part);
   }
-  if (path.back() == '.') throw ScenarioError(fmt::format("--set {}: empty key in '{}'", text, path));
+  if (path.back() == '.') {
+    throw ScenarioError(
+        fmt::format("--set {}: empty key in '{}'", echoed_option(text), echoed(path)));
+  }
   YAML::Node node;
   node.reset(root);
   std::string walked;
@@ -331,7 +351,8 @@ void apply_override(YAML::Node& root, const std::string& text, Context& ctx) {
     if (!child.IsDefined() || child.IsNull()) {
       node[keys[i]] = YAML::Node(YAML::NodeType::Map);
     } else if (!child.IsMap()) {
-      throw ScenarioError(fmt::format("--set {}: '{}' is not a section of keys", text, walked));
+      throw ScenarioError(fmt::format("--set {}: '{}' is not a section of keys",
+                                      echoed_option(text), echoed(walked)));
     }
     YAML::Node next = node[keys[i]];
     node.reset(next);
@@ -350,18 +371,21 @@ Scenario read(Section& root, const std::string& default_name) {
                                               "0123456789._-") == std::string::npos;
   if (!plain && root.has("name")) {
     ctx.fail("name", root.get("name"),
-             fmt::format("expected a name of letters, digits, '.', '_' or '-', got '{}'", s.name));
+             fmt::format("expected a name of letters, digits, '.', '_' or '-', got '{}'",
+                         echoed(s.name)));
   }
   if (!plain) {
     throw ScenarioError(fmt::format(
         "{}: name: the file has no name key and its file name '{}' is not a plain name "
-        "(letters, digits, '.', '_' or '-'); add a name key", ctx.origin, s.name));
+        "(letters, digits, '.', '_' or '-'); add a name key", ctx.origin, echoed(s.name)));
   }
   s.description = root.text("description", "");
 
   TimeSettings& t = s.time;
   t.duration_s = root.number("duration", std::nullopt, kPositive, "s");
-  t.physics_dt_s = root.number("physics_dt", std::nullopt, kPositive, "s");
+  t.physics_dt_s = root.number("physics_dt", std::nullopt,
+                               Range{kMinPhysicsDt_s, kMaxPhysicsDt_s, false, false},
+                               "s; see the limits in docs/scenario-format.md");
   t.control_dt_s = root.number("control_dt", std::nullopt, kPositive, "s");
   s.plant.gravity_m_s2 = root.number("gravity", 9.81, kNonNegative, "m/s^2");
 
@@ -369,11 +393,30 @@ Scenario read(Section& root, const std::string& default_name) {
   t.output_dt_s = output.number("dt", t.control_dt_s, kPositive, "s");
   output.finish();
   const auto check_multiple = [&](const std::string& path, double value, const YAML::Node& n) {
+    if (exceeds_step_limit(value, t.physics_dt_s)) {
+      // The count is never formed as an integer here: it may be far outside any.
+      ctx.fail(path, n,
+               fmt::format("expected at most {} physics steps ({} / physics_dt, the limit per "
+                           "run; see docs/scenario-format.md#limits), got {} s / {} s = {:.6g} "
+                           "steps",
+                           kMaxPhysicsSteps, path, value, t.physics_dt_s,
+                           value / t.physics_dt_s));
+    }
     if (whole_ratio(value, t.physics_dt_s) == 0) {
       ctx.fail(path, n, fmt::format("expected an integer multiple of physics_dt = {} s, got {} s "
                                     "({} steps)", t.physics_dt_s, value, value / t.physics_dt_s));
     }
   };
+  // The step count is duration / physics_dt: name the key that a --set changed, if one did.
+  const bool dt_overridden =
+      ctx.overrides.count("physics_dt") != 0 && ctx.overrides.count("duration") == 0;
+  if (dt_overridden && exceeds_step_limit(t.duration_s, t.physics_dt_s)) {
+    ctx.fail("physics_dt", root.get("physics_dt"),
+             fmt::format("expected at most {} physics steps (duration / physics_dt, the limit per "
+                         "run; see docs/scenario-format.md#limits), got {} s / {} s = {:.6g} steps",
+                         kMaxPhysicsSteps, t.duration_s, t.physics_dt_s,
+                         t.duration_s / t.physics_dt_s));
+  }
   check_multiple("duration", t.duration_s, root.get("duration"));
   check_multiple("control_dt", t.control_dt_s, root.get("control_dt"));
   check_multiple("output.dt", t.output_dt_s, output.has("dt") ? output.get("dt") : root.node());
@@ -661,9 +704,12 @@ std::optional<double> yaml_number(const std::string& text) {
 }
 
 ScenarioSource read_scenario_file(const std::string& path) {
-  std::optional<std::string> text = read_text_file(path);
-  if (!text) throw ScenarioError(fmt::format("{}: cannot read the scenario file", path));
-  return ScenarioSource{path, std::move(*text), std::filesystem::path(path).stem().string()};
+  try {
+    return ScenarioSource{path, read_text_file(path, kMaxYamlFileBytes, "scenario file"),
+                          std::filesystem::path(path).stem().string()};
+  } catch (const FileReadError& e) {
+    throw ScenarioError(e.what());
+  }
 }
 
 namespace {
@@ -672,10 +718,9 @@ namespace {
 YAML::Node parse_root(const ScenarioSource& source) {
   YAML::Node root;
   try {
-    root = YAML::Load(source.text);
-  } catch (const YAML::ParserException& e) {
-    throw ScenarioError(
-        fmt::format("{}:{}: malformed YAML: {}", source.origin, e.mark.line + 1, e.msg));
+    root = parse_yaml_bounded(source.text, source.origin);
+  } catch (const YamlInputError& e) {
+    throw ScenarioError(e.what());
   }
   if (!root.IsDefined() || root.IsNull()) {
     throw ScenarioError(fmt::format("{}: empty; expected a mapping of scenario keys", source.origin));

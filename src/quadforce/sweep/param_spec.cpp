@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include "quadforce/io/input_limits.hpp"
+
 #include <algorithm>
 #include <cctype>
 #include <charconv>
@@ -198,7 +200,7 @@ class SpecParser {
       } else if (!head.empty() && std::all_of(head.begin(), head.end(), [](char c) {
                    return std::isalpha(static_cast<unsigned char>(c)) != 0 || c == '_';
                  })) {
-        fail(fmt::format("unknown kind '{}'; {}", head, kForms));
+        fail(fmt::format("unknown kind '{}'; {}", io::echoed(head), kForms));
       } else {
         parse_range(fields);
       }
@@ -208,13 +210,16 @@ class SpecParser {
 
  private:
   [[noreturn]] void fail(const std::string& message) const {
-    throw SweepError(fmt::format("--param {}: {}", param_.argument(), message));
+    // Every value quoted is bounded (io::echoed): a SPEC may be megabytes long.
+    throw SweepError(fmt::format("--param {}: {}", io::echoed_option(param_.argument()), message));
   }
 
   double number(std::string_view field, const char* name, const char* form) const {
     const std::string_view t = trim(field);
     const std::optional<double> v = parse_number(t);
-    if (!v) fail(fmt::format("{}: expected a finite number in {}, got '{}'", name, form, t));
+    if (!v) {
+      fail(fmt::format("{}: expected a finite number in {}, got '{}'", name, form, io::echoed(t)));
+    }
     return *v;
   }
 
@@ -247,7 +252,7 @@ class SpecParser {
     const bool log = fields.size() == 4;
     if (log && trim(fields[3]) != "log") {
       fail(fmt::format("expected start:stop:count:log, got '{}' as the fourth field",
-                       trim(fields[3])));
+                       io::echoed(trim(fields[3]))));
     }
     const double start = number(fields[0], "start", kForm);
     const double stop = number(fields[1], "stop", kForm);
@@ -284,7 +289,7 @@ class SpecParser {
       fail(
           fmt::format("count: expected a whole number from 1 to {} (the number of points, both "
                       "ends included), got '{}'",
-                      kMaxCount, text));
+                      kMaxCount, io::echoed(text)));
     }
     return count;
   }
@@ -364,9 +369,9 @@ Param parse_param(const std::string& key, const std::string& spec) {
   if (key.empty() || key.front() == '.' || key.back() == '.' ||
       key.find("..") != std::string::npos || key.find_first_of(" \t=") != std::string::npos) {
     throw SweepError(
-        fmt::format("--param {}={}: expected key.path=SPEC with a dotted scenario key "
+        fmt::format("--param {}: expected key.path=SPEC with a dotted scenario key "
                     "such as vehicle.mass, got the key '{}'",
-                    key, spec, key));
+                    io::echoed_option(key + "=" + spec), io::echoed(key)));
   }
   return SpecParser(key, spec).parse();
 }
@@ -375,7 +380,8 @@ Param parse_param(const std::string& argument) {
   const auto eq = argument.find('=');
   if (eq == std::string::npos || eq == 0) {
     throw SweepError(
-        fmt::format("--param {}: expected key.path=SPEC, e.g. vehicle.mass=0.8,1,1.2", argument));
+        fmt::format("--param {}: expected key.path=SPEC, e.g. vehicle.mass=0.8,1,1.2",
+                    io::echoed_option(argument)));
   }
   return parse_param(argument.substr(0, eq), argument.substr(eq + 1));
 }
@@ -408,7 +414,8 @@ std::uint64_t parse_count(const std::string& text, std::uint64_t min, std::uint6
   if (ok) ok = std::from_chars(text.data(), text.data() + text.size(), value).ec == std::errc{};
   if (!ok || value < min || value > max) {
     throw SweepError(
-        fmt::format("{}: expected a whole number from {} to {}, got '{}'", what, min, max, text));
+        fmt::format("{}: expected a whole number from {} to {}, got '{}'",
+                    io::echoed_option(what), min, max, io::echoed(text)));
   }
   return value;
 }
@@ -419,7 +426,7 @@ Shard parse_shard(const std::string& text, const std::string& what) {
     return SweepError(
         fmt::format("{}: expected i/N with whole numbers 0 <= i < N (run the indices "
                     "with index % N == i), got '{}'",
-                    what, text));
+                    io::echoed_option(what), io::echoed(text)));
   };
   if (slash == std::string::npos) throw bad();
   Shard s;
