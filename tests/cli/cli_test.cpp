@@ -444,6 +444,22 @@ TEST_F(Cli, ValidateRefusesAnEndlessFile) {
                               "limit of 1048576 bytes"));
 }
 
+TEST_F(Cli, RunRefusesATrajectoryLargerThanMemoryBeforeRunning) {
+  // 10^10 samples: terabytes as CSV or NPY, more than any machine this runs on. It died with a
+  // bare std::bad_alloc; now the message says what to do, and the run does not start.
+  const std::vector<std::pair<std::string, std::string>> advice{
+      {"csv", "use --trajectory npy (256 bytes per sample) or none, or an output.dt at least"},
+      {"npy", "use --trajectory none, or an output.dt at least"}};
+  for (const auto& [format, what_to_do] : advice) {
+    const Result r = run({"run", "paper-force", "--set", "duration=1e7", "--trajectory", format,
+                          "--out", "out"});
+    expect_failure(r, path("out"), {"--trajectory " + format + ": the trajectory of "
+                                        "10000000001 samples needs about",
+                                    "of memory", what_to_do});
+    EXPECT_EQ(r.out, "");
+  }
+}
+
 TEST_F(Cli, ReplayReadErrorsCarryTheCause) {
   const Result r = run({"replay", "--inputs", "none.csv", "--out", "out"});
   expect_failure(r, path("out"), {"none.csv: cannot read the rotor input file: No such file or "

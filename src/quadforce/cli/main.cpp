@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <iostream>
 #include <optional>
@@ -20,6 +21,7 @@
 #include "quadforce/io/rotor_inputs_csv.hpp"
 #include "quadforce/io/scenario_yaml.hpp"
 #include "quadforce/io/summary_json.hpp"
+#include "quadforce/io/system_memory.hpp"
 #include "quadforce/io/trajectory_columns.hpp"
 #include "quadforce/io/trajectory_csv.hpp"
 #include "quadforce/io/trajectory_npy.hpp"
@@ -66,11 +68,12 @@ Scenario load(const std::string& name_or_path, const std::vector<std::string>& s
 std::string default_out(const Scenario& s) { return "runs/" + s.name; }
 
 /// The trajectory of a run in the format chosen by --trajectory (csv, npy or none), collected in
-/// memory while it runs.
+/// memory while it runs. Refused before the run when it cannot fit in memory.
 class TrajectoryOutput {
  public:
   TrajectoryOutput(const std::string& format, const Simulator& sim) {
     const std::size_t samples = io::trajectory_samples(sim.ticks());
+    if (format == "csv" || format == "npy") check_memory(format, samples);
     if (format == "csv") {
       csv_.emplace(samples);
     } else if (format == "npy") {
@@ -101,6 +104,26 @@ class TrajectoryOutput {
   }
 
  private:
+  /// Throws when the trajectory alone would need more memory than this process can have: it
+  /// would otherwise fail only after much of the run, or be killed by the system.
+  static void check_memory(const std::string& format, std::uint64_t samples) {
+    const std::uint64_t needed = format == "csv" ? io::TrajectoryCsv::memory_bytes(samples)
+                                                 : io::TrajectoryNpy::memory_bytes(samples);
+    const std::uint64_t usable = io::usable_memory_bytes();
+    if (usable == 0 || needed <= usable) return;
+    const std::uint64_t coarser = (needed + usable - 1) / usable;  // >= 2
+    const std::string smaller =
+        format == "csv" ? fmt::format("--trajectory npy ({} bytes per sample) or none",
+                                      io::TrajectoryNpy::kRowBytes)
+                        : std::string("--trajectory none");
+    throw std::runtime_error(fmt::format(
+        "--trajectory {}: the trajectory of {} samples needs about {} of memory until the run "
+        "ends ({} bytes per sample), more than the {} this process can use (physical memory, "
+        "or its cgroup's limit); use {}, or an output.dt at least {} times coarser",
+        format, samples, io::describe_bytes(needed), needed / samples,
+        io::describe_bytes(usable), smaller, coarser));
+  }
+
   static constexpr const char* kCsv = "trajectory.csv";
   static constexpr const char* kNpy = "trajectory.npy";
   std::optional<io::TrajectoryCsv> csv_;

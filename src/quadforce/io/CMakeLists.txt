@@ -18,6 +18,7 @@ add_library(quadforce_io
   rotor_inputs_csv.cpp
   scenario_yaml.cpp
   summary_json.cpp
+  system_memory.cpp
   trajectory_columns.cpp
   trajectory_csv.cpp
   trajectory_npy.cpp

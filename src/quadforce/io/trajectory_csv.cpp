@@ -46,6 +46,10 @@ const std::string& trajectory_csv_header() {
   return header;
 }
 
+std::uint64_t TrajectoryCsv::memory_bytes(std::uint64_t samples) {
+  return trajectory_csv_header().size() + 1 + samples * kTypicalRowBytes;
+}
+
 TrajectoryCsv::TrajectoryCsv(std::size_t expected_samples) {
   const std::string& header = trajectory_csv_header();
   const std::size_t rows_bytes = expected_samples <= kMaxUpFrontBytes / kMaxRowBytes

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <string_view>
 
@@ -28,6 +29,11 @@ class TrajectoryCsv final : public SampleSink {
   std::string_view view() const { return buffer_.view(); }
   std::string text() const { return std::string(buffer_.view()); }
   std::size_t size_bytes() const { return buffer_.size(); }
+
+  /// Memory the text of `samples` rows takes, estimated at a typical row's length (a row is
+  /// 278 bytes on average in paper-force, and at most 800): what a run is checked against
+  /// before it starts.
+  static std::uint64_t memory_bytes(std::uint64_t samples);
 
   /// Longest field fmt's "{}" writes for a double, e.g. -2.2250738585072014e-308.
   static constexpr std::size_t kMaxFieldBytes = 24;

@@ -65,6 +65,10 @@ std::string trajectory_npy_header(std::size_t rows) {
   return header;
 }
 
+std::uint64_t TrajectoryNpy::memory_bytes(std::uint64_t samples) {
+  return trajectory_npy_header(0).size() + samples * kRowBytes;
+}
+
 TrajectoryNpy::TrajectoryNpy(std::size_t expected_samples) {
   const std::string header = trajectory_npy_header(0);
   header_bytes_ = header.size();

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <string_view>
 
@@ -40,6 +41,8 @@ class TrajectoryNpy final : public SampleSink {
   /// The data alone: rows() x columns little-endian doubles, row-major.
   std::string_view data() const { return buffer_.view().substr(header_bytes_); }
   std::size_t size_bytes() const { return buffer_.size(); }
+  /// Memory (and file size) of `samples` rows: the header and kRowBytes per row.
+  static std::uint64_t memory_bytes(std::uint64_t samples);
 
   static constexpr std::size_t kRowBytes = kTrajectoryColumnCount * sizeof(double);
 
