@@ -217,6 +217,9 @@ TEST_F(ScenarioFile, ReadErrorsCarryTheCause) {
             missing + ": cannot read the scenario file: No such file or directory");
   EXPECT_EQ(file_rejection(dir_.string()),
             dir_.string() + ": cannot read the scenario file: Is a directory");
+}
+
+TEST_F(ScenarioFile, AnUnreadableFileSaysPermissionDenied) {
   const std::string locked = (dir_ / "locked.yaml").string();
   std::ofstream(locked) << kMinimal;
   std::filesystem::permissions(locked, std::filesystem::perms::none);
