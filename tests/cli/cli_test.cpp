@@ -278,7 +278,8 @@ TEST_F(Cli, ValidateGoodAndBadFiles) {
   const Result good = run({"validate", "good.yaml"});
   EXPECT_EQ(good.exit_code, 0) << good.err;
   EXPECT_TRUE(contains(good.out, "good.yaml: ok: scenario good, 2000 physics steps, control every "
-                                 "2 step(s), output every 2"));
+                                 "2 step(s), output every 2 (1001 samples: about 321 kB as CSV, "
+                                 "257 kB as NPY)"));
   EXPECT_FALSE(fs::exists(path("runs")));
 
   write_file(path("bad.yaml"),

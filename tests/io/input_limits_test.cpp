@@ -157,6 +157,18 @@ TEST(InputLimits, ASecondDocumentIsRefusedWithItsLine) {
   EXPECT_FALSE(rejection("---\n" + kMinimal + "...\n# the end\n"));
 }
 
+TEST(InputLimits, SetValuesHaveTheSameLimits) {
+  const std::optional<std::string> deep =
+      rejection(kMinimal, {"vehicle.inertia=" + std::string(40, '[') + std::string(40, ']')});
+  ASSERT_TRUE(deep.has_value());
+  EXPECT_TRUE(contains(*deep, ": the value is refused: mappings and lists nested more than 32 "
+                              "levels deep"));
+  const std::optional<std::string> two = rejection(kMinimal, {"vehicle.mass=1\n---\n2"});
+  ASSERT_TRUE(two.has_value()) << "the second document of a --set value was ignored";
+  EXPECT_TRUE(starts_with(*two, "--set vehicle.mass=1\\n---\\n2: the value is refused: a second "
+                                "YAML document"));
+}
+
 TEST(InputLimits, AnEmptySetOfASectionIsRefused) {
   const std::string text = kMinimal + "vehicle:\n  mass: 2.0\n";
   for (const char* empty : {"vehicle=", "vehicle=null", "vehicle=~"}) {

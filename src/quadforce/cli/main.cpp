@@ -236,8 +236,13 @@ int cmd_validate(const std::string& file, const std::vector<std::string>& sets, 
   if (print) {
     fmt::print("{}", io::scenario_to_yaml(s));
   } else {
-    fmt::print("{}: ok: scenario {}, {} physics steps, control every {} step(s), output every {}\n",
-               file, s.name, ticks.physics_steps, ticks.control_every, ticks.output_every);
+    // The trajectory's size too: `run` refuses one that does not fit in memory.
+    const std::uint64_t samples = io::trajectory_samples(ticks);
+    fmt::print("{}: ok: scenario {}, {} physics steps, control every {} step(s), output every {} "
+               "({} samples: about {} as CSV, {} as NPY)\n",
+               file, s.name, ticks.physics_steps, ticks.control_every, ticks.output_every,
+               samples, io::describe_bytes(io::TrajectoryCsv::memory_bytes(samples)),
+               io::describe_bytes(io::TrajectoryNpy::memory_bytes(samples)));
   }
   return 0;
 }

@@ -17,6 +17,7 @@
 #include <optional>
 #include <set>
 #include <sstream>
+#include <string_view>
 #include <utility>
 
 namespace quadforce::io {
@@ -326,8 +327,13 @@ void apply_override(YAML::Node& root, const std::string& text, Context& ctx) {
   try {
     value = parse_yaml_bounded(text.substr(eq + 1), "--set");
   } catch (const YamlInputError& e) {
-    throw ScenarioError(fmt::format("--set {}: the value is not valid YAML: {}",
-                                    echoed_option(text), e.detail()));
+    constexpr std::string_view kMalformed = "malformed YAML: ";
+    const std::string_view detail = e.detail();
+    throw ScenarioError(
+        detail.starts_with(kMalformed)
+            ? fmt::format("--set {}: the value is not valid YAML: {}", echoed_option(text),
+                          detail.substr(kMalformed.size()))
+            : fmt::format("--set {}: the value is refused: {}", echoed_option(text), detail));
   }
   std::vector<std::string> keys;
   std::stringstream parts(path);
