@@ -169,6 +169,28 @@ TEST_F(SweepCli, DivergedAndRejectedRunsAreRowsNotErrors) {
   EXPECT_TRUE(contains(lines[4], ",diverged,\"simulation diverged at t = "));
 }
 
+TEST_F(SweepCli, RunsPastTheStepLimitAreRejectedRows) {
+  // A swept duration (or physics_dt) whose count overflowed made the sweep run without end; the
+  // loader's limits apply to every run's values, from lists, ranges and draws alike.
+  const Result r = run({"sweep", "paper-force", "--param", "duration=0.01,1e20", "--param",
+                        "physics_dt=0.001,1e-9", "--out", "out"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, ": 1 ok, 0 diverged, 3 rejected\n")) << r.out;
+  const std::vector<std::string> lines = lines_of(read_file(path("out/results.csv")));
+  ASSERT_EQ(lines.size(), 5u);
+  EXPECT_TRUE(contains(lines[1], ",ok,"));
+  EXPECT_TRUE(contains(lines[2], ",rejected,\"--set physics_dt=1e-09: physics_dt: expected a number "
+                                 "in [1e-06, 1]"));
+  EXPECT_TRUE(contains(lines[3], ",rejected,\"--set duration=1e+20: duration: expected at most "
+                                 "10000000000 physics steps"));
+  EXPECT_TRUE(contains(lines[4], ",rejected,\""));
+  // The same limit on the base scenario stops the sweep before any run.
+  fs::remove_all(path("out"));
+  expect_failure({"sweep", "paper-force", "--set", "duration=1e20", "--param", "vehicle.mass=1,2",
+                  "--out", "out"},
+                 {"--set duration=1e20: duration: expected at most 10000000000 physics steps"});
+}
+
 TEST_F(SweepCli, ErrorsWriteNothing) {
   const std::vector<std::string> base{"sweep",        "paper-force", "--set",
                                       "duration=0.1", "--out",       "out"};
