@@ -18,9 +18,9 @@ inline constexpr std::uint64_t kMaxYamlFileBytes = std::uint64_t{1} << 20;
 /// full precision (about 180 MB); its rows take less memory again than its text.
 inline constexpr std::uint64_t kMaxCsvFileBytes = std::uint64_t{256} << 20;
 
-/// Deepest nesting of mappings and lists in a YAML text. A scenario needs 4
-/// (references.z.changes[i].time), a sweep file 6; yaml-cpp's own guard stops at a few hundred
-/// levels, with the message "bad file".
+/// Deepest nesting of mappings and lists in a YAML text, the top-level mapping included. A
+/// scenario needs 5 (the top level, references, z, changes, a change), a sweep file 6;
+/// yaml-cpp's own guard stops at a few hundred levels, with the message "bad file".
 inline constexpr int kMaxYamlDepth = 32;
 
 /// Most YAML nodes (keys, values and list items, an alias counted as what it repeats) in one
