@@ -3,6 +3,7 @@
 // the bounded echo of bad values. Each message names the origin, the line and what was wrong.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -229,6 +230,15 @@ TEST_F(ScenarioFile, ReadErrorsCarryTheCause) {
             missing + ": cannot read the scenario file: No such file or directory");
   EXPECT_EQ(file_rejection(dir_.string()),
             dir_.string() + ": cannot read the scenario file: Is a directory");
+}
+
+TEST_F(ScenarioFile, AFifoWithoutAWriterDoesNotHang) {
+  // open() of a FIFO waits for a writer: `validate FIFO` hung. It now reads as empty.
+  const std::string fifo = (dir_ / "fifo.yaml").string();
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const std::optional<std::string> m = quadforce::testing_support::error_message<ScenarioError>(
+      [&] { load_scenario(quadforce::io::read_scenario_file(fifo)); });
+  EXPECT_EQ(m, fifo + ": empty; expected a mapping of scenario keys");
 }
 
 TEST_F(ScenarioFile, AnUnreadableFileSaysPermissionDenied) {

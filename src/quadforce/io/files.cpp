@@ -27,7 +27,9 @@ std::string read_text_file(const std::string& path, std::uint64_t max_bytes,
     return FileReadError(fmt::format("{}: the {} is larger than the limit of {} bytes", path,
                                      what, max_bytes));
   };
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  // Opened without blocking, so that a FIFO without a writer does not hang the open (it then
+  // reads as empty); reads block as usual.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
   if (fd < 0) throw failure(errno);
   struct Closer {
     int fd;
@@ -35,6 +37,8 @@ std::string read_text_file(const std::string& path, std::uint64_t max_bytes,
   } const closer{fd};  // closed on every way out
   struct stat info {};
   if (::fstat(fd, &info) != 0) throw failure(errno);
+  const int flags = ::fcntl(fd, F_GETFL);
+  if (flags < 0 || ::fcntl(fd, F_SETFL, flags & ~O_NONBLOCK) < 0) throw failure(errno);
   if (S_ISDIR(info.st_mode)) throw failure(EISDIR);
   std::string text;
   if (S_ISREG(info.st_mode)) {
