@@ -16,6 +16,7 @@
 #include <sstream>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <sys/wait.h>
@@ -277,7 +278,8 @@ TEST_F(Cli, ValidateGoodAndBadFiles) {
   const Result good = run({"validate", "good.yaml"});
   EXPECT_EQ(good.exit_code, 0) << good.err;
   EXPECT_TRUE(contains(good.out, "good.yaml: ok: scenario good, 2000 physics steps, control every "
-                                 "2 step(s), output every 2"));
+                                 "2 step(s), output every 2 (1001 samples: about 321 kB as CSV, "
+                                 "257 kB as NPY)"));
   EXPECT_FALSE(fs::exists(path("runs")));
 
   write_file(path("bad.yaml"),
@@ -422,3 +424,45 @@ TEST_F(Cli, BenchInLanes) {
 }
 
 }  // namespace
+
+TEST_F(Cli, ValidateRefusesAStepCountPastTheLimit) {
+  // It said "ok" with -9223372036854775808 physics steps, and run never ended.
+  const Result r = run({"validate", "paper-force", "--set", "duration=1e20"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_TRUE(contains(r.err, "quadforce: error: --set duration=1e20: duration: expected at most "
+                              "10000000000 physics steps"));
+  EXPECT_EQ(r.out, "");
+  const Result big = run({"validate", "paper-force", "--set", "duration=1e9"});
+  EXPECT_EQ(big.exit_code, 1);
+  EXPECT_TRUE(contains(big.err, "got 1000000000 s / 0.001 s = 1e+12 steps"));
+}
+
+TEST_F(Cli, ValidateRefusesAnEndlessFile) {
+  // It read /dev/zero until the memory ran out.
+  const Result r = run({"validate", "/dev/zero"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_TRUE(contains(r.err, "quadforce: error: /dev/zero: the scenario file is larger than the "
+                              "limit of 1048576 bytes"));
+}
+
+TEST_F(Cli, RunRefusesATrajectoryLargerThanMemoryBeforeRunning) {
+  // 10^10 samples: terabytes as CSV or NPY, more than any machine this runs on. It died with a
+  // bare std::bad_alloc; now the message says what to do, and the run does not start.
+  const std::vector<std::pair<std::string, std::string>> advice{
+      {"csv", "use --trajectory npy (256 bytes per sample) or none, or an output.dt at least"},
+      {"npy", "use --trajectory none, or an output.dt at least"}};
+  for (const auto& [format, what_to_do] : advice) {
+    const Result r = run({"run", "paper-force", "--set", "duration=1e7", "--trajectory", format,
+                          "--out", "out"});
+    expect_failure(r, path("out"), {"--trajectory " + format + ": the trajectory of "
+                                        "10000000001 samples needs about",
+                                    "of memory", what_to_do});
+    EXPECT_EQ(r.out, "");
+  }
+}
+
+TEST_F(Cli, ReplayReadErrorsCarryTheCause) {
+  const Result r = run({"replay", "--inputs", "none.csv", "--out", "out"});
+  expect_failure(r, path("out"), {"none.csv: cannot read the rotor input file: No such file or "
+                                  "directory"});
+}
