@@ -214,7 +214,8 @@ TEST_F(SweepCli, ShardsMergeIntoTheWholeSweep) {
                  {"nowhere: no such directory"});
   fs::create_directory(path("empty"));
   expect_failure({"sweep-merge", "empty", "--out", "out"},
-                 {"empty: cannot read sweep.yaml (not the output of a sweep?)"});
+                 {"empty/sweep.yaml: cannot read the sweep file: No such file or directory (not the "
+                  "output of a sweep?)"});
   EXPECT_NE(run({"sweep-merge", "shard-0"}).exit_code, 0);  // --out is required
 }
 

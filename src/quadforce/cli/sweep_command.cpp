@@ -17,6 +17,7 @@
 
 #include "quadforce/io/builtin_scenarios.hpp"
 #include "quadforce/io/files.hpp"
+#include "quadforce/io/input_limits.hpp"
 #include "quadforce/sweep/compare.hpp"
 #include "quadforce/sweep/journal.hpp"
 #include "quadforce/sweep/merge.hpp"
@@ -63,7 +64,8 @@ class StopSignals {
 };
 
 std::string clock_text(double seconds) {
-  const auto s = static_cast<long long>(seconds + 0.5);
+  // Clamped before the cast (which is undefined for a value that does not fit): 10^7 h at most.
+  const auto s = static_cast<long long>(std::clamp(seconds, 0.0, 3.6e10) + 0.5);
   if (s >= 3600) return fmt::format("{}:{:02}:{:02}", s / 3600, s / 60 % 60, s % 60);
   return fmt::format("{}:{:02}", s / 60, s % 60);
 }
@@ -112,7 +114,7 @@ bool given(const CLI::Option* option) { return option != nullptr && option->coun
 sweep::SweepDefinition definition(const SweepOptions& o) {
   std::optional<std::string> text;
   if (!io::builtin_source(o.source) && fs::is_regular_file(o.source)) {
-    text = io::read_text_file(o.source);
+    text = io::read_text_file(o.source, io::kMaxYamlFileBytes, "scenario or sweep file");
   }
   sweep::SweepDefinition d;
   if (text && sweep::is_sweep_file(*text)) {
@@ -236,9 +238,8 @@ std::array<std::size_t, 3> status_counts(std::string_view csv_text) {
 std::optional<sweep::SweepFile> sweep_file_in(const fs::path& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) return std::nullopt;
-  const std::optional<std::string> text = io::read_text_file(path.string());
-  if (!text) throw io::OutputError(fmt::format("{}: cannot read it", path.string()));
-  return sweep::read_sweep_file(*text, path.string());
+  return sweep::read_sweep_file(
+      io::read_text_file(path.string(), io::kMaxYamlFileBytes, "sweep file"), path.string());
 }
 
 /// What the output directory says of this sweep before it runs: the rows to keep from an
@@ -281,9 +282,9 @@ Start inspect(const sweep::SweepPlan& plan, const sweep::Journal& journal, bool 
       start.disk_plan.emplace(partial->definition);
       run_plan = &*start.disk_plan;
     }
-    const std::optional<std::string> csv = io::read_text_file(journal.csv_path());
-    if (!csv) throw io::OutputError(fmt::format("{}: cannot read it", journal.csv_path()));
-    start.kept = sweep::checkpointed_rows(*run_plan, *csv, *partial->results, journal.csv_path(),
+    const std::string csv =
+        io::read_text_file(journal.csv_path(), sweep::kMaxResultsCsvBytes, "sweep journal");
+    start.kept = sweep::checkpointed_rows(*run_plan, csv, *partial->results, journal.csv_path(),
                                           journal.yaml_path());
     return start;
   }
@@ -299,8 +300,8 @@ Start inspect(const sweep::SweepPlan& plan, const sweep::Journal& journal, bool 
     return start;
   }
   const std::string csv_path = (fs::path(out) / "results.csv").string();
-  const std::optional<std::string> csv = io::read_text_file(csv_path);
-  if (!csv || sweep::crc32_of(*csv) != done->results->crc32) {
+  const std::string csv = io::read_text_file(csv_path, sweep::kMaxResultsCsvBytes, "results file");
+  if (sweep::crc32_of(csv) != done->results->crc32) {
     throw sweep::SweepError(fmt::format(
         "--resume: {} is this sweep, complete, but {} does not match the CRC-32 it records (it "
         "was changed or damaged); remove both to run the sweep again",

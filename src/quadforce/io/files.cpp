@@ -72,13 +72,6 @@ std::string read_text_file(const std::string& path, std::uint64_t max_bytes,
   return text;
 }
 
-std::optional<std::string> read_text_file(const std::string& path) {
-  try {
-    return read_text_file(path, std::numeric_limits<std::uint64_t>::max(), "file");
-  } catch (const FileReadError&) {
-    return std::nullopt;
-  }
-}
 
 namespace {
 

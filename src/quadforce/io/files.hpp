@@ -29,10 +29,6 @@ class FileReadError : public std::runtime_error {
 /// limit of N bytes". `what` names the file's role, e.g. "scenario file".
 std::string read_text_file(const std::string& path, std::uint64_t max_bytes, std::string_view what);
 
-/// The file's bytes without a size limit, or nullopt if it cannot be opened or read (the cause
-/// is lost: prefer the form above).
-std::optional<std::string> read_text_file(const std::string& path);
-
 /// A file to write: its name and its bytes, which must stay valid during the call.
 struct OutputFileView {
   std::string name;

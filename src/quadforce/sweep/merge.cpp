@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "quadforce/io/files.hpp"
+#include "quadforce/io/input_limits.hpp"
 #include "quadforce/sweep/compare.hpp"
 #include "quadforce/sweep/journal.hpp"
 #include "quadforce/sweep/sweep_file.hpp"
@@ -41,14 +42,16 @@ ShardOutput read_shard_output(const std::string& dir) {
         fs::exists(yaml_path, ec) ? ", or remove its partial files to merge the complete one"
                                   : ""));
   }
-  std::optional<std::string> yaml = io::read_text_file(yaml_path);
-  if (!yaml)
-    throw SweepError(fmt::format("{}: cannot read sweep.yaml (not the output of a sweep?)", dir));
-  std::optional<std::string> csv = io::read_text_file(csv_path);
-  if (!csv)
-    throw SweepError(fmt::format("{}: cannot read results.csv (not the output of a sweep?)", dir));
-  out.sweep_yaml = std::move(*yaml);
-  out.results_csv = std::move(*csv);
+  // The system's reason, and a hint: a directory without these is usually not a sweep's.
+  const auto read = [&](const std::string& path, std::uint64_t max_bytes, const char* name) {
+    try {
+      return io::read_text_file(path, max_bytes, name);
+    } catch (const io::FileReadError& e) {
+      throw SweepError(fmt::format("{} (not the output of a sweep?)", e.what()));
+    }
+  };
+  out.sweep_yaml = read(yaml_path, io::kMaxYamlFileBytes, "sweep file");
+  out.results_csv = read(csv_path, kMaxResultsCsvBytes, "results file");
   return out;
 }
 

@@ -26,6 +26,9 @@ namespace quadforce::sweep {
 
 /// The most runs one sweep may have (all shards together).
 inline constexpr std::uint64_t kMaxRuns = 10'000'000;
+/// The largest results.csv (or journal) read back, by --resume and sweep-merge: kMaxRuns rows
+/// of up to about 1.6 kB (the metrics and a bounded message).
+inline constexpr std::uint64_t kMaxResultsCsvBytes = std::uint64_t{16} << 30;
 
 /// Where every run's scenario comes from: the scenario text as read (a file or a built-in) and
 /// the --set overrides given for all runs.

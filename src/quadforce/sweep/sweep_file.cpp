@@ -9,6 +9,8 @@
 #include <set>
 #include <sstream>
 
+#include "quadforce/io/yaml_bounded.hpp"
+
 namespace quadforce::sweep {
 namespace {
 
@@ -194,10 +196,10 @@ std::string sweep_yaml(const SweepDefinition& definition, const Scenario& base,
 
 bool is_sweep_file(const std::string& text) {
   try {
-    const YAML::Node root = YAML::Load(text);
+    const YAML::Node root = io::parse_yaml_bounded(text, "");
     return root.IsMap() && root["sweep_version"].IsDefined();
-  } catch (const YAML::Exception&) {
-    return false;
+  } catch (const io::YamlInputError&) {
+    return false;  // not read as a sweep file: the scenario loader says what is wrong with it
   }
 }
 
@@ -208,9 +210,9 @@ SweepDefinition parse_sweep_yaml(const std::string& text, const std::string& ori
 SweepFile read_sweep_file(const std::string& text, const std::string& origin) {
   YAML::Node root;
   try {
-    root = YAML::Load(text);
-  } catch (const YAML::ParserException& e) {
-    throw SweepError(fmt::format("{}:{}: malformed YAML: {}", origin, e.mark.line + 1, e.msg));
+    root = io::parse_yaml_bounded(text, origin);  // the scenario files' limits and messages
+  } catch (const io::YamlInputError& e) {
+    throw SweepError(e.what());
   }
   if (!root.IsDefined() || root.IsNull())
     throw SweepError(origin + ": empty; expected a sweep file");
