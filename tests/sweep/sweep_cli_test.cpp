@@ -175,6 +175,25 @@ TEST_F(SweepCli, ErrorsWriteNothing) {
   EXPECT_EQ(read_file(path("taken")), "x");
 }
 
+TEST_F(SweepCli, SweepFilesHaveTheScenarioFilesLimits) {
+  // A sweep file read back is bounded like a scenario file: one document, and its errors name
+  // the file and the line. A damaged sweep file is named as such, not as a missing --param.
+  ASSERT_EQ(run(with(kSmall, {"--out", "first"})).exit_code, 0);
+  const std::string sweep_file = read_file(path("first/sweep.yaml"));
+  write_file(path("two.yaml"), sweep_file + "---\nname: other\n");
+  const Result two = run({"sweep", path("two.yaml"), "--out", "again"});
+  EXPECT_EQ(two.exit_code, 1);
+  EXPECT_TRUE(contains(two.err, "two.yaml:")) << two.err;
+  EXPECT_TRUE(contains(two.err, "a second YAML document")) << two.err;
+  EXPECT_FALSE(fs::exists(path("again")));
+  write_file(path("deep.yaml"), std::string(40, '[') + std::string(40, ']') + "\n");
+  const Result deep = run({"sweep", path("deep.yaml"), "--out", "again"});
+  EXPECT_EQ(deep.exit_code, 1);
+  EXPECT_TRUE(contains(deep.err, "nested more than 32 levels deep")) << deep.err;
+  EXPECT_FALSE(contains(deep.err, "--param")) << deep.err;
+  EXPECT_FALSE(fs::exists(path("again")));
+}
+
 TEST_F(SweepCli, ShardsMergeIntoTheWholeSweep) {
   ASSERT_EQ(run(with(kSmall, {"--out", "whole"})).exit_code, 0);
   for (int i = 0; i < 3; ++i) {

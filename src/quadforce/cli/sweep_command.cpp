@@ -18,6 +18,7 @@
 #include "quadforce/io/builtin_scenarios.hpp"
 #include "quadforce/io/files.hpp"
 #include "quadforce/io/input_limits.hpp"
+#include "quadforce/io/yaml_bounded.hpp"
 #include "quadforce/sweep/compare.hpp"
 #include "quadforce/sweep/journal.hpp"
 #include "quadforce/sweep/merge.hpp"
@@ -135,6 +136,15 @@ sweep::SweepDefinition definition(const SweepOptions& o) {
     return d;
   }
   if (o.params.empty()) {
+    // A file that does not parse (a second document, too deep...) may be a damaged sweep file:
+    // its own error says more than the missing --param.
+    if (text) {
+      try {
+        io::parse_yaml_bounded(*text, o.source);
+      } catch (const io::YamlInputError& e) {
+        throw sweep::SweepError(e.what());
+      }
+    }
     throw sweep::SweepError("a sweep needs at least one --param key.path=SPEC");
   }
   // Every option is checked before the scenario is read.
