@@ -51,6 +51,12 @@ template <class T>
   return 1.0 - 2.0 * (q[0] * q[0] + q[1] * q[1]);
 }
 
+// `&`, not `&&`: one template serves bool (one episode) and Lanes4 masks, for which `&&` is no
+// mask operation. clang's -Wbitwise-instead-of-logical asks for `&&` on the bool instance.
+#if defined(__clang__)
+#pragma clang diagnostic push
+#pragma clang diagnostic ignored "-Wbitwise-instead-of-logical"
+#endif
 /// Whether the state is inside the envelope: finite, and distance, speed, body rate and tilt
 /// within their bounds (squared norms against squared bounds: no square root).
 template <class T>
@@ -61,6 +67,9 @@ template <class T>
          (squared_norm3(x.w_B_rad_s) <= e.max_body_rate_squared_rad2_s2) &
          (cos_tilt_of(x.q_WB) >= e.cos_max_tilt);
 }
+#if defined(__clang__)
+#pragma clang diagnostic pop
+#endif
 
 /// Keeps yaw continuous across the +-pi cut of atan2, for one lane or several.
 template <class T>

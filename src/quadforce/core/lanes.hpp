@@ -22,8 +22,10 @@ inline constexpr int kLaneCount = 4;
 // the loop of a lone episode: on x86-64 it is compiled for AVX2 and for the baseline, and the
 // loader picks by the CPU. Plain AVX2, not x86-64-v3: without FMA nothing can be contracted,
 // so every lane keeps the bits of a single run. Elsewhere, one copy for the build's own
-// instruction set.
-#if defined(__x86_64__) && defined(__GNUC__)
+// instruction set. Not with clang (the sanitizer and fuzz builds): clang 14 cannot clone function
+// templates (it rejects some and, for member templates, calls a resolver it never emits), so
+// clang builds run the baseline copy only, whose bits are the AVX2 copy's.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 #define QUADFORCE_LANE_CLONES __attribute__((target_clones("avx2", "default")))
 #else
 #define QUADFORCE_LANE_CLONES
