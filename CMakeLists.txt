@@ -12,6 +12,7 @@ endif()
 option(QUADFORCE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(QUADFORCE_BUILD_BENCHMARKS "Build the Google Benchmark suite (bench/)" ON)
 option(QUADFORCE_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" ON)
+option(QUADFORCE_BUILD_FUZZERS "Build the libFuzzer harnesses (fuzz/; clang, the `fuzz` preset)" OFF)
 
 # One warning set for every target of the project.
 add_library(quadforce_warnings INTERFACE)
@@ -40,4 +41,8 @@ if(QUADFORCE_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+
+if(QUADFORCE_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()

@@ -1,11 +1,13 @@
 # Entry points of the README. Each installs what is missing, configures and builds first.
 #   make demo  - run both paper studies; data and figures in runs/paper-altitude and runs/paper-force
 #   make test  - run every test
+#   make test-sanitize - every test built with clang, AddressSanitizer and UndefinedBehaviorSanitizer
+#   make test-fuzz - each libFuzzer harness of fuzz/ for FUZZ_SECONDS (45) on its committed corpus
 #   make reproduce - regenerate docs/reproduction/ (tables and figures of docs/reproduction.md)
 JOBS ?= $(shell nproc)
 QUADFORCE := build/release/src/quadforce/cli/quadforce
 
-.PHONY: deps build demo test reproduce clean
+.PHONY: deps build demo test test-sanitize test-fuzz reproduce clean
 
 deps:
 	scripts/install-deps.sh
@@ -22,6 +24,16 @@ demo: build
 
 test: build
 	ctest --preset release -j $(JOBS)
+
+test-sanitize: deps
+	cmake --preset asan
+	cmake --build --preset asan -j $(JOBS)
+	ctest --preset asan -j $(JOBS)
+
+test-fuzz: deps
+	cmake --preset fuzz
+	cmake --build --preset fuzz -j $(JOBS)
+	scripts/run-fuzzers.sh build/fuzz
 
 reproduce: build
 	/usr/bin/python3 scripts/reproduce.py --quadforce $(QUADFORCE)

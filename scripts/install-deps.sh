@@ -13,6 +13,9 @@ packages=(
   libgtest-dev libgmock-dev # tests
   libbenchmark-dev          # bench/ (Google Benchmark)
   python3-matplotlib        # `quadforce plot` (figures; brings numpy), for /usr/bin/python3
+  clang-14                  # make test-sanitize / test-fuzz: clang's UBSan has float-cast-overflow
+  libclang-rt-14-dev        #   and libFuzzer: the sanitizer and libFuzzer runtimes (not a dependency)
+  llvm-14                   #   llvm-symbolizer, for file:line in sanitizer reports
 )
 
 missing=()

@@ -1,0 +1,6 @@
+description: |
+  two
+  lines
+name: >-
+  folded
+  name

@@ -1,0 +1,2 @@
+name: "a\0b\x07"
+description: "\u2028"

@@ -1,0 +1,2 @@
+duration: 1
+duration: 2

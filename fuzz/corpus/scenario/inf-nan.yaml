@@ -1,0 +1,3 @@
+gravity: .nan
+duration: .inf
+vehicle: {mass: -.inf}

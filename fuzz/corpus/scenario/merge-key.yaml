@@ -1,0 +1,4 @@
+base: &b {mass: 1}
+vehicle:
+  <<: *b
+  arm_length: 0.2

@@ -1,0 +1,3 @@
+duration: 1
+---
+duration: 2

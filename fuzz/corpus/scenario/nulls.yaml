@@ -1,0 +1,3 @@
+duration: ~
+vehicle:
+  rotor: {thrust_min: null, thrust_max: ~, time_constant: }

@@ -1,0 +1,2 @@
+- duration: 1
+- name: x

@@ -1,0 +1,2 @@
+sweep_version: 2
+params: []

@@ -1,0 +1,43 @@
+// Sweep arguments on arbitrary text: `--param key.path=SPEC` (sweep::parse_param), `--shard i/N`
+// (parse_shard) and a count (parse_count) throw sweep::SweepError or give what docs/sweeps.md
+// promises: the argument kept as given, a list or range of 1 to 10^7 values that read back as
+// numbers, random params with finite bounds whose draws are finite; 0 <= i < N for a shard.
+#include <cmath>
+#include <random>
+#include <string>
+
+#include "fuzz_support.hpp"
+#include "quadforce/sweep/param_spec.hpp"
+
+using quadforce::fuzz::check;
+using quadforce::fuzz::expect_only;
+using quadforce::sweep::SweepError;
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::string text = quadforce::fuzz::text_of(data, size);
+
+  quadforce::sweep::Param p;
+  if (expect_only<SweepError>("parse_param", [&] { p = quadforce::sweep::parse_param(text); })) {
+    check(p.argument() == text, "parse_param does not keep the argument as given: " + p.argument());
+    if (p.is_random()) {
+      check(p.values.empty() && std::isfinite(p.a) && std::isfinite(p.b), "a random param's bounds");
+      std::mt19937_64 rng(1);
+      for (int i = 0; i < 4; ++i) {
+        check(std::isfinite(quadforce::sweep::draw(p, rng)), "a draw that is not finite: " + text);
+      }
+    } else {
+      check(!p.values.empty() && p.values.size() <= 10'000'000, "a list or range of no values");
+    }
+  }
+
+  quadforce::sweep::Shard shard;
+  if (expect_only<SweepError>("parse_shard",
+                              [&] { shard = quadforce::sweep::parse_shard(text, "--shard"); })) {
+    check(shard.index < shard.count, "a shard index not below the count");
+    check(quadforce::sweep::parse_shard(shard.text(), "--shard") == shard, "shard text round trip");
+  }
+  expect_only<SweepError>("parse_count", [&] {
+    check(quadforce::sweep::parse_count(text, 1, 1000, "--samples") - 1 < 1000, "count bounds");
+  });
+  return 0;
+}
