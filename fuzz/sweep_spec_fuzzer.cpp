@@ -5,6 +5,7 @@
 #include <cmath>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "fuzz_support.hpp"
 #include "quadforce/sweep/param_spec.hpp"
@@ -13,8 +14,33 @@ using quadforce::fuzz::check;
 using quadforce::fuzz::expect_only;
 using quadforce::sweep::SweepError;
 
+namespace {
+
+/// Whether `text` is a range start:stop:COUNT[:log] of more than 10^5 points. Allowed up to
+/// 10^7, but at ASan's speed such a range takes seconds, so the fuzzer would only report it as
+/// slow; tests/fuzz replays the corpus (a range over the limit included).
+bool huge_range(const std::string& text) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos) return false;
+  std::vector<std::string> fields(1);
+  for (std::size_t i = eq + 1; i < text.size(); ++i) {
+    if (text[i] == ':') {
+      fields.emplace_back();
+    } else if (text[i] != ' ' && text[i] != '\t') {
+      fields.back() += text[i];
+    }
+  }
+  if (fields.size() != 3 && fields.size() != 4) return false;
+  const std::string& count = fields[2];
+  if (count.empty() || count.find_first_not_of("0123456789") != std::string::npos) return false;
+  return count.size() > 6 || std::stoul(count) > 100'000;
+}
+
+}  // namespace
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text = quadforce::fuzz::text_of(data, size);
+  if (huge_range(text)) return 0;
 
   quadforce::sweep::Param p;
   if (expect_only<SweepError>("parse_param", [&] { p = quadforce::sweep::parse_param(text); })) {
