@@ -1,13 +1,18 @@
 # Entry points of the README. Each installs what is missing, configures and builds first.
 #   make demo  - run both paper studies; data and figures in runs/paper-altitude and runs/paper-force
-#   make test  - run every test
+#   make test  - run every test: the four below, one after the other (what CI runs)
+#     make test-unit     - the GoogleTest suites of the release build (the quick loop)
+#     make test-sanitize - every test built with clang, AddressSanitizer and UndefinedBehaviorSanitizer
+#     make test-fuzz     - each libFuzzer harness of fuzz/ for FUZZ_SECONDS (45) on its committed corpus
+#     make test-slurm    - docs/sweeps.md's SLURM job array on a one-node SLURM started here (root)
 #   make reproduce - regenerate docs/reproduction/ (tables and figures of docs/reproduction.md)
-#   make test-slurm - run docs/sweeps.md's SLURM job array on a one-node SLURM started here (root)
 JOBS ?= $(shell nproc)
 SLURM_STAGES ?= recipe,preempt
 QUADFORCE := build/release/src/quadforce/cli/quadforce
+# One target at a time, even under -j: each one installs packages and builds with all the cores.
+.NOTPARALLEL:
 
-.PHONY: deps configure build cli demo test test-slurm reproduce clean
+.PHONY: deps configure build cli demo test test-unit test-sanitize test-fuzz test-slurm reproduce clean
 
 deps:
 	scripts/install-deps.sh
@@ -28,12 +33,25 @@ demo: cli
 	$(QUADFORCE) plot runs/paper-altitude
 	$(QUADFORCE) plot runs/paper-force
 
-test: build
+# Every test: what CI runs. test-unit alone is the quick loop.
+test: test-unit test-sanitize test-fuzz test-slurm
+
+test-unit: build
 	ctest --preset release -j $(JOBS)
 
-# Not part of `test`: the script installs slurm-wlm and munge (scripts/install-deps.sh slurm)
-# and starts SLURM's daemons, as root. SLURM_STAGES=recipe runs the job array and its merge
-# without the preempted tasks (which need sweep --resume).
+test-sanitize: deps
+	cmake --preset asan
+	cmake --build --preset asan -j $(JOBS)
+	ctest --preset asan -j $(JOBS)
+
+test-fuzz: deps
+	cmake --preset fuzz
+	cmake --build --preset fuzz -j $(JOBS)
+	scripts/run-fuzzers.sh build/fuzz
+
+# Installs slurm-wlm and munge (scripts/install-deps.sh slurm) and starts SLURM's daemons on
+# localhost, as root. SLURM_STAGES=recipe runs the job array and its merge without the
+# preempted tasks.
 test-slurm: cli
 	tests/slurm/run-slurm-test.sh --stages $(SLURM_STAGES) $(QUADFORCE)
 
