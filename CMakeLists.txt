@@ -12,7 +12,7 @@ endif()
 option(QUADFORCE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(QUADFORCE_BUILD_BENCHMARKS "Build the Google Benchmark suite (bench/)" ON)
 option(QUADFORCE_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" ON)
-option(QUADFORCE_BUILD_FUZZERS "Build the libFuzzer harnesses (fuzz/; clang, the `fuzz` preset)" OFF)
+option(QUADFORCE_BUILD_FUZZERS "Build the libFuzzer harnesses (fuzz/; clang, the `asan` preset)" OFF)
 
 # One warning set for every target of the project.
 add_library(quadforce_warnings INTERFACE)

@@ -44,10 +44,12 @@ test-sanitize: deps
 	cmake --build --preset asan -j $(JOBS)
 	ctest --preset asan -j $(JOBS)
 
+# The fuzzers share the asan build (its code is compiled with -fsanitize=fuzzer-no-link too), so
+# that CI compiles the project with clang once.
 test-fuzz: deps
-	cmake --preset fuzz
-	cmake --build --preset fuzz -j $(JOBS)
-	scripts/run-fuzzers.sh build/fuzz
+	cmake --preset asan
+	cmake --build --preset asan -j $(JOBS) --target quadforce_fuzzers
+	scripts/run-fuzzers.sh build/asan
 
 # Installs slurm-wlm and munge (scripts/install-deps.sh slurm) and starts SLURM's daemons on
 # localhost, as root. SLURM_STAGES=recipe runs the job array and its merge without the

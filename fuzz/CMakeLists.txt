@@ -1,8 +1,8 @@
 # libFuzzer harnesses, one executable per input grammar (see fuzz/README.md). Built only with
-# QUADFORCE_BUILD_FUZZERS=ON and clang (the `fuzz` preset, which compiles everything with
+# QUADFORCE_BUILD_FUZZERS=ON and clang (the `asan` preset, which compiles everything with
 # -fsanitize=fuzzer-no-link,address,undefined); run by scripts/run-fuzzers.sh (`make test-fuzz`).
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
-  message(FATAL_ERROR "QUADFORCE_BUILD_FUZZERS needs clang (libFuzzer); use the `fuzz` preset")
+  message(FATAL_ERROR "QUADFORCE_BUILD_FUZZERS needs clang (libFuzzer); use the `asan` preset")
 endif()
 
 add_custom_target(quadforce_fuzzers)

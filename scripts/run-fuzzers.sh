@@ -4,12 +4,12 @@
 # never written, and replays fuzz/regressions/NAME. Exits non-zero if any harness finds a crash,
 # a sanitizer report, an undocumented exception, a timeout or runs out of memory; the input is
 # kept in ARTIFACTS (default BUILD/artifacts) and named in the output.
-#   scripts/run-fuzzers.sh [BUILD_DIR] [NAME...]   (default build/fuzz, every harness)
+#   scripts/run-fuzzers.sh [BUILD_DIR] [NAME...]   (default build/asan, every harness)
 #   FUZZ_SECONDS=45 per harness; FUZZ_ARGS="..." passed on to each harness.
 set -euo pipefail
 
 root=$(cd "$(dirname "$0")/.." && pwd)
-build=${1:-$root/build/fuzz}
+build=${1:-$root/build/asan}
 shift || true
 harnesses=("$@")
 if [ ${#harnesses[@]} -eq 0 ]; then
@@ -25,7 +25,7 @@ failed=()
 for name in "${harnesses[@]}"; do
   binary=$build/fuzz/fuzz_$name
   if [ ! -x "$binary" ]; then
-    echo "run-fuzzers: $binary is missing; build it with: cmake --build --preset fuzz" >&2
+    echo "run-fuzzers: $binary is missing; build it with: cmake --build --preset asan --target quadforce_fuzzers" >&2
     exit 2
   fi
   mkdir -p "$work/$name"
