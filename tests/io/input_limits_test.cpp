@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "quadforce/io/scenario_yaml.hpp"
+#include "support/scenario_texts.hpp"
 #include "support/text_assertions.hpp"
 
 namespace {
@@ -25,13 +26,7 @@ using quadforce::testing_support::starts_with;
 
 constexpr const char* kOrigin = "cfg/test.yaml";
 
-// The smallest valid scenario (5 lines); tests append keys from line 6 on.
-const std::string kMinimal =
-    "duration: 1.0\n"
-    "physics_dt: 0.001\n"
-    "control_dt: 0.001\n"
-    "references:\n"
-    "  z: 1.0\n";
+const std::string& kMinimal = quadforce::testing_support::kMinimalScenario;
 
 std::optional<std::string> rejection(const std::string& text,
                                      const std::vector<std::string>& overrides = {}) {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "quadforce/io/scenario_yaml.hpp"
+#include "support/scenario_texts.hpp"
 #include "support/text_assertions.hpp"
 
 namespace {
@@ -37,13 +38,7 @@ void expect_rejected(const std::string& text, int line, const std::string& path,
   for (const std::string& e : expected) EXPECT_TRUE(contains(*message, e));
 }
 
-// The smallest valid scenario (5 lines); tests append keys from line 6 on.
-const std::string kMinimal =
-    "duration: 1.0\n"
-    "physics_dt: 0.001\n"
-    "control_dt: 0.001\n"
-    "references:\n"
-    "  z: 1.0\n";
+const std::string& kMinimal = quadforce::testing_support::kMinimalScenario;
 
 TEST(ScenarioRejection, MinimalScenarioIsAccepted) {
   EXPECT_FALSE(rejection(kMinimal).has_value());
