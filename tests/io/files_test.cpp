@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "quadforce/io/files.hpp"
+#include "support/child_process.hpp"
 #include "support/command_fixture.hpp"
 #include "support/filesystems.hpp"
 #include "support/text_assertions.hpp"
@@ -30,6 +31,9 @@ using quadforce::io::OutputDir;
 using quadforce::io::OutputError;
 using quadforce::io::read_output_manifest;
 using quadforce::io::write_output_files;
+using quadforce::testing_support::as_unprivileged_child;
+using quadforce::testing_support::in_child;
+using quadforce::testing_support::kCannotDropRoot;
 using quadforce::testing_support::contains;
 using quadforce::testing_support::error_message;
 using quadforce::testing_support::names_in;
@@ -175,23 +179,6 @@ TEST_F(OutputFiles, ConcurrentWritersNeverClaimSuccessOverMissingFiles) {
   }
 }
 
-/// Runs `child` in a forked process; its return value is the exit status seen here (-1 if it
-/// died by a signal). The child must not use gtest's assertions.
-int in_child(const std::function<int()>& child) {
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    int code = 99;
-    try {
-      code = child();
-    } catch (...) {
-    }
-    ::_exit(code);
-  }
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
 /// The names in `dir` that the program keeps for itself besides the manifest: the lock file
 /// and staging directories. None may be left once an OutputDir is gone.
 std::set<std::string> leftovers_in(const fs::path& dir) {
@@ -278,8 +265,7 @@ TEST_F(OutputFiles, AnUnwritableDirectoryIsFoundAtOnce) {
   ASSERT_EQ(::chmod(dir_.c_str(), 0755), 0);
   fs::create_directories(path("locked"));
   ASSERT_EQ(::chmod(path("locked").c_str(), 0555), 0);
-  const int status = in_child([&] {
-    if (::getuid() == 0 && (::setgid(65534) != 0 || ::setuid(65534) != 0)) return 10;
+  const int status = as_unprivileged_child([&] {
     const auto refused = [&](const std::string& dir, const std::string& why) {
       try {
         OutputDir out(path(dir).string());
@@ -293,7 +279,7 @@ TEST_F(OutputFiles, AnUnwritableDirectoryIsFoundAtOnce) {
     const bool created = refused("locked/new", "locked/new: cannot create: Permission denied");
     return existing && created ? 0 : 1;
   });
-  if (status == 10) GTEST_SKIP() << "cannot drop root privileges to test permissions";
+  if (status == kCannotDropRoot) GTEST_SKIP() << "cannot drop root privileges to test permissions";
   EXPECT_EQ(status, 0);
   EXPECT_EQ(names_in(path("locked")), std::set<std::string>{});
 }

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "quadforce/io/scenario_yaml.hpp"
+#include "support/child_process.hpp"
 #include "support/scenario_texts.hpp"
 #include "support/text_assertions.hpp"
 
@@ -240,8 +241,18 @@ TEST_F(ScenarioFile, AnUnreadableFileSaysPermissionDenied) {
   const std::string locked = (dir_ / "locked.yaml").string();
   std::ofstream(locked) << kMinimal;
   std::filesystem::permissions(locked, std::filesystem::perms::none);
-  if (::geteuid() == 0) GTEST_SKIP() << "root reads any file: no 'Permission denied' to see";
-  EXPECT_EQ(file_rejection(locked), locked + ": cannot read the scenario file: Permission denied");
+  // Root reads any file: the read runs in a child that drops to nobody (who may enter dir_).
+  std::filesystem::permissions(dir_, std::filesystem::perms::owner_all |
+                                         std::filesystem::perms::others_exec);
+  const int status = quadforce::testing_support::as_unprivileged_child([&] {
+    return file_rejection(locked) == locked + ": cannot read the scenario file: Permission denied"
+               ? 0
+               : 1;
+  });
+  if (status == quadforce::testing_support::kCannotDropRoot) {
+    GTEST_SKIP() << "cannot drop root privileges to see 'Permission denied'";
+  }
+  EXPECT_EQ(status, 0);
 }
 
 TEST_F(ScenarioFile, AnEndlessFileIsRefusedAtTheLimit) {
