@@ -22,6 +22,7 @@ using quadforce::sweep::checkpointed_rows;
 using quadforce::sweep::crc32_of;
 using quadforce::sweep::execute;
 using quadforce::sweep::ExecuteOptions;
+using quadforce::io::OutputDir;
 using quadforce::sweep::Journal;
 using quadforce::sweep::KeptRows;
 using quadforce::sweep::read_sweep_file;
@@ -75,7 +76,8 @@ TEST_F(JournalTest, CheckpointedRowsAreKeptAndWhatFollowsIsDropped) {
   const std::vector<RunOutcome> outcomes = all_outcomes(plan);
   const std::string whole = results_csv(plan, outcomes);
   {
-    Journal journal(path("out").string());
+    OutputDir out(path("out").string());
+    Journal journal(out);
     journal.start(plan, KeptRows{results_csv_header(plan.definition()), 0});
     EXPECT_EQ(record(), (quadforce::sweep::ResultsRecord{
                             false, 0, crc32_of(results_csv_header(plan.definition()))}));
@@ -112,38 +114,49 @@ TEST_F(JournalTest, CheckpointedRowsAreKeptAndWhatFollowsIsDropped) {
 
   // Resumed: the kept rows stay, the rows after them are cut off, and the rest appended gives
   // the uninterrupted results.
-  Journal journal(path("out").string());
-  journal.start(plan, checkpointed_rows(plan, csv, record(), "j.csv", "j.yaml"));
-  EXPECT_EQ(read_file(path("out/results.partial.csv")), first_four);
-  EXPECT_EQ(journal.kept_rows(), 4u);
-  for (std::size_t i = 4; i < outcomes.size(); ++i) journal.append(outcomes[i]);
-  journal.checkpoint();
-  EXPECT_EQ(read_file(path("out/results.partial.csv")), whole);
-  EXPECT_EQ(record(), (quadforce::sweep::ResultsRecord{false, 10, crc32_of(whole)}));
-  journal.remove();
+  {
+    OutputDir out(path("out").string());
+    Journal journal(out);
+    journal.start(plan, checkpointed_rows(plan, csv, record(), "j.csv", "j.yaml"));
+    EXPECT_EQ(read_file(path("out/results.partial.csv")), first_four);
+    EXPECT_EQ(journal.kept_rows(), 4u);
+    for (std::size_t i = 4; i < outcomes.size(); ++i) journal.append(outcomes[i]);
+    journal.checkpoint();
+    EXPECT_EQ(read_file(path("out/results.partial.csv")), whole);
+    EXPECT_EQ(record(), (quadforce::sweep::ResultsRecord{false, 10, crc32_of(whole)}));
+    journal.remove();
+  }
+  // The journal's files are gone, and the directory's claim with them.
   EXPECT_TRUE(fs::is_empty(path("out")));
 }
 
 TEST_F(JournalTest, OneSweepAtATimeAndNothingLeftByAnEarlyError) {
+  // The journal writes into a claimed directory: a second sweep into it fails at its claim.
   const SweepPlan plan(small_sweep());
   {
-    Journal first(path("out").string());
+    OutputDir out(path("out").string());
+    Journal first(out);
     first.start(plan, KeptRows{results_csv_header(plan.definition()), 0});
-    EXPECT_EQ(error_message<OutputError>([&] { Journal second(path("out").string()); }),
-              path("out").string() +
-                  ": another quadforce sweep is writing into it (results.partial.csv is locked); "
-                  "wait for it or choose another --out");
+    EXPECT_TRUE(contains(
+        error_message<OutputError>([&] { OutputDir second(path("out").string()); }).value_or(""),
+        path("out").string() + ": another quadforce process is writing into it (pid "));
   }
   // Opened and not started (an error before the first run): what it created goes again.
-  { Journal unused(path("a/b/c").string()); }
+  {
+    OutputDir out(path("a/b/c").string());
+    Journal unused(out);
+  }
   EXPECT_FALSE(fs::exists(path("a")));
   fs::create_directory(path("mine"));
   write_file(path("mine/keep.txt"), "x");
-  { Journal unused(path("mine").string()); }
+  {
+    OutputDir out(path("mine").string());
+    Journal unused(out);
+  }
   EXPECT_EQ(quadforce::testing_support::names_in(path("mine")), std::set<std::string>{"keep.txt"});
   write_file(path("file"), "x");
   EXPECT_TRUE(contains(
-      error_message<OutputError>([&] { Journal j(path("file").string()); }).value_or(""),
+      error_message<OutputError>([&] { OutputDir out(path("file").string()); }).value_or(""),
       "file: exists and is not a directory"));
 }
 

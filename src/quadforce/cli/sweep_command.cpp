@@ -337,7 +337,7 @@ int run_sweep_command(const SweepOptions& o) {
   // fails at once and what is seen there is not changed meanwhile. An error before start()
   // removes what they created.
   io::OutputDir out_dir(out);
-  sweep::Journal journal(out);
+  sweep::Journal journal(out_dir);
   Start start = inspect(command_plan, journal, o.resume);
   const sweep::SweepPlan& plan = start.disk_plan ? *start.disk_plan : command_plan;
   const sweep::SweepDefinition& def = plan.definition();

@@ -7,10 +7,7 @@
 #include <filesystem>
 
 #include <fcntl.h>
-#include <sys/file.h>
 #include <unistd.h>
-
-#include "quadforce/io/files.hpp"
 
 namespace quadforce::sweep {
 namespace {
@@ -76,62 +73,23 @@ KeptRows checkpointed_rows(const SweepPlan& plan, std::string_view csv_text,
   return KeptRows{std::string(kept), record.rows};
 }
 
-Journal::Journal(std::string dir) : dir_(std::move(dir)) {
-  std::error_code ec;
-  if (!fs::exists(dir_, ec)) {
-    // The directories created here, deepest first, to remove them again on an early error.
-    for (fs::path p = fs::path(dir_).lexically_normal(); !p.empty() && !fs::exists(p, ec);
-         p = p.parent_path()) {
-      if (p.filename().empty()) continue;  // "a/b/": its last element is empty
-      created_dirs_.push_back(p);
-      if (p == p.parent_path()) break;
-    }
-    fs::create_directories(dir_, ec);
-    if (ec) {
-      created_dirs_.clear();
-      throw io::OutputError(
-          fmt::format("{}: cannot create the output directory: {}", dir_, ec.message()));
-    }
-  } else if (!fs::is_directory(dir_, ec)) {
-    throw io::OutputError(fmt::format("{}: exists and is not a directory", dir_));
-  }
+Journal::Journal(const io::OutputDir& dir) : dir_(dir.dir()) {
+  // No lock of its own: `dir` holds DIR's, so no other quadforce process writes here.
   const std::string path = csv_path();
+  std::error_code ec;
   created_file_ = !fs::exists(path, ec);
   fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd_ < 0) {
-    const std::string why = errno_text();
-    remove_created_dirs();
-    throw io::OutputError(fmt::format("{}: cannot open {}: {}", dir_, kJournalCsv, why));
-  }
-  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-    const bool busy = errno == EWOULDBLOCK;
-    const std::string why = errno_text();
-    ::close(fd_);
-    fd_ = -1;
-    created_dirs_.clear();  // the directory is the other sweep's now
-    throw io::OutputError(
-        busy ? fmt::format("{}: another quadforce sweep is writing into it ({} is locked); wait "
-                           "for it or choose another --out",
-                           dir_, kJournalCsv)
-             : fmt::format("{}: cannot lock {}: {}", dir_, kJournalCsv, why));
+    throw io::OutputError(fmt::format("{}: cannot open {}: {}", dir_, kJournalCsv, errno_text()));
   }
 }
 
 Journal::~Journal() {
   if (fd_ >= 0) ::close(fd_);
-  if (plan_ == nullptr) {
+  if (plan_ == nullptr && created_file_) {
     std::error_code ignored;
-    if (created_file_) fs::remove(csv_path(), ignored);
-    remove_created_dirs();
+    fs::remove(csv_path(), ignored);
   }
-}
-
-void Journal::remove_created_dirs() {
-  std::error_code ignored;
-  for (const fs::path& p : created_dirs_) {
-    if (!fs::remove(p, ignored)) break;  // not empty (or gone): leave it and its parents
-  }
-  created_dirs_.clear();
 }
 
 std::string Journal::csv_path() const { return (fs::path(dir_) / kJournalCsv).string(); }

@@ -13,11 +13,10 @@
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
-#include <filesystem>
 #include <string>
 #include <string_view>
-#include <vector>
 
+#include "quadforce/io/files.hpp"
 #include "quadforce/sweep/sweep.hpp"
 #include "quadforce/sweep/sweep_file.hpp"
 
@@ -42,16 +41,15 @@ KeptRows checkpointed_rows(const SweepPlan& plan, std::string_view csv_text,
                            const ResultsRecord& record, const std::string& csv_name,
                            const std::string& yaml_name);
 
-/// Writes a sweep's journal into a directory.
+/// Writes a sweep's journal into its output directory, claimed by `dir` (created and locked
+/// against every other writer: io::OutputDir), which must outlive the journal.
 class Journal {
  public:
-  /// Creates `dir` if needed and opens DIR/results.partial.csv, locked (flock) so that a second
-  /// sweep into DIR fails at once instead of mixing its rows in. Nothing is written yet. Throws
-  /// io::OutputError.
-  explicit Journal(std::string dir);
-  /// Before start(): removes what the constructor created (the file, the directory), so that an
-  /// error before the first run leaves nothing behind. After it: closes the journal, which
-  /// stays for --resume.
+  /// Opens DIR/results.partial.csv. Nothing is written yet. Throws io::OutputError.
+  explicit Journal(const io::OutputDir& dir);
+  /// Before start(): removes the file if the constructor created it, so that an error before
+  /// the first run leaves nothing behind (`dir` removes the directories it created). After it:
+  /// closes the journal, which stays for --resume.
   ~Journal();
   Journal(const Journal&) = delete;
   Journal& operator=(const Journal&) = delete;
@@ -83,11 +81,9 @@ class Journal {
 
  private:
   void write_pending();
-  void remove_created_dirs();
 
   std::string dir_;
   int fd_ = -1;
-  std::vector<std::filesystem::path> created_dirs_;  ///< deepest first
   bool created_file_ = false;
   const SweepPlan* plan_ = nullptr;
   std::string text_;
