@@ -29,6 +29,10 @@ class FileReadError : public std::runtime_error {
 /// limit of N bytes". `what` names the file's role, e.g. "scenario file".
 std::string read_text_file(const std::string& path, std::uint64_t max_bytes, std::string_view what);
 
+/// Writes all of `bytes` to the open file `fd`, again after a short write or EINTR; returns 0,
+/// or the errno of the failure.
+int write_all(int fd, std::string_view bytes);
+
 /// A file to write: its name and its bytes, which must stay valid during the call.
 struct OutputFileView {
   std::string name;

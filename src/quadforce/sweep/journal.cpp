@@ -14,20 +14,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string errno_text() { return std::strerror(errno); }
-
-/// Writes all of `bytes` to `fd` (write(2) may write less than asked).
-bool write_all(int fd, std::string_view bytes) {
-  while (!bytes.empty()) {
-    const ssize_t n = ::write(fd, bytes.data(), bytes.size());
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      return false;
-    }
-    bytes.remove_prefix(static_cast<std::size_t>(n));
-  }
-  return true;
-}
+std::string errno_text(int error = errno) { return std::strerror(error); }
 
 }  // namespace
 
@@ -118,8 +105,8 @@ void Journal::append(const RunOutcome& outcome) {
 
 void Journal::write_pending() {
   if (written_ < text_.size()) {
-    if (!write_all(fd_, std::string_view(text_).substr(written_))) {
-      throw io::OutputError(fmt::format("{}: cannot write: {}", csv_path(), errno_text()));
+    if (const int error = io::write_all(fd_, std::string_view(text_).substr(written_))) {
+      throw io::OutputError(fmt::format("{}: cannot write: {}", csv_path(), errno_text(error)));
     }
     written_ = text_.size();
   }
@@ -146,7 +133,7 @@ void Journal::checkpoint() {
   const std::string tmp = yaml_path() + ".new";
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw io::OutputError(fmt::format("{}: cannot create: {}", tmp, errno_text()));
-  const bool ok = write_all(fd, record) && ::fsync(fd) == 0;
+  const bool ok = io::write_all(fd, record) == 0 && ::fsync(fd) == 0;
   const std::string why = errno_text();
   ::close(fd);
   if (!ok || ::rename(tmp.c_str(), yaml_path().c_str()) != 0) {
