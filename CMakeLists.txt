@@ -27,10 +27,7 @@ find_package(fmt REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 
-add_subdirectory(src/quadforce/core)
-add_subdirectory(src/quadforce/io)
-add_subdirectory(src/quadforce/sweep)
-add_subdirectory(src/quadforce/cli)
+add_subdirectory(src/quadforce)
 
 if(QUADFORCE_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

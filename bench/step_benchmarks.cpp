@@ -3,10 +3,10 @@
 // reproduce them are in docs/performance.md.
 #include <benchmark/benchmark.h>
 
-#include "quadforce/core/admittance_filter.hpp"
-#include "quadforce/core/batch_plant.hpp"
-#include "quadforce/core/commander.hpp"
-#include "quadforce/core/simulator.hpp"
+#include "quadforce/control/admittance_filter.hpp"
+#include "quadforce/lanes/rk4_kernel.hpp"
+#include "quadforce/control/commander.hpp"
+#include "quadforce/sim/simulator.hpp"
 #include "quadforce/io/builtin_scenarios.hpp"
 #include "quadforce/io/scenario_yaml.hpp"
 #include "quadforce/io/trajectory_columns.hpp"
@@ -53,17 +53,24 @@ void BM_Rk4Step(benchmark::State& state) {
 }
 BENCHMARK(BM_Rk4Step);
 
-/// Four lanes' RK4 steps at once (BatchPlant); items = lane steps, to compare with BM_Rk4Step.
+/// The lanes' RK4 step, compiled once per instruction set as in the library.
+QUADFORCE_LANE_CLONES void rk4_step_four_lanes(const PlantCoefficients<Lanes4>& c,
+                                               std::array<VehicleState, kLaneCount>& x,
+                                               const std::array<Vec4, kLaneCount>& F) {
+  batch_detail::rk4_step_in_lanes<false>(c, x, F, 0.001);
+}
+
+/// Four lanes' RK4 steps at once; items = lane steps, to compare with BM_Rk4Step.
 void BM_Rk4StepFourLanes(benchmark::State& state) {
   const Plant plant(paper_force().plant);
   const std::array<const Plant*, kLaneCount> plants{&plant, &plant, &plant, &plant};
-  const BatchPlant batch(plants);
+  const PlantCoefficients<Lanes4> coefficients = batch_detail::gather(plants);
   std::array<VehicleState, kLaneCount> x;
   x.fill(pressing_state());
   std::array<Vec4, kLaneCount> F;
   F.fill(Vec4::Constant(3.7));
   for (auto _ : state) {
-    batch.rk4_step(x, F, 0.001);
+    rk4_step_four_lanes(coefficients, x, F);
     benchmark::DoNotOptimize(x);
     for (VehicleState& lane : x) lane.p_W_m.z() = 5.005;  // stay in contact
   }

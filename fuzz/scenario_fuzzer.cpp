@@ -4,7 +4,7 @@
 #include <string>
 
 #include "fuzz_support.hpp"
-#include "quadforce/core/scenario.hpp"
+#include "quadforce/sim/scenario.hpp"
 #include "quadforce/io/scenario_yaml.hpp"
 
 using quadforce::fuzz::check;

@@ -19,8 +19,8 @@ endfunction()
 
 quadforce_test_suite(quadforce_core_tests core quadforce_core)
 # They run the lanes' kernels compiled here, for the baseline instruction set; Lanes4 passes
-# only between their inline functions (see src/quadforce/core/CMakeLists.txt).
-set_source_files_properties(core/batch_plant_test.cpp core/lanes_laws_test.cpp PROPERTIES
+# only between their inline functions (see src/quadforce/CMakeLists.txt).
+set_source_files_properties(core/lanes_rk4_test.cpp core/lanes_laws_test.cpp PROPERTIES
                             COMPILE_OPTIONS "-Wno-psabi;-ffp-contract=off")
 quadforce_test_suite(quadforce_io_tests io quadforce_io yaml-cpp fmt::fmt)
 quadforce_test_suite(quadforce_cli_tests cli quadforce_io fmt::fmt)

@@ -7,9 +7,9 @@
 #include <new>
 #include <vector>
 
-#include "quadforce/core/admittance_filter.hpp"
-#include "quadforce/core/commander.hpp"
-#include "quadforce/core/simulator.hpp"
+#include "quadforce/control/admittance_filter.hpp"
+#include "quadforce/control/commander.hpp"
+#include "quadforce/sim/simulator.hpp"
 
 namespace {
 std::atomic<long long> g_allocations{0};

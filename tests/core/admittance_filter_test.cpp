@@ -4,7 +4,7 @@
 #include <cmath>
 #include <complex>
 
-#include "quadforce/core/admittance_filter.hpp"
+#include "quadforce/control/admittance_filter.hpp"
 
 namespace quadforce {
 namespace {

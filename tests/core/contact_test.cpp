@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "quadforce/core/environment.hpp"
+#include "quadforce/model/surface.hpp"
 
 namespace quadforce {
 namespace {

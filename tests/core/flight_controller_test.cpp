@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "quadforce/core/flight_controller.hpp"
+#include "quadforce/control/flight_controller.hpp"
 
 namespace quadforce {
 namespace {

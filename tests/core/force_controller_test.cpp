@@ -1,7 +1,7 @@
 // The outer force loop: signs of eq. (9)-(13), the engagement rules, eq. (8), the bounds.
 #include <gtest/gtest.h>
 
-#include "quadforce/core/force_controller.hpp"
+#include "quadforce/control/force_controller.hpp"
 
 namespace quadforce {
 namespace {

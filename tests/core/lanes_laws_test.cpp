@@ -11,10 +11,11 @@
 #include <cstdint>
 #include <string>
 
-#include "quadforce/core/commander.hpp"
-#include "quadforce/core/episode_parts.hpp"
-#include "quadforce/core/plant_rates.hpp"
-#include "quadforce/core/rigid_body.hpp"
+#include "quadforce/control/commander.hpp"
+#include "quadforce/lanes/lanes4.hpp"
+#include "quadforce/sim/episode_parts.hpp"
+#include "quadforce/model/plant_rates.hpp"
+#include "quadforce/model/plant.hpp"
 
 namespace quadforce {
 namespace {

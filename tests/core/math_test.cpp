@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "quadforce/core/math.hpp"
+#include "quadforce/model/math.hpp"
 
 namespace quadforce {
 namespace {

@@ -1,7 +1,7 @@
 // The rotor matrix of eq. (2) against the wrench the rotors physically produce.
 #include <gtest/gtest.h>
 
-#include "quadforce/core/vehicle.hpp"
+#include "quadforce/model/vehicle.hpp"
 
 namespace quadforce {
 namespace {

@@ -3,8 +3,8 @@
 
 #include <limits>
 
-#include "quadforce/core/math.hpp"
-#include "quadforce/core/pid.hpp"
+#include "quadforce/model/math.hpp"
+#include "quadforce/control/pid.hpp"
 
 namespace quadforce {
 namespace {

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <utility>
 
-#include "quadforce/core/rigid_body.hpp"
+#include "quadforce/model/plant.hpp"
 
 namespace quadforce {
 namespace {

@@ -4,8 +4,8 @@
 #include <optional>
 #include <vector>
 
-#include "quadforce/core/commander.hpp"
-#include "quadforce/core/schedule.hpp"
+#include "quadforce/control/commander.hpp"
+#include "quadforce/sim/schedule.hpp"
 
 namespace quadforce {
 namespace {

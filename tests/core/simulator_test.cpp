@@ -5,7 +5,7 @@
 #include <limits>
 #include <vector>
 
-#include "quadforce/core/simulator.hpp"
+#include "quadforce/sim/simulator.hpp"
 
 namespace quadforce {
 namespace {

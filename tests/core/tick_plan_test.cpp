@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "quadforce/core/scenario.hpp"
+#include "quadforce/sim/scenario.hpp"
 
 namespace quadforce {
 namespace {

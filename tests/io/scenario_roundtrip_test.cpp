@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "quadforce/core/commander.hpp"
-#include "quadforce/core/simulator.hpp"
+#include "quadforce/control/commander.hpp"
+#include "quadforce/sim/simulator.hpp"
 #include "quadforce/io/builtin_scenarios.hpp"
 #include "quadforce/io/scenario_yaml.hpp"
 #include "quadforce/io/trajectory_csv.hpp"

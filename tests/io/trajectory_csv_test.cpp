@@ -16,8 +16,8 @@
 #include <system_error>
 #include <vector>
 
-#include "quadforce/core/commander.hpp"
-#include "quadforce/core/simulator.hpp"
+#include "quadforce/control/commander.hpp"
+#include "quadforce/sim/simulator.hpp"
 #include "quadforce/io/builtin_scenarios.hpp"
 #include "quadforce/io/scenario_yaml.hpp"
 #include "quadforce/io/trajectory_columns.hpp"

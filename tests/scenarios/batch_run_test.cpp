@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "quadforce/core/simulator.hpp"
+#include "quadforce/sim/simulator.hpp"
 #include "quadforce/io/builtin_scenarios.hpp"
 #include "quadforce/io/scenario_yaml.hpp"
 

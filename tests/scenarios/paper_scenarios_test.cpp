@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <vector>
 
-#include "quadforce/core/simulator.hpp"
+#include "quadforce/sim/simulator.hpp"
 #include "quadforce/io/builtin_scenarios.hpp"
 #include "quadforce/io/scenario_yaml.hpp"
 #include "quadforce/io/trajectory_csv.hpp"

@@ -15,7 +15,7 @@
 
 #include "quadforce/cli/plot_command.hpp"
 #include "quadforce/cli/sweep_command.hpp"
-#include "quadforce/core/simulator.hpp"
+#include "quadforce/sim/simulator.hpp"
 #include "quadforce/io/builtin_scenarios.hpp"
 #include "quadforce/io/files.hpp"
 #include "quadforce/io/rotor_inputs_csv.hpp"

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "quadforce/core/commander.hpp"
+#include "quadforce/control/commander.hpp"
 
 namespace quadforce::io {
 

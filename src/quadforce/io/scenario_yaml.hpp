@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "quadforce/core/scenario.hpp"
+#include "quadforce/sim/scenario.hpp"
 
 namespace quadforce::io {
 

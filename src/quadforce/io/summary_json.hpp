@@ -3,8 +3,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "quadforce/core/scenario.hpp"
-#include "quadforce/core/simulator.hpp"
+#include "quadforce/sim/scenario.hpp"
+#include "quadforce/sim/simulator.hpp"
 
 namespace quadforce::io {
 

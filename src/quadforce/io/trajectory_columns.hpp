@@ -9,8 +9,8 @@
 #include <string_view>
 #include <utility>
 
-#include "quadforce/core/scenario.hpp"
-#include "quadforce/core/simulator.hpp"
+#include "quadforce/sim/scenario.hpp"
+#include "quadforce/sim/simulator.hpp"
 
 namespace quadforce::io {
 

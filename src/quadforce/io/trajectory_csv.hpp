@@ -8,7 +8,7 @@
 #include <string>
 #include <string_view>
 
-#include "quadforce/core/simulator.hpp"
+#include "quadforce/sim/simulator.hpp"
 #include "quadforce/io/byte_buffer.hpp"
 
 namespace quadforce::io {

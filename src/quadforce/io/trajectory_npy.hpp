@@ -10,7 +10,7 @@
 #include <string>
 #include <string_view>
 
-#include "quadforce/core/simulator.hpp"
+#include "quadforce/sim/simulator.hpp"
 #include "quadforce/io/byte_buffer.hpp"
 #include "quadforce/io/trajectory_columns.hpp"
 

@@ -4,7 +4,7 @@
 
 #include <string>
 
-#include "quadforce/core/scenario.hpp"
+#include "quadforce/sim/scenario.hpp"
 #include "quadforce/sweep/sweep.hpp"
 
 namespace quadforce::sweep {

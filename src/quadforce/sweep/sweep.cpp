@@ -14,7 +14,7 @@
 
 #include <sched.h>
 
-#include "quadforce/core/commander.hpp"
+#include "quadforce/control/commander.hpp"
 
 namespace quadforce::sweep {
 namespace {

@@ -13,8 +13,8 @@
 #include <string_view>
 #include <vector>
 
-#include "quadforce/core/scenario.hpp"
-#include "quadforce/core/simulator.hpp"
+#include "quadforce/sim/scenario.hpp"
+#include "quadforce/sim/simulator.hpp"
 #include "quadforce/io/scenario_yaml.hpp"
 #include "quadforce/sweep/param_spec.hpp"
 

@@ -1,0 +1,31 @@
+# quadforce_core: the model (parameters and laws), the controllers, the simulation pipeline and
+# the SIMD lane machinery. Needs only Eigen. Layers above it, each its own library: io (YAML,
+# CSV, JSON), sweep, cli.
+add_library(quadforce_core
+  model/math.cpp
+  model/plant.cpp
+  model/vehicle.cpp
+  control/admittance_filter.cpp
+  control/commander.cpp
+  control/flight_controller.cpp
+  control/force_controller.cpp
+  control/pid.cpp
+  sim/scenario.cpp
+  sim/schedule.cpp
+  sim/simulator.cpp
+  lanes/simulator_loop.cpp)
+add_library(quadforce::core ALIAS quadforce_core)
+target_include_directories(quadforce_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(quadforce_core PUBLIC Eigen3::Eigen PRIVATE quadforce_warnings)
+# sqrt and friends need not set errno: lets the compiler inline them. Results are unchanged
+# (IEEE sqrt is correctly rounded either way); no fast-math. No FMA contraction anywhere in the
+# core, on any CPU: the lanes (lanes/) and the one-episode path must give the same bits.
+target_compile_options(quadforce_core PRIVATE -fno-math-errno -ffp-contract=off)
+# Lanes4 values pass between inline functions of these files only; GCC's note that their ABI
+# differs with and without AVX does not concern them.
+set_source_files_properties(lanes/simulator_loop.cpp
+                            PROPERTIES COMPILE_OPTIONS "-Wno-psabi")
+
+add_subdirectory(io)
+add_subdirectory(sweep)
+add_subdirectory(cli)

@@ -1,0 +1,135 @@
+// 6-DOF Newton-Euler dynamics of the quadrotor with its rotor model, and the RK4 step.
+#pragma once
+
+#include "quadforce/model/surface.hpp"
+#include "quadforce/model/math.hpp"
+#include "quadforce/model/plant_rates.hpp"
+#include "quadforce/model/vehicle.hpp"
+
+namespace quadforce {
+
+/// Everything dynamic about the vehicle.
+struct VehicleState {
+  Vec3 p_W_m = Vec3::Zero();          ///< centre-of-gravity position in world (m)
+  Vec3 v_W_m_s = Vec3::Zero();        ///< centre-of-gravity velocity in world (m/s)
+  Quat q_WB = Quat::Identity();       ///< attitude, body to world (unit quaternion)
+  Vec3 w_B_rad_s = Vec3::Zero();      ///< angular velocity of B in W, expressed in B (rad/s)
+  Vec4 rotor_thrust_N = Vec4::Zero(); ///< produced rotor thrusts [F_F, F_B, F_R, F_L] (N)
+};
+
+/// Time derivative of VehicleState (the quaternion's as raw coefficients x, y, z, w).
+struct VehicleStateDerivative {
+  Vec3 p_dot = Vec3::Zero();
+  Vec3 v_dot = Vec3::Zero();
+  Vec4 q_dot = Vec4::Zero();
+  Vec3 w_dot = Vec3::Zero();
+  Vec4 thrust_dot = Vec4::Zero();
+};
+
+/// The fixed parts of the plant: vehicle, ceiling and gravity (never changed during a run).
+struct PlantModel {
+  VehicleParams vehicle;
+  CeilingParams ceiling;
+  /// Gravitational acceleration (m/s^2), acting along -z_W.
+  double gravity_m_s2 = 9.81;
+};
+
+/// Precomputed quantities of a PlantModel used by every derivative evaluation.
+class Plant {
+ public:
+  explicit Plant(const PlantModel& model);
+
+  const PlantModel& model() const { return model_; }
+  const RotorMixer& mixer() const { return mixer_; }
+
+  /// Rotor thrust commands after the thrust limits (N).
+  Vec4 saturate(const Vec4& thrust_command_N) const;
+
+  /// Newton-Euler with the gyroscopic term w x (J w):
+  ///   p_dot = v;  m v_dot = R_WB (0,0,sum F) + f_contact_W - m g z_W
+  ///   q_dot = 1/2 q (x) (0, w_B);  J w_dot = tau_rotors + tau_contact - w x (J w)
+  ///   F_dot = (F_cmd - F) / tau_motor (only with motor lag)
+  VehicleStateDerivative derivative(const VehicleState& x, const Vec4& saturated_command_N) const;
+
+  /// Contact with the ceiling at state x. z_W_in_B: the last row of x's R_WB, which the caller
+  /// has already formed; the whole matrix is only needed for a tool away from the centre.
+  ContactState contact(const VehicleState& x, const Vec3& z_W_in_B) const {
+    if (tool_at_cg_) {  // the usual case, inline
+      return ceiling_contact_at_cg(model_.ceiling, x.p_W_m.z(), x.v_W_m_s.z(), z_W_in_B,
+                                   x.w_B_rad_s);
+    }
+    return ceiling_contact(model_.ceiling, model_.vehicle.tool_offset_B_m, x.p_W_m, x.v_W_m_s,
+                           x.q_WB.toRotationMatrix(), x.w_B_rad_s);
+  }
+
+  /// One classical fourth-order Runge-Kutta step of length dt_s with the command held,
+  /// followed by quaternion renormalisation.
+  VehicleState rk4_step(const VehicleState& x, const Vec4& saturated_command_N,
+                        double dt_s) const;
+
+  /// The numbers the equations read (per lane: see Simulator::run_batch).
+  const PlantCoefficients<double>& coefficients() const { return coefficients_; }
+  bool has_lag() const { return has_lag_; }
+  /// The tool offset is zero: contact needs only the height (the case lanes support).
+  bool tool_at_cg() const { return tool_at_cg_; }
+
+  /// The integrator's flat form of a state, and back (with lag, the thrusts are states; without,
+  /// `held_thrust_N` becomes the state's rotor thrust).
+  template <bool kLag>
+  static FlatState<double, kLag> flatten(const VehicleState& x);
+  template <bool kLag>
+  static VehicleState unflatten(const FlatState<double, kLag>& s, const Vec4& held_thrust_N);
+
+ private:
+  /// Contact of a tool away from the centre of gravity, at the rotation of q / |q|.
+  ContactState contact_at_tool(const Vec3& p_W, const Vec3& v_W, const Quat& q,
+                               const Vec3& w_B) const;
+
+  /// The contact for plant_rates: the closed form at the centre of gravity, else the tool's.
+  template <std::size_t n>
+  ContactWrench<double> contact_wrench(const std::array<double, n>& s,
+                                       const double (&z_W_in_B)[3]) const;
+  /// contact_wrench as the callable plant_rates takes (defined in the .cpp, its one user).
+  auto contact_law() const;
+
+  template <bool kLag>
+  VehicleState rk4_step_of(const VehicleState& x, const Vec4& saturated_command_N,
+                           double dt_s) const;
+
+  PlantModel model_;
+  RotorMixer mixer_;
+  PlantCoefficients<double> coefficients_;
+  bool has_lag_;
+  bool tool_at_cg_;  ///< the tool offset is zero: contact needs only the height
+};
+
+template <bool kLag>
+inline FlatState<double, kLag> Plant::flatten(const VehicleState& x) {
+  const Vec4& q = x.q_WB.coeffs();
+  if constexpr (kLag) {
+    const Vec4& F = x.rotor_thrust_N;
+    return {x.p_W_m.x(), x.p_W_m.y(), x.p_W_m.z(), x.v_W_m_s.x(), x.v_W_m_s.y(), x.v_W_m_s.z(),
+            q[0], q[1], q[2], q[3], x.w_B_rad_s.x(), x.w_B_rad_s.y(), x.w_B_rad_s.z(),
+            F[0], F[1], F[2], F[3]};
+  } else {
+    return {x.p_W_m.x(), x.p_W_m.y(), x.p_W_m.z(), x.v_W_m_s.x(), x.v_W_m_s.y(), x.v_W_m_s.z(),
+            q[0], q[1], q[2], q[3], x.w_B_rad_s.x(), x.w_B_rad_s.y(), x.w_B_rad_s.z()};
+  }
+}
+
+template <bool kLag>
+inline VehicleState Plant::unflatten(const FlatState<double, kLag>& s, const Vec4& held_thrust_N) {
+  VehicleState x;
+  x.p_W_m = Vec3(s[0], s[1], s[2]);
+  x.v_W_m_s = Vec3(s[3], s[4], s[5]);
+  x.q_WB.coeffs() = Vec4(s[6], s[7], s[8], s[9]);
+  x.w_B_rad_s = Vec3(s[10], s[11], s[12]);
+  if constexpr (kLag) {
+    x.rotor_thrust_N = Vec4(s[13], s[14], s[15], s[16]);
+  } else {
+    x.rotor_thrust_N = held_thrust_N;
+  }
+  return x;
+}
+
+}  // namespace quadforce

@@ -1,0 +1,94 @@
+// A complete description of one run, as plain validated data (no file format here: the io
+// layer reads and writes it).
+#pragma once
+
+#include <string>
+
+#include "quadforce/control/flight_controller.hpp"
+#include "quadforce/control/force_controller.hpp"
+#include "quadforce/model/plant.hpp"
+#include "quadforce/sim/schedule.hpp"
+
+namespace quadforce {
+
+struct TimeSettings {
+  double duration_s = 30.0;
+  double physics_dt_s = 0.001;  ///< RK4 step
+  double control_dt_s = 0.001;  ///< an integer multiple of physics_dt_s
+  double output_dt_s = 0.001;   ///< trajectory sample period, an integer multiple of physics_dt_s
+};
+
+/// Integer tick counts derived from TimeSettings; the simulator runs on these, never on an
+/// accumulated time, so that every run is repeatable to the bit.
+struct TickPlan {
+  long long physics_steps = 0;
+  long long control_every = 1;
+  long long output_every = 1;
+};
+
+/// The most physics steps one run may have: 10^10. At the 3 to 20 M steps/s one core reaches
+/// (docs/performance.md) that is 10 minutes to an hour of CPU for one run, and with the default
+/// physics_dt = 1 ms it is 116 days of simulated time: a larger count is a typing error (a
+/// duration in ms, a physics_dt in s for ms), not a study. Counts this small also keep every
+/// tick index exact in a double (2^53 = 9e15), and so every t = k dt repeatable.
+inline constexpr long long kMaxPhysicsSteps = 10'000'000'000;
+
+/// Accepted physics step (s). Below 1 us the step resolves nothing the model has (the fastest
+/// dynamics, a rotor lag or a stiff ceiling, are in ms) and steps of rounding noise pile up;
+/// above 1 s RK4 cannot follow the attitude loop at all. The bounds also keep the tick rate
+/// 1 / physics_dt a plain number (no denormal periods, no overflowing counts).
+inline constexpr double kMinPhysicsDt_s = 1e-6;
+inline constexpr double kMaxPhysicsDt_s = 1.0;
+
+/// numerator / denominator if it is a whole number in [1, kMaxPhysicsSteps] within a relative
+/// 1e-9, else 0. The one rule for "a multiple of the physics step" (and for a whole number of
+/// ticks per second). A ratio beyond the limit (or not finite) gives 0 without being converted
+/// to an integer, so that no double outside the range of long long is ever cast.
+long long whole_ratio(double numerator, double denominator);
+
+/// Whether numerator / denominator is more than kMaxPhysicsSteps (or not a finite number): a
+/// count of physics steps past the limit.
+bool exceeds_step_limit(double numerator, double denominator);
+
+/// Ticks of a TimeSettings; throws std::invalid_argument if physics_dt is outside
+/// [kMinPhysicsDt_s, kMaxPhysicsDt_s], if a count exceeds kMaxPhysicsSteps, or if a period is
+/// not a positive integer multiple of the physics step (whole_ratio).
+TickPlan tick_plan(const TimeSettings& time);
+
+/// Bounds past which a run is declared diverged and stopped.
+struct Envelope {
+  double max_distance_m = 1000.0;         ///< |p_W| from the world origin (m)
+  double max_speed_m_s = 100.0;           ///< |v_W| (m/s)
+  double max_body_rate_rad_s = 100.0;     ///< |w_B| (rad/s)
+  double max_tilt_rad = 80.0 * kPi / 180.0;  ///< angle between z_B and z_W (rad)
+};
+
+struct References {
+  Schedule z_m{0.0};
+  Schedule roll_rad{0.0};
+  Schedule pitch_rad{0.0};
+  Schedule yaw_rad{0.0};
+  Schedule force_N{0.0};  ///< desired contact force f_d (N, compressive positive)
+};
+
+/// The run starts from this state; rotor thrusts start at the first control command.
+struct InitialState {
+  Vec3 position_W_m = Vec3::Zero();
+  Vec3 velocity_W_m_s = Vec3::Zero();
+  EulerZYX attitude;
+  Vec3 body_rates_B_rad_s = Vec3::Zero();
+};
+
+struct Scenario {
+  std::string name;
+  std::string description;
+  TimeSettings time;
+  PlantModel plant;
+  FlightControllerGains gains;
+  ForceControlParams force_control;
+  References references;
+  InitialState initial;
+  Envelope envelope;
+};
+
+}  // namespace quadforce
