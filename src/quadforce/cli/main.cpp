@@ -19,6 +19,7 @@
 #include "quadforce/io/builtin_scenarios.hpp"
 #include "quadforce/io/files.hpp"
 #include "quadforce/io/rotor_inputs_csv.hpp"
+#include "quadforce/io/scenario_schema.hpp"
 #include "quadforce/io/scenario_yaml.hpp"
 #include "quadforce/io/summary_json.hpp"
 #include "quadforce/io/system_memory.hpp"
@@ -308,6 +309,12 @@ int main(int argc, char** argv) {
   add_set(validate);
   validate->add_flag("--print", print, "Print the fully resolved scenario");
 
+  bool markdown = false;
+  CLI::App* schema = app.add_subcommand(
+      "schema", "Print every scenario key with its type, unit, default, accepted values and meaning");
+  schema->add_flag("--markdown", markdown,
+                   "Print the Markdown tables of docs/scenario-format.md (with their markers)");
+
   CLI::App* replay = app.add_subcommand(
       "replay", "Open loop: drive the rotors from a CSV t,F_F,F_B,F_R,F_L (s, N)");
   replay->add_option("--inputs", inputs, "Rotor force CSV, each row held until the next")
@@ -339,6 +346,10 @@ int main(int argc, char** argv) {
     if (run->parsed()) return cmd_run(scenario_arg, sets, out, trajectory_format);
     if (list->parsed()) return cmd_list();
     if (validate->parsed()) return cmd_validate(scenario_arg, sets, print);
+    if (schema->parsed()) {
+      fmt::print("{}", markdown ? io::schema_markdown() : io::schema_text());
+      return 0;
+    }
     if (replay->parsed()) return cmd_replay(inputs, scenario_arg, sets, out, trajectory_format);
     if (bench->parsed()) return cmd_bench(scenario_arg, sets, episodes, lanes, json);
     if (plot->parsed()) return quadforce::cli::run_plot_command(plot_options);

@@ -8,11 +8,13 @@
 
 namespace quadforce {
 
+/// Defaults: the paper's Table 2 (the one place they are written; the scenario schema reads
+/// them from here).
 struct FlightControllerGains {
-  PidGains altitude;  ///< u_z (m/s^2) per m of altitude error
-  PidGains roll;      ///< u_phi (N m) per rad
-  PidGains pitch;     ///< u_theta (N m) per rad
-  PidGains yaw;       ///< u_psi (N m) per rad
+  PidGains altitude{30.0, 0.1, 30.0};  ///< u_z (m/s^2) per m of altitude error
+  PidGains roll{10.0, 0.0, 4.0};       ///< u_phi (N m) per rad
+  PidGains pitch{10.0, 0.0, 4.0};      ///< u_theta (N m) per rad
+  PidGains yaw{20.0, 0.0, 4.0};        ///< u_psi (N m) per rad
   DerivativeSource derivative = DerivativeSource::kError;
 };
 

@@ -49,7 +49,9 @@ struct ForceControlParams {
   /// Bounds on z_c (m); the filter state itself is not clamped.
   double correction_min_m = -std::numeric_limits<double>::infinity();
   double correction_max_m = std::numeric_limits<double>::infinity();
-  /// The environment the controller believes in, for kImpedanceReference (eq. 8).
+  /// The environment the controller believes in, for kImpedanceReference (eq. 8). In a
+  /// scenario file they default to the resolved environment.ceiling values; these initialisers
+  /// equal CeilingParams{}'s.
   double assumed_ceiling_height_m = 5.0;
   double assumed_stiffness_N_per_m = 1000.0;
 };

@@ -11,6 +11,8 @@
 
 namespace quadforce {
 
+/// duration, physics_dt and control_dt are required keys of a scenario file: these values are
+/// only what C++ code gets from TimeSettings{}. output_dt_s defaults to control_dt_s in a file.
 struct TimeSettings {
   double duration_s = 30.0;
   double physics_dt_s = 0.001;  ///< RK4 step
@@ -63,6 +65,7 @@ struct Envelope {
   double max_tilt_rad = 80.0 * kPi / 180.0;  ///< angle between z_B and z_W (rad)
 };
 
+/// z_m is a required key of a scenario file (its value here is only what C++ code gets).
 struct References {
   Schedule z_m{0.0};
   Schedule roll_rad{0.0};

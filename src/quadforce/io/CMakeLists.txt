@@ -16,6 +16,7 @@ add_library(quadforce_io
   files.cpp
   input_limits.cpp
   rotor_inputs_csv.cpp
+  scenario_schema.cpp
   scenario_yaml.cpp
   summary_json.cpp
   system_memory.cpp

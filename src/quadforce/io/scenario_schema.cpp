@@ -1,0 +1,665 @@
+#include "quadforce/io/scenario_schema.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+namespace quadforce::io {
+
+std::string Range::describe() const {
+  const bool has_lo = std::isfinite(lo);
+  const bool has_hi = std::isfinite(hi);
+  if (has_lo && has_hi) {
+    return fmt::format("a number in {}{}, {}{}", lo_open ? "(" : "[", lo, hi, hi_open ? ")" : "]");
+  }
+  if (has_lo) return fmt::format("a number {} {}", lo_open ? ">" : ">=", lo);
+  if (has_hi) return fmt::format("a number {} {}", hi_open ? "<" : "<=", hi);
+  return "a finite number";
+}
+
+std::string Range::interval() const {
+  const bool has_lo = std::isfinite(lo);
+  const bool has_hi = std::isfinite(hi);
+  if (has_lo && has_hi) {
+    return fmt::format("{}{}, {}{}", lo_open ? "(" : "[", lo, hi, hi_open ? ")" : "]");
+  }
+  if (has_lo) return fmt::format("{} {}", lo_open ? ">" : "≥", lo);
+  if (has_hi) return fmt::format("{} {}", hi_open ? "<" : "≤", hi);
+  return "any";
+}
+
+std::string SchemaField::unit_in(std::string_view unit_of_section) const {
+  std::string u = unit;
+  if (const auto at = u.find("{}"); at != std::string::npos) u.replace(at, 2, unit_of_section);
+  return u;
+}
+
+const SchemaField* SchemaTable::find(std::string_view key) const {
+  for (const SchemaField& f : fields) {
+    if (f.key == key) return &f;
+  }
+  return nullptr;
+}
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+const Range kAny{};
+const Range kPositive{0.0, kInf, true, false};
+const Range kNonNegative{0.0, kInf, false, false};
+
+template <typename Enum>
+using NameTable = std::vector<std::pair<const char*, Enum>>;
+
+/// Builds the table of struct S: each entry names the key and how to reach it in an S. The
+/// returned field may be refined (.required, .default_from, ...) before the next entry.
+template <class S>
+class Table {
+ public:
+  explicit Table(std::string name) { table_.name = std::move(name); }
+
+  template <class Get>
+  SchemaField& number(std::string key, Get get, std::string unit, Range range, std::string doc) {
+    SchemaField& f = add(std::move(key), FieldKind::kNumber, std::move(unit), std::move(doc));
+    f.range = range;
+    f.number = [get](void* o) -> double& { return get(*static_cast<S*>(o)); };
+    return f;
+  }
+  template <class Get>
+  SchemaField& limit(std::string key, Get get, double none, std::string unit, Range range,
+                     std::string doc) {
+    SchemaField& f = number(std::move(key), get, std::move(unit), range, std::move(doc));
+    f.kind = FieldKind::kLimit;
+    f.none = none;
+    return f;
+  }
+  /// A vec3 held as a Vec3 member.
+  template <class Get>
+  SchemaField& vec3(std::string key, Get get, std::string unit, std::string components,
+                    Range range, std::string doc) {
+    return vec3(
+        std::move(key), [get](const S& s) { return Vec3(get(const_cast<S&>(s))); },
+        [get](S& s, const Vec3& v) { get(s) = v; }, std::move(unit), std::move(components),
+        range, std::move(doc));
+  }
+  /// A vec3 held otherwise (three named members).
+  template <class Get, class Set>
+  SchemaField& vec3(std::string key, Get get, Set set, std::string unit, std::string components,
+                    Range range, std::string doc) {
+    SchemaField& f = add(std::move(key), FieldKind::kVec3, std::move(unit), std::move(doc));
+    f.hint = std::move(components);
+    f.range = range;
+    f.get_vec3 = [get](const void* o) { return get(*static_cast<const S*>(o)); };
+    f.set_vec3 = [set](void* o, const Vec3& v) { set(*static_cast<S*>(o), v); };
+    return f;
+  }
+  template <class Get>
+  SchemaField& text(std::string key, Get get, std::string doc) {
+    SchemaField& f = add(std::move(key), FieldKind::kText, "", std::move(doc));
+    f.text = [get](void* o) -> std::string& { return get(*static_cast<S*>(o)); };
+    return f;
+  }
+  template <class Enum, class Get>
+  SchemaField& choice(std::string key, Get get, const NameTable<Enum>& names, std::string doc) {
+    SchemaField& f = add(std::move(key), FieldKind::kChoice, "", std::move(doc));
+    f.choices = [names] {
+      std::vector<std::string> out;
+      for (const auto& [name, value] : names) out.emplace_back(name);
+      return out;
+    };
+    f.get_choice = [get, names](const void* o) -> std::string {
+      const Enum value = get(*const_cast<S*>(static_cast<const S*>(o)));
+      for (const auto& [name, v] : names) {
+        if (v == value) return name;
+      }
+      return "?";
+    };
+    f.set_choice = [get, names](void* o, std::string_view text) {
+      for (const auto& [name, value] : names) {
+        if (text == name) {
+          get(*static_cast<S*>(o)) = value;
+          return true;
+        }
+      }
+      return false;
+    };
+    return f;
+  }
+  template <class Get>
+  SchemaField& schedule(std::string key, Get get, std::string unit, std::string doc) {
+    SchemaField& f = add(std::move(key), FieldKind::kSchedule, std::move(unit), std::move(doc));
+    f.schedule = [get](void* o) -> Schedule& { return get(*static_cast<S*>(o)); };
+    return f;
+  }
+  /// A mapping whose keys are those of `table`, acting on get(s) (which may be s itself).
+  template <class Get>
+  SchemaField& section(std::string key, Get get, const SchemaTable& table, std::string doc) {
+    SchemaField& f = add(std::move(key), FieldKind::kSection, "", std::move(doc));
+    f.table = &table;
+    f.child = [get](void* o) -> void* { return &get(*static_cast<S*>(o)); };
+    return f;
+  }
+
+  /// The entry added last, to refine it.
+  SchemaField& last() { return table_.fields.back(); }
+
+  SchemaTable done() {
+    std::vector<std::string> keys;
+    for (const SchemaField& f : table_.fields) keys.push_back(f.key);
+    std::sort(keys.begin(), keys.end());
+    for (const std::string& k : keys) table_.key_list += (table_.key_list.empty() ? "" : ", ") + k;
+    return std::move(table_);
+  }
+
+ private:
+  SchemaField& add(std::string key, FieldKind kind, std::string unit, std::string doc) {
+    SchemaField f;
+    f.key = std::move(key);
+    f.kind = kind;
+    f.unit = std::move(unit);
+    f.doc = std::move(doc);
+    table_.fields.push_back(std::move(f));
+    return table_.fields.back();
+  }
+  SchemaTable table_;
+};
+
+const NameTable<DerivativeSource> kDerivativeNames{{"error", DerivativeSource::kError},
+                                                   {"measurement", DerivativeSource::kMeasurement}};
+const NameTable<ForceControlMode> kModeNames{
+    {"none", ForceControlMode::kNone},
+    {"force", ForceControlMode::kForce},
+    {"force_error", ForceControlMode::kForceError},
+    {"impedance_reference", ForceControlMode::kImpedanceReference}};
+const NameTable<FilterDiscretisation> kDiscretisationNames{
+    {"exact_zoh", FilterDiscretisation::kExactZoh},
+    {"forward_euler", FilterDiscretisation::kForwardEuler}};
+const NameTable<CorrectionSign> kCorrectionSignNames{
+    {"raise_on_deficit", CorrectionSign::kRaiseOnDeficit},
+    {"literal_epsilon", CorrectionSign::kLiteralEpsilon}};
+const NameTable<EngageMode> kEngageNames{{"on_contact", EngageMode::kOnContact},
+                                         {"at_time", EngageMode::kAtTime},
+                                         {"always", EngageMode::kAlways}};
+
+constexpr const char* kMultiple =
+    "an integer multiple of physics_dt; at most 10^10 steps ([limits](#limits))";
+
+struct Tables {
+  SchemaTable pid, output, rotor, vehicle, ceiling, environment, controller, filter, engage,
+      correction_limits, assumed_ceiling, force_control, references, initial, envelope, root;
+
+  Tables() {
+    {
+      Table<PidGains> t("PidGains");
+      t.number("kp", [](PidGains& g) -> double& { return g.kp; }, "{} per unit error",
+               kNonNegative, "Proportional gain.");
+      t.number("ki", [](PidGains& g) -> double& { return g.ki; }, "{} per unit error times s",
+               kNonNegative, "Integral gain; the integral is a rectangle sum that includes the "
+               "current error.");
+      t.number("kd", [](PidGains& g) -> double& { return g.kd; }, "{} per unit error rate",
+               kNonNegative, "Derivative gain.");
+      t.limit("integral_limit", [](PidGains& g) -> double& { return g.integral_limit; }, kInf,
+              "{}", kPositive,
+              "Anti-windup bound: the integrator is clamped so that |ki ∫e| ≤ limit. No effect "
+              "when ki = 0.");
+      pid = t.done();
+    }
+    {
+      Table<TimeSettings> t("TimeSettings");
+      t.number("dt", [](TimeSettings& s) -> double& { return s.output_dt_s; }, "s", kPositive,
+               "Sample period of trajectory.csv; it does not have to be a multiple of "
+               "control_dt.")
+          .default_from = "control_dt";
+      t.last().relation = kMultiple;
+      output = t.done();
+    }
+    {
+      Table<RotorParams> t("RotorParams");
+      t.limit("thrust_min", [](RotorParams& r) -> double& { return r.thrust_min_N; }, -kInf, "N",
+              kAny, "Lower bound on each rotor's thrust; null allows any negative (downward) "
+              "thrust.");
+      t.limit("thrust_max", [](RotorParams& r) -> double& { return r.thrust_max_N; }, kInf, "N",
+              kAny, "Upper bound on each rotor's thrust.")
+          .relation = "> thrust_min";
+      t.number("time_constant", [](RotorParams& r) -> double& { return r.time_constant_s; }, "s",
+               kNonNegative, "First-order lag from commanded to produced thrust, τ dF/dt = F_cmd "
+               "− F; 0 = no lag. With lag, the produced thrusts start equal to the first command.")
+          .hint = "0 for no lag";
+      t.last().relation = "0, or ≥ physics_dt";
+      rotor = t.done();
+    }
+    {
+      Table<VehicleParams> t("VehicleParams");
+      t.number("mass", [](VehicleParams& v) -> double& { return v.mass_kg; }, "kg",
+               Range{0.0, 1000.0, true, true},
+               "Mass m; the controller uses the same m in eq. (4). The upper bound catches "
+               "values given in grams.")
+          .hint = "a heavier value suggests grams";
+      t.number("arm_length", [](VehicleParams& v) -> double& { return v.arm_length_m; }, "m",
+               Range{0.0, 10.0, true, false},
+               "Distance l from the centre of gravity to each rotor, eq. (2).");
+      t.vec3("inertia", [](VehicleParams& v) -> Vec3& { return v.inertia_kg_m2; }, "kg m^2",
+             "Ixx, Iyy, Izz", kPositive,
+             "Principal moments of inertia about body x, y, z.")
+          .relation = "each ≤ the sum of the other two";
+      t.number("yaw_moment_coefficient",
+               [](VehicleParams& v) -> double& { return v.yaw_moment_coefficient_m; }, "m",
+               kPositive, "C of eq. (2): the reaction torque about z_B per newton of rotor thrust.")
+          .hint = "N m per N";
+      t.vec3("tool_offset", [](VehicleParams& v) -> Vec3& { return v.tool_offset_B_m; }, "m",
+             "body x, y, z", kAny,
+             "Contact (tool) point in the body frame, from the centre of gravity; the ceiling "
+             "acts on this point.");
+      t.section("rotor", [](VehicleParams& v) -> RotorParams& { return v.rotor; }, rotor,
+                "Rotor thrust limits and lag.");
+      vehicle = t.done();
+    }
+    {
+      Table<CeilingParams> t("CeilingParams");
+      t.number("height", [](CeilingParams& c) -> double& { return c.height_m; }, "m", kAny,
+               "z_e: height of the ceiling's lower surface above the world origin.");
+      t.number("stiffness", [](CeilingParams& c) -> double& { return c.stiffness_N_per_m; },
+               "N/m", kNonNegative,
+               "k_e of eq. (11); 0 removes the ceiling (no contact force at all, damping "
+               "included).");
+      t.number("damping", [](CeilingParams& c) -> double& { return c.damping_N_s_per_m; },
+               "N s/m", kNonNegative,
+               "c_e, on the penetration rate; the total force is still clipped at 0.");
+      t.number("yaw_friction_coefficient",
+               [](CeilingParams& c) -> double& { return c.yaw_friction_coefficient_m; }, "m",
+               kNonNegative,
+               "μ: the friction torque about the contact normal is −μ f tanh(ω_z/ω_s), ω_z the "
+               "world-z angular rate; 0 turns it off.")
+          .hint = "N m of friction torque per N of normal force";
+      t.number("yaw_friction_rate_scale",
+               [](CeilingParams& c) -> double& { return c.yaw_friction_rate_scale_rad_s; },
+               "rad/s", kPositive,
+               "ω_s: the yaw rate over which the friction torque passes smoothly through zero.");
+      ceiling = t.done();
+    }
+    {
+      Table<PlantModel> t("PlantModel");
+      t.section("ceiling", [](PlantModel& p) -> CeilingParams& { return p.ceiling; }, ceiling,
+                "The horizontal ceiling, a unilateral spring-damper on the tool point.");
+      environment = t.done();
+    }
+    {
+      Table<FlightControllerGains> t("FlightControllerGains");
+      t.choice("derivative", [](FlightControllerGains& g) -> DerivativeSource& {
+                 return g.derivative;
+               }, kDerivativeNames,
+               "Source of ė. error: ė = ẏ_d − ẏ with ẏ_d the backward difference of the "
+               "reference (eq. 5-6 as written; a reference step kicks the output for one "
+               "period). measurement: ė = −ẏ. ẏ is always the true rate.");
+      const auto axis = [&](const char* key, PidGains FlightControllerGains::*m, const char* unit,
+                            const char* doc) {
+        SchemaField& f = t.section(
+            key, [m](FlightControllerGains& g) -> PidGains& { return g.*m; }, pid, doc);
+        f.flow = true;
+        f.section_unit = unit;
+      };
+      axis("altitude", &FlightControllerGains::altitude, "m/s^2",
+           "Altitude PID, eq. (5): u_z (m/s^2) per m of error; eq. (4) turns it into u_T.");
+      axis("roll", &FlightControllerGains::roll, "N m", "Roll PID, eq. (6): u_phi (N m) per rad.");
+      axis("pitch", &FlightControllerGains::pitch, "N m",
+           "Pitch PID, eq. (6): u_theta (N m) per rad.");
+      axis("yaw", &FlightControllerGains::yaw, "N m",
+           "Yaw PID, eq. (6): u_psi (N m) per rad; the yaw error is wrapped to [−π, π).");
+      controller = t.done();
+    }
+    {
+      Table<AdmittanceParams> t("AdmittanceParams");
+      t.number("a", [](AdmittanceParams& p) -> double& { return p.a; }, "N s^2/m", kPositive,
+               "a in Q(s) = 1/(a s² + b s + k); the paper's \"m = 1\".");
+      t.number("b", [](AdmittanceParams& p) -> double& { return p.b; }, "N s/m", kNonNegative,
+               "b in Q(s).");
+      t.number("k", [](AdmittanceParams& p) -> double& { return p.k; }, "N/m", kNonNegative,
+               "k in Q(s); with k = 0 the filter contains an integrator.")
+          .relation = "> 0 with mode impedance_reference";
+      t.choice("discretisation",
+               [](AdmittanceParams& p) -> FilterDiscretisation& { return p.discretisation; },
+               kDiscretisationNames,
+               "exact_zoh: the matrix exponential, exact for a held input and stable at any "
+               "period. forward_euler: Φ = I + A T, which diverges for T > 2a/b; for studies of "
+               "that reading only.");
+      filter = t.done();
+    }
+    {
+      Table<ForceControlParams> t("ForceControlParams (engage)");
+      t.choice("mode", [](ForceControlParams& p) -> EngageMode& { return p.engage; },
+               kEngageNames,
+               "When the filter starts (z_c = 0 and the filter at rest before; it stays "
+               "engaged). on_contact: the first control update whose measured force is strictly "
+               "above threshold. at_time: the first with t ≥ time. always: from the first.");
+      t.number("threshold", [](ForceControlParams& p) -> double& { return p.engage_threshold_N; },
+               "N", kNonNegative, "Force threshold for on_contact.");
+      t.number("time", [](ForceControlParams& p) -> double& { return p.engage_time_s; }, "s",
+               kNonNegative, "Engage time for at_time.");
+      engage = t.done();
+    }
+    {
+      Table<ForceControlParams> t("ForceControlParams (correction_limits)");
+      t.limit("min", [](ForceControlParams& p) -> double& { return p.correction_min_m; }, -kInf,
+              "m", kAny, "Lower clamp on z_c; the filter state itself is not clamped.");
+      t.limit("max", [](ForceControlParams& p) -> double& { return p.correction_max_m; }, kInf,
+              "m", kAny, "Upper clamp on z_c.")
+          .relation = "> min";
+      correction_limits = t.done();
+    }
+    {
+      Table<ForceControlParams> t("ForceControlParams (assumed_ceiling)");
+      t.number("height",
+               [](ForceControlParams& p) -> double& { return p.assumed_ceiling_height_m; }, "m",
+               kAny, "ẑ_e: the ceiling height the controller believes in (eq. 8; "
+               "impedance_reference only).")
+          .default_from = "environment.ceiling.height";
+      t.number("stiffness",
+               [](ForceControlParams& p) -> double& { return p.assumed_stiffness_N_per_m; },
+               "N/m", kNonNegative,
+               "k̂_e in k_eff = k k̂_e/(k + k̂_e) (eq. 8; impedance_reference only).")
+          .default_from = "environment.ceiling.stiffness";
+      t.last().relation = "> 0 with mode impedance_reference";
+      assumed_ceiling = t.done();
+    }
+    {
+      Table<ForceControlParams> t("ForceControlParams");
+      t.choice("mode", [](ForceControlParams& p) -> ForceControlMode& { return p.mode; },
+               kModeNames,
+               "none: track references.z. force: eq. (7)/(9), z_c = −Q(s) f_e. force_error: eq. "
+               "(10)-(13), z_c = Q(s)(f_d − f_e). impedance_reference: eq. (8), track ẑ_e + "
+               "f_d/k_eff + z_c once engaged.");
+      t.section("filter", [](ForceControlParams& p) -> AdmittanceParams& { return p.filter; },
+                filter, "The admittance filter Q(s).");
+      t.choice("correction_sign",
+               [](ForceControlParams& p) -> CorrectionSign& { return p.correction_sign; },
+               kCorrectionSignNames,
+               "Sign of z_c in force_error mode. raise_on_deficit: z_c = Q(s)(f_d − f_e) "
+               "(docs/equations.md). literal_epsilon: eq. (12) verbatim, the reference falls "
+               "while the force is too small.");
+      const auto self = [](ForceControlParams& p) -> ForceControlParams& { return p; };
+      t.section("engage", self, engage, "When the filter starts acting.");
+      t.section("correction_limits", self, correction_limits, "Bounds on z_c.");
+      t.section("assumed_ceiling", self, assumed_ceiling,
+                "The environment the controller believes in (eq. 8).");
+      force_control = t.done();
+    }
+    {
+      Table<References> t("References");
+      t.schedule("z", [](References& r) -> Schedule& { return r.z_m; }, "m",
+                 "Altitude reference z_d (world z of the centre of gravity).")
+          .required = true;
+      t.schedule("roll", [](References& r) -> Schedule& { return r.roll_rad; }, "rad",
+                 "Roll reference φ_d.");
+      t.schedule("pitch", [](References& r) -> Schedule& { return r.pitch_rad; }, "rad",
+                 "Pitch reference θ_d.");
+      t.schedule("yaw", [](References& r) -> Schedule& { return r.yaw_rad; }, "rad",
+                 "Yaw reference ψ_d; it may run past ±π (the yaw error is wrapped).");
+      t.schedule("force", [](References& r) -> Schedule& { return r.force_N; }, "N",
+                 "Desired contact force f_d, compressive positive.");
+      references = t.done();
+    }
+    {
+      Table<InitialState> t("InitialState");
+      t.vec3("position", [](InitialState& i) -> Vec3& { return i.position_W_m; }, "m",
+             "world x, y, z", kAny, "Centre-of-gravity position in the world frame.")
+          .relation = "norm ≤ envelope.max_distance";
+      t.vec3("velocity", [](InitialState& i) -> Vec3& { return i.velocity_W_m_s; }, "m/s",
+             "world x, y, z", kAny, "Velocity in the world frame.")
+          .relation = "norm ≤ envelope.max_speed";
+      t.vec3(
+           "attitude",
+           [](const InitialState& i) {
+             return Vec3(i.attitude.roll_rad, i.attitude.pitch_rad, i.attitude.yaw_rad);
+           },
+           [](InitialState& i, const Vec3& v) { i.attitude = EulerZYX{v.x(), v.y(), v.z()}; },
+           "rad", "roll, pitch, yaw", kAny, "Z-Y-X Euler angles.")
+          .relation = "tilt ≤ envelope.max_tilt";
+      t.vec3("body_rates", [](InitialState& i) -> Vec3& { return i.body_rates_B_rad_s; },
+             "rad/s", "body p, q, r", kAny, "Angular velocity in the body frame.")
+          .relation = "norm ≤ envelope.max_body_rate";
+      initial = t.done();
+    }
+    {
+      Table<Envelope> t("Envelope");
+      t.number("max_distance", [](Envelope& e) -> double& { return e.max_distance_m; }, "m",
+               kPositive, "Largest |p_W|, the distance of the centre of gravity from the origin.");
+      t.number("max_speed", [](Envelope& e) -> double& { return e.max_speed_m_s; }, "m/s",
+               kPositive, "Largest |v_W|.");
+      t.number("max_body_rate", [](Envelope& e) -> double& { return e.max_body_rate_rad_s; },
+               "rad/s", kPositive, "Largest |ω_B|.");
+      t.number("max_tilt", [](Envelope& e) -> double& { return e.max_tilt_rad; }, "rad",
+               Range{0.0, kPi / 2.0, true, true}, "Largest angle between z_B and z_W.");
+      envelope = t.done();
+    }
+    {
+      Table<Scenario> t("Scenario");
+      t.text("name", [](Scenario& s) -> std::string& { return s.name; },
+             "Scenario name, reported in summary.json; the default output directory is "
+             "runs/NAME.")
+          .default_note = "the file name without extension";
+      t.last().relation = "letters, digits, `.`, `_`, `-`; not `.` or `..`";
+      t.text("description", [](Scenario& s) -> std::string& { return s.description; },
+             "Free text, shown by quadforce list.");
+      t.number("duration", [](Scenario& s) -> double& { return s.time.duration_s; }, "s",
+               kPositive, "Simulated time; the run covers t = 0 … duration inclusive.")
+          .required = true;
+      t.last().relation = kMultiple;
+      t.number("physics_dt", [](Scenario& s) -> double& { return s.time.physics_dt_s; }, "s",
+               Range{kMinPhysicsDt_s, kMaxPhysicsDt_s, false, false},
+               "Step of the RK4 integrator (one physics tick).")
+          .required = true;
+      t.last().hint = "see the limits in docs/scenario-format.md";
+      t.number("control_dt", [](Scenario& s) -> double& { return s.time.control_dt_s; }, "s",
+               kPositive,
+               "Control period; the rotor command is held between updates, and the PIDs and the "
+               "filter are discretised for it.")
+          .required = true;
+      t.last().relation = kMultiple;
+      t.number("gravity", [](Scenario& s) -> double& { return s.plant.gravity_m_s2; }, "m/s^2",
+               kNonNegative,
+               "Gravitational acceleration along −z_W; the controller's g in eq. (4) is the "
+               "same.");
+      t.section("output", [](Scenario& s) -> TimeSettings& { return s.time; }, output,
+                "What the run writes.");
+      t.section("vehicle", [](Scenario& s) -> VehicleParams& { return s.plant.vehicle; },
+                vehicle, "The quadrotor.");
+      t.section("environment", [](Scenario& s) -> PlantModel& { return s.plant; }, environment,
+                "What the vehicle touches.");
+      t.section("controller", [](Scenario& s) -> FlightControllerGains& { return s.gains; },
+                controller, "The inner loop's PID gains (defaults: the paper's Table 2).");
+      t.section("force_control",
+                [](Scenario& s) -> ForceControlParams& { return s.force_control; },
+                force_control, "The force-control outer loop (section 3 of the paper).");
+      t.section("references", [](Scenario& s) -> References& { return s.references; },
+                references, "Reference schedules, evaluated at each control update.");
+      t.section("initial", [](Scenario& s) -> InitialState& { return s.initial; }, initial,
+                "The state at t = 0.");
+      t.section("envelope", [](Scenario& s) -> Envelope& { return s.envelope; }, envelope,
+                "Bounds past which a run is declared diverged and stopped.");
+      root = t.done();
+    }
+  }
+};
+
+const Tables& tables() {
+  static const Tables t;
+  return t;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Printing
+
+std::string num(double x) { return fmt::format("{}", x); }
+
+std::string type_of(const SchemaField& f) {
+  switch (f.kind) {
+    case FieldKind::kNumber: return "number";
+    case FieldKind::kLimit: return "number or null";
+    case FieldKind::kVec3: return f.unit_vector ? "unit vector" : "list of 3";
+    case FieldKind::kText: return f.choices ? "choice" : "string";
+    case FieldKind::kChoice: return "choice";
+    case FieldKind::kSchedule: return "schedule";
+    case FieldKind::kSection: return "mapping";
+  }
+  return "?";
+}
+
+/// The default, read from a default-constructed Scenario (`object` is the field's object in it).
+std::string default_of(const SchemaField& f, void* object, bool markdown) {
+  const auto code = [&](const std::string& s) { return markdown ? "`" + s + "`" : s; };
+  if (f.required) return "required";
+  if (!f.default_from.empty()) return "= " + code(f.default_from);
+  if (!f.default_note.empty()) return f.default_note;
+  switch (f.kind) {
+    case FieldKind::kNumber: return code(num(f.number(object)));
+    case FieldKind::kLimit: {
+      const double x = f.number(object);
+      return std::isfinite(x) ? code(num(x)) : code("null") + " (no bound)";
+    }
+    case FieldKind::kVec3: {
+      const Vec3 v = f.get_vec3(object);
+      return code(fmt::format("[{}, {}, {}]", num(v.x()), num(v.y()), num(v.z())));
+    }
+    case FieldKind::kText: return code("\"" + f.text(object) + "\"");
+    case FieldKind::kChoice: return code(f.get_choice(object));
+    case FieldKind::kSchedule: {
+      const Schedule& s = f.schedule(object);
+      return s.changes().empty() ? code(num(s.initial_value())) : "a schedule";
+    }
+    case FieldKind::kSection: return "";
+  }
+  return "";
+}
+
+std::string accepted_of(const SchemaField& f, bool markdown) {
+  const auto code = [&](const std::string& s) { return markdown ? "`" + s + "`" : s; };
+  std::string a;
+  switch (f.kind) {
+    case FieldKind::kNumber:
+    case FieldKind::kLimit: a = f.range.interval(); break;
+    case FieldKind::kVec3:
+      a = f.range.interval() == "any" ? "any" : "each " + f.range.interval();
+      if (f.unit_vector) a += "; norm 1";
+      break;
+    case FieldKind::kText:
+    case FieldKind::kChoice:
+      if (f.choices) {
+        for (const std::string& c : f.choices()) a += (a.empty() ? "" : ", ") + code(c);
+      } else if (f.relation.empty()) {
+        a = "any scalar";
+      }
+      break;
+    case FieldKind::kSchedule: a = "any values"; break;
+    case FieldKind::kSection: break;
+  }
+  if (!f.relation.empty()) a += (a.empty() ? "" : "; ") + f.relation;
+  return a;
+}
+
+std::string unit_shown(const SchemaField& f, const std::string& section_unit) {
+  std::string u = f.unit_in(section_unit);
+  if (f.kind == FieldKind::kVec3 && !f.hint.empty()) u = f.hint + " in " + u;
+  return u.empty() ? "—" : u;
+}
+
+std::string escaped(const std::string& s) {  // a Markdown table cell
+  std::string out;
+  for (const char c : s) {
+    if (c == '|') out += '\\';
+    out += c;
+  }
+  return out;
+}
+
+/// Calls row(path, field, object) for every non-section key under `table`, depth first.
+template <class Row>
+void walk(const SchemaTable& table, void* object, const std::string& prefix,
+          const std::string& section_unit, Row& row) {
+  for (const SchemaField& f : table.fields) {
+    const std::string path = prefix.empty() ? f.key : prefix + "." + f.key;
+    if (f.kind == FieldKind::kSection) {
+      walk(*f.table, f.child(object), path, f.section_unit, row);
+    } else {
+      row(path, f, object, section_unit);
+    }
+  }
+}
+
+}  // namespace
+
+const SchemaTable& scenario_schema() { return tables().root; }
+
+const SchemaField* find_field(std::string_view path, Scenario& scenario, void** object) {
+  const SchemaTable* table = &scenario_schema();
+  void* o = &scenario;
+  for (;;) {
+    const auto dot = path.find('.');
+    const SchemaField* f = table->find(path.substr(0, dot));
+    if (f == nullptr) return nullptr;
+    if (dot == std::string_view::npos) {
+      *object = o;
+      return f;
+    }
+    if (f->kind != FieldKind::kSection) return nullptr;
+    o = f->child(o);
+    table = f->table;
+    path.remove_prefix(dot + 1);
+  }
+}
+
+std::string schema_text() {
+  Scenario defaults;
+  std::string out =
+      "Scenario keys (SI units; defaults of an absent key; see docs/scenario-format.md)\n";
+  const auto row = [&](const std::string& path, const SchemaField& f, void* o,
+                       const std::string& section_unit) {
+    out += fmt::format("{}\n  type: {}; unit: {}; default: {}; accepted: {}\n  {}\n", path,
+                       type_of(f), unit_shown(f, section_unit), default_of(f, o, false),
+                       accepted_of(f, false), f.doc);
+  };
+  walk(scenario_schema(), &defaults, "", "", row);
+  return out;
+}
+
+std::vector<std::string> schema_markdown_blocks() {
+  std::vector<std::string> names{"top-level"};
+  for (const SchemaField& f : scenario_schema().fields) {
+    if (f.kind == FieldKind::kSection) names.push_back(f.key);
+  }
+  return names;
+}
+
+std::string schema_markdown_block(const std::string& name) {
+  Scenario defaults;
+  std::string out = fmt::format("<!-- schema:begin {} -->\n", name);
+  out += "| Key | Type | Unit | Default | Accepted | Meaning |\n|---|---|---|---|---|---|\n";
+  const auto row = [&](const std::string& path, const SchemaField& f, void* o,
+                       const std::string& section_unit) {
+    out += fmt::format("| `{}` | {} | {} | {} | {} | {} |\n", path, type_of(f),
+                       escaped(unit_shown(f, section_unit)), escaped(default_of(f, o, true)),
+                       escaped(accepted_of(f, true)), escaped(f.doc));
+  };
+  const SchemaTable& root = scenario_schema();
+  if (name == "top-level") {
+    for (const SchemaField& f : root.fields) {
+      if (f.kind != FieldKind::kSection) row(f.key, f, &defaults, "");
+    }
+  } else if (const SchemaField* f = root.find(name); f != nullptr && f->table != nullptr) {
+    walk(*f->table, f->child(&defaults), name, f->section_unit, row);
+  }
+  out += fmt::format("<!-- schema:end {} -->\n", name);
+  return out;
+}
+
+std::string schema_markdown() {
+  std::string out;
+  for (const std::string& name : schema_markdown_blocks()) {
+    if (!out.empty()) out += '\n';
+    out += schema_markdown_block(name);
+  }
+  return out;
+}
+
+}  // namespace quadforce::io
