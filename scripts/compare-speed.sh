@@ -5,14 +5,15 @@
 #
 # For --lanes 1 and --lanes 4 it runs `bench paper-force --json`, alternating OLD, NEW, OLD,
 # NEW, ... for ROUNDS rounds, and prints a Markdown table: per lanes setting, the median wall
-# time per episode of each binary (and its physics steps per second), the ratio NEW / OLD of
-# the medians, the median and min-max of the per-round ratios (NEW's time in a round over
-# OLD's just before it), the ratio of the fastest calls, and, with valgrind installed,
-# callgrind's instructions per physics step of each binary. Only ratios within one run mean
-# anything: the same binary runs 2.5-5x faster or slower on another day's VM, and 10-30 % from
-# one minute to the next (docs/performance.md). Other load only slows a call down, so on a
-# busy machine the ratio of the fastest calls is the steadier one; the load average at the
-# start and the end is printed under the table.
+# time per episode of each binary (and its physics steps per second); NEW / OLD per round (NEW's
+# call over OLD's just before it), their median and min-max; NEW / OLD of the medians and of
+# the fastest calls; and, with valgrind installed, callgrind's instructions per physics step of
+# each binary. Judge by the median of the per-round ratios: a pair of calls shares the
+# machine's load of the moment, while on a busy machine the times of each binary alone can be
+# bimodal and their medians 30 % apart for the same binary (docs/performance.md). Only ratios
+# within one run mean anything: the same binary runs 2.5-5x faster or slower on another day's
+# VM. Each round's times go to stderr; the load average at the start and the end is printed
+# under the table.
 #
 # Instructions per physics step: one callgrind run of each binary per lanes setting at
 # duration SHORT_S and one at LONG_S (one episode per lane); (I_long - I_short) divided by the
@@ -84,8 +85,11 @@ for ((r = 1; r <= rounds; ++r)); do
     [ "$lanes" = 4 ] && episodes=$episodes_4
     bench "$old" "$lanes" "$episodes" "$duration" "$tmp/time-l$lanes-r$r-old.json"
     bench "$new" "$lanes" "$episodes" "$duration" "$tmp/time-l$lanes-r$r-new.json"
+    "$py" -c 'import json,sys
+o, n = (1e3 * json.load(open(f))["wall_time_per_episode_s"] for f in sys.argv[3:5])
+print(f"compare-speed: round {sys.argv[1]}, {sys.argv[2]} lane(s): OLD {o:.3f} ms, NEW {n:.3f} ms per episode, NEW / OLD {n / o:.3f}")' \
+      "$r" "$lanes" "$tmp/time-l$lanes-r$r-old.json" "$tmp/time-l$lanes-r$r-new.json" >&2
   done
-  echo "compare-speed: round $r of $rounds done" >&2
 done
 
 if [ "$callgrind" = 1 ]; then
@@ -135,7 +139,7 @@ print(f"OLD `{old}`, NEW `{new}`: `bench {load(f'{tmp}/time-l1-r1-old.json')['sc
       f"{rounds} alternating rounds (OLD, NEW, OLD, NEW, ...)")
 print()
 print("| lanes | episodes per call | OLD ms per episode (M steps/s) | NEW ms per episode (M steps/s) "
-      "| NEW / OLD, medians | per round: median (min-max) | fastest calls "
+      "| NEW / OLD per round: median (min-max) | NEW / OLD of the medians | of the fastest calls "
       "| OLD instructions per step | NEW instructions per step | NEW / OLD |")
 print("|---|---|---|---|---|---|---|---|---|---|")
 for lanes in (1, 4):
@@ -155,14 +159,13 @@ for lanes in (1, 4):
         cg = "- | - | -"
     print(f"| {lanes} | {runs['old'][0]['episodes']} "
           f"| {med['old']:.3f} ({rate['old']:.2f}) | {med['new']:.3f} ({rate['new']:.2f}) "
-          f"| {med['new'] / med['old']:.3f} "
-          f"| {statistics.median(ratios):.3f} ({min(ratios):.3f}-{max(ratios):.3f}) "
-          f"| {min(ms['new']) / min(ms['old']):.3f} | {cg} |")
+          f"| **{statistics.median(ratios):.3f}** ({min(ratios):.3f}-{max(ratios):.3f}) "
+          f"| {med['new'] / med['old']:.3f} | {min(ms['new']) / min(ms['old']):.3f} | {cg} |")
 print()
 load_start, load_end = (open(f"{tmp}/load-{k}").read().strip() for k in ("start", "end"))
 print("Times: `wall_time_per_episode_s` of `bench --json` (the episodes only, not the "
       "scenario's set-up), median over the rounds; steps/s likewise from `steps_per_second`. "
-      "A ratio above 1 means NEW is slower. Instructions per physics step (per episode step "
+      "A ratio above 1 means NEW is slower; judge by the median of the per-round ratios. Instructions per physics step (per episode step "
       f"with 4 lanes): callgrind, {long_} s minus {short} s episodes. Load average (1, 5, 15 min) "
       f"at the start {load_start}, at the end {load_end}.")
 PY
