@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Compares the speed of two quadforce binaries on one machine, in one run:
 #
-#   scripts/compare-speed.sh OLD_BINARY NEW_BINARY [ROUNDS]      (ROUNDS: 9 unless given)
+#   scripts/compare-speed.sh OLD_BINARY NEW_BINARY [ROUNDS]      (ROUNDS: 15 unless given)
 #
 # For --lanes 1 and --lanes 4 it runs `bench paper-force --json`, alternating OLD, NEW, OLD,
 # NEW, ... for ROUNDS rounds, and prints a Markdown table: per lanes setting, the median wall
@@ -37,7 +37,7 @@ usage() {
 [ $# -ge 2 ] && [ $# -le 3 ] || usage
 old=$1
 new=$2
-rounds=${3:-9}
+rounds=${3:-15}
 for b in "$old" "$new"; do
   [ -x "$b" ] || { echo "compare-speed: $b is not an executable file" >&2; exit 2; }
 done
