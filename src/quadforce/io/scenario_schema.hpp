@@ -20,7 +20,7 @@
 #include <string_view>
 #include <vector>
 
-#include "quadforce/core/scenario.hpp"
+#include "quadforce/sim/scenario.hpp"
 
 namespace quadforce::io {
 
