@@ -5,7 +5,7 @@
 
 #include "quadforce/control/admittance_filter.hpp"
 #include "quadforce/lanes/rk4_kernel.hpp"
-#include "quadforce/control/commander.hpp"
+#include "quadforce/sim/paper_controller_params.hpp"
 #include "quadforce/sim/simulator.hpp"
 #include "quadforce/io/builtin_scenarios.hpp"
 #include "quadforce/io/scenario_yaml.hpp"
@@ -80,13 +80,17 @@ BENCHMARK(BM_Rk4StepFourLanes);
 
 void BM_ControllerUpdate(benchmark::State& state) {
   const Scenario s = paper_force();
-  ClosedLoopCommander commander(s);
-  ControlInputs in;
+  PaperController commander(paper_controller_params(s));
+  ControllerInput in;
   in.t_s = 20.0;
-  in.flight.z_m = 5.005;
-  in.flight.euler = EulerZYX{0.001, -0.002, 0.5};
-  in.f_measured_N = 4.9;
-  ControlOutputs out;
+  in.p_W_m[2] = 5.005;
+  in.roll_rad = 0.001;
+  in.pitch_rad = -0.002;
+  in.yaw_rad = 0.5;
+  in.f_contact_N = 4.9;
+  in.z_ref_m = 5.0;
+  in.f_desired_N = 5.0;
+  ControllerOutput out;
   for (auto _ : state) {
     commander.update(in, 0.001, out);
     benchmark::DoNotOptimize(out);
@@ -113,7 +117,7 @@ void BM_PaperForceEpisode(benchmark::State& state) {
   const long output = state.range(0);
   const Scenario s = paper_force();
   const Simulator sim(s);
-  ClosedLoopCommander commander(s);
+  PaperController commander(paper_controller_params(s));
   const std::size_t samples = io::trajectory_samples(sim.ticks());
   long long steps = 0;
   for (auto _ : state) {
@@ -148,9 +152,10 @@ void BM_PaperForceBatchOfFour(benchmark::State& state) {
         {"duration=30", "environment.ceiling.stiffness=" + std::to_string(1000 + 500 * i)}));
   }
   std::vector<Simulator> sims(scenarios.begin(), scenarios.end());
-  std::vector<ClosedLoopCommander> commanders(scenarios.begin(), scenarios.end());
+  std::vector<PaperController> commanders;
+  for (const Scenario& s : scenarios) commanders.emplace_back(paper_controller_params(s));
   std::vector<const Simulator*> sim_pointers;
-  std::vector<ClosedLoopCommander*> commander_pointers;
+  std::vector<const PaperController*> commander_pointers;
   for (int i = 0; i < kLaneCount; ++i) {
     sim_pointers.push_back(&sims[static_cast<std::size_t>(i)]);
     commander_pointers.push_back(&commanders[static_cast<std::size_t>(i)]);

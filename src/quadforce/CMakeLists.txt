@@ -6,14 +6,18 @@ add_library(quadforce_core
   model/plant.cpp
   model/vehicle.cpp
   control/admittance_filter.cpp
-  control/commander.cpp
   control/flight_controller.cpp
   control/force_controller.cpp
+  control/paper_controller.cpp
   control/pid.cpp
+  control/rotor_replay.cpp
+  sim/controller_registry.cpp
+  sim/paper_controller_params.cpp
+  sim/references.cpp
   sim/scenario.cpp
   sim/schedule.cpp
   sim/simulator.cpp
-  lanes/simulator_loop.cpp)
+  lanes/dispatch.cpp)
 add_library(quadforce::core ALIAS quadforce_core)
 target_include_directories(quadforce_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(quadforce_core PUBLIC Eigen3::Eigen PRIVATE quadforce_warnings)
@@ -21,9 +25,9 @@ target_link_libraries(quadforce_core PUBLIC Eigen3::Eigen PRIVATE quadforce_warn
 # (IEEE sqrt is correctly rounded either way); no fast-math. No FMA contraction anywhere in the
 # core, on any CPU: the lanes (lanes/) and the one-episode path must give the same bits.
 target_compile_options(quadforce_core PRIVATE -fno-math-errno -ffp-contract=off)
-# Lanes4 values pass between inline functions of these files only; GCC's note that their ABI
+# Lanes4 values pass between inline functions of this file only; GCC's note that their ABI
 # differs with and without AVX does not concern them.
-set_source_files_properties(lanes/simulator_loop.cpp
+set_source_files_properties(lanes/dispatch.cpp
                             PROPERTIES COMPILE_OPTIONS "-Wno-psabi")
 
 add_subdirectory(io)

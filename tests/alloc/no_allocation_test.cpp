@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "quadforce/control/admittance_filter.hpp"
-#include "quadforce/control/commander.hpp"
+#include "quadforce/sim/paper_controller_params.hpp"
 #include "quadforce/sim/simulator.hpp"
 
 namespace {
@@ -49,7 +49,7 @@ Scenario pressing_scenario() {
 TEST(NoAllocation, AWholeEpisodeWithOutputOffAllocatesNothing) {
   const Scenario s = pressing_scenario();
   const Simulator sim(s);
-  ClosedLoopCommander commander(s);
+  PaperController commander(paper_controller_params(s));
   const long long before = g_allocations.load();
   const RunSummary r = sim.run(commander, nullptr);
   const long long during = g_allocations.load() - before;
@@ -64,9 +64,9 @@ TEST(NoAllocation, ABatchOfFourAllocatesTheSameForAnyLength) {
     Scenario s = pressing_scenario();
     s.time.duration_s = duration_s;
     const std::vector<Simulator> sims(4, Simulator(s));
-    std::vector<ClosedLoopCommander> commanders(4, ClosedLoopCommander(s));
+    std::vector<PaperController> commanders(4, PaperController(paper_controller_params(s)));
     std::vector<const Simulator*> sim_pointers;
-    std::vector<ClosedLoopCommander*> commander_pointers;
+    std::vector<const PaperController*> commander_pointers;
     for (std::size_t i = 0; i < 4; ++i) {
       sim_pointers.push_back(&sims[i]);
       commander_pointers.push_back(&commanders[i]);
@@ -93,11 +93,11 @@ TEST(NoAllocation, TheCounterSeesAllocations) {
 
 TEST(NoAllocation, ControllerAndFilterUpdatesAllocateNothing) {
   const Scenario s = pressing_scenario();
-  ClosedLoopCommander commander(s);
+  PaperController commander(paper_controller_params(s));
   AdmittanceFilter filter(AdmittanceParams{1.0, 400.0, 1.0}, 0.001);
-  ControlInputs in;
-  in.f_measured_N = 1.0;
-  ControlOutputs out;
+  ControllerInput in;
+  in.f_contact_N = 1.0;
+  ControllerOutput out;
   const long long before = g_allocations.load();
   for (int i = 0; i < 1000; ++i) {
     in.t_s = i * 0.001;

@@ -11,9 +11,12 @@
 #include <cstdint>
 #include <string>
 
-#include "quadforce/control/commander.hpp"
+#include "quadforce/sim/paper_controller_params.hpp"
 #include "quadforce/lanes/lanes4.hpp"
-#include "quadforce/sim/episode_parts.hpp"
+#include "quadforce/sim/envelope.hpp"
+#include "quadforce/sim/metrics.hpp"
+#include "quadforce/sim/references.hpp"
+#include "quadforce/sim/sensors.hpp"
 #include "quadforce/model/plant_rates.hpp"
 #include "quadforce/model/plant.hpp"
 

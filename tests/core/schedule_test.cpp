@@ -4,7 +4,7 @@
 #include <optional>
 #include <vector>
 
-#include "quadforce/control/commander.hpp"
+#include "quadforce/sim/references.hpp"
 #include "quadforce/sim/schedule.hpp"
 
 namespace quadforce {

@@ -5,6 +5,8 @@
 #include <limits>
 #include <vector>
 
+#include "quadforce/control/rotor_replay.hpp"
+#include "quadforce/sim/paper_controller_params.hpp"
 #include "quadforce/sim/simulator.hpp"
 
 namespace quadforce {
@@ -30,7 +32,7 @@ struct Recorder final : SampleSink {
 TEST(Simulator, SamplesLieOnTheOutputGridIncludingBothEnds) {
   const Scenario s = hover_scenario();
   Recorder rec;
-  ClosedLoopCommander c(s);
+  PaperController c(paper_controller_params(s));
   const RunSummary r = Simulator(s).run(c, &rec);
   EXPECT_EQ(r.physics_steps, 2000);
   ASSERT_EQ(rec.samples.size(), 201u);
@@ -44,7 +46,7 @@ TEST(Simulator, TimesOfAStepThatIsNoWholeFractionOfASecondAreTicksTimesTheStep) 
   Scenario s = hover_scenario();
   s.time = TimeSettings{0.3, 0.003, 0.003, 0.003};  // 333.3... ticks per second
   Recorder rec;
-  ClosedLoopCommander c(s);
+  PaperController c(paper_controller_params(s));
   Simulator(s).run(c, &rec);
   ASSERT_EQ(rec.samples.size(), 101u);
   for (std::size_t i = 0; i < rec.samples.size(); ++i) {
@@ -55,7 +57,7 @@ TEST(Simulator, TimesOfAStepThatIsNoWholeFractionOfASecondAreTicksTimesTheStep) 
 TEST(Simulator, ClosedLoopHoverIsAnEquilibrium) {
   const Scenario s = hover_scenario();
   Recorder rec;
-  ClosedLoopCommander c(s);
+  PaperController c(paper_controller_params(s));
   const RunSummary r = Simulator(s).run(c, &rec);
   EXPECT_NEAR(r.final_z_m, 2.0, 1e-12);
   EXPECT_FALSE(r.contact_time_s.has_value());
@@ -67,7 +69,7 @@ TEST(Simulator, CommandsAreHeldBetweenControlUpdates) {
   s.time.output_dt_s = 0.001;
   s.references.z_m = Schedule(2.0, {{0.0, 2.5, 1.0}});  // a ramp: the command changes every update
   Recorder rec;
-  ClosedLoopCommander c(s);
+  PaperController c(paper_controller_params(s));
   Simulator(s).run(c, &rec);
   int changes_off_grid = 0;
   int changes_on_grid = 0;
@@ -85,7 +87,7 @@ TEST(Simulator, ADivergingRunStopsWithTheTimeAndTheCause) {
   s.time.control_dt_s = 0.01;
   s.gains.altitude.kd = 1000.0;  // kd dt = 10 > 2: the discrete velocity loop is unstable
   s.references.z_m = Schedule(2.0, {{0.1, 2.1, 0.0}});
-  ClosedLoopCommander c(s);
+  PaperController c(paper_controller_params(s));
   try {
     Simulator(s).run(c, nullptr);
     FAIL() << "expected SimulationDiverged";
@@ -102,7 +104,7 @@ TEST(Simulator, ANonFiniteStateStopsTheRunInsteadOfReachingTheOutput) {
   // The controller does not use the inertia: the NaN reaches w_dot, not the command.
   s.plant.vehicle.inertia_kg_m2.x() = std::numeric_limits<double>::quiet_NaN();
   Recorder rec;
-  ClosedLoopCommander c(s);
+  PaperController c(paper_controller_params(s));
   try {
     Simulator(s).run(c, &rec);
     FAIL() << "expected SimulationDiverged";
@@ -115,7 +117,7 @@ TEST(Simulator, ANonFiniteStateStopsTheRunInsteadOfReachingTheOutput) {
 
 /// Runs s with commander c twice, without and with a recorder: the samples must not change the
 /// run, and the last sample is the state the metrics end on.
-void expect_output_leaves_the_run_unchanged(const Scenario& s, Commander& c) {
+void expect_output_leaves_the_run_unchanged(const Scenario& s, Controller& c) {
   const Simulator sim(s);
   const RunSummary quiet = sim.run(c, nullptr);
   Recorder rec;
@@ -138,7 +140,7 @@ TEST(Simulator, OutputLeavesAClosedLoopWithAToolOffsetAndMotorLagUnchanged) {
   s.plant.vehicle.rotor.time_constant_s = 0.02;
   s.plant.ceiling.height_m = 2.105;
   s.references.z_m = Schedule(2.0, {{0.5, 2.02, 0.5}});
-  ClosedLoopCommander c(s);
+  PaperController c(paper_controller_params(s));
   expect_output_leaves_the_run_unchanged(s, c);
   EXPECT_TRUE(Simulator(s).run(c, nullptr).contact_time_s.has_value());
 }
@@ -148,12 +150,14 @@ TEST(Simulator, OutputLeavesAnOpenLoopReplayUnchangedAndRecordsItsInputs) {
   // Hover thrust, then the front rotor a little stronger: the vehicle pitches and drifts.
   const Vec4 hover = Vec4::Constant(9.81 / 4.0);
   const Vec4 tilting(9.81 / 4.0 + 0.01, 9.81 / 4.0, 9.81 / 4.0, 9.81 / 4.0);
-  OpenLoopCommander c({{0.0, hover}, {1.0, tilting}}, s);
+  RotorReplayController c({{0.0, hover}, {1.0, tilting}});
   expect_output_leaves_the_run_unchanged(s, c);
   Recorder rec;
   Simulator(s).run(c, &rec);
   for (const Sample& x : rec.samples) {
-    EXPECT_EQ(x.control.rotor_command_N, x.t_s < 1.0 ? hover : tilting) << "t = " << x.t_s;
+    const Vec4 command(x.control.rotor_thrust_N[0], x.control.rotor_thrust_N[1],
+                       x.control.rotor_thrust_N[2], x.control.rotor_thrust_N[3]);
+    EXPECT_EQ(command, x.t_s < 1.0 ? hover : tilting) << "t = " << x.t_s;
   }
 }
 
@@ -168,7 +172,7 @@ TEST(Simulator, ADivergingRunWithOutputRecordsOnlyTheTicksBeforeTheDivergence) {
   overflow.references.z_m = Schedule(2.0, {{0.1, 12.0, 0.0}});  // kp times 10 m overflows
   for (const Scenario& s : {envelope, overflow}) {
     Recorder rec;
-    ClosedLoopCommander c(s);
+    PaperController c(paper_controller_params(s));
     try {
       Simulator(s).run(c, &rec);
       ADD_FAILURE() << "expected SimulationDiverged";

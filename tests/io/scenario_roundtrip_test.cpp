@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "quadforce/control/commander.hpp"
+#include "quadforce/sim/paper_controller_params.hpp"
 #include "quadforce/sim/simulator.hpp"
 #include "quadforce/io/builtin_scenarios.hpp"
 #include "quadforce/io/scenario_yaml.hpp"
@@ -351,7 +351,7 @@ TEST(ScenarioRoundTrip, NamesThatAreNotPlainAreRejected) {
 /// Runs a scenario closed loop and returns the trajectory CSV text.
 std::string run_csv(const Scenario& s, RunSummary* summary = nullptr) {
   const Simulator sim(s);
-  ClosedLoopCommander commander(s);
+  PaperController commander(paper_controller_params(s));
   io::TrajectoryCsv csv;
   const RunSummary r = sim.run(commander, &csv);
   if (summary != nullptr) *summary = r;

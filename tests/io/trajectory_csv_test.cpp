@@ -16,7 +16,7 @@
 #include <system_error>
 #include <vector>
 
-#include "quadforce/control/commander.hpp"
+#include "quadforce/sim/paper_controller_params.hpp"
 #include "quadforce/sim/simulator.hpp"
 #include "quadforce/io/builtin_scenarios.hpp"
 #include "quadforce/io/scenario_yaml.hpp"
@@ -63,7 +63,8 @@ class Recorder final : public SampleSink {
 /// The values a row must hold, in header order.
 std::vector<double> expected_row(const Sample& s) {
   const VehicleState& x = s.state;
-  const ControlOutputs& c = s.control;
+  const ControllerOutput& c = s.control;
+  const ReferencesAt& r = s.references;
   return {s.t_s,
           x.p_W_m.x(), x.p_W_m.y(), x.p_W_m.z(),
           x.v_W_m_s.x(), x.v_W_m_s.y(), x.v_W_m_s.z(),
@@ -71,9 +72,9 @@ std::vector<double> expected_row(const Sample& s) {
           x.w_B_rad_s.x(), x.w_B_rad_s.y(), x.w_B_rad_s.z(),
           x.rotor_thrust_N[kFront], x.rotor_thrust_N[kBack], x.rotor_thrust_N[kRight],
           x.rotor_thrust_N[kLeft],
-          s.contact.normal_force_N, s.f_measured_N, c.f_desired_N,
-          c.scheduled.z_m, c.z_c_m, c.z_cmd_m, c.scheduled.yaw_rad,
-          c.scheduled.roll_rad, c.scheduled.pitch_rad, s.contact.penetration_m,
+          s.contact.normal_force_N, s.f_measured_N, r.force_N,
+          r.flight.z_m, c.z_c_m, c.z_cmd_m, r.flight.yaw_rad,
+          r.flight.roll_rad, r.flight.pitch_rad, s.contact.penetration_m,
           c.U[0], c.U[1], c.U[2], c.U[3],
           c.force_control_engaged ? 1.0 : 0.0};
 }
@@ -118,14 +119,14 @@ Sample filled_with(double v) {
   s.contact.normal_force_N = v;
   s.contact.penetration_m = v;
   s.f_measured_N = v;
-  s.control.f_desired_N = v;
-  s.control.scheduled.z_m = v;
-  s.control.scheduled.roll_rad = v;
-  s.control.scheduled.pitch_rad = v;
-  s.control.scheduled.yaw_rad = v;
+  s.references.force_N = v;
+  s.references.flight.z_m = v;
+  s.references.flight.roll_rad = v;
+  s.references.flight.pitch_rad = v;
+  s.references.flight.yaw_rad = v;
   s.control.z_c_m = v;
   s.control.z_cmd_m = v;
-  s.control.U = Vec4::Constant(v);
+  for (double& u : s.control.U) u = v;
   return s;
 }
 
@@ -189,7 +190,7 @@ class TrajectoryCsvTest : public testing::Test {
   void SetUp() override {
     const Scenario s = short_run();
     const Simulator sim(s);
-    ClosedLoopCommander commander(s);
+    PaperController commander(paper_controller_params(s));
     summary_ = sim.run(commander, &recorder_);
     dt_ = s.time.physics_dt_s;
   }
@@ -343,7 +344,7 @@ TEST_F(TrajectoryCsvTest, SizingTheWriterForTheRunChangesNoByte) {
   for (std::size_t expected : {std::size_t{0}, std::size_t{1}, io::trajectory_samples(sim.ticks()),
                                std::size_t{100000}}) {
     SCOPED_TRACE(expected);
-    ClosedLoopCommander commander(s);
+    PaperController commander(paper_controller_params(s));
     io::TrajectoryCsv csv(expected);
     sim.run(commander, &csv);
     EXPECT_TRUE(csv.text() == recorder_.csv.text());

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "quadforce/control/commander.hpp"
+#include "quadforce/sim/paper_controller_params.hpp"
 #include "quadforce/sim/simulator.hpp"
 #include "quadforce/io/builtin_scenarios.hpp"
 #include "quadforce/io/scenario_yaml.hpp"
@@ -70,7 +70,7 @@ class TrajectoryNpyTest : public testing::Test {
          "references.yaw={initial: 0, changes: [{time: 0.2, value: 0.5, ramp: 0.5}]}",
          "initial.attitude=[0.01, -0.02, 0.3]"});
     const Simulator sim(s);
-    ClosedLoopCommander commander(s);
+    PaperController commander(paper_controller_params(s));
     expected_ = io::trajectory_samples(sim.ticks());
     writers_ = std::make_unique<BothWriters>(expected_);
     summary_ = sim.run(commander, writers_.get());
@@ -108,7 +108,7 @@ TEST(TrajectoryColumns, SamplesOfAPlanCountTheOutputTicks) {
   const Scenario s = io::load_scenario(*io::builtin_source("paper-force"),
                                        {"duration=0.1", "output.dt=0.003"});
   const Simulator sim(s);
-  ClosedLoopCommander commander(s);
+  PaperController commander(paper_controller_params(s));
   BothWriters counter(0);
   sim.run(commander, &counter);
   EXPECT_EQ(counter.samples, io::trajectory_samples(sim.ticks()));

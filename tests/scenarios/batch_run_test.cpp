@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "quadforce/sim/paper_controller_params.hpp"
 #include "quadforce/sim/simulator.hpp"
 #include "quadforce/io/builtin_scenarios.hpp"
 #include "quadforce/io/scenario_yaml.hpp"
@@ -63,7 +64,7 @@ struct AloneOutcome {
 };
 
 AloneOutcome run_alone(const Scenario& scenario, SampleSink* sink) {
-  ClosedLoopCommander commander(scenario);
+  PaperController commander(paper_controller_params(scenario));
   try {
     return {Simulator(scenario).run(commander, sink), std::nullopt};
   } catch (const SimulationDiverged& d) {
@@ -75,9 +76,10 @@ AloneOutcome run_alone(const Scenario& scenario, SampleSink* sink) {
 /// outcome, returns the batch's.
 std::vector<BatchRunResult> expect_batch_equals_single_runs(const std::vector<Scenario>& scenarios) {
   std::vector<Simulator> sims(scenarios.begin(), scenarios.end());
-  std::vector<ClosedLoopCommander> commanders(scenarios.begin(), scenarios.end());
+  std::vector<PaperController> commanders;
+  for (const Scenario& s : scenarios) commanders.emplace_back(paper_controller_params(s));
   std::vector<const Simulator*> sim_pointers;
-  std::vector<ClosedLoopCommander*> commander_pointers;
+  std::vector<const PaperController*> commander_pointers;
   for (std::size_t i = 0; i < sims.size(); ++i) {
     sim_pointers.push_back(&sims[i]);
     commander_pointers.push_back(&commanders[i]);
@@ -210,14 +212,15 @@ TEST(BatchRun, RefusesEpisodesThatCannotShareTheirSteps) {
       Simulator(builtin("paper-force", {"force_control.correction_sign=literal_epsilon"}))));
 
   const Simulator b(builtin("paper-force", {"duration=31"}));
-  ClosedLoopCommander ca(base), cb(base);
+  const PaperController ca(paper_controller_params(base)), cb(paper_controller_params(base));
   const std::vector<const Simulator*> sims{&a, &b};
-  const std::vector<ClosedLoopCommander*> commanders{&ca, &cb};
+  const std::vector<const PaperController*> commanders{&ca, &cb};
   EXPECT_THROW(Simulator::run_batch(sims, commanders), std::invalid_argument);
-  // Commanders must share the structure too.
-  ClosedLoopCommander other(builtin("paper-force", {"force_control.mode=force"}));
+  // Controllers must share the structure too.
+  const PaperController other(
+      paper_controller_params(builtin("paper-force", {"force_control.mode=force"})));
   const std::vector<const Simulator*> same{&a, &a};
-  const std::vector<ClosedLoopCommander*> mixed{&ca, &other};
+  const std::vector<const PaperController*> mixed{&ca, &other};
   EXPECT_THROW(Simulator::run_batch(same, mixed), std::invalid_argument);
 }
 

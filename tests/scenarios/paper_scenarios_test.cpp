@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <vector>
 
+#include "quadforce/sim/paper_controller_params.hpp"
 #include "quadforce/sim/simulator.hpp"
 #include "quadforce/io/builtin_scenarios.hpp"
 #include "quadforce/io/scenario_yaml.hpp"
@@ -22,7 +23,7 @@ struct Recorder final : SampleSink {
 };
 
 RunSummary run(const Scenario& s, Recorder* rec) {
-  ClosedLoopCommander c(s);
+  PaperController c(paper_controller_params(s));
   return Simulator(s).run(c, rec);
 }
 
@@ -89,7 +90,7 @@ TEST(PaperForce, TracksTheYawTurnWhilePressing) {
   Recorder rec;
   const RunSummary r = run(builtin("paper-force"), &rec);
   const Sample& last = rec.samples.back();
-  EXPECT_NEAR(last.euler.yaw_rad, last.control.scheduled.yaw_rad, 1e-3);
+  EXPECT_NEAR(last.euler.yaw_rad, last.references.flight.yaw_rad, 1e-3);
   EXPECT_LT(r.yaw_rmse_rad, 1e-3);
   EXPECT_GT(last.contact.normal_force_N, 0.0);  // still pressing after the turn
 }
@@ -99,7 +100,7 @@ TEST(PaperForce, SameScenarioGivesTheSameTrajectoryBytes) {
   std::string first;
   for (int i = 0; i < 2; ++i) {
     io::TrajectoryCsv csv;
-    ClosedLoopCommander c(s);
+    PaperController c(paper_controller_params(s));
     Simulator(s).run(c, &csv);
     if (i == 0) {
       first = csv.text();

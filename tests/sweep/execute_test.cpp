@@ -2,6 +2,7 @@
 // sweep.yaml (repeats the sweep; strict), and merging shards.
 #include <gtest/gtest.h>
 
+#include "quadforce/sim/paper_controller_params.hpp"
 #include "quadforce/sweep/merge.hpp"
 #include "quadforce/sweep/sweep_file.hpp"
 #include "support/text_assertions.hpp"
@@ -62,7 +63,7 @@ TEST(SweepRun, ResultsCsvFormat) {
   // Each row agrees with a run of the same scenario, number for number.
   for (std::size_t r = 0; r < 2; ++r) {
     const quadforce::Scenario s = plan.scenario(r);
-    quadforce::ClosedLoopCommander commander(s);
+    quadforce::PaperController commander(paper_controller_params(s));
     const quadforce::RunSummary m = quadforce::Simulator(s).run(commander, nullptr);
     ASSERT_TRUE(m.contact_time_s.has_value());  // starts 1 mm into the ceiling
     const auto f = [](double x) { return quadforce::sweep::format_number(x); };

@@ -15,6 +15,8 @@
 
 #include "quadforce/cli/plot_command.hpp"
 #include "quadforce/cli/sweep_command.hpp"
+#include "quadforce/control/rotor_replay.hpp"
+#include "quadforce/sim/controller_registry.hpp"
 #include "quadforce/sim/simulator.hpp"
 #include "quadforce/io/builtin_scenarios.hpp"
 #include "quadforce/io/files.hpp"
@@ -152,13 +154,13 @@ int cmd_run(const std::string& scenario_arg, const std::vector<std::string>& set
             std::string out, const std::string& trajectory_format) {
   const Scenario s = load(scenario_arg, sets);
   const Simulator sim(s);
-  ClosedLoopCommander commander(s);
+  const std::unique_ptr<Controller> controller = controller_registry().make(s);
   TrajectoryOutput trajectory(trajectory_format, sim);
   // Claimed before simulating: a bad or busy --out fails now, with nothing written; and a
   // Ctrl-C while it runs leaves nothing either.
   io::OutputDir out_dir(out.empty() ? default_out(s) : out, io::OutputDir::OnSignal::kRemove);
   const auto start = Clock::now();
-  const RunSummary r = sim.run(commander, trajectory.sink());
+  const RunSummary r = sim.run(*controller, trajectory.sink());
   const double wall = seconds_since(start);
   print_metrics(s, r, wall);
   write_run(out_dir, s, trajectory, r, wall);
@@ -169,13 +171,13 @@ int cmd_replay(const std::string& inputs, const std::string& scenario_arg,
                const std::vector<std::string>& sets, std::string out,
                const std::string& trajectory_format) {
   const Scenario s = load(scenario_arg, sets);
-  OpenLoopCommander commander(io::read_rotor_inputs(inputs), s);
+  RotorReplayController replay(io::read_rotor_inputs(inputs));
   const Simulator sim(s);
   TrajectoryOutput trajectory(trajectory_format, sim);
   io::OutputDir out_dir(out.empty() ? default_out(s) + "-replay" : out,
                        io::OutputDir::OnSignal::kRemove);
   const auto start = Clock::now();
-  const RunSummary r = sim.run(commander, trajectory.sink());
+  const RunSummary r = sim.run(replay, trajectory.sink());
   const double wall = seconds_since(start);
   print_metrics(s, r, wall);
   write_run(out_dir, s, trajectory, r, wall);
@@ -185,10 +187,16 @@ int cmd_replay(const std::string& inputs, const std::string& scenario_arg,
 int cmd_bench(const std::string& scenario_arg, const std::vector<std::string>& sets,
               int episodes, int lanes, bool json) {
   const Scenario s = load(scenario_arg, sets);
-  // One simulator and commander per lane: batches of `lanes` episodes, as sweeps run them.
+  // One simulator per lane: batches of `lanes` episodes of the paper's controller, as sweeps
+  // run them; another controller kind runs one episode at a time.
   const std::vector<Simulator> sims(static_cast<std::size_t>(lanes), Simulator(s));
-  std::vector<ClosedLoopCommander> commanders(static_cast<std::size_t>(lanes),
-                                              ClosedLoopCommander(s));
+  const std::unique_ptr<Controller> controller = controller_registry().make(s);
+  const auto* paper = dynamic_cast<const PaperController*>(controller.get());
+  if (lanes > 1 && paper == nullptr) {
+    throw std::runtime_error("bench --lanes " + std::to_string(lanes) + ": controller.kind " +
+                             s.controller_kind + " runs one episode at a time (only the "
+                             "built-in paper controller runs in lanes); use --lanes 1");
+  }
   // A simulator batches with a copy of itself unless its plant cannot use lanes at all.
   if (lanes > 1 && !sims[0].batches_with(sims[0])) {
     throw std::runtime_error("bench --lanes " + std::to_string(lanes) + ": scenario " + s.name +
@@ -199,15 +207,12 @@ int cmd_bench(const std::string& scenario_arg, const std::vector<std::string>& s
   for (int done = 0; done < episodes;) {
     const std::size_t n = static_cast<std::size_t>(std::min(lanes, episodes - done));
     if (n == 1) {
-      steps += sims[0].run(commanders[0], nullptr).physics_steps;
+      steps += sims[0].run(*controller, nullptr).physics_steps;
     } else {
       std::vector<const Simulator*> sim_pointers;
-      std::vector<ClosedLoopCommander*> commander_pointers;
-      for (std::size_t i = 0; i < n; ++i) {
-        sim_pointers.push_back(&sims[i]);
-        commander_pointers.push_back(&commanders[i]);
-      }
-      for (const BatchRunResult& r : Simulator::run_batch(sim_pointers, commander_pointers)) {
+      const std::vector<const PaperController*> controllers(n, paper);
+      for (std::size_t i = 0; i < n; ++i) sim_pointers.push_back(&sims[i]);
+      for (const BatchRunResult& r : Simulator::run_batch(sim_pointers, controllers)) {
         if (r.diverged) throw *r.diverged;
         steps += r.summary.physics_steps;
       }

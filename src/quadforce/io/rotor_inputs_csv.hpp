@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "quadforce/control/commander.hpp"
+#include "quadforce/control/rotor_replay.hpp"
 
 namespace quadforce::io {
 

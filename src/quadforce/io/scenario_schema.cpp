@@ -1,5 +1,7 @@
 #include "quadforce/io/scenario_schema.hpp"
 
+#include "quadforce/sim/controller_registry.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -286,9 +288,15 @@ struct Tables {
       environment = t.done();
     }
     {
-      Table<FlightControllerGains> t("FlightControllerGains");
-      t.choice("derivative", [](FlightControllerGains& g) -> DerivativeSource& {
-                 return g.derivative;
+      Table<Scenario> t("Scenario::controller_kind, FlightControllerGains");
+      t.text("kind", [](Scenario& s) -> std::string& { return s.controller_kind; },
+             "The controller that flies the run: a kind registered in the controller registry "
+             "(sim/controller_registry.hpp); paper is the paper's controller (eq. 3-13), "
+             "built from the keys below and force_control. A program that links quadforce "
+             "may register more (examples/feedforward_controller).")
+          .choices = [] { return controller_registry().kinds(); };
+      t.choice("derivative", [](Scenario& s) -> DerivativeSource& {
+                 return s.gains.derivative;
                }, kDerivativeNames,
                "Source of ė. error: ė = ẏ_d − ẏ with ẏ_d the backward difference of the "
                "reference (eq. 5-6 as written; a reference step kicks the output for one "
@@ -296,7 +304,7 @@ struct Tables {
       const auto axis = [&](const char* key, PidGains FlightControllerGains::*m, const char* unit,
                             const char* doc) {
         SchemaField& f = t.section(
-            key, [m](FlightControllerGains& g) -> PidGains& { return g.*m; }, pid, doc);
+            key, [m](Scenario& s) -> PidGains& { return s.gains.*m; }, pid, doc);
         f.flow = true;
         f.section_unit = unit;
       };
@@ -467,8 +475,9 @@ struct Tables {
                 vehicle, "The quadrotor.");
       t.section("environment", [](Scenario& s) -> PlantModel& { return s.plant; }, environment,
                 "What the vehicle touches.");
-      t.section("controller", [](Scenario& s) -> FlightControllerGains& { return s.gains; },
-                controller, "The inner loop's PID gains (defaults: the paper's Table 2).");
+      t.section("controller", [](Scenario& s) -> Scenario& { return s; }, controller,
+                "The controller: its kind, and the paper's controller's PID gains (defaults: "
+                "the paper's Table 2).");
       t.section("force_control",
                 [](Scenario& s) -> ForceControlParams& { return s.force_control; },
                 force_control, "The force-control outer loop (section 3 of the paper).");

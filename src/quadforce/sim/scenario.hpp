@@ -87,6 +87,10 @@ struct Scenario {
   std::string description;
   TimeSettings time;
   PlantModel plant;
+  /// The controller that flies the run: a kind registered in sim/controller_registry.hpp
+  /// (YAML `controller.kind`). "paper", the default, is the paper's controller built from
+  /// `gains` and `force_control`; other kinds read what they need of the scenario.
+  std::string controller_kind = "paper";
   FlightControllerGains gains;
   ForceControlParams force_control;
   References references;

@@ -1,6 +1,6 @@
 #include "quadforce/sim/simulator.hpp"
 
-#include "quadforce/sim/episode_parts.hpp"
+#include "quadforce/sim/paper_controller_params.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -32,6 +32,9 @@ SimulationDiverged::SimulationDiverged(double t_s, const std::string& cause)
 Simulator::Simulator(const Scenario& scenario)
     : scenario_(scenario),
       plant_(scenario.plant),
+      structure_{{scenario.force_control.mode, scenario.force_control.correction_sign,
+                  scenario.force_control.engage},
+                 scenario.gains.derivative},
       ticks_(tick_plan(scenario.time)),
       envelope_{scenario.envelope.max_distance_m * scenario.envelope.max_distance_m,
                 scenario.envelope.max_speed_m_s * scenario.envelope.max_speed_m_s,
@@ -74,10 +77,10 @@ void Simulator::throw_diverged(const VehicleState& x, double t_s) const {
                                          "max_tilt", e.max_tilt_rad));
 }
 
-RunSummary Simulator::run(Commander& commander, SampleSink* sink) const {
-  commander.reset();
+RunSummary Simulator::run(Controller& controller, SampleSink* sink) const {
+  controller.reset();
   BatchRunResult result;
-  run_one(*this, commander, sink, result);
+  run_one(*this, controller, sink, result);
   if (result.diverged) throw *result.diverged;
   return result.summary;
 }
@@ -90,27 +93,28 @@ bool Simulator::batches_with(const Simulator& other) const {
          ticks_.physics_steps == other.ticks_.physics_steps &&
          plant_.tool_at_cg() && other.plant_.tool_at_cg() &&  // the contact lanes implement
          plant_.has_lag() == other.plant_.has_lag() &&
-         closed_loop_structure(a) == closed_loop_structure(b);
+         a.controller_kind == b.controller_kind && structure_ == other.structure_;
 }
 
-std::vector<BatchRunResult> Simulator::run_batch(std::span<const Simulator* const> simulations,
-                                                 std::span<ClosedLoopCommander* const> commanders) {
+std::vector<BatchRunResult> Simulator::run_batch(
+    std::span<const Simulator* const> simulations,
+    std::span<const PaperController* const> controllers) {
   const std::size_t n = simulations.size();
-  if (n == 0 || n > kLaneCount || commanders.size() != n) {
+  if (n == 0 || n > kLaneCount || controllers.size() != n) {
     throw std::invalid_argument(
-        "Simulator::run_batch: needs 1 to 4 simulations, one commander each");
+        "Simulator::run_batch: needs 1 to 4 simulations, one controller each");
   }
   for (std::size_t i = 0; i < n; ++i) {
     if (!simulations[0]->batches_with(*simulations[i]) ||
-        !(commanders[i]->structure() == commanders[0]->structure())) {
+        !(controllers[i]->structure() == controllers[0]->structure())) {
       throw std::invalid_argument("Simulator::run_batch: simulations that cannot share a batch");
     }
   }
   std::vector<BatchRunResult> results(n);
   if (simulations[0]->plant_.has_lag()) {  // the same in every lane (batches_with)
-    run_lanes<true>(simulations, commanders, results);
+    run_lanes<true>(simulations, controllers, results);
   } else {
-    run_lanes<false>(simulations, commanders, results);
+    run_lanes<false>(simulations, controllers, results);
   }
   return results;
 }

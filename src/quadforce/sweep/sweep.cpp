@@ -14,7 +14,7 @@
 
 #include <sched.h>
 
-#include "quadforce/control/commander.hpp"
+#include "quadforce/sim/controller_registry.hpp"
 
 namespace quadforce::sweep {
 namespace {
@@ -177,11 +177,15 @@ const char* status_name(RunStatus status) {
 
 namespace {
 
-/// A run ready to start: its scenario loaded and its simulator and commander built.
+/// A run ready to start: its scenario loaded and its simulator and controller built.
 struct PreparedRun {
-  explicit PreparedRun(const Scenario& s) : simulator(s), commander(s) {}
+  explicit PreparedRun(const Scenario& s)
+      : simulator(s),
+        controller(controller_registry().make(s)),
+        paper(dynamic_cast<const PaperController*>(controller.get())) {}
   Simulator simulator;
-  ClosedLoopCommander commander;
+  std::unique_ptr<Controller> controller;
+  const PaperController* paper;  ///< the controller if it is the paper's (it can run in lanes)
 };
 
 /// Builds run `run`, or records in `out` why it is rejected.
@@ -207,7 +211,7 @@ void record_divergence(const SimulationDiverged& e, RunOutcome& out) {
 /// Runs a prepared run by itself, its summary or divergence into `out`.
 void run_alone(PreparedRun& p, RunOutcome& out) {
   try {
-    out.summary = p.simulator.run(p.commander, nullptr);
+    out.summary = p.simulator.run(*p.controller, nullptr);
   } catch (const SimulationDiverged& e) {
     record_divergence(e, out);
   }
@@ -229,16 +233,17 @@ std::vector<RunOutcome> run_several(const SweepPlan& plan, std::span<const std::
   // The first loaded run and those that batch with it share the lanes; the rest run alone.
   std::vector<std::size_t> lanes;
   std::vector<const Simulator*> sims;
-  std::vector<ClosedLoopCommander*> commanders;
+  std::vector<const PaperController*> controllers;
   for (std::size_t i = 0; i < runs.size() && lanes.size() < kLaneCount; ++i) {
-    if (prepared[i] && (sims.empty() || sims.front()->batches_with(prepared[i]->simulator))) {
+    if (prepared[i] && prepared[i]->paper != nullptr &&
+        (sims.empty() || sims.front()->batches_with(prepared[i]->simulator))) {
       lanes.push_back(i);
       sims.push_back(&prepared[i]->simulator);
-      commanders.push_back(&prepared[i]->commander);
+      controllers.push_back(prepared[i]->paper);
     }
   }
   if (!lanes.empty()) {
-    const std::vector<BatchRunResult> results = Simulator::run_batch(sims, commanders);
+    const std::vector<BatchRunResult> results = Simulator::run_batch(sims, controllers);
     for (std::size_t j = 0; j < lanes.size(); ++j) {
       RunOutcome& o = out[lanes[j]];
       if (results[j].diverged) {

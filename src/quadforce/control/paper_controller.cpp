@@ -1,0 +1,91 @@
+#include "quadforce/control/paper_controller.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace quadforce {
+namespace {
+
+bool finite_non_negative(const PidGains& g) {
+  return std::isfinite(g.kp) && std::isfinite(g.ki) && std::isfinite(g.kd) && g.kp >= 0.0 &&
+         g.ki >= 0.0 && g.kd >= 0.0 && g.integral_limit > 0.0;
+}
+
+}  // namespace
+
+const PaperControllerParams& PaperController::checked_or_throw(const PaperControllerParams& p) {
+  if (const char* error = check(p)) throw std::invalid_argument(std::string("PaperController: ") + error);
+  return p;
+}
+
+const char* PaperController::check(const PaperControllerParams& p) noexcept {
+  if (!(p.control_dt_s > 0.0 && std::isfinite(p.control_dt_s))) {
+    return "control_dt_s must be a finite number > 0 (s)";
+  }
+  const FlightControllerModel& m = p.model;
+  if (!(m.mass_kg > 0.0 && std::isfinite(m.mass_kg))) return "model.mass_kg must be > 0 (kg)";
+  if (!(m.gravity_m_s2 >= 0.0 && std::isfinite(m.gravity_m_s2))) {
+    return "model.gravity_m_s2 must be >= 0 (m/s^2)";
+  }
+  if (!(m.arm_length_m > 0.0 && std::isfinite(m.arm_length_m))) {
+    return "model.arm_length_m must be > 0 (m)";
+  }
+  if (!(m.yaw_moment_coefficient_m > 0.0 && std::isfinite(m.yaw_moment_coefficient_m))) {
+    return "model.yaw_moment_coefficient_m must be > 0 (m)";
+  }
+  const FlightControllerGains& g = p.gains;
+  if (!finite_non_negative(g.altitude) || !finite_non_negative(g.roll) ||
+      !finite_non_negative(g.pitch) || !finite_non_negative(g.yaw)) {
+    return "gains: kp, ki, kd must be finite and >= 0, integral_limit > 0";
+  }
+  const ForceControlParams& f = p.force_control;
+  if (!(f.filter.a > 0.0 && std::isfinite(f.filter.a))) {
+    return "force_control.filter.a must be a finite number > 0 (N s^2/m)";
+  }
+  if (!(f.filter.b >= 0.0 && std::isfinite(f.filter.b) && f.filter.k >= 0.0 &&
+        std::isfinite(f.filter.k))) {
+    return "force_control.filter.b and .k must be finite numbers >= 0";
+  }
+  if (!(f.correction_min_m < f.correction_max_m)) {
+    return "force_control.correction_min_m must be < correction_max_m (m)";
+  }
+  if (f.mode == ForceControlMode::kImpedanceReference &&
+      !(f.filter.k > 0.0 && f.assumed_stiffness_N_per_m > 0.0)) {
+    return "force_control: impedance_reference needs filter.k > 0 and an assumed stiffness > 0";
+  }
+  return nullptr;
+}
+
+PaperControllerOrError PaperController::create(const PaperControllerParams& params) noexcept {
+  if (const char* error = check(params)) return {std::nullopt, error};
+  return {PaperController(params, Checked{}), nullptr};
+}
+
+PaperController::PaperController(const PaperControllerParams& params)
+    : PaperController(checked_or_throw(params), Checked{}) {}
+
+PaperController::PaperController(const PaperControllerParams& params, Checked) {
+  // The controllers' constructors precompute their numbers (the filter's Phi and Gamma).
+  const ForceController force(params.force_control, params.control_dt_s);
+  const FlightController flight(params.gains, params.model);
+  coefficients_ = {force.coefficients(), flight.coefficients()};
+  const ForceControlParams& f = params.force_control;
+  structure_ = {{f.mode, f.correction_sign, f.engage}, params.gains.derivative};
+}
+
+void PaperController::update(const ControllerInput& in, double dt_s,
+                             ControllerOutput& out) noexcept {
+  const ClosedLoopOutput<double> o = closed_loop_law(
+      coefficients_, structure_, memory_, in.t_s, flight_signals_of(in), in.f_contact_N,
+      in.f_desired_N, dt_s);
+  out.z_c_m = o.force.z_c_m;
+  out.z_cmd_m = o.force.z_cmd_m;
+  out.force_control_engaged = o.force.engaged;
+  for (int i = 0; i < 4; ++i) {
+    out.U[i] = o.flight.U[i];
+    out.rotor_thrust_N[i] = o.flight.rotor_forces_N[i];
+  }
+}
+
+}  // namespace quadforce

@@ -1,0 +1,117 @@
+// The paper's controller (sections 2 and 3, eq. 3-13): the position-based force loop, whose
+// admittance filter corrects the altitude reference, around PID altitude and attitude control
+// with gravity and tilt compensation and the rotor matrix. Usable alone, for example at 1 kHz
+// on a vehicle: it needs no Scenario, does no I/O, and its update neither allocates nor throws.
+//
+// Inputs (ControllerInput, control/controller.hpp; SI units, world z up, body x forward, y left,
+// z up): the altitude p_W_m[2] (m) and its rate v_W_m_s[2] (m/s); the Z-Y-X Euler angles
+// (rad, yaw unwrapped) and their rates (rad/s); cos_roll_cos_pitch = R_WB(2,2); the measured
+// normal contact force f_contact_N (N, compressive positive); the references z_ref_m (m),
+// roll/pitch/yaw_ref_rad (rad) and f_desired_N (N); t_s (s) for time-based engagement.
+// Outputs (ControllerOutput): rotor_thrust_N = C_R U (N, eq. 1-2), U = [u_T (N), u_phi,
+// u_theta, u_psi (N m)] (eq. 3-4), the force loop's z_c_m and z_cmd_m (m, eq. 12) and whether it
+// is engaged. Call update() every control_dt_s, the period the controller was built for.
+#pragma once
+
+#include <optional>
+
+#include "quadforce/control/controller.hpp"
+#include "quadforce/control/flight_controller.hpp"
+#include "quadforce/control/force_controller.hpp"
+
+namespace quadforce {
+
+/// Everything the paper's controller is built from.
+struct PaperControllerParams {
+  FlightControllerGains gains;       ///< PID gains of z, roll, pitch, yaw (eq. 3, 5, 6)
+  FlightControllerModel model;       ///< m, g, l, C as the controller assumes them
+  ForceControlParams force_control;  ///< the outer loop (eq. 7-13)
+  double control_dt_s = 0.001;       ///< the update period (s); the filter is discretised for it
+};
+
+/// The paper's closed loop per lane: its numbers, structure and state.
+template <class T>
+struct ClosedLoopCoefficients {
+  ForceControlCoefficients<T> force;
+  FlightControllerCoefficients<T> flight;
+};
+
+/// What changes the closed loop's law rather than its numbers (the same in every lane).
+struct ClosedLoopStructure {
+  ForceControlStructure force;
+  DerivativeSource derivative = DerivativeSource::kError;
+  bool operator==(const ClosedLoopStructure&) const = default;
+};
+
+template <class T>
+struct ClosedLoopMemory {
+  ForceControlMemory<T> force;
+  FlightControllerMemory<T> flight;
+};
+
+template <class T>
+struct ClosedLoopOutput {
+  BasicForceControlOutput<T> force;
+  FlightLawOutput<T> flight;
+};
+
+/// One update of the force loop (section 3) around the flight controller (section 2) at time
+/// t_s: the force loop corrects the scheduled altitude s.z_ref_m (eq. 12, z'_d = z_d + z_c),
+/// which the altitude loop then tracks. Written once for one lane or several.
+template <class T>
+[[gnu::always_inline]] inline ClosedLoopOutput<T> closed_loop_law(
+    const ClosedLoopCoefficients<T>& c, const ClosedLoopStructure& structure,
+    ClosedLoopMemory<T>& m, double t_s, FlightSignals<T> s, const T& f_measured_N,
+    const T& f_desired_N, double dt_s) {
+  ClosedLoopOutput<T> out;
+  out.force = force_control_law(c.force, structure.force, m.force, t_s, s.z_ref_m, f_measured_N,
+                                f_desired_N);
+  s.z_ref_m = out.force.z_cmd_m;
+  out.flight = flight_control_law(c.flight, structure.derivative, m.flight, s, dt_s);
+  return out;
+}
+
+struct PaperControllerOrError;
+
+/// The paper's controller: closed_loop_law on one lane.
+class PaperController final : public Controller {
+ public:
+  /// Why `params` cannot make a controller (a static message naming the parameter and what it
+  /// must be), or nullptr when they can. Never throws, never allocates.
+  static const char* check(const PaperControllerParams& params) noexcept;
+  /// The non-throwing factory: a controller, or check()'s message.
+  static PaperControllerOrError create(const PaperControllerParams& params) noexcept;
+  /// Throws std::invalid_argument with check()'s message when the parameters are invalid.
+  explicit PaperController(const PaperControllerParams& params);
+
+  void reset() noexcept override { memory_ = {}; }
+  void update(const ControllerInput& in, double dt_s, ControllerOutput& out) noexcept override;
+
+  const ClosedLoopCoefficients<double>& coefficients() const { return coefficients_; }
+  const ClosedLoopStructure& structure() const { return structure_; }
+
+ private:
+  struct Checked {};
+  PaperController(const PaperControllerParams& params, Checked);
+  static const PaperControllerParams& checked_or_throw(const PaperControllerParams& params);
+
+  ClosedLoopCoefficients<double> coefficients_;
+  ClosedLoopStructure structure_;
+  ClosedLoopMemory<double> memory_;
+};
+
+/// What PaperController::create gives: the controller, or why there is none.
+struct PaperControllerOrError {
+  std::optional<PaperController> controller;
+  const char* error = nullptr;  ///< a static message naming the parameter, when no controller
+};
+
+/// The flight law's signals of a controller input (references and measurements).
+inline FlightSignals<double> flight_signals_of(const ControllerInput& in) {
+  return {in.z_ref_m,         in.roll_ref_rad,     in.pitch_ref_rad,   in.yaw_ref_rad,
+          in.p_W_m[2],        in.v_W_m_s[2],       in.roll_rad,        in.pitch_rad,
+          in.yaw_rad,         in.roll_rate_rad_s,  in.pitch_rate_rad_s, in.yaw_rate_rad_s,
+          in.cos_roll_cos_pitch};
+}
+
+}  // namespace quadforce

@@ -1,0 +1,50 @@
+// The sensor stage of the tick pipeline: what the controllers are given of the plant's true
+// state. IdealSensors, the default, gives the true state itself (the paper's assumption). A
+// sensor model (noise, bias, rate, delay) is another class with the same measure(): the pipeline
+// calls it at every control update, between the plant and the controller.
+#pragma once
+
+#include "quadforce/model/math.hpp"
+#include "quadforce/model/number.hpp"
+
+namespace quadforce {
+
+/// The plant at one tick as the sensors see it, or as they report it, per lane (T = double or
+/// lanes). Frames and units as in ControllerInput (control/controller.hpp).
+template <class T>
+struct SensedState {
+  T p_W_m[3];        ///< centre-of-gravity position in W (m)
+  T v_W_m_s[3];      ///< centre-of-gravity velocity in W (m/s)
+  T q_WB[4];         ///< attitude B -> W, unit quaternion (x, y, z, w)
+  T w_B_rad_s[3];    ///< body rates (rad/s)
+  T roll_rad, pitch_rad, yaw_rad;  ///< Z-Y-X Euler angles (rad); yaw unwrapped
+  T roll_rate_rad_s, pitch_rate_rad_s, yaw_rate_rad_s;  ///< Euler-angle rates (rad/s)
+  T cos_roll_cos_pitch;  ///< R_WB(2,2)
+  T f_contact_N;         ///< normal contact force, compressive positive (N)
+  T force_W_N[3];        ///< contact force on the vehicle, in W (N)
+  T torque_B_Nm[3];      ///< contact torque about the centre of gravity, in B (N m)
+};
+
+/// Ideal sensors: the measurement is the truth.
+struct IdealSensors {
+  template <class T>
+  [[gnu::always_inline]] static const SensedState<T>& measure(const SensedState<T>& truth) {
+    return truth;
+  }
+};
+
+/// Keeps yaw continuous across the +-pi cut of atan2, for one lane or several.
+template <class T>
+class YawUnwrapper {
+ public:
+  explicit YawUnwrapper(const T& initial_yaw_rad) : unwrapped_(initial_yaw_rad) {}
+  [[gnu::always_inline]] T update(const T& yaw_rad) {
+    unwrapped_ += wrap_angle(T(yaw_rad - unwrapped_));
+    return unwrapped_;
+  }
+
+ private:
+  T unwrapped_;
+};
+
+}  // namespace quadforce

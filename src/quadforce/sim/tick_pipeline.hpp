@@ -1,0 +1,384 @@
+// The tick pipeline: what every run does at every physics tick k, written once on the number
+// type L (double for one episode, Lanes4 for up to four in SIMD lanes):
+//
+//   sense     the true attitude and contact at t_k (rotation, Euler angles, contact wrench)
+//   control   at a control tick: the sensors measure (sim/sensors.hpp), the references are
+//             evaluated, the controller computes rotor thrust commands
+//   actuate   the commands pass the thrust limits and are held until the next control tick
+//   observe   the metrics (every tick) and the trajectory sample (every output tick) of t_k
+//   integrate one RK4 step to t_k+1 with the held command, then the envelope test
+//
+// (observe comes before integrate: the sample of t_k shows the state at t_k and the command that
+// acts from t_k on.) Per lane, in scalars, runs only what has no lane form: the reference
+// schedules, atan2 and asin, the metrics, and the naming of a divergence. So each lane gives
+// exactly the bits of its episode run alone: the same templates, in the same order.
+//
+// Private to the library (it names the lanes' kernel): lanes/dispatch.cpp includes it and
+// compiles each loop once per instruction set.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <optional>
+
+#include "quadforce/lanes/rk4_kernel.hpp"
+#include "quadforce/sim/envelope.hpp"
+#include "quadforce/sim/metrics.hpp"
+#include "quadforce/sim/sensors.hpp"
+#include "quadforce/sim/simulator.hpp"
+
+// A stage is a lambda of the loop, inlined into it: the loop's state stays in registers.
+#define QUADFORCE_STAGE __attribute__((always_inline))
+
+namespace quadforce {
+namespace pipeline {
+
+/// The references of one control update, per lane.
+template <class L>
+struct ReferenceSignals {
+  L z_m, roll_rad, pitch_rad, yaw_rad;
+  L force_N;  ///< desired contact force f_d (N)
+};
+
+/// The sense stage's truth at one tick, per lane: what every tick needs (the rest of the state
+/// is read from the flat state itself).
+template <class L>
+struct TickTruth {
+  RotationEntries<L> R;  ///< entries of R_WB
+  EulerAngles<L> euler;  ///< yaw unwrapped
+  ContactWrench<L> contact;
+  L penetration_m;
+};
+
+/// The control stage's measured state, from the truth through the sensors.
+template <class L, class Sensors, std::size_t n>
+[[gnu::always_inline]] inline SensedState<L> measured_state(const std::array<L, n>& x,
+                                                            const TickTruth<L>& truth) {
+  const EulerRates<L> rates = euler_rates_from_row(truth.R.r20, truth.R.r21, truth.R.r22, x[10],
+                                                   x[11], x[12]);
+  SensedState<L> s;
+  for (std::size_t i = 0; i < 3; ++i) {
+    s.p_W_m[i] = x[i];
+    s.v_W_m_s[i] = x[3 + i];
+    s.w_B_rad_s[i] = x[10 + i];
+  }
+  for (std::size_t i = 0; i < 4; ++i) s.q_WB[i] = x[6 + i];
+  s.roll_rad = truth.euler.roll_rad;
+  s.pitch_rad = truth.euler.pitch_rad;
+  s.yaw_rad = truth.euler.yaw_rad;
+  s.roll_rate_rad_s = rates.roll_rad_s;
+  s.pitch_rate_rad_s = rates.pitch_rad_s;
+  s.yaw_rate_rad_s = rates.yaw_rad_s;
+  s.cos_roll_cos_pitch = truth.R.r22;
+  s.f_contact_N = truth.contact.normal_force_N;
+  const L zero = broadcast<L>(0.0);
+  s.force_W_N[0] = zero;  // the ceiling pushes along -z_W
+  s.force_W_N[1] = zero;
+  s.force_W_N[2] = -truth.contact.normal_force_N;
+  s.torque_B_Nm[0] = truth.contact.torque_x_B_Nm;
+  s.torque_B_Nm[1] = truth.contact.torque_y_B_Nm;
+  s.torque_B_Nm[2] = truth.contact.torque_z_B_Nm;
+  return Sensors::measure(s);
+}
+
+/// The paper's controller with its law inline, one lane per controller: the law's memory lives
+/// here, from tick to tick in registers (the controllers' own memory is not advanced).
+template <class L>
+class InlinePaperLaw {
+ public:
+  explicit InlinePaperLaw(const std::array<const PaperController*, kLanesOf<L>>& controllers)
+      : law_(gather_lanes<ClosedLoopCoefficients, L>(
+            controllers, [](const PaperController& c) -> auto& { return c.coefficients(); })),
+        structure_(controllers[0]->structure()) {}
+
+  /// One update at t_s; `record`, if not null, gets what a trajectory sample shows of it (one
+  /// lane only).
+  [[gnu::always_inline]] void update(double t_s, const SensedState<L>& m,
+                                     const ReferenceSignals<L>& r, double dt_s, L (&rotor)[4],
+                                     ControllerOutput* record) {
+    const FlightSignals<L> s{r.z_m,       r.roll_rad,          r.pitch_rad,
+                             r.yaw_rad,   m.p_W_m[2],          m.v_W_m_s[2],
+                             m.roll_rad,  m.pitch_rad,         m.yaw_rad,
+                             m.roll_rate_rad_s, m.pitch_rate_rad_s, m.yaw_rate_rad_s,
+                             m.cos_roll_cos_pitch};
+    const ClosedLoopOutput<L> o =
+        closed_loop_law(law_, structure_, memory_, t_s, s, m.f_contact_N, r.force_N, dt_s);
+    for (int i = 0; i < 4; ++i) rotor[i] = o.flight.rotor_forces_N[i];
+    if constexpr (!kIsLanes<L>) {
+      if (record != nullptr) {
+        for (int i = 0; i < 4; ++i) {
+          record->rotor_thrust_N[i] = o.flight.rotor_forces_N[i];
+          record->U[i] = o.flight.U[i];
+        }
+        record->z_c_m = o.force.z_c_m;
+        record->z_cmd_m = o.force.z_cmd_m;
+        record->force_control_engaged = o.force.engaged;
+      }
+    } else {
+      (void)record;
+    }
+  }
+
+ private:
+  const ClosedLoopCoefficients<L> law_;
+  const ClosedLoopStructure structure_;
+  ClosedLoopMemory<L> memory_{};
+};
+
+/// Any controller of one episode, through its virtual update (already reset by the caller).
+class VirtualController {
+ public:
+  VirtualController(Controller& controller, const RotorMixer& mixer)
+      : controller_(controller), mixer_(mixer) {}
+
+  void update(double t_s, const SensedState<double>& m, const ReferenceSignals<double>& r,
+              double dt_s, double (&rotor)[4], ControllerOutput* record) {
+    ControllerInput in;
+    in.t_s = t_s;
+    for (int i = 0; i < 3; ++i) {
+      in.p_W_m[i] = m.p_W_m[i];
+      in.v_W_m_s[i] = m.v_W_m_s[i];
+      in.w_B_rad_s[i] = m.w_B_rad_s[i];
+      in.force_W_N[i] = m.force_W_N[i];
+      in.torque_B_Nm[i] = m.torque_B_Nm[i];
+    }
+    for (int i = 0; i < 4; ++i) in.q_WB[i] = m.q_WB[i];
+    in.roll_rad = m.roll_rad;
+    in.pitch_rad = m.pitch_rad;
+    in.yaw_rad = m.yaw_rad;
+    in.roll_rate_rad_s = m.roll_rate_rad_s;
+    in.pitch_rate_rad_s = m.pitch_rate_rad_s;
+    in.yaw_rate_rad_s = m.yaw_rate_rad_s;
+    in.cos_roll_cos_pitch = m.cos_roll_cos_pitch;
+    in.f_contact_N = m.f_contact_N;
+    in.z_ref_m = r.z_m;
+    in.roll_ref_rad = r.roll_rad;
+    in.pitch_ref_rad = r.pitch_rad;
+    in.yaw_ref_rad = r.yaw_rad;
+    in.f_desired_N = r.force_N;
+    ControllerOutput& out = record != nullptr ? *record : out_;
+    out = ControllerOutput{};  // what a controller without the logged signals shows
+    out.z_cmd_m = r.z_m;
+    controller_.update(in, dt_s, out);
+    if (std::isnan(out.U[0])) {  // not given: the wrench the commands produce
+      const Vec4 U = mixer_.wrench(Vec4(out.rotor_thrust_N[0], out.rotor_thrust_N[1],
+                                        out.rotor_thrust_N[2], out.rotor_thrust_N[3]));
+      for (int i = 0; i < 4; ++i) out.U[i] = U[i];
+    }
+    for (int i = 0; i < 4; ++i) rotor[i] = out.rotor_thrust_N[i];
+  }
+
+ private:
+  Controller& controller_;
+  const RotorMixer& mixer_;
+  ControllerOutput out_;
+};
+
+}  // namespace pipeline
+
+template <class L, bool kLag, bool kPlain, class Control>
+[[gnu::always_inline]] inline void Simulator::run_loop(
+    std::span<const Simulator* const> simulations, Control& control, SampleSink* sink,
+    std::span<BatchRunResult> results) {
+  using Sensors = IdealSensors;
+  constexpr std::size_t kLanes = kLanesOf<L>;
+  // At most kLanes (run_batch checks): the bound also spares GCC a false overflow warning.
+  const std::size_t n = std::min(simulations.size(), kLanes);
+  // Lanes beyond n repeat lane 0: they run, and nothing reads them.
+  std::array<const Simulator*, kLanes> sim;
+  std::array<const Plant*, kLanes> plants;
+  for (std::size_t lane = 0; lane < kLanes; ++lane) {
+    sim[lane] = simulations[lane < n ? lane : 0];
+    plants[lane] = &sim[lane]->plant_;
+  }
+  const Simulator& first = *sim[0];
+  const PlantCoefficients<L> plant =
+      gather_lanes<PlantCoefficients, L>(plants, [](const Plant& p) -> auto& { return p.coefficients(); });
+  const EnvelopeLimits<L> envelope =
+      gather_lanes<EnvelopeLimits, L>(sim, [](const Simulator& s) -> auto& { return s.envelope_; });
+  // kPlain: the tool at the centre of gravity and no output, the only case of lanes
+  // (batches_with) and of most lone runs. Its loop holds no call but libm's and the schedules'
+  // (around a call every vector register is caller-saved).
+  static_assert(kPlain || !kIsLanes<L>, "lanes run the plain loop only");
+  const bool tool_at_cg = kPlain || first.plant_.tool_at_cg();
+
+  // A lane runs while it has metrics.
+  std::array<std::optional<episode::MetricsAccumulator>, kLanes> metrics;
+  const auto stop = [&](std::size_t i, const SimulationDiverged& d) {
+    results[i].diverged = d;
+    metrics[i].reset();
+  };
+  const auto running = [&] {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (metrics[i]) return true;
+    }
+    return false;
+  };
+  std::array<VehicleState, kLanes> initial;
+  L initial_yaw;
+  for (std::size_t lane = 0; lane < kLanes; ++lane) {
+    initial[lane] = sim[lane]->initial_state();
+    set_lane(initial_yaw, lane, sim[lane]->scenario_.initial.attitude.yaw_rad);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    metrics[i].emplace(sim[i]->scenario_.time.duration_s);
+    try {
+      sim[i]->check_envelope(initial[i], 0.0);
+    } catch (const SimulationDiverged& d) {
+      stop(i, d);
+    }
+  }
+  // Each lane's reference schedules (they point into the lane's scenario: no copy).
+  std::array<std::optional<ReferenceTracker>, kLanes> references;
+  for (std::size_t lane = 0; lane < kLanes; ++lane) references[lane].emplace(sim[lane]->scenario_.references);
+
+  FlatState<L, kLag> x = batch_detail::pack<L, kLag>(initial);
+  L command[4] = {};  // saturated rotor command (N), held between control updates
+  L held_U[4] = {};   // its rotor wrench, for RK4 without lag
+  pipeline::ReferenceSignals<L> reference{};  // of the last control update
+  YawUnwrapper<L> yaw(initial_yaw);
+  // Lane i's held command, and lane 0's state as a VehicleState (that command as its thrust
+  // without lag).
+  const auto held_command = [&](std::size_t i) {
+    return Vec4(lane_value(command[0], i), lane_value(command[1], i), lane_value(command[2], i),
+                lane_value(command[3], i));
+  };
+  const auto state_of_lane_0 = [&] {
+    return batch_detail::lane_of<L, kLag>(x, 0, held_command(0));
+  };
+  // What a trajectory sample records (one episode only); its control part is written at the
+  // control updates and held in between.
+  Sample sample;
+  ControllerOutput* const record = !kPlain && sink != nullptr ? &sample.control : nullptr;
+  long long next_output = 0;
+
+  const double dt = first.scenario_.time.physics_dt_s;
+  const double control_dt = first.scenario_.time.control_dt_s;
+  const long long steps = first.ticks_.physics_steps;
+  long long next_control = 0;
+  double t = first.time_of(0);
+
+  // The stages, in the order a tick runs them.
+  const auto sense = [&]() QUADFORCE_STAGE {
+    pipeline::TickTruth<L> truth;
+    truth.R = rotation_entries(x[6], x[7], x[8], x[9]);
+    truth.euler = euler_from_entries(truth.R);
+    truth.euler.yaw_rad = yaw.update(truth.euler.yaw_rad);
+    const L zero = broadcast<L>(0.0);
+    truth.contact = {zero, zero, zero, zero};
+    truth.penetration_m = zero;
+    if (tool_at_cg) [[likely]] {
+      const L z_W_in_B[3] = {truth.R.r20, truth.R.r21, truth.R.r22};
+      truth.contact =
+          ceiling_wrench_at_cg(plant.ceiling, x[2], x[5], z_W_in_B, x[10], x[11], x[12]);
+      truth.penetration_m = x[2] - plant.ceiling.height_m;
+    } else if constexpr (!kPlain) {
+      const ContactState c =
+          first.plant_.contact(state_of_lane_0(), Vec3(truth.R.r20, truth.R.r21, truth.R.r22));
+      truth.contact = {c.normal_force_N, c.torque_B_Nm.x(), c.torque_B_Nm.y(), c.torque_B_Nm.z()};
+      truth.penetration_m = c.penetration_m;
+    }
+    return truth;
+  };
+  const auto control_update = [&](const pipeline::TickTruth<L>& truth, L (&rotor)[4]) QUADFORCE_STAGE {
+    const SensedState<L> measured = pipeline::measured_state<L, Sensors>(x, truth);
+    for (std::size_t lane = 0; lane < kLanes; ++lane) {
+      const ReferencesAt& r = references[lane]->at(t);
+      set_lane(reference.z_m, lane, r.flight.z_m);
+      set_lane(reference.roll_rad, lane, r.flight.roll_rad);
+      set_lane(reference.pitch_rad, lane, r.flight.pitch_rad);
+      set_lane(reference.yaw_rad, lane, r.flight.yaw_rad);
+      set_lane(reference.force_N, lane, r.force_N);
+      if (record != nullptr) sample.references = r;
+    }
+    control.update(t, measured, reference, control_dt, rotor, record);
+  };
+  const auto actuate = [&](long long k, const L (&rotor)[4]) QUADFORCE_STAGE {
+    const Mask<L> finite = ((rotor[0] - rotor[0]) + (rotor[1] - rotor[1]) +
+                            (rotor[2] - rotor[2]) + (rotor[3] - rotor[3])) == broadcast<L>(0.0);
+    if (!all(finite)) {
+      for (std::size_t i = 0; i < n; ++i) {
+        if (metrics[i] && !lane_value(finite, i)) {
+          stop(i, SimulationDiverged(t, "the controller produced a non-finite rotor command"));
+        }
+      }
+    }
+    for (int j = 0; j < 4; ++j) command[j] = saturated_thrust(plant, rotor[j]);
+    // Without lag the command acts at once; with lag the motors start at the first command.
+    if constexpr (kLag) {
+      if (k == 0) {
+        for (std::size_t j = 0; j < 4; ++j) x[13 + j] = command[j];
+      }
+    } else {
+      (void)k;
+      rotor_wrench(plant, command, held_U);
+    }
+  };
+  const auto observe = [&](long long k, const pipeline::TickTruth<L>& truth) QUADFORCE_STAGE {
+    const L cos_tilt = episode::cos_tilt_of(&x[6]);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!metrics[i]) continue;
+      metrics[i]->add({t, lane_value(truth.contact.normal_force_N, i),
+                       lane_value(reference.force_N, i), lane_value(truth.penetration_m, i),
+                       lane_value(cos_tilt, i), lane_value(reference.yaw_rad, i),
+                       lane_value(truth.euler.yaw_rad, i), lane_value(x[2], i)});
+    }
+    if constexpr (!kPlain) {
+      if (sink != nullptr && k == next_output && metrics[0]) [[unlikely]] {
+        next_output += first.ticks_.output_every;
+        sample.t_s = t;
+        sample.state = state_of_lane_0();
+        sample.euler = {truth.euler.roll_rad, truth.euler.pitch_rad, truth.euler.yaw_rad};
+        sample.contact =
+            first.plant_.contact(sample.state, Vec3(truth.R.r20, truth.R.r21, truth.R.r22));
+        sample.f_measured_N = sample.contact.normal_force_N;  // ideal force sensor
+        sink->on_sample(sample);
+      }
+    } else {
+      (void)k;
+    }
+  };
+  const auto integrate = [&](long long k) QUADFORCE_STAGE {
+    if (tool_at_cg) [[likely]] {
+      x = batch_detail::rk4_lane_step<L, kLag>(plant, x, command, held_U, dt);
+    } else if constexpr (!kPlain) {
+      x = Plant::flatten<kLag>(first.plant_.rk4_step(state_of_lane_0(), held_command(0), dt));
+    }
+    t = first.time_of(k + 1);
+    const L* thrust = command;
+    if constexpr (kLag) thrust = &x[13];
+    const Mask<L> inside = episode::inside_envelope(
+        envelope, episode::StateView<L>{&x[0], &x[3], &x[6], &x[10], thrust});
+    if (!all(inside)) {
+      for (std::size_t i = 0; i < n; ++i) {
+        if (!metrics[i] || lane_value(inside, i)) continue;
+        try {
+          sim[i]->throw_diverged(batch_detail::lane_of<L, kLag>(x, i, held_command(i)), t);
+        } catch (const SimulationDiverged& d) {
+          stop(i, d);
+        }
+      }
+    }
+  };
+
+  for (long long k = 0; running(); ++k) {
+    const pipeline::TickTruth<L> truth = sense();
+    if (k == next_control) {
+      next_control += first.ticks_.control_every;
+      L rotor[4];
+      control_update(truth, rotor);
+      actuate(k, rotor);
+    }
+    observe(k, truth);
+    if (k == steps) break;
+    integrate(k);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (metrics[i]) results[i].summary = metrics[i]->finish(steps);
+  }
+}
+
+#undef QUADFORCE_STAGE
+
+}  // namespace quadforce
