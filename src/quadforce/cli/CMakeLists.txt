@@ -1,4 +1,4 @@
-# The quadforce command. tools/plot_runs.py is compiled in, so that `quadforce plot` works
+# The quadforce command line. tools/plot_runs.py is compiled in, so that `quadforce plot` works
 # from anywhere.
 set(plot_script ${PROJECT_SOURCE_DIR}/tools/plot_runs.py)
 set(plot_script_cpp ${CMAKE_CURRENT_BINARY_DIR}/plot_script_data.cpp)
@@ -13,8 +13,18 @@ add_custom_command(
   COMMENT "Embedding tools/plot_runs.py"
   VERBATIM)
 
-add_executable(quadforce main.cpp plot_command.cpp sweep_command.cpp ${plot_script_cpp})
-target_include_directories(quadforce PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_compile_definitions(quadforce PRIVATE QUADFORCE_VERSION="${PROJECT_VERSION}")
-target_link_libraries(quadforce PRIVATE quadforce_io quadforce_sweep yaml-cpp fmt::fmt CLI11::CLI11
-                                        quadforce_warnings)
+# quadforce_cli: the command line as a library, quadforce::cli::run (cli.hpp), for programs that
+# register their own controllers and then are the quadforce command (examples/).
+add_library(quadforce_cli cli.cpp plot_command.cpp sweep_command.cpp ${plot_script_cpp})
+add_library(quadforce::cli ALIAS quadforce_cli)
+target_compile_definitions(quadforce_cli PRIVATE QUADFORCE_VERSION="${PROJECT_VERSION}")
+# CLI11 is header-only and appears in no installed header (plot_command.hpp and
+# sweep_command.hpp, which name its types, are private): a consumer does not need it.
+target_link_libraries(quadforce_cli
+  PUBLIC quadforce_core
+  PRIVATE quadforce_io quadforce_sweep yaml-cpp fmt::fmt $<BUILD_INTERFACE:CLI11::CLI11>
+          $<BUILD_INTERFACE:quadforce_warnings>)
+
+# The quadforce executable: main() calling quadforce::cli::run.
+add_executable(quadforce quadforce_main.cpp)
+target_link_libraries(quadforce PRIVATE quadforce_cli quadforce_warnings)

@@ -1,5 +1,8 @@
-// quadforce: the command-line front end. Parses arguments, loads scenarios through the io
-// layer, runs the core simulator, prints metrics and writes the run's files.
+// quadforce::cli::run, the command-line front end (cli.hpp): parses arguments, loads scenarios
+// through the io layer, runs the core simulator, prints metrics and writes the run's files.
+// The quadforce executable (quadforce_main.cpp) is a main() that calls it.
+#include "quadforce/cli/cli.hpp"
+
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
@@ -264,7 +267,7 @@ int cmd_list() {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int quadforce::cli::run(int argc, char** argv) {
   CLI::App app{"quadforce: simulate and control a quadrotor in contact with a ceiling"};
   app.set_version_flag("--version", std::string("quadforce ") + QUADFORCE_VERSION);
   app.require_subcommand(1);
