@@ -13,6 +13,8 @@ option(QUADFORCE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(QUADFORCE_BUILD_BENCHMARKS "Build the Google Benchmark suite (bench/)" ON)
 option(QUADFORCE_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" ON)
 option(QUADFORCE_BUILD_FUZZERS "Build the libFuzzer harnesses (fuzz/; clang, the `asan` preset)" OFF)
+option(QUADFORCE_TEST_INSTALL
+       "Test the installed package: build examples/ against a temporary install (tests/install)" ON)
 
 # One warning set for every target of the project.
 add_library(quadforce_warnings INTERFACE)
@@ -27,7 +29,10 @@ find_package(fmt REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 
+# Before the libraries: their install interface names CMAKE_INSTALL_INCLUDEDIR.
+include(GNUInstallDirs)
 add_subdirectory(src/quadforce)
+include(cmake/install.cmake)
 
 if(QUADFORCE_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

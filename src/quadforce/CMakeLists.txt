@@ -15,8 +15,13 @@ add_library(quadforce_core
   sim/simulator.cpp
   lanes/simulator_loop.cpp)
 add_library(quadforce::core ALIAS quadforce_core)
-target_include_directories(quadforce_core PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(quadforce_core PUBLIC Eigen3::Eigen PRIVATE quadforce_warnings)
+# Headers are included as "quadforce/<folder>/<file>.hpp", from the source tree or an install.
+target_include_directories(quadforce_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
+                                                 $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# The public headers need C++20: a consumer of the installed package gets it from here.
+target_compile_features(quadforce_core PUBLIC cxx_std_20)
+# quadforce_warnings is the project's own flag set: never part of an installed link interface.
+target_link_libraries(quadforce_core PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERFACE:quadforce_warnings>)
 # sqrt and friends need not set errno: lets the compiler inline them. Results are unchanged
 # (IEEE sqrt is correctly rounded either way); no fast-math. No FMA contraction anywhere in the
 # core, on any CPU: the lanes (lanes/) and the one-episode path must give the same bits.

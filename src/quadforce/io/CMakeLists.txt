@@ -28,4 +28,4 @@ add_library(quadforce_io
 add_library(quadforce::io ALIAS quadforce_io)
 target_link_libraries(quadforce_io
   PUBLIC quadforce_core nlohmann_json::nlohmann_json
-  PRIVATE yaml-cpp fmt::fmt quadforce_warnings)
+  PRIVATE yaml-cpp fmt::fmt $<BUILD_INTERFACE:quadforce_warnings>)

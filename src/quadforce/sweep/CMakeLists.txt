@@ -14,4 +14,4 @@ add_library(quadforce_sweep
 add_library(quadforce::sweep ALIAS quadforce_sweep)
 target_link_libraries(quadforce_sweep
   PUBLIC quadforce_io Threads::Threads
-  PRIVATE yaml-cpp fmt::fmt ZLIB::ZLIB quadforce_warnings)
+  PRIVATE yaml-cpp fmt::fmt ZLIB::ZLIB $<BUILD_INTERFACE:quadforce_warnings>)
