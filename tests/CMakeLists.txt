@@ -36,3 +36,14 @@ foreach(suite quadforce_cli_tests quadforce_sweep_tests)
     add_dependencies(${suite} quadforce)
   endif()
 endforeach()
+
+# The installed package built into a user's project (tests/install/install_test.sh): an install
+# into a temporary prefix, examples/feedforward_controller built against it with and without
+# -mavx2, the same trajectory from both. Off in the asan preset: the example would be built
+# without the sanitizers against sanitized libraries.
+if(QUADFORCE_TEST_INSTALL)
+  add_test(NAME install_package
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.sh ${PROJECT_SOURCE_DIR}
+                   ${PROJECT_BINARY_DIR} ${CMAKE_CXX_COMPILER} "${CMAKE_CXX_COMPILER_LAUNCHER}")
+  set_tests_properties(install_package PROPERTIES LABELS install TIMEOUT 300)
+endif()

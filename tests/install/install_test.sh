@@ -1,0 +1,125 @@
+#!/usr/bin/env bash
+# The installed package, as a user's project sees it (issue 15, section 2):
+#  1. `cmake --install` of this build into a temporary prefix;
+#  2. every installed header compiles from the install (tests/install/headers);
+#  3. examples/feedforward_controller configured and built against the prefix twice, with the
+#     default flags and with -mavx2 (as a vehicle's -march=native build would be): a public
+#     struct whose layout depends on the consumer's flags shows up as different numbers;
+#  4. both run paper-force with the example's controller; their trajectory.csv must be
+#     identical byte for byte, and differ from the built-in `paper` kind's (the user's
+#     controller really ran); the example's `paper` kind must equal the installed quadforce's.
+# Usage: install_test.sh SOURCE_DIR BINARY_DIR CXX_COMPILER [COMPILER_LAUNCHER]
+set -euo pipefail
+
+source_dir=$1
+binary_dir=$2
+cxx=$3
+launcher=${4:-}
+# The example's controller kind. Empty: the interim example (the bare command line, before the
+# Controller registry existed), whose runs are compared with the installed quadforce's instead.
+kind=""
+
+work=$(mktemp -d "${TMPDIR:-/tmp}/quadforce-install-test.XXXXXX")
+trap 'rm -rf "$work"' EXIT
+prefix=$work/prefix
+log=$work/log
+
+fail() {
+  echo "install_test: FAIL: $*" >&2
+  exit 1
+}
+step() { echo "install_test: $*"; }
+# Runs a command quietly; on failure shows its output and fails with $1.
+quiet() {
+  local what=$1
+  shift
+  if ! "$@" >"$log" 2>&1; then
+    cat "$log" >&2
+    fail "$what: $*"
+  fi
+}
+
+step "cmake --install $binary_dir --prefix $prefix"
+quiet "install" cmake --install "$binary_dir" --prefix "$prefix"
+for f in lib/cmake/quadforce/quadforce-config.cmake lib/cmake/quadforce/quadforce-config-version.cmake \
+         lib/cmake/quadforce/quadforce-targets.cmake bin/quadforce include/quadforce/cli/cli.hpp; do
+  [[ -e $prefix/$f ]] || fail "the install has no $f"
+done
+if [[ -e $prefix/include/quadforce/lanes ]]; then
+  fail "the install holds the private folder include/quadforce/lanes"
+fi
+if grep -rl '#include "quadforce/lanes/' "$prefix/include" >"$log"; then
+  fail "installed headers include lanes/ headers: $(tr '\n' ' ' <"$log")"
+fi
+
+cmake_args=(-DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER="$cxx")
+[[ -n $launcher ]] && cmake_args+=(-DCMAKE_CXX_COMPILER_LAUNCHER="$launcher")
+
+step "every installed header compiles from the install"
+quiet "configure tests/install/headers" cmake -S "$source_dir/tests/install/headers" \
+  -B "$work/headers" "${cmake_args[@]}"
+quiet "build tests/install/headers" cmake --build "$work/headers"
+
+builds=(default)
+if grep -qw avx2 /proc/cpuinfo; then
+  builds+=(avx2)
+else
+  echo "install_test: SKIPPED the -mavx2 build: this CPU has no AVX2 (no avx2 in /proc/cpuinfo);" \
+       "only the default build of the example is tested"
+fi
+
+run_args=(run paper-force)
+[[ -n $kind ]] && run_args+=(--set "controller.kind=$kind")
+for b in "${builds[@]}"; do
+  flags=()
+  [[ $b == avx2 ]] && flags=(-DCMAKE_CXX_FLAGS=-mavx2)
+  step "example built against the install ($b flags${flags:+: ${flags[*]}})"
+  quiet "configure the example ($b)" cmake -S "$source_dir/examples/feedforward_controller" \
+    -B "$work/build-$b" "${cmake_args[@]}" "${flags[@]}"
+  quiet "build the example ($b)" cmake --build "$work/build-$b"
+  step "  app ${run_args[*]} --out run-$b"
+  quiet "run the example ($b)" "$work/build-$b/app" "${run_args[@]}" --out "$work/run-$b"
+done
+
+# Where two trajectories differ, for the message: the first differing row and column.
+first_difference() {
+  awk -F, 'NR == FNR { a[FNR] = $0; next }
+           a[FNR] != $0 { split(a[FNR], x, ",");
+                          for (i = 1; i <= NF; i++) if (x[i] != $i) {
+                            printf "row %d, column %d (%s): %s vs %s", FNR, i, n[i], x[i], $i; exit }
+                        }
+           FNR == 1 { for (i = 1; i <= NF; i++) n[i] = $i }' "$1" "$2"
+}
+
+reference=$work/run-default/trajectory.csv
+[[ -s $reference ]] || fail "the example wrote no trajectory.csv"
+if [[ -d $work/run-avx2 ]]; then
+  if ! cmp -s "$reference" "$work/run-avx2/trajectory.csv"; then
+    fail "trajectory.csv of the -mavx2 build differs from the default build's: " \
+         "$(first_difference "$reference" "$work/run-avx2/trajectory.csv")"
+  fi
+  step "  default and -mavx2 builds: trajectory.csv identical ($(wc -l <"$reference") lines)"
+fi
+
+step "installed quadforce run paper-force (kind paper)"
+quiet "run the installed quadforce" "$prefix/bin/quadforce" run paper-force --out "$work/run-paper"
+paper=$work/run-paper/trajectory.csv
+if [[ -n $kind ]]; then
+  if cmp -s "$reference" "$paper"; then
+    fail "controller.kind=$kind gave the same trajectory.csv as the built-in paper kind:" \
+         "the example's controller did not run"
+  fi
+  step "  $kind differs from paper: $(first_difference "$paper" "$reference")"
+  quiet "run the example with kind paper" "$work/build-default/app" run paper-force \
+    --set controller.kind=paper --out "$work/run-example-paper"
+  paper_from_example=$work/run-example-paper/trajectory.csv
+else
+  # INTERIM: the bare command line must give the installed quadforce's result.
+  paper_from_example=$reference
+fi
+if ! cmp -s "$paper" "$paper_from_example"; then
+  fail "the example's paper kind differs from the installed quadforce's: " \
+       "$(first_difference "$paper" "$paper_from_example")"
+fi
+step "  the example's paper kind equals the installed quadforce's"
+step "PASS"
