@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The installed package, as a user's project sees it (issue 15, section 2):
 #  1. `cmake --install` of this build into a temporary prefix;
-#  2. every installed header compiles from the install (tests/install/headers);
+#  2. every installed header compiles from the install (tests/install/headers), with and
+#     without -mavx2, and (GCC) every quadforce class has the same size and alignment in both;
 #  3. examples/feedforward_controller configured and built against the prefix twice, with the
 #     default flags and with -mavx2 (as a vehicle's -march=native build would be): a public
 #     struct whose layout depends on the consumer's flags shows up as different numbers;
@@ -53,29 +54,61 @@ if grep -rl '#include "quadforce/lanes/' "$prefix/include" >"$log"; then
 fi
 
 cmake_args=(-DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER="$cxx")
-[[ -n $launcher ]] && cmake_args+=(-DCMAKE_CXX_COMPILER_LAUNCHER="$launcher")
-
-step "every installed header compiles from the install"
-quiet "configure tests/install/headers" cmake -S "$source_dir/tests/install/headers" \
-  -B "$work/headers" "${cmake_args[@]}"
-quiet "build tests/install/headers" cmake --build "$work/headers"
+example_args=("${cmake_args[@]}")
+[[ -n $launcher ]] && example_args+=(-DCMAKE_CXX_COMPILER_LAUNCHER="$launcher")
 
 builds=(default)
 if grep -qw avx2 /proc/cpuinfo; then
   builds+=(avx2)
 else
-  echo "install_test: SKIPPED the -mavx2 build: this CPU has no AVX2 (no avx2 in /proc/cpuinfo);" \
-       "only the default build of the example is tested"
+  echo "install_test: SKIPPED the -mavx2 builds: this CPU has no AVX2 (no avx2 in /proc/cpuinfo);" \
+       "only the default builds are tested"
+fi
+flags_of() { if [[ $1 == avx2 ]]; then echo "-mavx2"; fi; }
+
+# Every installed header, compiled in one file from the install; with GCC, the layout (size
+# and alignment) of every quadforce class it defines dumped (-fdump-lang-class) per build:
+# a class whose layout depends on the -m flags (an Eigen fixed-size vectorisable member, a
+# vector type) differs between the default and the -mavx2 build even where no example
+# touches it.
+gcc_layouts=0
+macros=$("$cxx" -dM -E -x c++ /dev/null)
+grep -q '__GNUC__' <<<"$macros" && ! grep -q '__clang__' <<<"$macros" && gcc_layouts=1
+for b in "${builds[@]}"; do
+  flags=$(flags_of "$b")
+  (( gcc_layouts )) && flags+=" -fdump-lang-class"
+  step "every installed header compiles from the install (flags:${flags:- none})"
+  # No compiler launcher here: ccache does not give back the dump of a cached compile.
+  quiet "configure tests/install/headers ($b)" cmake -S "$source_dir/tests/install/headers" \
+    -B "$work/headers-$b" "${cmake_args[@]}" "-DCMAKE_CXX_FLAGS=$flags"
+  quiet "build tests/install/headers ($b)" cmake --build "$work/headers-$b"
+  if (( gcc_layouts )); then
+    dump=$(find "$work/headers-$b" -name '*.class' | head -1)
+    [[ -n $dump ]] || fail "-fdump-lang-class wrote no .class file under $work/headers-$b"
+    awk '/^Class /     { name = substr($0, 7); keep = (name ~ /^quadforce::/) }
+         keep && /^   size=/ { print name ": " $1, $2; keep = 0 }' "$dump" | sort -u \
+      >"$work/layouts-$b.txt"
+    [[ -s $work/layouts-$b.txt ]] || fail "no quadforce class in the layout dump $dump"
+  fi
+done
+if (( gcc_layouts )) && [[ -e $work/layouts-avx2.txt ]]; then
+  if ! diff "$work/layouts-default.txt" "$work/layouts-avx2.txt" >"$log"; then
+    cat "$log" >&2
+    fail "classes of the installed headers have another size or alignment with -mavx2" \
+         "(< default, > -mavx2): a consumer built with -mavx2 would misread them"
+  fi
+  step "  $(wc -l <"$work/layouts-default.txt") quadforce classes: same size and alignment" \
+       "with and without -mavx2"
+elif (( ! gcc_layouts )); then
+  echo "install_test: SKIPPED the class layout comparison: $cxx is not GCC (-fdump-lang-class)"
 fi
 
 run_args=(run paper-force)
 [[ -n $kind ]] && run_args+=(--set "controller.kind=$kind")
 for b in "${builds[@]}"; do
-  flags=()
-  [[ $b == avx2 ]] && flags=(-DCMAKE_CXX_FLAGS=-mavx2)
-  step "example built against the install ($b flags${flags:+: ${flags[*]}})"
+  step "example built against the install (flags: $(flags_of "$b"))"
   quiet "configure the example ($b)" cmake -S "$source_dir/examples/feedforward_controller" \
-    -B "$work/build-$b" "${cmake_args[@]}" "${flags[@]}"
+    -B "$work/build-$b" "${example_args[@]}" "-DCMAKE_CXX_FLAGS=$(flags_of "$b")"
   quiet "build the example ($b)" cmake --build "$work/build-$b"
   step "  app ${run_args[*]} --out run-$b"
   quiet "run the example ($b)" "$work/build-$b/app" "${run_args[@]}" --out "$work/run-$b"
