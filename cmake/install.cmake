@@ -36,9 +36,9 @@ set_target_properties(quadforce_all PROPERTIES EXPORT_NAME quadforce)
 # vector types and no Eigen fixed-size vectorisable members).
 set(quadforce_public_dirs model control sim io sweep cli)
 set(quadforce_private_headers
-  # Internal to the simulator's sources (sim/simulator.cpp, lanes/simulator_loop.cpp): the
-  # loop parts that the one-episode path and the lanes share, templated on the lane type.
-  sim/episode_parts.hpp
+  # The tick pipeline, templated on the lane type and calling the lanes' RK4 kernel: compiled
+  # only into lanes/dispatch.cpp, once per instruction set.
+  sim/tick_pipeline.hpp
   # Names yaml-cpp types (YAML::Node), a private dependency of io and sweep: installing it
   # would make yaml-cpp's headers part of the package's interface.
   io/yaml_bounded.hpp

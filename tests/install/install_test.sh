@@ -16,9 +16,8 @@ source_dir=$1
 binary_dir=$2
 cxx=$3
 launcher=${4:-}
-# The example's controller kind. Empty: the interim example (the bare command line, before the
-# Controller registry existed), whose runs are compared with the installed quadforce's instead.
-kind=""
+# The example's controller kind (examples/feedforward_controller/main.cpp registers it).
+kind="paper_feedforward"
 
 work=$(mktemp -d "${TMPDIR:-/tmp}/quadforce-install-test.XXXXXX")
 trap 'rm -rf "$work"' EXIT
