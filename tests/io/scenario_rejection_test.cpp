@@ -418,6 +418,11 @@ TEST(ScenarioRejection, CorrectionLimitsMaxNotAboveMin) {
                   7, "force_control.correction_limits.max", {"expected max > min = 0.2 m"});
 }
 
+TEST(ScenarioRejection, AnUnregisteredControllerKindListsTheRegisteredOnes) {
+  expect_rejected(kMinimal + "controller:\n  kind: pid_plus\n", 7, "controller.kind",
+                  {"paper", "pid_plus"});
+}
+
 TEST(ScenarioRejection, UnknownEnumValueListsTheAllowedValues) {
   expect_rejected(kMinimal + "force_control:\n  mode: foo\n", 7, "force_control.mode",
                   {"expected one of none, force, force_error, impedance_reference", "got 'foo'"});
