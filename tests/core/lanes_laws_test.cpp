@@ -91,9 +91,8 @@ TEST(LanesLaws, ClosedLoopLawInLanesGivesEachLanesBits) {
       g.yaw = {20.0, 0.2, 4.0 - 0.5 * d};
       FlightControllerModel m{1.0 + 0.1 * d, 9.81 - 0.01 * d, 0.25 + 0.01 * d, 0.0383};
       const ForceController force(f, dt);
-      const FlightController flight(g, m);
-      scalar_coefficients[i] = {force.coefficients(), flight.coefficients()};
-      structure = {force.structure(), flight.derivative()};
+      scalar_coefficients[i] = {force.coefficients(), flight_controller_coefficients(g, m)};
+      structure = {force.structure(), g.derivative};
     }
     const ClosedLoopCoefficients<Lanes4> lane_coefficients = lanes_of<ClosedLoopCoefficients>(
         scalar_coefficients);

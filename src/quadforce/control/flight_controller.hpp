@@ -26,27 +26,12 @@ struct FlightControllerModel {
   double yaw_moment_coefficient_m = 0.0383;
 };
 
-/// Measured state used by the controllers (ideal sensing: the true state).
-struct FlightMeasurement {
-  double z_m = 0.0;           ///< altitude (m)
-  double z_rate_m_s = 0.0;    ///< vertical velocity (m/s)
-  EulerZYX euler;             ///< roll, pitch (rad), yaw unwrapped (continuous, rad)
-  Vec3 euler_rates_rad_s = Vec3::Zero();  ///< roll, pitch, yaw rates (rad/s)
-  /// cos(pitch) cos(roll) = R_WB(2,2): the cosine of the tilt, denominator of eq. (4).
-  double cos_roll_cos_pitch = 1.0;
-};
-
+/// The references of the flight law: altitude (m) and attitude (rad).
 struct FlightReference {
   double z_m = 0.0;
   double roll_rad = 0.0;
   double pitch_rad = 0.0;
   double yaw_rad = 0.0;
-};
-
-struct FlightCommand {
-  double u_z_m_s2 = 0.0;         ///< altitude PID output, eq. (5)
-  Vec4 U = Vec4::Zero();         ///< [u_T (N), u_phi, u_theta, u_psi (N m)], eq. (3)-(4)
-  Vec4 rotor_forces_N = Vec4::Zero();  ///< [F_F, F_B, F_R, F_L] = C_R U, eq. (1)
 };
 
 /// The flight controller's numbers per lane.
@@ -63,8 +48,8 @@ struct FlightControllerMemory {
   PidMemory<T> altitude, roll, pitch, yaw;
 };
 
-/// The references and measurements of one update, per lane (as FlightReference and
-/// FlightMeasurement).
+/// The references and measurements of one update, per lane: altitude (m) and its rate (m/s),
+/// Euler angles (rad) and their rates (rad/s).
 template <class T>
 struct FlightSignals {
   T z_ref_m, roll_ref_rad, pitch_ref_rad, yaw_ref_rad;
@@ -74,7 +59,8 @@ struct FlightSignals {
   T cos_roll_cos_pitch;  ///< R_WB(2,2), the denominator of eq. (4)
 };
 
-/// What FlightCommand holds, per lane.
+/// The flight law's output per lane: u_z (m/s^2, eq. 5), U = [u_T (N), u_phi, u_theta, u_psi
+/// (N m)] (eq. 3-4) and the rotor commands C_R U (N, eq. 1).
 template <class T>
 struct FlightLawOutput {
   T u_z_m_s2;
@@ -107,22 +93,9 @@ template <class T>
   return out;
 }
 
-class FlightController {
- public:
-  FlightController(const FlightControllerGains& gains, const FlightControllerModel& model);
-
-  /// One control update of period dt_s (flight_control_law on one lane). No allocation, no I/O.
-  FlightCommand update(const FlightReference& reference, const FlightMeasurement& measurement,
-                       double dt_s);
-  void reset() { memory_ = {}; }
-
-  const FlightControllerCoefficients<double>& coefficients() const { return coefficients_; }
-  DerivativeSource derivative() const { return derivative_; }
-
- private:
-  FlightControllerCoefficients<double> coefficients_;
-  DerivativeSource derivative_;
-  FlightControllerMemory<double> memory_;
-};
+/// The flight law's numbers of gains and a vehicle model: C_R from l and C, and each PID's
+/// (its integral bound precomputed).
+FlightControllerCoefficients<double> flight_controller_coefficients(
+    const FlightControllerGains& gains, const FlightControllerModel& model);
 
 }  // namespace quadforce

@@ -68,8 +68,8 @@ PaperController::PaperController(const PaperControllerParams& params)
 PaperController::PaperController(const PaperControllerParams& params, Checked) {
   // The controllers' constructors precompute their numbers (the filter's Phi and Gamma).
   const ForceController force(params.force_control, params.control_dt_s);
-  const FlightController flight(params.gains, params.model);
-  coefficients_ = {force.coefficients(), flight.coefficients()};
+  coefficients_ = {force.coefficients(),
+                   flight_controller_coefficients(params.gains, params.model)};
   const ForceControlParams& f = params.force_control;
   structure_ = {{f.mode, f.correction_sign, f.engage}, params.gains.derivative};
 }
