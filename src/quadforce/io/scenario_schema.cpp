@@ -184,13 +184,15 @@ const NameTable<CorrectionSign> kCorrectionSignNames{
 const NameTable<EngageMode> kEngageNames{{"on_contact", EngageMode::kOnContact},
                                          {"at_time", EngageMode::kAtTime},
                                          {"always", EngageMode::kAlways}};
+const NameTable<SensorModel> kSensorModelNames{{"ideal", SensorModel::kIdeal}};
 
 constexpr const char* kMultiple =
     "an integer multiple of physics_dt; at most 10^10 steps ([limits](#limits))";
 
 struct Tables {
   SchemaTable pid, output, rotor, vehicle, ceiling, environment, controller, filter, engage,
-      correction_limits, assumed_ceiling, force_control, references, initial, envelope, root;
+      correction_limits, assumed_ceiling, force_control, sensors, references, initial, envelope,
+      root;
 
   Tables() {
     {
@@ -430,6 +432,14 @@ struct Tables {
       initial = t.done();
     }
     {
+      Table<SensorParams> t("SensorParams");
+      t.choice("model", [](SensorParams& p) -> SensorModel& { return p.model; },
+               kSensorModelNames,
+               "What the controllers are given at each control update (sim/sensors.hpp). ideal: "
+               "the true state and the true contact force, as the paper assumes.");
+      sensors = t.done();
+    }
+    {
       Table<Envelope> t("Envelope");
       t.number("max_distance", [](Envelope& e) -> double& { return e.max_distance_m; }, "m",
                kPositive, "Largest |p_W|, the distance of the centre of gravity from the origin.");
@@ -481,6 +491,8 @@ struct Tables {
       t.section("force_control",
                 [](Scenario& s) -> ForceControlParams& { return s.force_control; },
                 force_control, "The force-control outer loop (section 3 of the paper).");
+      t.section("sensors", [](Scenario& s) -> SensorParams& { return s.sensors; }, sensors,
+                "The sensor stage between the plant and the controller.");
       t.section("references", [](Scenario& s) -> References& { return s.references; },
                 references, "Reference schedules, evaluated at each control update.");
       t.section("initial", [](Scenario& s) -> InitialState& { return s.initial; }, initial,

@@ -8,6 +8,7 @@
 #include "quadforce/control/force_controller.hpp"
 #include "quadforce/model/plant.hpp"
 #include "quadforce/sim/schedule.hpp"
+#include "quadforce/sim/sensors.hpp"
 
 namespace quadforce {
 
@@ -93,6 +94,7 @@ struct Scenario {
   std::string controller_kind = "paper";
   FlightControllerGains gains;
   ForceControlParams force_control;
+  SensorParams sensors;  ///< what the controllers are given of the true state
   References references;
   InitialState initial;
   Envelope envelope;

@@ -33,6 +33,26 @@ struct IdealSensors {
   }
 };
 
+/// The sensor models a scenario can choose (YAML `sensors.model`).
+enum class SensorModel {
+  kIdeal,  ///< IdealSensors: the controllers see the true state and the true contact force
+};
+
+/// The sensor stage's parameters (a model's own numbers go here too).
+struct SensorParams {
+  SensorModel model = SensorModel::kIdeal;
+};
+
+/// Calls f.template operator()<Sensors>() with the class of `model`: the one place that maps a
+/// model to its class (the simulator compiles its loops for each).
+template <class F>
+decltype(auto) with_sensor_model(SensorModel model, F&& f) {
+  switch (model) {
+    case SensorModel::kIdeal: break;
+  }
+  return f.template operator()<IdealSensors>();
+}
+
 /// Keeps yaw continuous across the +-pi cut of atan2, for one lane or several.
 template <class T>
 class YawUnwrapper {

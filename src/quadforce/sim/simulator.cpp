@@ -93,7 +93,8 @@ bool Simulator::batches_with(const Simulator& other) const {
          ticks_.physics_steps == other.ticks_.physics_steps &&
          plant_.tool_at_cg() && other.plant_.tool_at_cg() &&  // the contact lanes implement
          plant_.has_lag() == other.plant_.has_lag() &&
-         a.controller_kind == b.controller_kind && structure_ == other.structure_;
+         a.controller_kind == b.controller_kind && structure_ == other.structure_ &&
+         a.sensors.model == b.sensors.model;
 }
 
 std::vector<BatchRunResult> Simulator::run_batch(
@@ -111,11 +112,7 @@ std::vector<BatchRunResult> Simulator::run_batch(
     }
   }
   std::vector<BatchRunResult> results(n);
-  if (simulations[0]->plant_.has_lag()) {  // the same in every lane (batches_with)
-    run_lanes<true>(simulations, controllers, results);
-  } else {
-    run_lanes<false>(simulations, controllers, results);
-  }
+  run_batch_lanes(simulations, controllers, results);
   return results;
 }
 

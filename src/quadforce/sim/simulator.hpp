@@ -77,11 +77,11 @@ class Simulator {
   /// the paper's controller without output (sink null); all with or without motor lag.
   /// `control` runs the control updates. kPlain: no sink and the tool at the centre of gravity
   /// (every batch), a loop without the calls those need. Fills `results` (one per simulation).
-  template <class L, bool kLag, bool kPlain, class Control>
+  template <class Sensors, class L, bool kLag, bool kPlain, class Control>
   static void run_loop(std::span<const Simulator* const> simulations, Control& control,
                        SampleSink* sink, std::span<BatchRunResult> results);
   /// run_batch's loop: run_loop in lanes, compiled once per instruction set (lanes/dispatch.cpp).
-  template <bool kLag>
+  template <class Sensors, bool kLag>
   static void run_lanes(std::span<const Simulator* const> simulations,
                         std::span<const PaperController* const> controllers,
                         std::span<BatchRunResult> results);
@@ -89,12 +89,16 @@ class Simulator {
   /// is a PaperController), another controller through its virtual update. One function per
   /// case, compiled once per instruction set: a function holding all four loops took one
   /// episode 5 % more instructions per step.
-  template <bool kLag, bool kPlain, bool kInlineLaw>
+  template <class Sensors, bool kLag, bool kPlain, bool kInlineLaw>
   static void run_alone(const Simulator& simulation, Controller& controller, SampleSink* sink,
                         BatchRunResult& result);
-  /// Picks run's run_alone: lag, plain, the controller's kind.
+  /// Picks run's run_alone: sensor model, lag, plain, the controller's kind.
   static void run_one(const Simulator& simulation, Controller& controller, SampleSink* sink,
                       BatchRunResult& result);
+  /// Picks run_batch's run_lanes: sensor model and lag (the same in every lane: batches_with).
+  static void run_batch_lanes(std::span<const Simulator* const> simulations,
+                              std::span<const PaperController* const> controllers,
+                              std::span<BatchRunResult> results);
 
   VehicleState initial_state() const;
   /// t_k (s) of tick k: k / rate when 1 / physics_dt is a whole number of ticks per second

@@ -177,11 +177,10 @@ class VirtualController {
 
 }  // namespace pipeline
 
-template <class L, bool kLag, bool kPlain, class Control>
+template <class Sensors, class L, bool kLag, bool kPlain, class Control>
 [[gnu::always_inline]] inline void Simulator::run_loop(
     std::span<const Simulator* const> simulations, Control& control, SampleSink* sink,
     std::span<BatchRunResult> results) {
-  using Sensors = IdealSensors;
   constexpr std::size_t kLanes = kLanesOf<L>;
   // At most kLanes (run_batch checks): the bound also spares GCC a false overflow warning.
   const std::size_t n = std::min(simulations.size(), kLanes);
