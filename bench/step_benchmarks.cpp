@@ -145,7 +145,7 @@ void BM_PaperForceBatchOfFour(benchmark::State& state) {
   std::vector<Scenario> scenarios;
   for (int i = 0; i < kLaneCount; ++i) {
     scenarios.push_back(paper_force(
-        {"duration=30", "environment.ceiling.stiffness=" + std::to_string(1000 + 500 * i)}));
+        {"duration=30", "environment.surface.stiffness=" + std::to_string(1000 + 500 * i)}));
   }
   std::vector<Simulator> sims(scenarios.begin(), scenarios.end());
   std::vector<ClosedLoopCommander> commanders(scenarios.begin(), scenarios.end());

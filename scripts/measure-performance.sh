@@ -43,7 +43,7 @@ echo
 echo "## sweep: 10,000 paper-force runs of 30 s, stiffness uniform:500:5000, 1 and 2 threads"
 sweeps=$(mktemp -d)
 for t in 1 2; do
-  $q sweep paper-force --param environment.ceiling.stiffness=uniform:500:5000 --samples 10000 \
+  $q sweep paper-force --param environment.surface.stiffness=uniform:500:5000 --samples 10000 \
     --set duration=30 --seed 1 --threads $t --out $sweeps/t$t | head -1
 done
 cmp -s $sweeps/t1/results.csv $sweeps/t2/results.csv && echo "results.csv identical for 1 and 2 threads"

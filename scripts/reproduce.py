@@ -49,9 +49,9 @@ READINGS = [
      ["vehicle.rotor.thrust_min=0", "vehicle.rotor.thrust_max=9.81"]),
     ("motor-lag-20ms", "first-order motor lag 20 ms", ["vehicle.rotor.time_constant=0.02"]),
     ("motor-lag-50ms", "first-order motor lag 50 ms", ["vehicle.rotor.time_constant=0.05"]),
-    ("damping-10", "ceiling damping 10 N s/m", ["environment.ceiling.damping=10"]),
-    ("damping-30", "ceiling damping 30 N s/m", ["environment.ceiling.damping=30"]),
-    ("damping-60", "ceiling damping 60 N s/m", ["environment.ceiling.damping=60"]),
+    ("damping-10", "ceiling damping 10 N s/m", ["environment.surface.damping=10"]),
+    ("damping-30", "ceiling damping 30 N s/m", ["environment.surface.damping=30"]),
+    ("damping-60", "ceiling damping 60 N s/m", ["environment.surface.damping=60"]),
 ]
 
 
@@ -86,7 +86,7 @@ def fit_damping(quadforce, work, target_N, lo=0.0, hi=200.0, tol_N=0.05):
     for _ in range(40):
         mid = 0.5 * (lo + hi)
         s, err = run(quadforce, "paper-force",
-                     [f"environment.ceiling.damping={mid:.6g}"], work / "fit")
+                     [f"environment.surface.damping={mid:.6g}"], work / "fit")
         if s is None:
             raise SystemExit(f"damping fit failed at {mid}: {err}")
         if abs(s["impact_peak_force_N"] - target_N) < tol_N:
@@ -153,7 +153,7 @@ def main():
             s, err = run(quadforce, "paper-force", sets, work / name)
             results.append((name, what, sets, s, err))
         damping, damped = fit_damping(quadforce, work, PAPER["peak_N"])
-        damped_sets = [f"environment.ceiling.damping={damping:g}"]
+        damped_sets = [f"environment.surface.damping={damping:g}"]
         damped, err = run(quadforce, "paper-force", damped_sets,
                           work / "damping-fitted")
         results.append(("damping-fitted", f"ceiling damping {damping:g} N s/m, fitted so that the "

@@ -229,7 +229,9 @@ class Run:
                                 + (" or null" if nullable else "") + f", got {json.dumps(value)}")
             return float(value)
 
-        self.ceiling = number("ceiling_height_m")
+        # The plots draw the surface as the paper's ceiling, a horizontal line at z_e: its
+        # distance from the origin (the height for the default normal [0, 0, -1]).
+        self.ceiling = number("surface_distance_m")
         self.contact = number("contact_time_s", nullable=True)
         scenario = summary.get("scenario")
         self.scenario = scenario if isinstance(scenario, str) else None

@@ -147,7 +147,7 @@ TEST_F(Cli, RunWritesTheThreeFiles) {
   // docs/outputs.md: "Its keys are always in this order".
   EXPECT_EQ(keys, (std::vector<std::string>{
                       "scenario", "duration_s", "physics_dt_s", "control_dt_s", "steps",
-                      "ceiling_height_m", "ceiling_stiffness_N_per_m", "contact_time_s", "peak_force_N", "peak_force_time_s", "force_overshoot_N",
+                      "surface_normal", "surface_distance_m", "surface_stiffness_N_per_m", "contact_time_s", "peak_force_N", "peak_force_time_s", "force_overshoot_N",
                       "impact_peak_force_N", "impact_peak_time_s",
                       "force_settling_time_s", "final_force_N", "final_z_m", "max_penetration_m",
                       "max_tilt_rad", "yaw_rmse_rad", "wall_time_s"}));
@@ -157,8 +157,9 @@ TEST_F(Cli, RunWritesTheThreeFiles) {
   EXPECT_EQ(j.at("control_dt_s"), 0.001);
   EXPECT_TRUE(j.at("steps").is_number_integer());
   EXPECT_EQ(j.at("steps"), 11000);
-  EXPECT_EQ(j.at("ceiling_height_m"), 5.0);
-  EXPECT_EQ(j.at("ceiling_stiffness_N_per_m"), 1000.0);
+  EXPECT_EQ(j.at("surface_normal"), nlohmann::ordered_json::array({0.0, 0.0, -1.0}));
+  EXPECT_EQ(j.at("surface_distance_m"), 5.0);
+  EXPECT_EQ(j.at("surface_stiffness_N_per_m"), 1000.0);
   ASSERT_TRUE(j.at("contact_time_s").is_number());  // reference step to the ceiling at 10 s
   EXPECT_GT(j.at("contact_time_s").get<double>(), 10.0);
   EXPECT_LT(j.at("contact_time_s").get<double>(), 11.0);

@@ -151,7 +151,7 @@ TEST_F(Plot, OneRunWritesTheEightFilesIntoItsDirectory) {
 
 TEST_F(Plot, SeveralRunsAreOverlaidAndNamedByTheirLabels) {
   make_run("soft");
-  make_run("stiff", {"environment.ceiling.stiffness=5000"});
+  make_run("stiff", {"environment.surface.stiffness=5000"});
   const Result r = quadforce({"plot", "soft", "stiff", "--out", "figures/both", "--label",
                               "soft ceiling", "--label", "stiff ceiling"});
   ASSERT_EQ(r.exit_code, 0) << r.err;

@@ -13,19 +13,30 @@ namespace quadforce {
 namespace {
 
 /// Four plants that differ in every coefficient the lanes carry: mass, inertia, gravity,
-/// ceiling height, stiffness, damping and yaw friction (off in lane 0), motor time constant.
-std::vector<PlantModel> four_models(double time_constant_s) {
+/// surface height, stiffness, damping and spin friction (off in lane 0), motor time constant.
+/// With `other_normals`, the surfaces differ in normal too: lane 0 the ceiling, lanes 1 and 2
+/// ceilings inclined by 0.3 rad about y and -0.2 rad about x, lane 3 a wall ahead along +x.
+std::vector<PlantModel> four_models(double time_constant_s, bool other_normals = false) {
   std::vector<PlantModel> models(4);
   for (int i = 0; i < 4; ++i) {
     PlantModel& m = models[static_cast<std::size_t>(i)];
     m.vehicle.mass_kg = 1.0 + 0.1 * i;
     m.vehicle.inertia_kg_m2 = Vec3(0.0128 + 0.001 * i, 0.0131, 0.0232 - 0.002 * i);
     m.gravity_m_s2 = 9.81 - 0.01 * i;
-    m.ceiling.height_m = 5.0 + 0.001 * i;
-    m.ceiling.stiffness_N_per_m = 1000.0 * (i + 1);
-    m.ceiling.damping_N_s_per_m = 5.0 * i;
-    m.ceiling.yaw_friction_coefficient_m = 0.01 * i;
+    m.surface.point_W_m = Vec3(0.0, 0.0, 5.0 + 0.001 * i);
+    m.surface.stiffness_N_per_m = 1000.0 * (i + 1);
+    m.surface.damping_N_s_per_m = 5.0 * i;
+    m.surface.yaw_friction_coefficient_m = 0.01 * i;
     m.vehicle.rotor.time_constant_s = time_constant_s * (1.0 + 0.2 * i);
+  }
+  if (other_normals) {
+    // Each plane passes through its lane's start point, so that contact comes and goes.
+    models[1].surface.normal_W = Vec3(std::sin(0.3), 0.0, -std::cos(0.3));
+    models[1].surface.point_W_m = Vec3(0.01, -0.02, 5.0);
+    models[2].surface.normal_W = Vec3(0.0, std::sin(-0.2), -std::cos(-0.2));
+    models[2].surface.point_W_m = Vec3(0.02, -0.02, 5.003);
+    models[3].surface.normal_W = Vec3(-1.0, 0.0, 0.0);
+    models[3].surface.point_W_m = Vec3(0.0305, 0.0, 0.0);
   }
   return models;
 }
@@ -65,8 +76,9 @@ std::vector<std::uint64_t> bits(const VehicleState& x) {
 /// The lanes' RK4 kernel, compiled into this file for the baseline instruction set (SSE2: what
 /// target_clones' default copy is on a CPU without AVX2); the AVX2 copy that Simulator::run_batch
 /// dispatches to is compared with single runs in tests/scenarios/batch_run_test.cpp.
-void expect_lanes_equal_single_runs(double time_constant_s, std::size_t lanes) {
-  const std::vector<PlantModel> models = four_models(time_constant_s);
+void expect_lanes_equal_single_runs(double time_constant_s, std::size_t lanes,
+                                    bool other_normals = false) {
+  const std::vector<PlantModel> models = four_models(time_constant_s, other_normals);
   std::vector<Plant> plants;
   for (std::size_t i = 0; i < lanes; ++i) plants.emplace_back(models[i]);
   std::vector<const Plant*> pointers;
@@ -94,7 +106,8 @@ void expect_lanes_equal_single_runs(double time_constant_s, std::size_t lanes) {
     for (std::size_t i = 0; i < lanes; ++i) {
       x_single[i] = plants[i].rk4_step(x_single[i], F[i], 1e-3);
       ASSERT_EQ(bits(x_batch[i]), bits(x_single[i])) << "lane " << i << ", step " << step;
-      if (x_single[i].p_W_m.z() > models[i].ceiling.height_m) ++contact_steps;
+      const Vec3 z_W_in_B = rotation_of(x_single[i].q_WB).row(2).transpose();
+      if (plants[i].contact(x_single[i], z_W_in_B).penetration_m > 0.0) ++contact_steps;
     }
   }
   // The comparison covered both sides of the contact switch.
@@ -106,6 +119,12 @@ TEST(LanesRk4, FourLanesGiveTheBitsOfFourSingleRuns) { expect_lanes_equal_single
 
 TEST(LanesRk4, FourLanesWithMotorLagGiveTheBitsOfFourSingleRuns) {
   expect_lanes_equal_single_runs(0.02, 4);
+}
+
+TEST(LanesRk4, FourSurfaceNormalsGiveTheBitsOfFourSingleRuns) {
+  // A ceiling, two inclined planes and a wall in one batch: the normal is a number per lane.
+  expect_lanes_equal_single_runs(0.0, 4, true);
+  expect_lanes_equal_single_runs(0.02, 4, true);
 }
 
 TEST(LanesRk4, APartBatchFillsTheRestWithTheFirstPlant) {

@@ -12,8 +12,8 @@ namespace {
 
 PlantModel free_space_model() {
   PlantModel m;
-  m.ceiling.stiffness_N_per_m = 0.0;  // no ceiling
-  m.ceiling.height_m = 1e9;
+  m.surface.stiffness_N_per_m = 0.0;  // no surface
+  m.surface.point_W_m = Vec3(0.0, 0.0, 1e9);
   return m;
 }
 
@@ -151,8 +151,8 @@ TEST(RigidBody, ThrustLimitsSaturateEachRotor) {
 /// contact law: what the plant's scalar derivative must equal.
 VehicleStateDerivative newton_euler(const PlantModel& m, const VehicleState& x, const Vec4& F_cmd) {
   const Mat3 R = x.q_WB.toRotationMatrix();
-  const ContactState c = ceiling_contact(m.ceiling, m.vehicle.tool_offset_B_m, x.p_W_m, x.v_W_m_s,
-                                         R, x.w_B_rad_s);
+  const ContactState c =
+      contact_state(m.surface, m.vehicle.tool_offset_B_m, x.p_W_m, x.v_W_m_s, x.q_WB, x.w_B_rad_s);
   const bool lag = m.vehicle.rotor.time_constant_s > 0.0;
   const RotorMixer mixer(m.vehicle.arm_length_m, m.vehicle.yaw_moment_coefficient_m);
   const Vec4 U = mixer.wrench(lag ? x.rotor_thrust_N : F_cmd);
@@ -182,8 +182,8 @@ TEST(RigidBody, DerivativeInContactIsNewtonEulerWithTheContactWrench) {
     m.vehicle.inertia_kg_m2 = Vec3(0.011, 0.013, 0.024);
     m.vehicle.tool_offset_B_m = k.tool_offset_B_m;
     m.vehicle.rotor.time_constant_s = k.motor_lag_s;
-    m.ceiling.damping_N_s_per_m = 20.0;
-    m.ceiling.yaw_friction_coefficient_m = k.yaw_friction_m;
+    m.surface.damping_N_s_per_m = 20.0;
+    m.surface.yaw_friction_coefficient_m = k.yaw_friction_m;
     VehicleState x;
     x.q_WB = quaternion_from_euler(EulerZYX{0.05, -0.03, 0.7});
     x.v_W_m_s = Vec3(0.02, -0.01, 0.03);
@@ -191,13 +191,13 @@ TEST(RigidBody, DerivativeInContactIsNewtonEulerWithTheContactWrench) {
     x.rotor_thrust_N = Vec4(2.4, 2.5, 2.6, 2.3);
     // The tool point 4 mm into the ceiling, and moving in: force and torque are both live.
     const Vec3 tool_W = x.q_WB * k.tool_offset_B_m;
-    x.p_W_m = Vec3(0.3, -0.2, m.ceiling.height_m + 0.004 - tool_W.z());
+    x.p_W_m = Vec3(0.3, -0.2, m.surface.point_W_m.z() + 0.004 - tool_W.z());
     const Vec4 F_cmd(2.5, 2.4, 2.45, 2.55);
 
     const VehicleStateDerivative expected = newton_euler(m, x, F_cmd);
     const VehicleStateDerivative d = Plant(m).derivative(x, F_cmd);
-    const ContactState c = ceiling_contact(m.ceiling, k.tool_offset_B_m, x.p_W_m, x.v_W_m_s,
-                                           x.q_WB.toRotationMatrix(), x.w_B_rad_s);
+    const ContactState c = contact_state(m.surface, k.tool_offset_B_m, x.p_W_m, x.v_W_m_s,
+                                         x.q_WB, x.w_B_rad_s);
     ASSERT_GT(c.normal_force_N, 4.0) << k.name;
     // Only rounding separates the two: a few ulps of the largest term.
     EXPECT_LT((d.p_dot - expected.p_dot).norm(), 1e-15) << k.name;

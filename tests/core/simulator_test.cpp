@@ -136,7 +136,7 @@ TEST(Simulator, OutputLeavesAClosedLoopWithAToolOffsetAndMotorLagUnchanged) {
   // The tool, 10 cm above the centre and 5 cm forward, reaches the ceiling as z_ref rises.
   s.plant.vehicle.tool_offset_B_m = Vec3(0.05, 0.0, 0.1);
   s.plant.vehicle.rotor.time_constant_s = 0.02;
-  s.plant.ceiling.height_m = 2.105;
+  s.plant.surface.point_W_m = Vec3(0.0, 0.0, 2.105);
   s.references.z_m = Schedule(2.0, {{0.5, 2.02, 0.5}});
   ClosedLoopCommander c(s);
   expect_output_leaves_the_run_unchanged(s, c);

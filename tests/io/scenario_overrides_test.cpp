@@ -42,10 +42,11 @@ using quadforce::testing_support::starts_with;
 TEST(ScenarioOverrides, NumberReplacesTheFileValue) {
   const Scenario plain = load_with({});
   EXPECT_EQ(plain.time.duration_s, 1.0);
-  const Scenario s = load_with({"duration=2.5", "vehicle.mass=1.5", "environment.ceiling.height=7"});
+  const Scenario s = load_with({"duration=2.5", "vehicle.mass=1.5", "environment.surface.distance=7"});
   EXPECT_EQ(s.time.duration_s, 2.5);
   EXPECT_EQ(s.plant.vehicle.mass_kg, 1.5);
-  EXPECT_EQ(s.plant.ceiling.height_m, 7.0);
+  EXPECT_EQ(s.plant.surface.point_W_m, quadforce::Vec3(0.0, 0.0, 7.0));
+  EXPECT_EQ(s.plant.surface.distance_m(), 7.0);
   // Untouched values stay.
   EXPECT_EQ(s.time.physics_dt_s, plain.time.physics_dt_s);
   EXPECT_EQ(s.initial.position_W_m, plain.initial.position_W_m);

@@ -105,10 +105,22 @@ TEST(ScenarioRejection, UnknownNestedKeyListsTheKeysOfItsSection) {
                                                 "integral_limit"});
   expect_rejected(kMinimal +
                       "environment:\n"
+                      "  surface:\n"
+                      "    distance: 5.0\n"
+                      "  floor: {distance: 0.0}\n",
+                  9, "environment.floor", {"unknown key 'floor'", "surface"});
+  // The old key names the new one in the list.
+  expect_rejected(kMinimal +
+                      "environment:\n"
                       "  ceiling:\n"
-                      "    height: 5.0\n"
-                      "  floor: {height: 0.0}\n",
-                  9, "environment.floor", {"unknown key 'floor'", "ceiling"});
+                      "    height: 5.0\n",
+                  7, "environment.ceiling", {"unknown key 'ceiling'", "surface"});
+  expect_rejected(kMinimal +
+                      "environment:\n"
+                      "  surface:\n"
+                      "    height: 5.0\n",
+                  8, "environment.surface.height",
+                  {"unknown key 'height'", "damping, distance, normal, stiffness"});
 }
 
 TEST(ScenarioRejection, DuplicateKey) {
@@ -137,7 +149,7 @@ TEST(ScenarioRejection, StringWhereANumberIsExpected) {
 
 TEST(ScenarioRejection, ScalarWhereAMappingIsExpected) {
   expect_rejected(kMinimal + "vehicle: 3\n", 6, "vehicle", {"expected a mapping of keys, got '3'"});
-  expect_rejected(kMinimal + "environment:\n  ceiling: soft\n", 7, "environment.ceiling",
+  expect_rejected(kMinimal + "environment:\n  surface: soft\n", 7, "environment.surface",
                   {"expected a mapping of keys, got 'soft'"});
 }
 
@@ -232,18 +244,38 @@ TEST(ScenarioRejection, MassImplausiblyLarge) {
   EXPECT_FALSE(rejection(kMinimal + "vehicle:\n  mass: 999.5\n").has_value());
 }
 
+TEST(ScenarioRejection, ASurfaceNormalThatIsNotAUnitVector) {
+  expect_rejected(kMinimal +
+                      "environment:\n"
+                      "  surface:\n"
+                      "    normal: [0, 0, -2]\n",
+                  8, "environment.surface.normal",
+                  {"expected a unit vector", "got [0, 0, -2] of norm 2"});
+  expect_rejected(kMinimal +
+                      "environment:\n"
+                      "  surface:\n"
+                      "    normal: [0, 0, 0]\n",
+                  8, "environment.surface.normal", {"expected a unit vector", "of norm 0"});
+  expect_rejected(kMinimal +
+                      "environment:\n"
+                      "  surface:\n"
+                      "    normal: [0.6, 0, -0.8]\n"
+                      "    distance: [5]\n",
+                  9, "environment.surface.distance", {"expected a finite number (m)", "got a list"});
+}
+
 TEST(ScenarioRejection, NegativeStiffnessAndDamping) {
   expect_rejected(kMinimal +
                       "environment:\n"
-                      "  ceiling:\n"
+                      "  surface:\n"
                       "    stiffness: -1000\n",
-                  8, "environment.ceiling.stiffness",
+                  8, "environment.surface.stiffness",
                   {"expected a number >= 0 (N/m)", "got -1000"});
   expect_rejected(kMinimal +
                       "environment:\n"
-                      "  ceiling:\n"
+                      "  surface:\n"
                       "    damping: -0.5\n",
-                  8, "environment.ceiling.damping", {"expected a number >= 0 (N s/m)", "got -0.5"});
+                  8, "environment.surface.damping", {"expected a number >= 0 (N s/m)", "got -0.5"});
   expect_rejected(kMinimal +
                       "force_control:\n"
                       "  assumed_ceiling:\n"

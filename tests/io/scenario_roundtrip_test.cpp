@@ -46,14 +46,15 @@ class FieldComparison {
     number("vehicle.rotor.thrust_max_N", va.rotor.thrust_max_N, vb.rotor.thrust_max_N);
     number("vehicle.rotor.time_constant_s", va.rotor.time_constant_s, vb.rotor.time_constant_s);
 
-    const CeilingParams& ca = a.plant.ceiling;
-    const CeilingParams& cb = b.plant.ceiling;
-    number("ceiling.height_m", ca.height_m, cb.height_m);
-    number("ceiling.stiffness_N_per_m", ca.stiffness_N_per_m, cb.stiffness_N_per_m);
-    number("ceiling.damping_N_s_per_m", ca.damping_N_s_per_m, cb.damping_N_s_per_m);
-    number("ceiling.yaw_friction_coefficient_m", ca.yaw_friction_coefficient_m,
+    const SurfaceParams& ca = a.plant.surface;
+    const SurfaceParams& cb = b.plant.surface;
+    vec3("surface.point_W_m", ca.point_W_m, cb.point_W_m);
+    vec3("surface.normal_W", ca.normal_W, cb.normal_W);
+    number("surface.stiffness_N_per_m", ca.stiffness_N_per_m, cb.stiffness_N_per_m);
+    number("surface.damping_N_s_per_m", ca.damping_N_s_per_m, cb.damping_N_s_per_m);
+    number("surface.yaw_friction_coefficient_m", ca.yaw_friction_coefficient_m,
            cb.yaw_friction_coefficient_m);
-    number("ceiling.yaw_friction_rate_scale_rad_s", ca.yaw_friction_rate_scale_rad_s,
+    number("surface.yaw_friction_rate_scale_rad_s", ca.yaw_friction_rate_scale_rad_s,
            cb.yaw_friction_rate_scale_rad_s);
 
     flag("gains.derivative", a.gains.derivative == b.gains.derivative);
@@ -207,8 +208,9 @@ vehicle:
     thrust_max: 7.25
     time_constant: 0.02
 environment:
-  ceiling:
-    height: 3.3
+  surface:
+    normal: [0.6, 0, -0.8]
+    distance: 3.3
     stiffness: 2500.5
     damping: 12.5
     yaw_friction_coefficient: 0.003
@@ -270,7 +272,7 @@ TEST(ScenarioRoundTrip, NonDefaultValuesEverywhere) {
       "defaults.yaml", "duration: 1\nphysics_dt: 0.001\ncontrol_dt: 0.001\nreferences: {z: 0}\n",
       "defaults"});
   const FieldComparison vs_defaults(s, defaults);
-  EXPECT_EQ(vs_defaults.compared(), 70);
+  EXPECT_EQ(vs_defaults.compared(), 71);  // the surface: point and normal
   EXPECT_EQ(vs_defaults.equal(), std::vector<std::string>{}) << "fields left at their defaults";
   EXPECT_EQ(s.force_control.mode, ForceControlMode::kImpedanceReference);
   EXPECT_EQ(s.force_control.engage, EngageMode::kAtTime);
@@ -306,7 +308,9 @@ TEST(ScenarioRoundTrip, NumbersInTheirShortestExactForm) {
   s.initial.position_W_m = Vec3(1.0 / 3.0, -2.0 / 7.0, 12.3456789);
   s.plant.vehicle.tool_offset_B_m = Vec3(1e-300, -1.7976931348623157e308, 9007199254740994.0);
   s.initial.body_rates_B_rad_s = Vec3(-0.0, 0.1 + 0.7, 5e-5);
-  s.plant.ceiling.height_m = std::nextafter(3.3, 4.0);
+  // A ceiling (the file's surface is inclined): its point, (0, 0, distance), is then exact.
+  s.plant.surface.normal_W = Vec3(0.0, 0.0, -1.0);
+  s.plant.surface.point_W_m = Vec3(0.0, 0.0, std::nextafter(3.3, 4.0));
   expect_round_trip(s);
   const std::string text = scenario_to_yaml(s);
   EXPECT_NE(text.find("0.3333333333333333"), std::string::npos) << text;

@@ -72,7 +72,7 @@ TEST(ScenarioSchema, DependentDefaultsFollowTheKeyTheyNameAfterOverrides) {
   const std::string text = fmt_required(Scenario{});
   const Scenario s = io::load_scenario(
       io::ScenarioSource{"test.yaml", text, "t"},
-      {"control_dt=0.002", "environment.ceiling.height=3.5", "environment.ceiling.stiffness=200"});
+      {"control_dt=0.002", "environment.surface.distance=3.5", "environment.surface.stiffness=200"});
   EXPECT_EQ(s.time.output_dt_s, 0.002);
   EXPECT_EQ(s.force_control.assumed_ceiling_height_m, 3.5);
   EXPECT_EQ(s.force_control.assumed_stiffness_N_per_m, 200.0);

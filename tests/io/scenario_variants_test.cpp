@@ -59,7 +59,7 @@ void expect_same_as_load_scenario(const ScenarioSource& source, const Overrides&
 // mappings, null, new sections, and each kind of rejection.
 const std::vector<Overrides> kRunOverrides{
     {},
-    {"duration=2.5", "vehicle.mass=1.5", "environment.ceiling.height=7"},
+    {"duration=2.5", "vehicle.mass=1.5", "environment.surface.distance=7"},
     {"duration=2", "duration=3"},
     {"vehicle.inertia=[0.02, 0.02, 0.04]"},
     {"references.z={initial: 1, changes: [{time: 0.5, value: 2, ramp: 0.2}]}"},
@@ -91,7 +91,7 @@ TEST(ScenarioVariants, EveryLoadIsThatOfLoadScenario) {
     expect_same_as_load_scenario(base, {}, more);
     expect_same_as_load_scenario(base, {"duration=4", "vehicle.mass=1.2"}, more);
     expect_same_as_load_scenario(*builtin, {}, more);
-    expect_same_as_load_scenario(*builtin, {"environment.ceiling.stiffness=2000"}, more);
+    expect_same_as_load_scenario(*builtin, {"environment.surface.stiffness=2000"}, more);
   }
 }
 
@@ -136,8 +136,8 @@ TEST(ScenarioVariants, LoadsFromSeveralThreadsAtOnce) {
   for (std::size_t t = 0; t < kThreads; ++t) {
     threads.emplace_back([&, t] {
       for (std::size_t i = 0; i < kPerThread; ++i) {
-        const std::string set = fmt::format("environment.ceiling.stiffness={}", value(t, i));
-        stiffness[t].push_back(variants.load({set}).plant.ceiling.stiffness_N_per_m);
+        const std::string set = fmt::format("environment.surface.stiffness={}", value(t, i));
+        stiffness[t].push_back(variants.load({set}).plant.surface.stiffness_N_per_m);
       }
     });
   }

@@ -111,9 +111,9 @@ std::vector<BatchRunResult> expect_batch_equals_single_runs(const std::vector<Sc
 TEST(BatchRun, FourPaperForceVariantsGiveTheSummariesOfFourSingleRuns) {
   expect_batch_equals_single_runs({
       builtin("paper-force", {}),
-      builtin("paper-force", {"environment.ceiling.stiffness=3000"}),
-      builtin("paper-force-damped", {"environment.ceiling.yaw_friction_coefficient=0.02"}),
-      builtin("paper-force", {"vehicle.mass=1.2", "environment.ceiling.height=5.01"}),
+      builtin("paper-force", {"environment.surface.stiffness=3000"}),
+      builtin("paper-force-damped", {"environment.surface.yaw_friction_coefficient=0.02"}),
+      builtin("paper-force", {"vehicle.mass=1.2", "environment.surface.distance=5.01"}),
   });
 }
 
@@ -123,7 +123,7 @@ TEST(BatchRun, ALaneThatDivergesStopsAloneWithTheSameMessage) {
   const std::vector<Scenario> scenarios{
       builtin("paper-force", {}),
       builtin("paper-force", {"envelope.max_speed=0.05"}),
-      builtin("paper-force", {"environment.ceiling.stiffness=500"}),
+      builtin("paper-force", {"environment.surface.stiffness=500"}),
       builtin("paper-force", {"envelope.max_distance=5.003"}),
   };
   const std::vector<BatchRunResult> batch = expect_batch_equals_single_runs(scenarios);
@@ -197,7 +197,7 @@ TEST(BatchRun, AControllerThatOverflowsStopsItsLaneWithTheControllersMessage) {
 TEST(BatchRun, RefusesEpisodesThatCannotShareTheirSteps) {
   const Scenario base = builtin("paper-force", {});
   const Simulator a(base);
-  EXPECT_TRUE(a.batches_with(Simulator(builtin("paper-force", {"environment.ceiling.stiffness=9"}))));
+  EXPECT_TRUE(a.batches_with(Simulator(builtin("paper-force", {"environment.surface.stiffness=9"}))));
   EXPECT_FALSE(a.batches_with(Simulator(builtin("paper-force", {"duration=31"}))));
   EXPECT_FALSE(a.batches_with(Simulator(builtin("paper-force", {"vehicle.rotor.time_constant=0.02"}))));
   EXPECT_FALSE(a.batches_with(Simulator(builtin("paper-force", {"vehicle.tool_offset=[0, 0, 0.1]"}))));

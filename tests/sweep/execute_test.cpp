@@ -43,7 +43,7 @@ constexpr const char* kMetrics =
 /// A sweep with a grid and a random param: 3 x 4 = 12 runs.
 SweepDefinition mixed_sweep() {
   SweepDefinition d =
-      short_sweep({"vehicle.mass=0.9,1,1.1", "environment.ceiling.stiffness=uniform:500:5000"},
+      short_sweep({"vehicle.mass=0.9,1,1.1", "environment.surface.stiffness=uniform:500:5000"},
                   {"duration=0.3", "initial.position=[0, 0, 5.001]"});
   d.samples = 4;
   d.seed = 7;
@@ -105,7 +105,7 @@ TEST(SweepRun, DivergedAndRejectedRunsAreRows) {
 TEST(SweepRun, RunsThatShareLanesGiveTheRowsOfRunsAlone) {
   // Lag or none, two ceilings, a stable and a diverging control period: 8 runs.
   const SweepPlan plan(short_sweep({"vehicle.rotor.time_constant=0,0.02",
-                                    "environment.ceiling.stiffness=500,3000",
+                                    "environment.surface.stiffness=500,3000",
                                     "control_dt=0.001,0.01"},
                                    {"duration=0.5", "initial.attitude=[0.01,0,0]"}));
   std::vector<quadforce::sweep::RunOutcome> alone;

@@ -244,10 +244,10 @@ TEST(SweepCompare, SpellingDoesNotMakeAnotherSweep) {
   EXPECT_EQ(diff(a2, c, ShardMatch::kCountAndIndex), "shard 0/2 instead of 1/2");
   EXPECT_EQ(diff(a, c, ShardMatch::kCountAndIndex), "shard 0/2 instead of none");
   c = b;
-  c.base.overrides.push_back("environment.ceiling.stiffness=2000");
+  c.base.overrides.push_back("environment.surface.stiffness=2000");
   EXPECT_EQ(diff(a, c),
-            "the base scenario resolves to environment.ceiling.stiffness: 2000 instead of "
-            "environment.ceiling.stiffness: 1000");
+            "the base scenario resolves to environment.surface.stiffness: 2000 instead of "
+            "environment.surface.stiffness: 1000");
   c = b;
   c.base.text = "# another comment\n" + c.base.text;
   EXPECT_TRUE(contains(diff(a, c), "the base scenario's text differs at line 1 (of "

@@ -50,7 +50,7 @@ TEST(SweepParamSpec, ListOfNumbersAndWords) {
 }
 
 TEST(SweepParamSpec, LinearRangeIncludesBothEndsExactly) {
-  const Param p = parse_param("environment.ceiling.stiffness=500:5000:10");
+  const Param p = parse_param("environment.surface.stiffness=500:5000:10");
   EXPECT_EQ(p.kind, ParamKind::kLinear);
   EXPECT_EQ(p.values, (Values{"500", "1000", "1500", "2000", "2500", "3000", "3500", "4000", "4500",
                               "5000"}));
@@ -85,7 +85,7 @@ TEST(SweepParamSpec, LinearRangeIncludesBothEndsExactly) {
 }
 
 TEST(SweepParamSpec, LogRange) {
-  const Param p = parse_param("environment.ceiling.stiffness=100:100000:4:log");
+  const Param p = parse_param("environment.surface.stiffness=100:100000:4:log");
   EXPECT_EQ(p.kind, ParamKind::kLog);
   EXPECT_EQ(p.values, (Values{"100", "1000", "10000", "100000"}));
   EXPECT_EQ(values_of("0.001:1:4:log"), (Values{"0.001", "0.01", "0.1", "1"}));

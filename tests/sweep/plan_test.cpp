@@ -41,7 +41,7 @@ TEST(SweepPlan, GridOrderFirstParamSlowest) {
 
 TEST(SweepPlan, ThreeDimensionalGrid) {
   const SweepPlan plan(short_sweep(
-      {"vehicle.mass=1:2:3", "gravity=9,10", "environment.ceiling.stiffness=100:10000:3:log"}));
+      {"vehicle.mass=1:2:3", "gravity=9,10", "environment.surface.stiffness=100:10000:3:log"}));
   EXPECT_EQ(plan.run_count(), 18u);
   EXPECT_EQ(plan.values(0), (Values{"1", "9", "100"}));
   EXPECT_EQ(plan.values(1), (Values{"1", "9", "1000"}));
@@ -51,7 +51,7 @@ TEST(SweepPlan, ThreeDimensionalGrid) {
 }
 
 TEST(SweepPlan, RandomParamsRepeatEachGridPoint) {
-  auto d = short_sweep({"vehicle.mass=1,2", "environment.ceiling.stiffness=uniform:500:5000",
+  auto d = short_sweep({"vehicle.mass=1,2", "environment.surface.stiffness=uniform:500:5000",
                         "gravity=normal:9.81:0.01"});
   d.samples = 3;
   const SweepPlan plan(d);
@@ -67,7 +67,7 @@ TEST(SweepPlan, RandomParamsRepeatEachGridPoint) {
     EXPECT_LT(k, 5000.0);
     EXPECT_NEAR(std::stod(v[2]), 9.81, 0.1);
     // The text is the shortest form of the drawn double: it loads back exactly.
-    EXPECT_EQ(plan.scenario(r).plant.ceiling.stiffness_N_per_m, k);
+    EXPECT_EQ(plan.scenario(r).plant.surface.stiffness_N_per_m, k);
   }
   EXPECT_EQ(stiffness.size(), 6u);  // every run has its own draw
 
@@ -113,10 +113,10 @@ TEST(SweepPlan, UnknownKeysFailBeforeAnyRun) {
             "--param vehicle.mas=1,2: vehicle.mas: unknown key 'mas'; the keys here are: "
             "arm_length, inertia, mass, rotor, tool_offset, yaw_moment_coefficient");
   const auto typo = error_message<SweepError>([] {
-    SweepPlan p(short_sweep({"vehicle.mass=1", "enviroment.ceiling.stiffness=1:2:3"}));
+    SweepPlan p(short_sweep({"vehicle.mass=1", "enviroment.surface.stiffness=1:2:3"}));
   });
   ASSERT_TRUE(typo);
-  EXPECT_TRUE(contains(*typo, "--param enviroment.ceiling.stiffness=1:2:3: "));
+  EXPECT_TRUE(contains(*typo, "--param enviroment.surface.stiffness=1:2:3: "));
   EXPECT_TRUE(contains(*typo, "unknown key 'enviroment'"));
   const auto random = error_message<SweepError>(
       [] { SweepPlan p(short_sweep({"vehicle.rotor.tau=uniform:0:1"})); });

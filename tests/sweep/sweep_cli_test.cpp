@@ -40,7 +40,7 @@ const std::vector<std::string> kSmall{"sweep",     "paper-force",
                                       "--set",     "duration=0.3",
                                       "--set",     "initial.position=[0, 0, 5.001]",
                                       "--param",   "vehicle.mass=0.9,1.1",
-                                      "--param",   "environment.ceiling.stiffness=uniform:500:5000",
+                                      "--param",   "environment.surface.stiffness=uniform:500:5000",
                                       "--samples", "3",
                                       "--seed",    "11"};
 
@@ -57,7 +57,7 @@ TEST_F(SweepCli, WritesResultsAndSweepFile) {
   const std::vector<std::string> lines = lines_of(read_file(path("out/results.csv")));
   ASSERT_EQ(lines.size(), 7u);
   EXPECT_TRUE(quadforce::testing_support::starts_with(
-      lines[0], "run,vehicle.mass,environment.ceiling.stiffness,contact_time_s,"));
+      lines[0], "run,vehicle.mass,environment.surface.stiffness,contact_time_s,"));
   for (std::size_t r2 = 1; r2 < 7; ++r2) {
     EXPECT_TRUE(quadforce::testing_support::starts_with(
         lines[r2], std::to_string(r2 - 1) + (r2 <= 3 ? ",0.9," : ",1.1,")));

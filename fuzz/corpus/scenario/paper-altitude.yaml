@@ -13,8 +13,8 @@ vehicle:
   inertia: [0.0128, 0.0128, 0.0232]   # kg m^2 (not in the paper: see docs/scenario-format.md)
   yaw_moment_coefficient: 0.0383  # m (not in the paper: see docs/scenario-format.md)
 environment:
-  ceiling:
-    height: 5.0        # m (paper)
+  surface:
+    distance: 5.0        # m (paper)
     stiffness: 1000.0  # N/m (the paper gives k_e only for section 4.2; the same ceiling)
     damping: 0.0       # N s/m (a pure spring, as eq. 11)
 controller:

@@ -18,8 +18,8 @@ vehicle:
   inertia: [0.0128, 0.0128, 0.0232]   # kg m^2 (not in the paper: see docs/scenario-format.md)
   yaw_moment_coefficient: 0.0383  # m (not in the paper: see docs/scenario-format.md)
 environment:
-  ceiling:
-    height: 5.0        # m (paper)
+  surface:
+    distance: 5.0        # m (paper)
     stiffness: 1000.0  # N/m (paper: k_e)
     damping: 76.3672   # N s/m: fitted by scripts/reproduce.py to the paper's 37 N impact peak
 controller:

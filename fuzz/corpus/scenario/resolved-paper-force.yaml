@@ -18,8 +18,8 @@ vehicle:
     thrust_max: ~  # N, null = none
     time_constant: 0  # s, 0 = no lag
 environment:
-  ceiling:
-    height: 5  # m
+  surface:
+    distance: 5  # m
     stiffness: 1000  # N/m
     damping: 0  # N s/m
     yaw_friction_coefficient: 0  # m

@@ -31,8 +31,8 @@ scenario:
       thrust_max: ~  # N, null = none
       time_constant: 0  # s, 0 = no lag
   environment:
-    ceiling:
-      height: 5  # m
+    surface:
+      distance: 5  # m
       stiffness: 1000  # N/m
       damping: 0  # N s/m
       yaw_friction_coefficient: 0  # m
@@ -108,8 +108,8 @@ base:
       inertia: [0.0128, 0.0128, 0.0232]   # kg m^2 (not in the paper: see docs/scenario-format.md)
       yaw_moment_coefficient: 0.0383  # m (not in the paper: see docs/scenario-format.md)
     environment:
-      ceiling:
-        height: 5.0        # m (paper)
+      surface:
+        distance: 5.0        # m (paper)
         stiffness: 1000.0  # N/m (paper: k_e)
         damping: 0.0       # N s/m (a pure spring, as eq. 11)
     controller:

@@ -207,7 +207,7 @@ CLI::App* add_sweep_command(CLI::App& app, SweepOptions& o) {
                 "(the same command, checked against it); without one, run the sweep");
   sub->footer(
       "Examples:\n"
-      "  quadforce sweep paper-force --param environment.ceiling.stiffness=500:5000:10 "
+      "  quadforce sweep paper-force --param environment.surface.stiffness=500:5000:10 "
       "--set duration=30\n"
       "  quadforce sweep paper-force --param vehicle.mass=uniform:0.9:1.1 --samples 100 --seed 7\n"
       "  quadforce sweep runs/sweep-paper-force/sweep.yaml --out again   # the same results.csv\n"

@@ -50,8 +50,8 @@ struct ForceControlParams {
   double correction_min_m = -std::numeric_limits<double>::infinity();
   double correction_max_m = std::numeric_limits<double>::infinity();
   /// The environment the controller believes in, for kImpedanceReference (eq. 8). In a
-  /// scenario file they default to the resolved environment.ceiling values; these initialisers
-  /// equal CeilingParams{}'s.
+  /// scenario file they default to the resolved environment.surface values; these initialisers
+  /// equal SurfaceParams{}'s (distance 5 m, stiffness 1000 N/m).
   double assumed_ceiling_height_m = 5.0;
   double assumed_stiffness_N_per_m = 1000.0;
 };

@@ -60,11 +60,21 @@ class Table {
  public:
   explicit Table(std::string name) { table_.name = std::move(name); }
 
+  /// A number held as a double member.
   template <class Get>
   SchemaField& number(std::string key, Get get, std::string unit, Range range, std::string doc) {
+    return number(
+        std::move(key), [get](const S& s) { return get(const_cast<S&>(s)); },
+        [get](S& s, double x) { get(s) = x; }, std::move(unit), range, std::move(doc));
+  }
+  /// A number held otherwise (derived from members: get computes it, set writes them).
+  template <class Get, class Set>
+  SchemaField& number(std::string key, Get get, Set set, std::string unit, Range range,
+                      std::string doc) {
     SchemaField& f = add(std::move(key), FieldKind::kNumber, std::move(unit), std::move(doc));
     f.range = range;
-    f.number = [get](void* o) -> double& { return get(*static_cast<S*>(o)); };
+    f.get_number = [get](const void* o) { return get(*static_cast<const S*>(o)); };
+    f.set_number = [set](void* o, double x) { set(*static_cast<S*>(o), x); };
     return f;
   }
   template <class Get>
@@ -187,7 +197,7 @@ constexpr const char* kMultiple =
     "an integer multiple of physics_dt; at most 10^10 steps ([limits](#limits))";
 
 struct Tables {
-  SchemaTable pid, output, rotor, vehicle, ceiling, environment, controller, filter, engage,
+  SchemaTable pid, output, rotor, vehicle, surface, environment, controller, filter, engage,
       correction_limits, assumed_ceiling, force_control, references, initial, envelope, root;
 
   Tables() {
@@ -250,39 +260,61 @@ struct Tables {
           .hint = "N m per N";
       t.vec3("tool_offset", [](VehicleParams& v) -> Vec3& { return v.tool_offset_B_m; }, "m",
              "body x, y, z", kAny,
-             "Contact (tool) point in the body frame, from the centre of gravity; the ceiling "
+             "Contact (tool) point in the body frame, from the centre of gravity; the surface "
              "acts on this point.");
       t.section("rotor", [](VehicleParams& v) -> RotorParams& { return v.rotor; }, rotor,
                 "Rotor thrust limits and lag.");
       vehicle = t.done();
     }
     {
-      Table<CeilingParams> t("CeilingParams");
-      t.number("height", [](CeilingParams& c) -> double& { return c.height_m; }, "m", kAny,
-               "z_e: height of the ceiling's lower surface above the world origin.");
-      t.number("stiffness", [](CeilingParams& c) -> double& { return c.stiffness_N_per_m; },
+      // The core holds a point and a unit normal; the file gives the normal and the plane's
+      // signed distance from the origin (a scalar, so that sweeps can vary it):
+      // point = -distance * normal, distance = -normal . point. Setting the normal keeps the
+      // distance; `normal` is read before `distance`.
+      Table<SurfaceParams> t("SurfaceParams");
+      const auto place = [](SurfaceParams& p, double distance_m, const Vec3& normal_W) {
+        p.normal_W = normal_W;
+        p.point_W_m = Vec3::Zero() - distance_m * normal_W;  // 0 - x: zeros are +0
+      };
+      t.vec3(
+           "normal", [](const SurfaceParams& p) { return p.normal_W; },
+           [place](SurfaceParams& p, const Vec3& n) { place(p, p.distance_m(), n); }, "1",
+           "x, y, z in the world frame", kAny,
+           "Unit normal of the plane, out of the surface into the free side where the vehicle "
+           "flies; the contact force on the vehicle is along it. [0, 0, -1]: a ceiling; "
+           "[-1, 0, 0]: a wall ahead along +x.")
+          .unit_vector = true;
+      t.number(
+          "distance", [](const SurfaceParams& p) { return p.distance_m(); },
+          [place](SurfaceParams& p, double d) { place(p, d, p.normal_W); }, "m", kAny,
+          "Signed distance from the world origin to the plane along −normal: the plane's point "
+          "nearest the origin is −distance · normal. For the ceiling, z_e: the height of its "
+          "lower surface.");
+      t.number("stiffness", [](SurfaceParams& c) -> double& { return c.stiffness_N_per_m; },
                "N/m", kNonNegative,
-               "k_e of eq. (11); 0 removes the ceiling (no contact force at all, damping "
+               "k_e of eq. (11); 0 removes the surface (no contact force at all, damping "
                "included).");
-      t.number("damping", [](CeilingParams& c) -> double& { return c.damping_N_s_per_m; },
+      t.number("damping", [](SurfaceParams& c) -> double& { return c.damping_N_s_per_m; },
                "N s/m", kNonNegative,
                "c_e, on the penetration rate; the total force is still clipped at 0.");
       t.number("yaw_friction_coefficient",
-               [](CeilingParams& c) -> double& { return c.yaw_friction_coefficient_m; }, "m",
+               [](SurfaceParams& c) -> double& { return c.yaw_friction_coefficient_m; }, "m",
                kNonNegative,
-               "μ: the friction torque about the contact normal is −μ f tanh(ω_z/ω_s), ω_z the "
-               "world-z angular rate; 0 turns it off.")
+               "μ: the friction torque about the surface normal (yaw for a ceiling) is "
+               "−μ f tanh(ω_n/ω_s), ω_n the angular rate about the normal; 0 turns it off.")
           .hint = "N m of friction torque per N of normal force";
       t.number("yaw_friction_rate_scale",
-               [](CeilingParams& c) -> double& { return c.yaw_friction_rate_scale_rad_s; },
+               [](SurfaceParams& c) -> double& { return c.yaw_friction_rate_scale_rad_s; },
                "rad/s", kPositive,
-               "ω_s: the yaw rate over which the friction torque passes smoothly through zero.");
-      ceiling = t.done();
+               "ω_s: the rate about the surface normal (yaw for a ceiling) over which the "
+               "friction torque passes smoothly through zero.");
+      surface = t.done();
     }
     {
       Table<PlantModel> t("PlantModel");
-      t.section("ceiling", [](PlantModel& p) -> CeilingParams& { return p.ceiling; }, ceiling,
-                "The horizontal ceiling, a unilateral spring-damper on the tool point.");
+      t.section("surface", [](PlantModel& p) -> SurfaceParams& { return p.surface; }, surface,
+                "The plane surface the tool can press (the paper's ceiling by default), a "
+                "unilateral spring-damper on the tool point.");
       environment = t.done();
     }
     {
@@ -354,12 +386,12 @@ struct Tables {
                [](ForceControlParams& p) -> double& { return p.assumed_ceiling_height_m; }, "m",
                kAny, "ẑ_e: the ceiling height the controller believes in (eq. 8; "
                "impedance_reference only).")
-          .default_from = "environment.ceiling.height";
+          .default_from = "environment.surface.distance";
       t.number("stiffness",
                [](ForceControlParams& p) -> double& { return p.assumed_stiffness_N_per_m; },
                "N/m", kNonNegative,
                "k̂_e in k_eff = k k̂_e/(k + k̂_e) (eq. 8; impedance_reference only).")
-          .default_from = "environment.ceiling.stiffness";
+          .default_from = "environment.surface.stiffness";
       t.last().relation = "> 0 with mode impedance_reference";
       assumed_ceiling = t.done();
     }
@@ -513,9 +545,9 @@ std::string default_of(const SchemaField& f, void* object, bool markdown) {
   if (!f.default_from.empty()) return "= " + code(f.default_from);
   if (!f.default_note.empty()) return f.default_note;
   switch (f.kind) {
-    case FieldKind::kNumber: return code(num(f.number(object)));
+    case FieldKind::kNumber: return code(num(f.get_number(object)));
     case FieldKind::kLimit: {
-      const double x = f.number(object);
+      const double x = f.get_number(object);
       return std::isfinite(x) ? code(num(x)) : code("null") + " (no bound)";
     }
     case FieldKind::kVec3: {

@@ -72,7 +72,8 @@ struct SchemaField {
   std::string default_note;  ///< the default in words where it is not a value (docs only)
   std::string relation;      ///< accepted beyond the range, checked after the read (docs only)
 
-  std::function<double&(void*)> number;                      ///< kNumber, kLimit
+  std::function<double(const void*)> get_number;             ///< kNumber, kLimit
+  std::function<void(void*, double)> set_number;             ///< kNumber, kLimit
   std::function<Vec3(const void*)> get_vec3;                 ///< kVec3
   std::function<void(void*, const Vec3&)> set_vec3;         ///< kVec3
   std::function<std::string&(void*)> text;                   ///< kText

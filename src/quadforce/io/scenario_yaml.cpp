@@ -265,20 +265,20 @@ void read_table(Section& sec, const SchemaTable& table, void* object,
       if (!f.default_from.empty()) {
         void* from_object = nullptr;
         const SchemaField* from = find_field(f.default_from, scenario, &from_object);
-        f.number(object) = from->number(from_object);  // the schema test checks it is a number
+        f.set_number(object, from->get_number(from_object));  // the schema test checks it is a number
       }
       continue;
     }
     const std::string path = sec.path_of(f.key);
     switch (f.kind) {
       case FieldKind::kNumber:
-        f.number(object) = sec.to_number(n, path, f.range, message_unit(f, section_unit));
+        f.set_number(object, sec.to_number(n, path, f.range, message_unit(f, section_unit)));
         break;
       case FieldKind::kLimit:
-        f.number(object) = n.IsNull() ? f.none
-                                      : sec.to_number(n, path, f.range,
-                                                      message_unit(f, section_unit) +
-                                                          ", or null for none");
+        f.set_number(object, n.IsNull() ? f.none
+                                        : sec.to_number(n, path, f.range,
+                                                        message_unit(f, section_unit) +
+                                                            ", or null for none"));
         break;
       case FieldKind::kVec3: {
         const std::string unit = message_unit(f, section_unit);
@@ -541,9 +541,9 @@ void write_table(YAML::Emitter& out, const SchemaTable& table, void* object,
     out << YAML::Key << f.key << YAML::Value;
     const std::string comment = comment_of(f, section_unit);
     switch (f.kind) {
-      case FieldKind::kNumber: out << num(f.number(object)); break;
+      case FieldKind::kNumber: out << num(f.get_number(object)); break;
       case FieldKind::kLimit: {
-        const double x = f.number(object);
+        const double x = f.get_number(object);
         if (std::isfinite(x)) {
           out << num(x);
         } else {

@@ -17,8 +17,10 @@ nlohmann::ordered_json summary_json(const Scenario& scenario, const RunSummary& 
   j["physics_dt_s"] = scenario.time.physics_dt_s;
   j["control_dt_s"] = scenario.time.control_dt_s;
   j["steps"] = r.physics_steps;
-  j["ceiling_height_m"] = scenario.plant.ceiling.height_m;
-  j["ceiling_stiffness_N_per_m"] = scenario.plant.ceiling.stiffness_N_per_m;
+  const SurfaceParams& surface = scenario.plant.surface;
+  j["surface_normal"] = {surface.normal_W.x(), surface.normal_W.y(), surface.normal_W.z()};
+  j["surface_distance_m"] = surface.distance_m();
+  j["surface_stiffness_N_per_m"] = surface.stiffness_N_per_m;
   j["contact_time_s"] = optional_number(r.contact_time_s);
   j["peak_force_N"] = r.peak_force_N;
   j["peak_force_time_s"] = r.peak_force_time_s;

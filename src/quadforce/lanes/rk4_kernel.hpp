@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <type_traits>
 
 #include "quadforce/lanes/lanes4.hpp"
 #include "quadforce/model/plant_rates.hpp"
@@ -64,10 +65,18 @@ template <class T, bool kLag>
                                                                const T (&F)[4],
                                                                const T (&held_U)[4],
                                                                double dt_s) {
-  const auto contact = [&c](const FlatState<T, kLag>& s, const T (&z_W_in_B)[3]) {
-    return ceiling_wrench_at_cg(c.ceiling, s[2], s[5], z_W_in_B, s[10], s[11], s[12]);
+  // Inlined into every stage (GCC would otherwise call the law out of line); the vertical-normal
+  // branch of the law chosen once per step.
+  const auto contact = [&c](auto vertical) {
+    return [&c](const FlatState<T, kLag>& s,
+                const T (&z_W_in_B)[3]) __attribute__((always_inline)) {
+      return contact_wrench_at<decltype(vertical)::value>(c.surface, ToolOffset{}, s, z_W_in_B);
+    };  // lanes: tool at the CG
   };
-  return rk4_rates_step<T, kLag>(c, x, F, held_U, dt_s, contact);
+  if (normal_is_vertical(c.surface)) {
+    return rk4_rates_step<T, kLag>(c, x, F, held_U, dt_s, contact(std::true_type{}));
+  }
+  return rk4_rates_step<T, kLag>(c, x, F, held_U, dt_s, contact(std::false_type{}));
 }
 
 /// x[i] <- the RK4 step of lane i: c's lane i, command F[i].

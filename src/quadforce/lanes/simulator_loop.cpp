@@ -197,9 +197,12 @@ template <class L, bool kLag, bool kPlain, class Control>
     L penetration_m{};
     if (tool_at_cg) [[likely]] {
       const L z_W_in_B[3] = {R.r20, R.r21, R.r22};
-      f_contact = ceiling_wrench_at_cg(plant.ceiling, x[2], x[5], z_W_in_B, x[10], x[11], x[12])
-                      .normal_force_N;
-      penetration_m = x[2] - plant.ceiling.height_m;
+      const ContactWrench<L> w =
+          normal_is_vertical(plant.surface)
+              ? contact_wrench_at<true>(plant.surface, ToolOffset{}, x, z_W_in_B)
+              : contact_wrench_at<false>(plant.surface, ToolOffset{}, x, z_W_in_B);
+      f_contact = w.normal_force_N;
+      penetration_m = w.penetration_m;
     } else if constexpr (!kPlain) {
       const ContactState c = first.plant_.contact(state_of_lane_0(), Vec3(R.r20, R.r21, R.r22));
       f_contact = c.normal_force_N;

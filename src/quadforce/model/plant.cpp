@@ -15,7 +15,7 @@ PlantCoefficients<double> coefficients_of(const PlantModel& m, const RotorMixer&
           inverse_J.x(),
           inverse_J.y(),
           inverse_J.z(),
-          coefficients_of(m.ceiling),
+          coefficients_of(m.surface),
           m.vehicle.rotor.time_constant_s,
           m.vehicle.rotor.thrust_min_N,
           m.vehicle.rotor.thrust_max_N,
@@ -37,7 +37,9 @@ Plant::Plant(const PlantModel& model)
       mixer_(model.vehicle.arm_length_m, model.vehicle.yaw_moment_coefficient_m),
       coefficients_(coefficients_of(model, mixer_)),
       has_lag_(model.vehicle.rotor.time_constant_s > 0.0),
-      tool_at_cg_(model.vehicle.tool_offset_B_m.isZero(0.0)) {}
+      tool_at_cg_(model.vehicle.tool_offset_B_m.isZero(0.0)),
+      tool_(tool_offset_of(model.vehicle.tool_offset_B_m)),
+      vertical_normal_(normal_is_vertical(coefficients_.surface)) {}
 
 Vec4 Plant::saturate(const Vec4& thrust_command_N) const {
   Vec4 F;
@@ -46,31 +48,39 @@ Vec4 Plant::saturate(const Vec4& thrust_command_N) const {
 }
 
 // Out of line: the hot path, a tool at the centre of gravity, stays small.
-[[gnu::noinline]] ContactState Plant::contact_at_tool(const Vec3& p_W, const Vec3& v_W,
-                                                      const Quat& q, const Vec3& w_B) const {
-  return ceiling_contact(model_.ceiling, model_.vehicle.tool_offset_B_m, p_W, v_W,
-                         rotation_of(q), w_B);
+template <bool kVerticalNormal, std::size_t n>
+[[gnu::noinline]] ContactWrench<double> Plant::contact_at_tool(
+    const std::array<double, n>& s, const double (&z_W_in_B)[3]) const {
+  return contact_wrench_at<kVerticalNormal>(coefficients_.surface, tool_, s, z_W_in_B);
 }
 
-template <std::size_t n>
+template <bool kVerticalNormal, std::size_t n>
 [[gnu::always_inline]] inline ContactWrench<double> Plant::contact_wrench(
     const std::array<double, n>& s, const double (&z_W_in_B)[3]) const {
   if (tool_at_cg_) {
-    return ceiling_wrench_at_cg(coefficients_.ceiling, s[2], s[5], z_W_in_B, s[10], s[11], s[12]);
+    return contact_wrench_at<kVerticalNormal>(coefficients_.surface, ToolOffset{}, s, z_W_in_B);
   }
-  const ContactState c = contact_at_tool(Vec3(s[0], s[1], s[2]), Vec3(s[3], s[4], s[5]),
-                                         Quat(s[9], s[6], s[7], s[8]), Vec3(s[10], s[11], s[12]));
-  return {c.normal_force_N, c.torque_B_Nm.x(), c.torque_B_Nm.y(), c.torque_B_Nm.z()};
+  return contact_at_tool<kVerticalNormal>(s, z_W_in_B);
 }
 
-// plant_rates' contact argument for this plant.
+// plant_rates' contact argument for this plant, inlined into every RK4 stage.
+template <bool kVerticalNormal>
 auto Plant::contact_law() const {
-  return [this](const auto& s, const double(&z_W_in_B)[3]) { return contact_wrench(s, z_W_in_B); };
+  return [this](const auto& s, const double(&z_W_in_B)[3]) __attribute__((always_inline)) {
+    return contact_wrench<kVerticalNormal>(s, z_W_in_B);
+  };
 }
 
 VehicleStateDerivative Plant::derivative(const VehicleState& x,
                                          const Vec4& saturated_command_N) const {
-  const auto contact = contact_law();
+  // The vertical-normal branch of the law or the general one (the law is inlined either way).
+  if (vertical_normal_) return derivative_of(x, saturated_command_N, contact_law<true>());
+  return derivative_of(x, saturated_command_N, contact_law<false>());
+}
+
+template <class Contact>
+VehicleStateDerivative Plant::derivative_of(const VehicleState& x, const Vec4& saturated_command_N,
+                                            Contact contact) const {
   double F[4], U[4];
   copy_to(saturated_command_N, F);
   VehicleStateDerivative d;
@@ -103,8 +113,11 @@ VehicleState Plant::rk4_step_of(const VehicleState& x0, const Vec4& saturated_co
   double held_U[4] = {};
   if constexpr (!kLag) rotor_wrench(coefficients_, F, held_U);
   return unflatten<kLag>(
-      rk4_rates_step<double, kLag>(coefficients_, flatten<kLag>(x0), F, held_U, dt_s,
-                                   contact_law()),
+      vertical_normal_
+          ? rk4_rates_step<double, kLag>(coefficients_, flatten<kLag>(x0), F, held_U, dt_s,
+                                         contact_law<true>())
+          : rk4_rates_step<double, kLag>(coefficients_, flatten<kLag>(x0), F, held_U, dt_s,
+                                         contact_law<false>()),
       saturated_command_N);
 }
 

@@ -26,10 +26,11 @@ struct VehicleStateDerivative {
   Vec4 thrust_dot = Vec4::Zero();
 };
 
-/// The fixed parts of the plant: vehicle, ceiling and gravity (never changed during a run).
+/// The fixed parts of the plant: vehicle, surface and gravity (never changed during a run).
 struct PlantModel {
   VehicleParams vehicle;
-  CeilingParams ceiling;
+  /// The surface the tool can touch (the paper's ceiling by default).
+  SurfaceParams surface;
   /// Gravitational acceleration (m/s^2), acting along -z_W.
   double gravity_m_s2 = 9.81;
 };
@@ -51,15 +52,11 @@ class Plant {
   ///   F_dot = (F_cmd - F) / tau_motor (only with motor lag)
   VehicleStateDerivative derivative(const VehicleState& x, const Vec4& saturated_command_N) const;
 
-  /// Contact with the ceiling at state x. z_W_in_B: the last row of x's R_WB, which the caller
-  /// has already formed; the whole matrix is only needed for a tool away from the centre.
+  /// Contact with the surface at state x (contact_wrench). z_W_in_B: the last row of x's R_WB,
+  /// which the caller has already formed.
   ContactState contact(const VehicleState& x, const Vec3& z_W_in_B) const {
-    if (tool_at_cg_) {  // the usual case, inline
-      return ceiling_contact_at_cg(model_.ceiling, x.p_W_m.z(), x.v_W_m_s.z(), z_W_in_B,
-                                   x.w_B_rad_s);
-    }
-    return ceiling_contact(model_.ceiling, model_.vehicle.tool_offset_B_m, x.p_W_m, x.v_W_m_s,
-                           x.q_WB.toRotationMatrix(), x.w_B_rad_s);
+    return contact_state(model_.surface, tool_, x.p_W_m, x.v_W_m_s, x.q_WB, z_W_in_B,
+                         x.w_B_rad_s);
   }
 
   /// One classical fourth-order Runge-Kutta step of length dt_s with the command held,
@@ -81,16 +78,23 @@ class Plant {
   static VehicleState unflatten(const FlatState<double, kLag>& s, const Vec4& held_thrust_N);
 
  private:
-  /// Contact of a tool away from the centre of gravity, at the rotation of q / |q|.
-  ContactState contact_at_tool(const Vec3& p_W, const Vec3& v_W, const Quat& q,
-                               const Vec3& w_B) const;
+  /// contact_wrench of a tool away from the centre of gravity at flat state s (out of line).
+  template <bool kVerticalNormal, std::size_t n>
+  ContactWrench<double> contact_at_tool(const std::array<double, n>& s,
+                                        const double (&z_W_in_B)[3]) const;
 
-  /// The contact for plant_rates: the closed form at the centre of gravity, else the tool's.
-  template <std::size_t n>
+  /// The contact for plant_rates: contact_wrench inline for the tool at the centre of gravity,
+  /// else out of line; kVerticalNormal: the law's branch for a normal (0, 0, +-1).
+  template <bool kVerticalNormal, std::size_t n>
   ContactWrench<double> contact_wrench(const std::array<double, n>& s,
                                        const double (&z_W_in_B)[3]) const;
   /// contact_wrench as the callable plant_rates takes (defined in the .cpp, its one user).
+  template <bool kVerticalNormal>
   auto contact_law() const;
+
+  template <class Contact>
+  VehicleStateDerivative derivative_of(const VehicleState& x, const Vec4& saturated_command_N,
+                                       Contact contact) const;
 
   template <bool kLag>
   VehicleState rk4_step_of(const VehicleState& x, const Vec4& saturated_command_N,
@@ -101,6 +105,8 @@ class Plant {
   PlantCoefficients<double> coefficients_;
   bool has_lag_;
   bool tool_at_cg_;  ///< the tool offset is zero: contact needs only the height
+  ToolOffset tool_;  ///< the tool offset as contact_wrench takes it
+  bool vertical_normal_;  ///< the surface's normal is (0, 0, +-1): the law's faster branch
 };
 
 template <bool kLag>

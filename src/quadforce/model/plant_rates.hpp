@@ -19,7 +19,7 @@ struct PlantCoefficients {
   T gravity_m_s2;
   T inertia_x_kg_m2, inertia_y_kg_m2, inertia_z_kg_m2;  ///< diagonal of J (body axes)
   T inverse_inertia_x, inverse_inertia_y, inverse_inertia_z;  ///< 1 / J (1 / (kg m^2))
-  CeilingCoefficients<T> ceiling;
+  SurfaceCoefficients<T> surface;
   T rotor_time_constant_s;  ///< used with motor lag only
   T thrust_min_N, thrust_max_N;  ///< bounds on each rotor's thrust (N)
   /// The rotor allocation A (RotorMixer::allocation_matrix) by columns: U = A F, column j
@@ -52,11 +52,25 @@ template <class T>
 template <class T, bool kLag>
 using FlatState = std::array<T, kLag ? 17 : 13>;
 
+/// contact_wrench (surface.hpp) at a flat state s, z_W_in_B being the last row of the rotation
+/// of its q / |q|.
+template <bool kVerticalNormal, class T, std::size_t n>
+[[gnu::always_inline]] inline ContactWrench<T> contact_wrench_at(const SurfaceCoefficients<T>& c,
+                                                                 const ToolOffset& tool,
+                                                                 const std::array<T, n>& s,
+                                                                 const T (&z_W_in_B)[3]) {
+  const T p_W[3] = {s[0], s[1], s[2]};
+  const T v_W[3] = {s[3], s[4], s[5]};
+  const T q_WB[4] = {s[6], s[7], s[8], s[9]};
+  const T w_B[3] = {s[10], s[11], s[12]};
+  return contact_wrench<kVerticalNormal>(c, tool, p_W, v_W, q_WB, z_W_in_B, w_B);
+}
+
 /// The derivative of a flat state: Newton-Euler with the gyroscopic term, quaternion
 /// kinematics, and with lag the first-order motors. U = [u_T (N), tau_B (N m)] is the rotor
 /// wrench, formed by the caller (from the thrust states with lag), F the saturated rotor
-/// command (N, lag only). `contact(s, z_W_in_B)` gives the ContactWrench<T> at s, z_W_in_B being
-/// the last row of the rotation of q / |q|.
+/// command (N, lag only). `contact(s, z_W_in_B)` gives the ContactWrench<T> at s (contact_wrench
+/// of surface.hpp), z_W_in_B being the last row of the rotation of q / |q|.
 template <class T, bool kLag, class Contact>
 [[gnu::always_inline]] inline FlatState<T, kLag> plant_rates(const PlantCoefficients<T>& c,
                                                              const FlatState<T, kLag>& s,
@@ -84,10 +98,14 @@ template <class T, bool kLag, class Contact>
   d[0] = s[3];
   d[1] = s[4];
   d[2] = s[5];
-  // The ceiling's force is vertical: (0, 0, -f_n).
-  d[3] = r02 * U[0] * c.inverse_mass_per_kg;
-  d[4] = r12 * U[0] * c.inverse_mass_per_kg;
-  d[5] = (r22 * U[0] - f.normal_force_N) * c.inverse_mass_per_kg - c.gravity_m_s2;
+  // m v_dot = R_WB (0, 0, u_T) + f_contact_W - m g z_W, the contact's normal and tangential
+  // parts. Their zero components are -0, which adds exactly: a ceiling's push leaves the
+  // horizontal accelerations' bits, and its vertical one is r22 u_T - f_n.
+  const T(&f_n)[3] = f.force_normal_W_N;
+  const T(&f_t)[3] = f.force_tangential_W_N;
+  d[3] = ((r02 * U[0] + f_n[0]) + f_t[0]) * c.inverse_mass_per_kg;
+  d[4] = ((r12 * U[0] + f_n[1]) + f_t[1]) * c.inverse_mass_per_kg;
+  d[5] = ((r22 * U[0] + f_n[2]) + f_t[2]) * c.inverse_mass_per_kg - c.gravity_m_s2;
 
   // q_dot = 1/2 q (x) (0, w), Hamilton product, on the (x, y, z, w) coefficient order.
   d[6] = 0.5 * (qw * wx + qy * wz - qz * wy);
@@ -99,9 +117,9 @@ template <class T, bool kLag, class Contact>
   const T hx = c.inertia_x_kg_m2 * wx;
   const T hy = c.inertia_y_kg_m2 * wy;
   const T hz = c.inertia_z_kg_m2 * wz;
-  d[10] = c.inverse_inertia_x * (U[1] + f.torque_x_B_Nm - (wy * hz - wz * hy));
-  d[11] = c.inverse_inertia_y * (U[2] + f.torque_y_B_Nm - (wz * hx - wx * hz));
-  d[12] = c.inverse_inertia_z * (U[3] + f.torque_z_B_Nm - (wx * hy - wy * hx));
+  d[10] = c.inverse_inertia_x * (U[1] + f.torque_B_Nm[0] - (wy * hz - wz * hy));
+  d[11] = c.inverse_inertia_y * (U[2] + f.torque_B_Nm[1] - (wz * hx - wx * hz));
+  d[12] = c.inverse_inertia_z * (U[3] + f.torque_B_Nm[2] - (wx * hy - wy * hx));
 
   if constexpr (kLag) {
     for (std::size_t i = 0; i < 4; ++i) d[13 + i] = (F[i] - s[13 + i]) / c.rotor_time_constant_s;

@@ -1,138 +1,322 @@
-// The environment: a horizontal ceiling that the vehicle's tool point can press.
+// The environment: a plane surface that the vehicle's tool point can press (the paper's ceiling
+// by default; a wall or an inclined plane is another point and normal), and its one contact law.
 #pragma once
 
-#include <algorithm>
 #include <cmath>
 
-#include "quadforce/model/number.hpp"
 #include "quadforce/model/math.hpp"
+#include "quadforce/model/number.hpp"
 
 namespace quadforce {
 
-/// A horizontal ceiling at height z_e modelled as a unilateral spring-damper.
-struct CeilingParams {
-  /// Height of the ceiling's lower surface above the world origin (m), z_e.
-  double height_m = 5.0;
-  /// Contact stiffness (N/m), k_e; 0 removes the ceiling's push (and the ceiling).
+/// A plane surface modelled as a unilateral spring-damper on the tool point. The default is the
+/// paper's ceiling: normal (0, 0, -1) through (0, 0, z_e), z_e = 5 m.
+struct SurfaceParams {
+  /// A point of the plane (m, world frame). Scenario files give the plane's distance from the
+  /// origin instead (environment.surface.distance): point = -distance * normal.
+  Vec3 point_W_m = Vec3(0.0, 0.0, 5.0);
+  /// Unit normal of the plane (world frame), pointing out of the surface into the free side,
+  /// where the vehicle flies; the contact force on the vehicle is along it.
+  Vec3 normal_W = Vec3(0.0, 0.0, -1.0);
+  /// Contact stiffness (N/m), k_e; 0 removes the surface's push (and the surface).
   double stiffness_N_per_m = 1000.0;
   /// Contact damping (N s/m) on the penetration rate.
   double damping_N_s_per_m = 0.0;
-  /// Yaw friction at the contact: torque about the contact normal = coefficient (m) times the
-  /// normal force (N), opposing the yaw rate. 0 disables it.
+  /// Spin friction at the contact: torque about the surface normal (the yaw axis for a ceiling)
+  /// = coefficient (m) times the normal force (N), opposing the spin rate. 0 disables it.
   double yaw_friction_coefficient_m = 0.0;
-  /// Yaw rate (rad/s) over which the friction torque rises smoothly through zero:
-  /// tau = -mu f_n tanh(omega_z / omega_s).
+  /// Spin rate (rad/s) over which the friction torque rises smoothly through zero:
+  /// tau = -mu f_n tanh(omega_n / omega_s), omega_n the angular rate about the normal.
   double yaw_friction_rate_scale_rad_s = 0.1;
+
+  /// The signed distance (m) from the world origin to the plane along -normal: -normal . point
+  /// (for the default ceiling its height z_e).
+  double distance_m() const { return -normal_W.dot(point_W_m); }
 };
 
-/// The contact at one instant.
-struct ContactState {
-  /// Tool-point penetration above the ceiling (m); negative when out of contact.
-  double penetration_m = 0.0;
-  /// Normal (compressive, >= 0) force of the ceiling on the tool (N), f_e in the paper.
-  double normal_force_N = 0.0;
-  /// Force on the vehicle in world frame (N): (0, 0, -normal_force).
-  Vec3 force_W_N = Vec3::Zero();
-  /// Torque on the vehicle about its centre of gravity, in body frame (N m).
-  Vec3 torque_B_Nm = Vec3::Zero();
-};
-
-/// The ceiling's numbers per lane (T = double or Lanes4), as in CeilingParams.
+/// The surface's numbers per lane (T = double or Lanes4), in the form the law reads them.
 template <class T>
-struct CeilingCoefficients {
-  T height_m;
+struct SurfaceCoefficients {
+  /// g = -normal_W: the unit vector into the surface (world frame). Its zero components are +0
+  /// (see contact_wrench: the force is formed as -(f_n g) so that those components are -0).
+  T into_surface_W[3];
+  /// The plane's distance from the origin along g (m): g . point = SurfaceParams::distance_m().
+  T distance_m;
   T stiffness_N_per_m;
   T damping_N_s_per_m;
   T yaw_friction_coefficient_m;
   T yaw_friction_rate_scale_rad_s;
 };
 
-inline CeilingCoefficients<double> coefficients_of(const CeilingParams& p) {
-  return {p.height_m, p.stiffness_N_per_m, p.damping_N_s_per_m, p.yaw_friction_coefficient_m,
+inline SurfaceCoefficients<double> coefficients_of(const SurfaceParams& p) {
+  // 0 - n rather than -n: a zero component of the normal becomes +0 whatever its sign.
+  const Vec3 g(0.0 - p.normal_W.x(), 0.0 - p.normal_W.y(), 0.0 - p.normal_W.z());
+  return {{g.x(), g.y(), g.z()},
+          g.dot(p.point_W_m),
+          p.stiffness_N_per_m,
+          p.damping_N_s_per_m,
+          p.yaw_friction_coefficient_m,
           p.yaw_friction_rate_scale_rad_s};
 }
 
-/// What the dynamics need of a contact: the normal force (N) and the torque about the centre of
-/// gravity in body axes (N m).
-template <class T>
-struct ContactWrench {
-  T normal_force_N;
-  T torque_x_B_Nm, torque_y_B_Nm, torque_z_B_Nm;
+/// Where the tool (the contact point) sits on the vehicle: r_B (m, body frame, from the centre of
+/// gravity), and whether it is the centre itself (the paper's case, and the one the lanes run).
+struct ToolOffset {
+  double r_B_m[3] = {0.0, 0.0, 0.0};
+  bool at_cg = true;
 };
 
-/// Contact of a tool at the centre of gravity (the paper's case): the force passes through
-/// the centre, so only the height z_W (m), the vertical speed vz_W (m/s) and, for yaw friction,
-/// z_W expressed in the body frame (the last row of R_WB) and the body rates w_B (rad/s)
-/// matter. Pushes, never pulls: f_n = max(0, k_e d + c_e d_dot) while the penetration d > 0.
-/// Written once for one lane or several: lanes out of contact get exact zeros.
+inline ToolOffset tool_offset_of(const Vec3& r_B_m) {
+  return {{r_B_m.x(), r_B_m.y(), r_B_m.z()}, r_B_m.isZero(0.0)};
+}
+
+/// The contact at one instant, for one lane or several.
 template <class T>
-[[gnu::always_inline]] inline ContactWrench<T> ceiling_wrench_at_cg(
-    const CeilingCoefficients<T>& c, const T& z_W_m, const T& vz_W_m_s, const T (&z_W_in_B)[3],
-    const T& wx, const T& wy, const T& wz) {
+struct ContactWrench {
+  /// Depth of the tool point beyond the plane, along -normal (m); negative when apart.
+  T penetration_m;
+  /// Normal (compressive, >= 0) force of the surface on the tool (N), f_e in the paper.
+  T normal_force_N;
+  /// The force on the vehicle in world frame (N), normal part f_n * normal_W and tangential
+  /// part (zero for now; friction along the surface is the realism issue's). Components that are
+  /// zero are -0, the number that adds without changing any other (x + -0 = x for every x,
+  /// x + +0 is +0 for x = -0), so that a force that is zero leaves the rotor acceleration's bits.
+  T force_normal_W_N[3];
+  T force_tangential_W_N[3];
+  /// The torque on the vehicle about its centre of gravity, in body frame (N m): the force's
+  /// lever (tool away from the centre) and the spin friction.
+  T torque_B_Nm[3];
+};
+
+/// The contact at one instant (one episode), as the trajectory records it.
+struct ContactState {
+  /// Tool-point penetration beyond the plane (m); negative when out of contact.
+  double penetration_m = 0.0;
+  /// Normal (compressive, >= 0) force of the surface on the tool (N), f_e in the paper.
+  double normal_force_N = 0.0;
+  /// Force on the vehicle in world frame (N): normal + tangential part.
+  Vec3 force_W_N = Vec3::Zero();
+  /// Its tangential part (N, world frame; zero for now).
+  Vec3 force_tangential_W_N = Vec3::Zero();
+  /// Torque on the vehicle about its centre of gravity, in body frame (N m).
+  Vec3 torque_B_Nm = Vec3::Zero();
+};
+
+/// Rows 0 and 1 of the rotation of q / |q| (coefficients x, y, z, w; any non-zero q): the
+/// products of rotation_of, scaled by 2 / |q|^2 summed as plant_rates sums it for row 2, which
+/// the caller has formed already.
+template <class T>
+[[gnu::always_inline]] inline void rotation_rows_01(const T (&q)[4], T (&row0)[3], T (&row1)[3]) {
+  const T& x = q[0];
+  const T& y = q[1];
+  const T& z = q[2];
+  const T& w = q[3];
+  const T s = 2.0 / (x * x + y * y + z * z + w * w);
+  row0[0] = 1.0 - s * (y * y + z * z);
+  row0[1] = s * (x * y - w * z);
+  row0[2] = s * (x * z + w * y);
+  row1[0] = s * (x * y + w * z);
+  row1[1] = 1.0 - s * (x * x + z * z);
+  row1[2] = s * (y * z - w * x);
+}
+
+template <class T>
+[[gnu::always_inline]] inline T dot3(const T (&a)[3], const T (&b)[3]) {
+  return (a[0] * b[0] + a[1] * b[1]) + a[2] * b[2];
+}
+
+/// Whether the normal is (0, 0, +-1) in every lane: contact_wrench<true> may then be used.
+template <class T>
+[[gnu::always_inline]] inline bool normal_is_vertical(const SurfaceCoefficients<T>& c) {
   const T zero = broadcast<T>(0.0);
-  ContactWrench<T> out{zero, zero, zero, zero};
-  const T penetration_m = z_W_m - c.height_m;
-  const auto touching = (penetration_m > zero) & (c.stiffness_N_per_m > zero);
+  return all((c.into_surface_W[0] == zero) & (c.into_surface_W[1] == zero));
+}
+
+/// Where the tool point is and how it moves, for a tool away from the centre of gravity: the
+/// rotation's first two rows (row 2 is z_W_in_B), r_W = R r_B and w_W = R w_B (world frame).
+template <class T>
+struct ToolMotion {
+  T R0[3], R1[3];
+  T r_W[3], w_W[3];
+};
+
+template <class T>
+[[gnu::always_inline]] inline ToolMotion<T> tool_motion(const ToolOffset& tool, const T (&q_WB)[4],
+                                                       const T (&z_W_in_B)[3],
+                                                       const T (&w_B)[3]) {
+  ToolMotion<T> m;
+  rotation_rows_01(q_WB, m.R0, m.R1);
+  const T r_B[3] = {broadcast<T>(tool.r_B_m[0]), broadcast<T>(tool.r_B_m[1]),
+                    broadcast<T>(tool.r_B_m[2])};
+  m.r_W[0] = dot3(m.R0, r_B);
+  m.r_W[1] = dot3(m.R1, r_B);
+  m.r_W[2] = dot3(z_W_in_B, r_B);
+  m.w_W[0] = dot3(m.R0, w_B);
+  m.w_W[1] = dot3(m.R1, w_B);
+  m.w_W[2] = dot3(z_W_in_B, w_B);
+  return m;
+}
+
+/// -mu f_n tanh(omega / omega_s): the spin friction torque (N m) about g for a spin rate omega
+/// (rad/s) about g; the same about the normal, tanh being odd.
+template <class T>
+[[gnu::always_inline]] inline T spin_friction(const SurfaceCoefficients<T>& c, const T& f_n,
+                                              const T& spin_rate_rad_s) {
+  return -c.yaw_friction_coefficient_m * f_n *
+         per_lane(T(spin_rate_rad_s / c.yaw_friction_rate_scale_rad_s),
+                  [](double x) { return std::tanh(x); });
+}
+
+/// The contact law, the one every path calls (Plant, the lanes' RK4 and the tick, for one
+/// lane or several): the tool point p_T = p_W + R_WB r_B against the plane. With g the unit
+/// vector into the surface, the penetration is d = g . p_T - distance and its rate
+/// d_dot = g . v_T; the surface pushes, never pulls: f_n = max(0, k d + c d_dot) while d > 0, on
+/// the vehicle along the normal. The torque about the centre of gravity is the force's lever
+/// r x F plus the spin friction -mu f_n tanh(omega_n / omega_s) about the normal.
+/// Inputs: the centre's position p_W (m) and velocity v_W (m/s), q_WB (x, y, z, w, |q| may
+/// differ from 1 in RK4 stages: the rotation of q / |q|), z_W_in_B (the last row of that
+/// rotation, which the caller has formed) and the body rates w_B (rad/s). With the tool at the
+/// centre (a branch, not another law) the full rotation is only formed for spin friction about
+/// a normal that is not vertical. Lanes out of contact get exact zeros (-0 for the force).
+/// Written without loops over arrays so that the compiler keeps every number in a register.
+/// kVerticalNormal: every lane's normal is (0, 0, +-1) (normal_is_vertical), a faster branch
+/// of the same law.
+template <bool kVerticalNormal, class T>
+[[gnu::always_inline]] inline ContactWrench<T> contact_wrench(
+    const SurfaceCoefficients<T>& c, const ToolOffset& tool, const T (&p_W_m)[3],
+    const T (&v_W_m_s)[3], const T (&q_WB)[4], const T (&z_W_in_B)[3],
+    const T (&w_B_rad_s)[3]) {
+  const T zero = broadcast<T>(0.0);
+  const T neutral = broadcast<T>(-0.0);
+  const T(&g)[3] = c.into_surface_W;
+  ContactWrench<T> out{zero,
+                       zero,
+                       {neutral, neutral, neutral},
+                       {neutral, neutral, neutral},
+                       {zero, zero, zero}};
+
+  // g . a for a vector a. kVerticalNormal: the caller has checked that the normal is vertical
+  // in every lane (the ceiling, a floor), and g_z a_z alone is taken: the paper's ceiling then
+  // costs what the horizontal ceiling it replaces cost (the products with zero, their sums and
+  // the additions of zero horizontal forces in plant_rates are most of the general law's extra
+  // work; with kVerticalNormal those forces are the constant -0, whose additions the compiler
+  // drops). For g = (+0, +0, 1), g . p is exactly z, so that d = z - z_e has the old bits; the
+  // general sum gives the same values but for the sign of a zero.
+  const auto along_g = [&](const T(&a)[3]) __attribute__((always_inline)) {
+    if constexpr (kVerticalNormal) {
+      return T(g[2] * a[2]);
+    } else {
+      return dot3(g, a);
+    }
+  };
+
+  const bool at_cg = tool.at_cg;
+  ToolMotion<T> m{};
+  if (at_cg) {
+    out.penetration_m = along_g(p_W_m) - c.distance_m;
+  } else {
+    m = tool_motion(tool, q_WB, z_W_in_B, w_B_rad_s);
+    const T p_T[3] = {p_W_m[0] + m.r_W[0], p_W_m[1] + m.r_W[1], p_W_m[2] + m.r_W[2]};
+    out.penetration_m = along_g(p_T) - c.distance_m;
+  }
+  const auto touching = (out.penetration_m > zero) & (c.stiffness_N_per_m > zero);
   if (!any(touching)) return out;
-  const T push = c.stiffness_N_per_m * penetration_m + c.damping_N_s_per_m * vz_W_m_s;
-  out.normal_force_N = touching ? ((zero < push) ? push : zero) : zero;  // std::max(0, push)
+
+  // The rate: v_T = v_W + w_W x r_W.
+  T rate;
+  if (at_cg) {
+    rate = along_g(v_W_m_s);
+  } else {
+    const T(&r)[3] = m.r_W;
+    const T(&w)[3] = m.w_W;
+    const T v_T[3] = {v_W_m_s[0] + (w[1] * r[2] - w[2] * r[1]),
+                      v_W_m_s[1] + (w[2] * r[0] - w[0] * r[2]),
+                      v_W_m_s[2] + (w[0] * r[1] - w[1] * r[0])};
+    rate = along_g(v_T);
+  }
+  const T push = c.stiffness_N_per_m * out.penetration_m + c.damping_N_s_per_m * rate;
+  const T f_n = touching ? ((zero < push) ? push : zero) : zero;  // std::max(0, push)
+  out.normal_force_N = f_n;
+  // -(f_n g): the zero components are -0 (f_n >= 0 and they are +0 in g).
+  out.force_normal_W_N[2] = touching ? T(-(f_n * g[2])) : neutral;
+  if constexpr (!kVerticalNormal) {
+    out.force_normal_W_N[0] = touching ? T(-(f_n * g[0])) : neutral;
+    out.force_normal_W_N[1] = touching ? T(-(f_n * g[1])) : neutral;
+  }
+
   const auto rubbing = touching & (c.yaw_friction_coefficient_m > zero);
-  if (!any(rubbing)) return out;
-  const T yaw_rate_W = (z_W_in_B[0] * wx + z_W_in_B[1] * wy) + z_W_in_B[2] * wz;
-  const T torque_z_W = -c.yaw_friction_coefficient_m * out.normal_force_N *
-                       per_lane(T(yaw_rate_W / c.yaw_friction_rate_scale_rad_s),
-                                [](double x) { return std::tanh(x); });
-  out.torque_x_B_Nm = rubbing ? T(z_W_in_B[0] * torque_z_W) : zero;  // R^T (0, 0, tau)
-  out.torque_y_B_Nm = rubbing ? T(z_W_in_B[1] * torque_z_W) : zero;
-  out.torque_z_B_Nm = rubbing ? T(z_W_in_B[2] * torque_z_W) : zero;
+  if (at_cg) {
+    if (!any(rubbing)) return out;
+    // g in body axes, R^T g. A vertical normal (a ceiling or a floor) needs only the last row,
+    // g_z z_W_in_B: exact, so the ceiling's spin friction keeps the bits of the yaw friction it
+    // replaces (the general sum would add +-0 products and can flip the sign of a zero torque).
+    T g_B[3] = {g[2] * z_W_in_B[0], g[2] * z_W_in_B[1], g[2] * z_W_in_B[2]};
+    if constexpr (!kVerticalNormal) {
+      const auto vertical_lane = (g[0] == zero) & (g[1] == zero);
+      T R0[3], R1[3];
+      rotation_rows_01(q_WB, R0, R1);
+      for (int i = 0; i < 3; ++i) {
+        g_B[i] = vertical_lane ? g_B[i]
+                               : T((g[0] * R0[i] + g[1] * R1[i]) + g[2] * z_W_in_B[i]);
+      }
+    }
+    const T tau = spin_friction(c, f_n, dot3(g_B, w_B_rad_s));
+    out.torque_B_Nm[0] = rubbing ? T(g_B[0] * tau) : zero;
+    out.torque_B_Nm[1] = rubbing ? T(g_B[1] * tau) : zero;
+    out.torque_B_Nm[2] = rubbing ? T(g_B[2] * tau) : zero;
+    return out;
+  }
+
+  // Away from the centre: the lever r_W x F and the friction about g, in world axes, then R^T.
+  const T(&F)[3] = out.force_normal_W_N;
+  const T(&r)[3] = m.r_W;
+  T torque_W[3] = {r[1] * F[2] - r[2] * F[1], r[2] * F[0] - r[0] * F[2],
+                   r[0] * F[1] - r[1] * F[0]};
+  if (any(rubbing)) {
+    const T tau = spin_friction(c, f_n, dot3(g, m.w_W));
+    for (int i = 0; i < 3; ++i) {
+      torque_W[i] = rubbing ? T(torque_W[i] + g[i] * tau) : torque_W[i];
+    }
+  }
+  for (int i = 0; i < 3; ++i) {
+    const T t = (m.R0[i] * torque_W[0] + m.R1[i] * torque_W[1]) + z_W_in_B[i] * torque_W[2];
+    out.torque_B_Nm[i] = touching ? t : zero;
+  }
   return out;
 }
 
-/// The same contact as a ContactState (penetration, force in world axes).
-inline ContactState ceiling_contact_at_cg(const CeilingParams& ceiling, double z_W_m,
-                                          double vz_W_m_s, const Vec3& z_W_in_B,
-                                          const Vec3& w_B) {
-  const double z_B[3] = {z_W_in_B.x(), z_W_in_B.y(), z_W_in_B.z()};
-  const ContactWrench<double> w = ceiling_wrench_at_cg(coefficients_of(ceiling), z_W_m, vz_W_m_s,
-                                                       z_B, w_B.x(), w_B.y(), w_B.z());
+/// contact_wrench of one episode as a ContactState: the state's position, velocity, attitude and
+/// body rates, z_W_in_B the last row of q_WB's rotation (formed by the caller).
+inline ContactState contact_state(const SurfaceParams& surface, const ToolOffset& tool,
+                                  const Vec3& p_W, const Vec3& v_W, const Quat& q_WB,
+                                  const Vec3& z_W_in_B, const Vec3& w_B) {
+  const double p[3] = {p_W.x(), p_W.y(), p_W.z()};
+  const double v[3] = {v_W.x(), v_W.y(), v_W.z()};
+  const double q[4] = {q_WB.x(), q_WB.y(), q_WB.z(), q_WB.w()};
+  const double z[3] = {z_W_in_B.x(), z_W_in_B.y(), z_W_in_B.z()};
+  const double w[3] = {w_B.x(), w_B.y(), w_B.z()};
+  const SurfaceCoefficients<double> coefficients = coefficients_of(surface);
+  const ContactWrench<double> f =
+      normal_is_vertical(coefficients)
+          ? contact_wrench<true>(coefficients, tool, p, v, q, z, w)
+          : contact_wrench<false>(coefficients, tool, p, v, q, z, w);
   ContactState c;
-  c.penetration_m = z_W_m - ceiling.height_m;
-  c.normal_force_N = w.normal_force_N;
-  if (c.penetration_m > 0.0 && ceiling.stiffness_N_per_m > 0.0) {
-    c.force_W_N = Vec3(0.0, 0.0, -w.normal_force_N);
-  }
-  c.torque_B_Nm = Vec3(w.torque_x_B_Nm, w.torque_y_B_Nm, w.torque_z_B_Nm);
+  c.penetration_m = f.penetration_m;
+  c.normal_force_N = f.normal_force_N;
+  const Vec3 normal(f.force_normal_W_N[0], f.force_normal_W_N[1], f.force_normal_W_N[2]);
+  c.force_tangential_W_N =
+      Vec3(f.force_tangential_W_N[0], f.force_tangential_W_N[1], f.force_tangential_W_N[2]);
+  c.force_W_N = normal + c.force_tangential_W_N;
+  c.torque_B_Nm = Vec3(f.torque_B_Nm[0], f.torque_B_Nm[1], f.torque_B_Nm[2]);
   return c;
 }
 
-/// Contact of the tool point p_T = p_W + R_WB r_B against the ceiling, the same law at the
-/// tool point, whose motion adds a torque and a rotational penetration rate. Inline: it runs in
-/// every RK4 stage.
-inline ContactState ceiling_contact(const CeilingParams& ceiling, const Vec3& tool_offset_B_m,
-                                    const Vec3& p_W, const Vec3& v_W, const Mat3& R_WB,
-                                    const Vec3& w_B) {
-  if (tool_offset_B_m.isZero(0.0)) {
-    return ceiling_contact_at_cg(ceiling, p_W.z(), v_W.z(), R_WB.row(2).transpose(), w_B);
-  }
-  ContactState c;
-  // Only the tool point's height decides whether there is contact.
-  c.penetration_m = p_W.z() + R_WB.row(2).dot(tool_offset_B_m) - ceiling.height_m;
-  if (c.penetration_m <= 0.0 || ceiling.stiffness_N_per_m <= 0.0) return c;
-
-  const Vec3 r_W = R_WB * tool_offset_B_m;
-  const Vec3 w_W = R_WB * w_B;
-  const double penetration_rate = v_W.z() + w_W.cross(r_W).z();
-  c.normal_force_N = std::max(0.0, ceiling.stiffness_N_per_m * c.penetration_m +
-                                       ceiling.damping_N_s_per_m * penetration_rate);
-  c.force_W_N = Vec3(0.0, 0.0, -c.normal_force_N);
-
-  Vec3 torque_W = r_W.cross(c.force_W_N);
-  if (ceiling.yaw_friction_coefficient_m > 0.0) {
-    torque_W.z() -= ceiling.yaw_friction_coefficient_m * c.normal_force_N *
-                    std::tanh(w_W.z() / ceiling.yaw_friction_rate_scale_rad_s);
-  }
-  c.torque_B_Nm = R_WB.transpose() * torque_W;
-  return c;
+/// contact_state with the rotation's last row formed from q_WB (tests, tools).
+inline ContactState contact_state(const SurfaceParams& surface, const Vec3& tool_offset_B_m,
+                                  const Vec3& p_W, const Vec3& v_W, const Quat& q_WB,
+                                  const Vec3& w_B) {
+  return contact_state(surface, tool_offset_of(tool_offset_B_m), p_W, v_W, q_WB,
+                       rotation_of(q_WB).row(2).transpose(), w_B);
 }
 
 }  // namespace quadforce
