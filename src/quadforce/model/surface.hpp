@@ -187,7 +187,7 @@ template <bool kVerticalNormal, class T>
     const T (&v_W_m_s)[3], const T (&q_WB)[4], const T (&z_W_in_B)[3],
     const T (&w_B_rad_s)[3]) {
   const T zero = broadcast<T>(0.0);
-  const T neutral = broadcast<T>(-0.0);
+  const T neutral = -zero;  // -0 in every lane (broadcast(-0.0) would add it to +0: +0)
   const T(&g)[3] = c.into_surface_W;
   ContactWrench<T> out{zero,
                        zero,
