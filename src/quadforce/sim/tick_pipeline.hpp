@@ -47,8 +47,7 @@ template <class L>
 struct TickTruth {
   RotationEntries<L> R;  ///< entries of R_WB
   EulerAngles<L> euler;  ///< yaw unwrapped
-  ContactWrench<L> contact;
-  L penetration_m;
+  ContactWrench<L> contact;  ///< penetration, normal force, world force, body torque
 };
 
 /// The control stage's measured state, from the truth through the sensors.
@@ -72,13 +71,10 @@ template <class L, class Sensors, std::size_t n>
   s.yaw_rate_rad_s = rates.yaw_rad_s;
   s.cos_roll_cos_pitch = truth.R.r22;
   s.f_contact_N = truth.contact.normal_force_N;
-  const L zero = broadcast<L>(0.0);
-  s.force_W_N[0] = zero;  // the ceiling pushes along -z_W
-  s.force_W_N[1] = zero;
-  s.force_W_N[2] = -truth.contact.normal_force_N;
-  s.torque_B_Nm[0] = truth.contact.torque_x_B_Nm;
-  s.torque_B_Nm[1] = truth.contact.torque_y_B_Nm;
-  s.torque_B_Nm[2] = truth.contact.torque_z_B_Nm;
+  for (int i = 0; i < 3; ++i) {
+    s.force_W_N[i] = truth.contact.force_normal_W_N[i] + truth.contact.force_tangential_W_N[i];
+    s.torque_B_Nm[i] = truth.contact.torque_B_Nm[i];
+  }
   return Sensors::measure(s);
 }
 
@@ -264,19 +260,21 @@ template <class Sensors, class L, bool kLag, bool kPlain, class Control>
     truth.R = rotation_entries(x[6], x[7], x[8], x[9]);
     truth.euler = euler_from_entries(truth.R);
     truth.euler.yaw_rad = yaw.update(truth.euler.yaw_rad);
-    const L zero = broadcast<L>(0.0);
-    truth.contact = {zero, zero, zero, zero};
-    truth.penetration_m = zero;
     if (tool_at_cg) [[likely]] {
       const L z_W_in_B[3] = {truth.R.r20, truth.R.r21, truth.R.r22};
-      truth.contact =
-          ceiling_wrench_at_cg(plant.ceiling, x[2], x[5], z_W_in_B, x[10], x[11], x[12]);
-      truth.penetration_m = x[2] - plant.ceiling.height_m;
+      truth.contact = normal_is_vertical(plant.surface)
+                          ? contact_wrench_at<true>(plant.surface, ToolOffset{}, x, z_W_in_B)
+                          : contact_wrench_at<false>(plant.surface, ToolOffset{}, x, z_W_in_B);
     } else if constexpr (!kPlain) {
       const ContactState c =
           first.plant_.contact(state_of_lane_0(), Vec3(truth.R.r20, truth.R.r21, truth.R.r22));
-      truth.contact = {c.normal_force_N, c.torque_B_Nm.x(), c.torque_B_Nm.y(), c.torque_B_Nm.z()};
-      truth.penetration_m = c.penetration_m;
+      truth.contact.penetration_m = c.penetration_m;
+      truth.contact.normal_force_N = c.normal_force_N;
+      for (int i = 0; i < 3; ++i) {
+        truth.contact.force_normal_W_N[i] = c.force_W_N[i] - c.force_tangential_W_N[i];
+        truth.contact.force_tangential_W_N[i] = c.force_tangential_W_N[i];
+        truth.contact.torque_B_Nm[i] = c.torque_B_Nm[i];
+      }
     }
     return truth;
   };
@@ -319,7 +317,7 @@ template <class Sensors, class L, bool kLag, bool kPlain, class Control>
     for (std::size_t i = 0; i < n; ++i) {
       if (!metrics[i]) continue;
       metrics[i]->add({t, lane_value(truth.contact.normal_force_N, i),
-                       lane_value(reference.force_N, i), lane_value(truth.penetration_m, i),
+                       lane_value(reference.force_N, i), lane_value(truth.contact.penetration_m, i),
                        lane_value(cos_tilt, i), lane_value(reference.yaw_rad, i),
                        lane_value(truth.euler.yaw_rad, i), lane_value(x[2], i)});
     }
