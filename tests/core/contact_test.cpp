@@ -214,7 +214,7 @@ TEST(Contact, TheCeilingGivesTheBitsOfTheOldCeilingLaw) {
     // The vertical-normal branch gives the old bits; the general one the same values (its sums
     // of products with the zero components may differ in the sign of a zero).
     const SurfaceCoefficients<double> k = coefficients_of(s);
-    ASSERT_TRUE(normal_is_vertical(k));
+    ASSERT_TRUE(is_ceiling(k));
     const ContactWrench<double> got = contact_wrench<true>(k, ToolOffset{}, pa, va, qa, za, wa);
     const ContactWrench<double> general =
         contact_wrench<false>(k, ToolOffset{}, pa, va, qa, za, wa);

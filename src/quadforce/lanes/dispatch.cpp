@@ -10,7 +10,7 @@
 
 namespace quadforce {
 
-template <class Sensors, bool kLag>
+template <class Sensors, bool kLag, bool kCeiling>
 QUADFORCE_LANE_CLONES void Simulator::run_lanes(std::span<const Simulator* const> simulations,
                                                 std::span<const PaperController* const> controllers,
                                                 std::span<BatchRunResult> results) {
@@ -19,33 +19,42 @@ QUADFORCE_LANE_CLONES void Simulator::run_lanes(std::span<const Simulator* const
     law_of[lane] = controllers[lane < controllers.size() ? lane : 0];
   }
   pipeline::InlinePaperLaw<Lanes4> control(law_of);
-  run_loop<Sensors, Lanes4, kLag, true>(simulations, control, nullptr, results);
+  run_loop<Sensors, Lanes4, kLag, true, kCeiling>(simulations, control, nullptr, results);
 }
 
 // Cloned too: AVX's three-operand encoding saves register copies, 17 % of a lone step's
 // instructions (callgrind: 1724 to 1437). Without FMA its bits are the baseline copy's.
-template <class Sensors, bool kLag, bool kPlain, bool kInlineLaw>
+template <class Sensors, bool kLag, bool kPlain, bool kCeiling, bool kInlineLaw>
 QUADFORCE_LANE_CLONES void Simulator::run_alone(const Simulator& simulation, Controller& controller,
                                                 SampleSink* sink, BatchRunResult& result) {
   const Simulator* const simulations[1] = {&simulation};
   const std::span<BatchRunResult> results(&result, 1);
   if constexpr (kInlineLaw) {
     pipeline::InlinePaperLaw<double> control({static_cast<const PaperController*>(&controller)});
-    run_loop<Sensors, double, kLag, kPlain>(simulations, control, sink, results);
+    run_loop<Sensors, double, kLag, kPlain, kCeiling>(simulations, control, sink, results);
   } else {
     pipeline::VirtualController control(controller, simulation.plant_.mixer());
-    run_loop<Sensors, double, kLag, kPlain>(simulations, control, sink, results);
+    run_loop<Sensors, double, kLag, kPlain, kCeiling>(simulations, control, sink, results);
   }
 }
 
 void Simulator::run_batch_lanes(std::span<const Simulator* const> simulations,
                                 std::span<const PaperController* const> controllers,
                                 std::span<BatchRunResult> results) {
+  bool ceilings = true;  // every lane's surface a ceiling: the loop compiles that branch alone
+  for (const Simulator* s : simulations) ceilings = ceilings && s->ceiling();
   with_sensor_model(simulations[0]->scenario_.sensors.model, [&]<class Sensors>() {
+    const auto run = [&]<bool kLag>() {
+      if (ceilings) {
+        run_lanes<Sensors, kLag, true>(simulations, controllers, results);
+      } else {
+        run_lanes<Sensors, kLag, false>(simulations, controllers, results);
+      }
+    };
     if (simulations[0]->plant_.has_lag()) {
-      run_lanes<Sensors, true>(simulations, controllers, results);
+      run.template operator()<true>();
     } else {
-      run_lanes<Sensors, false>(simulations, controllers, results);
+      run.template operator()<false>();
     }
   });
 }
@@ -55,15 +64,20 @@ void Simulator::run_one(const Simulator& simulation, Controller& controller, Sam
   const bool plain = sink == nullptr && simulation.plant_.tool_at_cg();
   const bool inline_law = dynamic_cast<PaperController*>(&controller) != nullptr;
   with_sensor_model(simulation.scenario_.sensors.model, [&]<class Sensors>() {
+    const bool ceiling = simulation.ceiling();
     const auto run = [&]<bool kLag>() {
-      if (plain && inline_law) {
-        run_alone<Sensors, kLag, true, true>(simulation, controller, sink, result);
+      if (plain && ceiling && inline_law) {
+        run_alone<Sensors, kLag, true, true, true>(simulation, controller, sink, result);
+      } else if (plain && ceiling) {
+        run_alone<Sensors, kLag, true, true, false>(simulation, controller, sink, result);
+      } else if (plain && inline_law) {
+        run_alone<Sensors, kLag, true, false, true>(simulation, controller, sink, result);
       } else if (plain) {
-        run_alone<Sensors, kLag, true, false>(simulation, controller, sink, result);
+        run_alone<Sensors, kLag, true, false, false>(simulation, controller, sink, result);
       } else if (inline_law) {
-        run_alone<Sensors, kLag, false, true>(simulation, controller, sink, result);
+        run_alone<Sensors, kLag, false, false, true>(simulation, controller, sink, result);
       } else {
-        run_alone<Sensors, kLag, false, false>(simulation, controller, sink, result);
+        run_alone<Sensors, kLag, false, false, false>(simulation, controller, sink, result);
       }
     };
     if (simulation.plant_.has_lag()) {

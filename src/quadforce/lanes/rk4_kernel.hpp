@@ -56,27 +56,37 @@ inline VehicleState lane_of(const FlatState<T, kLag>& s, std::size_t lane,
   return Plant::unflatten<kLag>(one, held_thrust_N);
 }
 
+/// Which branch of the contact law a loop compiles (contact_wrench<kCeiling>): chosen at each
+/// call, or fixed for the whole loop when the loop knows its surfaces (the simulator's plain
+/// loops: every lane a ceiling, or not).
+enum class ContactBranch { kPerCall, kCeiling, kGeneral };
+
 /// The RK4 step of lane states x with commands F held, lane i with c's lane i. held_U:
 /// rotor_wrench of F, used without lag (with lag each stage forms its wrench from its thrust
 /// states).
-template <class T, bool kLag>
+template <class T, bool kLag, ContactBranch kBranch = ContactBranch::kPerCall>
 [[gnu::always_inline]] inline FlatState<T, kLag> rk4_lane_step(const PlantCoefficients<T>& c,
                                                                const FlatState<T, kLag>& x,
                                                                const T (&F)[4],
                                                                const T (&held_U)[4],
                                                                double dt_s) {
-  // Inlined into every stage (GCC would otherwise call the law out of line); the vertical-normal
-  // branch of the law chosen once per step.
-  const auto contact = [&c](auto vertical) {
+  // Inlined into every stage (GCC would otherwise call the law out of line).
+  const auto contact = [&c](auto ceiling) {
     return [&c](const FlatState<T, kLag>& s,
                 const T (&z_W_in_B)[3]) __attribute__((always_inline)) {
-      return contact_wrench_at<decltype(vertical)::value>(c.surface, ToolOffset{}, s, z_W_in_B);
+      return contact_wrench_at<decltype(ceiling)::value>(c.surface, ToolOffset{}, s, z_W_in_B);
     };  // lanes: tool at the CG
   };
-  if (normal_is_vertical(c.surface)) {
+  if constexpr (kBranch == ContactBranch::kCeiling) {
     return rk4_rates_step<T, kLag>(c, x, F, held_U, dt_s, contact(std::true_type{}));
+  } else if constexpr (kBranch == ContactBranch::kGeneral) {
+    return rk4_rates_step<T, kLag>(c, x, F, held_U, dt_s, contact(std::false_type{}));
+  } else {
+    if (is_ceiling(c.surface)) {
+      return rk4_rates_step<T, kLag>(c, x, F, held_U, dt_s, contact(std::true_type{}));
+    }
+    return rk4_rates_step<T, kLag>(c, x, F, held_U, dt_s, contact(std::false_type{}));
   }
-  return rk4_rates_step<T, kLag>(c, x, F, held_U, dt_s, contact(std::false_type{}));
 }
 
 /// x[i] <- the RK4 step of lane i: c's lane i, command F[i].

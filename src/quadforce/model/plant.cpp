@@ -39,7 +39,7 @@ Plant::Plant(const PlantModel& model)
       has_lag_(model.vehicle.rotor.time_constant_s > 0.0),
       tool_at_cg_(model.vehicle.tool_offset_B_m.isZero(0.0)),
       tool_(tool_offset_of(model.vehicle.tool_offset_B_m)),
-      vertical_normal_(normal_is_vertical(coefficients_.surface)) {}
+      ceiling_(is_ceiling(coefficients_.surface)) {}
 
 Vec4 Plant::saturate(const Vec4& thrust_command_N) const {
   Vec4 F;
@@ -48,33 +48,33 @@ Vec4 Plant::saturate(const Vec4& thrust_command_N) const {
 }
 
 // Out of line: the hot path, a tool at the centre of gravity, stays small.
-template <bool kVerticalNormal, std::size_t n>
+template <bool kCeiling, std::size_t n>
 [[gnu::noinline]] ContactWrench<double> Plant::contact_at_tool(
     const std::array<double, n>& s, const double (&z_W_in_B)[3]) const {
-  return contact_wrench_at<kVerticalNormal>(coefficients_.surface, tool_, s, z_W_in_B);
+  return contact_wrench_at<kCeiling>(coefficients_.surface, tool_, s, z_W_in_B);
 }
 
-template <bool kVerticalNormal, std::size_t n>
+template <bool kCeiling, std::size_t n>
 [[gnu::always_inline]] inline ContactWrench<double> Plant::contact_wrench(
     const std::array<double, n>& s, const double (&z_W_in_B)[3]) const {
   if (tool_at_cg_) {
-    return contact_wrench_at<kVerticalNormal>(coefficients_.surface, ToolOffset{}, s, z_W_in_B);
+    return contact_wrench_at<kCeiling>(coefficients_.surface, ToolOffset{}, s, z_W_in_B);
   }
-  return contact_at_tool<kVerticalNormal>(s, z_W_in_B);
+  return contact_at_tool<kCeiling>(s, z_W_in_B);
 }
 
 // plant_rates' contact argument for this plant, inlined into every RK4 stage.
-template <bool kVerticalNormal>
+template <bool kCeiling>
 auto Plant::contact_law() const {
   return [this](const auto& s, const double(&z_W_in_B)[3]) __attribute__((always_inline)) {
-    return contact_wrench<kVerticalNormal>(s, z_W_in_B);
+    return contact_wrench<kCeiling>(s, z_W_in_B);
   };
 }
 
 VehicleStateDerivative Plant::derivative(const VehicleState& x,
                                          const Vec4& saturated_command_N) const {
   // The vertical-normal branch of the law or the general one (the law is inlined either way).
-  if (vertical_normal_) return derivative_of(x, saturated_command_N, contact_law<true>());
+  if (ceiling_) return derivative_of(x, saturated_command_N, contact_law<true>());
   return derivative_of(x, saturated_command_N, contact_law<false>());
 }
 
@@ -113,7 +113,7 @@ VehicleState Plant::rk4_step_of(const VehicleState& x0, const Vec4& saturated_co
   double held_U[4] = {};
   if constexpr (!kLag) rotor_wrench(coefficients_, F, held_U);
   return unflatten<kLag>(
-      vertical_normal_
+      ceiling_
           ? rk4_rates_step<double, kLag>(coefficients_, flatten<kLag>(x0), F, held_U, dt_s,
                                          contact_law<true>())
           : rk4_rates_step<double, kLag>(coefficients_, flatten<kLag>(x0), F, held_U, dt_s,

@@ -79,17 +79,17 @@ class Plant {
 
  private:
   /// contact_wrench of a tool away from the centre of gravity at flat state s (out of line).
-  template <bool kVerticalNormal, std::size_t n>
+  template <bool kCeiling, std::size_t n>
   ContactWrench<double> contact_at_tool(const std::array<double, n>& s,
                                         const double (&z_W_in_B)[3]) const;
 
   /// The contact for plant_rates: contact_wrench inline for the tool at the centre of gravity,
-  /// else out of line; kVerticalNormal: the law's branch for a normal (0, 0, +-1).
-  template <bool kVerticalNormal, std::size_t n>
+  /// else out of line; kCeiling: the law's branch for a normal (0, 0, +-1).
+  template <bool kCeiling, std::size_t n>
   ContactWrench<double> contact_wrench(const std::array<double, n>& s,
                                        const double (&z_W_in_B)[3]) const;
   /// contact_wrench as the callable plant_rates takes (defined in the .cpp, its one user).
-  template <bool kVerticalNormal>
+  template <bool kCeiling>
   auto contact_law() const;
 
   template <class Contact>
@@ -106,7 +106,7 @@ class Plant {
   bool has_lag_;
   bool tool_at_cg_;  ///< the tool offset is zero: contact needs only the height
   ToolOffset tool_;  ///< the tool offset as contact_wrench takes it
-  bool vertical_normal_;  ///< the surface's normal is (0, 0, +-1): the law's faster branch
+  bool ceiling_;  ///< the surface's normal is (0, 0, +-1): the law's faster branch
 };
 
 template <bool kLag>

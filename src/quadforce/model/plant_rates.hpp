@@ -54,7 +54,7 @@ using FlatState = std::array<T, kLag ? 17 : 13>;
 
 /// contact_wrench (surface.hpp) at a flat state s, z_W_in_B being the last row of the rotation
 /// of its q / |q|.
-template <bool kVerticalNormal, class T, std::size_t n>
+template <bool kCeiling, class T, std::size_t n>
 [[gnu::always_inline]] inline ContactWrench<T> contact_wrench_at(const SurfaceCoefficients<T>& c,
                                                                  const ToolOffset& tool,
                                                                  const std::array<T, n>& s,
@@ -63,7 +63,7 @@ template <bool kVerticalNormal, class T, std::size_t n>
   const T v_W[3] = {s[3], s[4], s[5]};
   const T q_WB[4] = {s[6], s[7], s[8], s[9]};
   const T w_B[3] = {s[10], s[11], s[12]};
-  return contact_wrench<kVerticalNormal>(c, tool, p_W, v_W, q_WB, z_W_in_B, w_B);
+  return contact_wrench<kCeiling>(c, tool, p_W, v_W, q_WB, z_W_in_B, w_B);
 }
 
 /// The derivative of a flat state: Newton-Euler with the gyroscopic term, quaternion

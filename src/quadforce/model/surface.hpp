@@ -125,11 +125,13 @@ template <class T>
   return (a[0] * b[0] + a[1] * b[1]) + a[2] * b[2];
 }
 
-/// Whether the normal is (0, 0, +-1) in every lane: contact_wrench<true> may then be used.
+/// Whether the normal is (0, 0, -1) in every lane, a ceiling: contact_wrench<true> may then be
+/// used. (g, the vector into the surface, is then exactly (+0, +0, 1).)
 template <class T>
-[[gnu::always_inline]] inline bool normal_is_vertical(const SurfaceCoefficients<T>& c) {
+[[gnu::always_inline]] inline bool is_ceiling(const SurfaceCoefficients<T>& c) {
   const T zero = broadcast<T>(0.0);
-  return all((c.into_surface_W[0] == zero) & (c.into_surface_W[1] == zero));
+  return all((c.into_surface_W[0] == zero) & (c.into_surface_W[1] == zero) &
+             (c.into_surface_W[2] == broadcast<T>(1.0)));
 }
 
 /// Where the tool point is and how it moves, for a tool away from the centre of gravity: the
@@ -179,9 +181,10 @@ template <class T>
 /// centre (a branch, not another law) the full rotation is only formed for spin friction about
 /// a normal that is not vertical. Lanes out of contact get exact zeros (-0 for the force).
 /// Written without loops over arrays so that the compiler keeps every number in a register.
-/// kVerticalNormal: every lane's normal is (0, 0, +-1) (normal_is_vertical), a faster branch
-/// of the same law.
-template <bool kVerticalNormal, class T>
+/// kCeiling: every lane's surface is a ceiling, normal (0, 0, -1) (is_ceiling): the same law
+/// with g = (0, 0, 1) written in, so that the paper's ceiling costs and gives what the horizontal
+/// ceiling it replaces did.
+template <bool kCeiling, class T>
 [[gnu::always_inline]] inline ContactWrench<T> contact_wrench(
     const SurfaceCoefficients<T>& c, const ToolOffset& tool, const T (&p_W_m)[3],
     const T (&v_W_m_s)[3], const T (&q_WB)[4], const T (&z_W_in_B)[3],
@@ -195,16 +198,12 @@ template <bool kVerticalNormal, class T>
                        {neutral, neutral, neutral},
                        {zero, zero, zero}};
 
-  // g . a for a vector a. kVerticalNormal: the caller has checked that the normal is vertical
-  // in every lane (the ceiling, a floor), and g_z a_z alone is taken: the paper's ceiling then
-  // costs what the horizontal ceiling it replaces cost (the products with zero, their sums and
-  // the additions of zero horizontal forces in plant_rates are most of the general law's extra
-  // work; with kVerticalNormal those forces are the constant -0, whose additions the compiler
-  // drops). For g = (+0, +0, 1), g . p is exactly z, so that d = z - z_e has the old bits; the
-  // general sum gives the same values but for the sign of a zero.
+  // g . a for a vector a. kCeiling: g = (0, 0, 1) and g . a is a_z, exactly (the general sum
+  // gives the same value but for the sign of a zero); with it the horizontal forces are the
+  // constant -0, whose additions in plant_rates the compiler drops.
   const auto along_g = [&](const T(&a)[3]) __attribute__((always_inline)) {
-    if constexpr (kVerticalNormal) {
-      return T(g[2] * a[2]);
+    if constexpr (kCeiling) {
+      return a[2];
     } else {
       return dot3(g, a);
     }
@@ -237,11 +236,14 @@ template <bool kVerticalNormal, class T>
   const T push = c.stiffness_N_per_m * out.penetration_m + c.damping_N_s_per_m * rate;
   const T f_n = touching ? ((zero < push) ? push : zero) : zero;  // std::max(0, push)
   out.normal_force_N = f_n;
-  // -(f_n g): the zero components are -0 (f_n >= 0 and they are +0 in g).
-  out.force_normal_W_N[2] = touching ? T(-(f_n * g[2])) : neutral;
-  if constexpr (!kVerticalNormal) {
+  // -(f_n g): the zero components are -0 (f_n >= 0 and they are +0 in g). A ceiling: -f_n,
+  // which is -0 in a lane out of contact (f_n = +0 there).
+  if constexpr (kCeiling) {
+    out.force_normal_W_N[2] = -f_n;
+  } else {
     out.force_normal_W_N[0] = touching ? T(-(f_n * g[0])) : neutral;
     out.force_normal_W_N[1] = touching ? T(-(f_n * g[1])) : neutral;
+    out.force_normal_W_N[2] = touching ? T(-(f_n * g[2])) : neutral;
   }
 
   const auto rubbing = touching & (c.yaw_friction_coefficient_m > zero);
@@ -250,8 +252,9 @@ template <bool kVerticalNormal, class T>
     // g in body axes, R^T g. A vertical normal (a ceiling or a floor) needs only the last row,
     // g_z z_W_in_B: exact, so the ceiling's spin friction keeps the bits of the yaw friction it
     // replaces (the general sum would add +-0 products and can flip the sign of a zero torque).
-    T g_B[3] = {g[2] * z_W_in_B[0], g[2] * z_W_in_B[1], g[2] * z_W_in_B[2]};
-    if constexpr (!kVerticalNormal) {
+    T g_B[3] = {z_W_in_B[0], z_W_in_B[1], z_W_in_B[2]};  // a ceiling: g_z = 1
+    if constexpr (!kCeiling) {
+      for (int i = 0; i < 3; ++i) g_B[i] = g[2] * z_W_in_B[i];
       const auto vertical_lane = (g[0] == zero) & (g[1] == zero);
       T R0[3], R1[3];
       rotation_rows_01(q_WB, R0, R1);
@@ -297,7 +300,7 @@ inline ContactState contact_state(const SurfaceParams& surface, const ToolOffset
   const double w[3] = {w_B.x(), w_B.y(), w_B.z()};
   const SurfaceCoefficients<double> coefficients = coefficients_of(surface);
   const ContactWrench<double> f =
-      normal_is_vertical(coefficients)
+      is_ceiling(coefficients)
           ? contact_wrench<true>(coefficients, tool, p, v, q, z, w)
           : contact_wrench<false>(coefficients, tool, p, v, q, z, w);
   ContactState c;

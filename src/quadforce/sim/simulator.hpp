@@ -76,12 +76,14 @@ class Simulator {
   /// one episode (any controller, any tool offset, `sink` optional), lanes for up to four runs of
   /// the paper's controller without output (sink null); all with or without motor lag.
   /// `control` runs the control updates. kPlain: no sink and the tool at the centre of gravity
-  /// (every batch), a loop without the calls those need. Fills `results` (one per simulation).
-  template <class Sensors, class L, bool kLag, bool kPlain, class Control>
+  /// (every batch), a loop without the calls those need. kCeiling (plain loops only): every
+  /// lane's surface is a ceiling, and the loop compiles that branch of the contact law alone.
+  /// Fills `results` (one per simulation).
+  template <class Sensors, class L, bool kLag, bool kPlain, bool kCeiling, class Control>
   static void run_loop(std::span<const Simulator* const> simulations, Control& control,
                        SampleSink* sink, std::span<BatchRunResult> results);
   /// run_batch's loop: run_loop in lanes, compiled once per instruction set (lanes/dispatch.cpp).
-  template <class Sensors, bool kLag>
+  template <class Sensors, bool kLag, bool kCeiling>
   static void run_lanes(std::span<const Simulator* const> simulations,
                         std::span<const PaperController* const> controllers,
                         std::span<BatchRunResult> results);
@@ -89,7 +91,7 @@ class Simulator {
   /// is a PaperController), another controller through its virtual update. One function per
   /// case, compiled once per instruction set: a function holding all four loops took one
   /// episode 5 % more instructions per step.
-  template <class Sensors, bool kLag, bool kPlain, bool kInlineLaw>
+  template <class Sensors, bool kLag, bool kPlain, bool kCeiling, bool kInlineLaw>
   static void run_alone(const Simulator& simulation, Controller& controller, SampleSink* sink,
                         BatchRunResult& result);
   /// Picks run's run_alone: sensor model, lag, plain, the controller's kind.
@@ -101,6 +103,8 @@ class Simulator {
                               std::span<BatchRunResult> results);
 
   VehicleState initial_state() const;
+  /// The surface is a ceiling, normal (0, 0, -1): the branch of the contact law plain loops fix.
+  bool ceiling() const { return is_ceiling(plant_.coefficients().surface); }
   /// t_k (s) of tick k: k / rate when 1 / physics_dt is a whole number of ticks per second
   /// (so that t = 10.008 prints as 10.008), else k * physics_dt. Inline: every tick asks.
   double time_of(long long k) const {

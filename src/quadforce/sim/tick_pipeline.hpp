@@ -173,7 +173,7 @@ class VirtualController {
 
 }  // namespace pipeline
 
-template <class Sensors, class L, bool kLag, bool kPlain, class Control>
+template <class Sensors, class L, bool kLag, bool kPlain, bool kCeiling, class Control>
 [[gnu::always_inline]] inline void Simulator::run_loop(
     std::span<const Simulator* const> simulations, Control& control, SampleSink* sink,
     std::span<BatchRunResult> results) {
@@ -196,6 +196,13 @@ template <class Sensors, class L, bool kLag, bool kPlain, class Control>
   // (batches_with) and of most lone runs. Its loop holds no call but libm's and the schedules'
   // (around a call every vector register is caller-saved).
   static_assert(kPlain || !kIsLanes<L>, "lanes run the plain loop only");
+  static_assert(kPlain || !kCeiling, "only plain loops fix the contact law's branch");
+  // The contact law's branch: fixed in a plain loop (every lane a ceiling, or not), else chosen
+  // at each call.
+  constexpr batch_detail::ContactBranch kBranch =
+      !kPlain ? batch_detail::ContactBranch::kPerCall
+              : (kCeiling ? batch_detail::ContactBranch::kCeiling
+                          : batch_detail::ContactBranch::kGeneral);
   const bool tool_at_cg = kPlain || first.plant_.tool_at_cg();
 
   // A lane runs while it has metrics.
@@ -262,9 +269,13 @@ template <class Sensors, class L, bool kLag, bool kPlain, class Control>
     truth.euler.yaw_rad = yaw.update(truth.euler.yaw_rad);
     if (tool_at_cg) [[likely]] {
       const L z_W_in_B[3] = {truth.R.r20, truth.R.r21, truth.R.r22};
-      truth.contact = normal_is_vertical(plant.surface)
-                          ? contact_wrench_at<true>(plant.surface, ToolOffset{}, x, z_W_in_B)
-                          : contact_wrench_at<false>(plant.surface, ToolOffset{}, x, z_W_in_B);
+      if constexpr (kBranch == batch_detail::ContactBranch::kPerCall) {
+        truth.contact = is_ceiling(plant.surface)
+                            ? contact_wrench_at<true>(plant.surface, ToolOffset{}, x, z_W_in_B)
+                            : contact_wrench_at<false>(plant.surface, ToolOffset{}, x, z_W_in_B);
+      } else {
+        truth.contact = contact_wrench_at<kCeiling>(plant.surface, ToolOffset{}, x, z_W_in_B);
+      }
     } else if constexpr (!kPlain) {
       const ContactState c =
           first.plant_.contact(state_of_lane_0(), Vec3(truth.R.r20, truth.R.r21, truth.R.r22));
@@ -338,7 +349,7 @@ template <class Sensors, class L, bool kLag, bool kPlain, class Control>
   };
   const auto integrate = [&](long long k) QUADFORCE_STAGE {
     if (tool_at_cg) [[likely]] {
-      x = batch_detail::rk4_lane_step<L, kLag>(plant, x, command, held_U, dt);
+      x = batch_detail::rk4_lane_step<L, kLag, kBranch>(plant, x, command, held_U, dt);
     } else if constexpr (!kPlain) {
       x = Plant::flatten<kLag>(first.plant_.rk4_step(state_of_lane_0(), held_command(0), dt));
     }
