@@ -67,7 +67,7 @@ template <bool kCeiling, std::size_t n>
 template <bool kCeiling>
 auto Plant::contact_law() const {
   return [this](const auto& s, const double(&z_W_in_B)[3]) __attribute__((always_inline)) {
-    return contact_wrench<kCeiling>(s, z_W_in_B);
+    return this->template contact_wrench<kCeiling>(s, z_W_in_B);
   };
 }
 
