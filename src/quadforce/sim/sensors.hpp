@@ -13,10 +13,12 @@ namespace quadforce {
 /// lanes). Frames and units as in ControllerInput (control/controller.hpp).
 template <class T>
 struct SensedState {
-  T p_W_m[3];        ///< centre-of-gravity position in W (m)
-  T v_W_m_s[3];      ///< centre-of-gravity velocity in W (m/s)
-  T q_WB[4];         ///< attitude B -> W, unit quaternion (x, y, z, w)
-  T w_B_rad_s[3];    ///< body rates (rad/s)
+  /// The rigid-body state, in the integrator's layout (model/plant_rates.hpp, FlatState): the
+  /// centre of gravity's position p_W (0-2, m) and velocity v_W (3-5, m/s), q_WB as x, y, z, w
+  /// (6-9), the body rates w_B (10-12, rad/s). A pointer, not a copy: ideal sensors hand the
+  /// integrator's own numbers over (a copy cost the lanes 13 vector stores per control update);
+  /// a model that changes them points at numbers of its own.
+  const T* state;
   T roll_rad, pitch_rad, yaw_rad;  ///< Z-Y-X Euler angles (rad); yaw unwrapped
   T roll_rate_rad_s, pitch_rate_rad_s, yaw_rate_rad_s;  ///< Euler-angle rates (rad/s)
   T cos_roll_cos_pitch;  ///< R_WB(2,2)

@@ -50,19 +50,14 @@ struct TickTruth {
   ContactWrench<L> contact;  ///< penetration, normal force, world force, body torque
 };
 
-/// The control stage's measured state, from the truth through the sensors.
-template <class L, class Sensors, std::size_t n>
-[[gnu::always_inline]] inline SensedState<L> measured_state(const std::array<L, n>& x,
+/// The control stage's true state, as the sensors see it (they measure it at the call site).
+template <class L, std::size_t n>
+[[gnu::always_inline]] inline SensedState<L> true_state(const std::array<L, n>& x,
                                                             const TickTruth<L>& truth) {
   const EulerRates<L> rates = euler_rates_from_row(truth.R.r20, truth.R.r21, truth.R.r22, x[10],
                                                    x[11], x[12]);
   SensedState<L> s;
-  for (std::size_t i = 0; i < 3; ++i) {
-    s.p_W_m[i] = x[i];
-    s.v_W_m_s[i] = x[3 + i];
-    s.w_B_rad_s[i] = x[10 + i];
-  }
-  for (std::size_t i = 0; i < 4; ++i) s.q_WB[i] = x[6 + i];
+  s.state = x.data();
   s.roll_rad = truth.euler.roll_rad;
   s.pitch_rad = truth.euler.pitch_rad;
   s.yaw_rad = truth.euler.yaw_rad;
@@ -75,7 +70,7 @@ template <class L, class Sensors, std::size_t n>
     s.force_W_N[i] = truth.contact.force_normal_W_N[i] + truth.contact.force_tangential_W_N[i];
     s.torque_B_Nm[i] = truth.contact.torque_B_Nm[i];
   }
-  return Sensors::measure(s);
+  return s;
 }
 
 /// The paper's controller with its law inline, one lane per controller: the law's memory lives
@@ -94,7 +89,7 @@ class InlinePaperLaw {
                                      const ReferenceSignals<L>& r, double dt_s, L (&rotor)[4],
                                      ControllerOutput* record) {
     const FlightSignals<L> s{r.z_m,       r.roll_rad,          r.pitch_rad,
-                             r.yaw_rad,   m.p_W_m[2],          m.v_W_m_s[2],
+                             r.yaw_rad,   m.state[2],          m.state[5],
                              m.roll_rad,  m.pitch_rad,         m.yaw_rad,
                              m.roll_rate_rad_s, m.pitch_rate_rad_s, m.yaw_rate_rad_s,
                              m.cos_roll_cos_pitch};
@@ -133,13 +128,13 @@ class VirtualController {
     ControllerInput in;
     in.t_s = t_s;
     for (int i = 0; i < 3; ++i) {
-      in.p_W_m[i] = m.p_W_m[i];
-      in.v_W_m_s[i] = m.v_W_m_s[i];
-      in.w_B_rad_s[i] = m.w_B_rad_s[i];
+      in.p_W_m[i] = m.state[i];
+      in.v_W_m_s[i] = m.state[3 + i];
+      in.w_B_rad_s[i] = m.state[10 + i];
       in.force_W_N[i] = m.force_W_N[i];
       in.torque_B_Nm[i] = m.torque_B_Nm[i];
     }
-    for (int i = 0; i < 4; ++i) in.q_WB[i] = m.q_WB[i];
+    for (int i = 0; i < 4; ++i) in.q_WB[i] = m.state[6 + i];
     in.roll_rad = m.roll_rad;
     in.pitch_rad = m.pitch_rad;
     in.yaw_rad = m.yaw_rad;
@@ -290,7 +285,9 @@ template <class Sensors, class L, bool kLag, bool kPlain, bool kCeiling, class C
     return truth;
   };
   const auto control_update = [&](const pipeline::TickTruth<L>& truth, L (&rotor)[4]) QUADFORCE_STAGE {
-    const SensedState<L> measured = pipeline::measured_state<L, Sensors>(x, truth);
+    const SensedState<L> true_state = pipeline::true_state<L>(x, truth);
+    // A reference: ideal sensors hand the truth itself over, without a copy.
+    const auto& measured = Sensors::measure(true_state);
     for (std::size_t lane = 0; lane < kLanes; ++lane) {
       const ReferencesAt& r = references[lane]->at(t);
       set_lane(reference.z_m, lane, r.flight.z_m);
