@@ -70,8 +70,7 @@ PaperController::PaperController(const PaperControllerParams& params, Checked) {
   const ForceController force(params.force_control, params.control_dt_s);
   coefficients_ = {force.coefficients(),
                    flight_controller_coefficients(params.gains, params.model)};
-  const ForceControlParams& f = params.force_control;
-  structure_ = {{f.mode, f.correction_sign, f.engage}, params.gains.derivative};
+  structure_ = closed_loop_structure(params.force_control, params.gains.derivative);
 }
 
 void PaperController::update(const ControllerInput& in, double dt_s,

@@ -43,6 +43,12 @@ struct ClosedLoopStructure {
   bool operator==(const ClosedLoopStructure&) const = default;
 };
 
+/// The closed loop's structure of a force loop and a derivative source.
+inline ClosedLoopStructure closed_loop_structure(const ForceControlParams& force,
+                                                 DerivativeSource derivative) {
+  return {{force.mode, force.correction_sign, force.engage}, derivative};
+}
+
 template <class T>
 struct ClosedLoopMemory {
   ForceControlMemory<T> force;

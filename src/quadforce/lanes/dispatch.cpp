@@ -42,7 +42,7 @@ void Simulator::run_batch_lanes(std::span<const Simulator* const> simulations,
                                 std::span<const PaperController* const> controllers,
                                 std::span<BatchRunResult> results) {
   bool ceilings = true;  // every lane's surface a ceiling: the loop compiles that branch alone
-  for (const Simulator* s : simulations) ceilings = ceilings && s->ceiling();
+  for (const Simulator* s : simulations) ceilings = ceilings && s->plant_.ceiling();
   with_sensor_model(simulations[0]->scenario_.sensors.model, [&]<class Sensors>() {
     const auto run = [&]<bool kLag>() {
       if (ceilings) {
@@ -64,7 +64,7 @@ void Simulator::run_one(const Simulator& simulation, Controller& controller, Sam
   const bool plain = sink == nullptr && simulation.plant_.tool_at_cg();
   const bool inline_law = dynamic_cast<PaperController*>(&controller) != nullptr;
   with_sensor_model(simulation.scenario_.sensors.model, [&]<class Sensors>() {
-    const bool ceiling = simulation.ceiling();
+    const bool ceiling = simulation.plant_.ceiling();
     const auto run = [&]<bool kLag>() {
       if (plain && ceiling && inline_law) {
         run_alone<Sensors, kLag, true, true, true>(simulation, controller, sink, result);

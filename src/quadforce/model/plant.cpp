@@ -37,7 +37,6 @@ Plant::Plant(const PlantModel& model)
       mixer_(model.vehicle.arm_length_m, model.vehicle.yaw_moment_coefficient_m),
       coefficients_(coefficients_of(model, mixer_)),
       has_lag_(model.vehicle.rotor.time_constant_s > 0.0),
-      tool_at_cg_(model.vehicle.tool_offset_B_m.isZero(0.0)),
       tool_(tool_offset_of(model.vehicle.tool_offset_B_m)),
       ceiling_(is_ceiling(coefficients_.surface)) {}
 
@@ -57,7 +56,7 @@ template <bool kCeiling, std::size_t n>
 template <bool kCeiling, std::size_t n>
 [[gnu::always_inline]] inline ContactWrench<double> Plant::contact_wrench(
     const std::array<double, n>& s, const double (&z_W_in_B)[3]) const {
-  if (tool_at_cg_) {
+  if (tool_.at_cg) {
     return contact_wrench_at<kCeiling>(coefficients_.surface, ToolOffset{}, s, z_W_in_B);
   }
   return contact_at_tool<kCeiling>(s, z_W_in_B);
@@ -73,7 +72,7 @@ auto Plant::contact_law() const {
 
 VehicleStateDerivative Plant::derivative(const VehicleState& x,
                                          const Vec4& saturated_command_N) const {
-  // The vertical-normal branch of the law or the general one (the law is inlined either way).
+  // The ceiling branch of the law or the general one (the law is inlined either way).
   if (ceiling_) return derivative_of(x, saturated_command_N, contact_law<true>());
   return derivative_of(x, saturated_command_N, contact_law<false>());
 }

@@ -67,8 +67,12 @@ class Plant {
   /// The numbers the equations read (per lane: see Simulator::run_batch).
   const PlantCoefficients<double>& coefficients() const { return coefficients_; }
   bool has_lag() const { return has_lag_; }
-  /// The tool offset is zero: contact needs only the height (the case lanes support).
-  bool tool_at_cg() const { return tool_at_cg_; }
+  /// The tool offset is zero (the case lanes support).
+  bool tool_at_cg() const { return tool_.at_cg; }
+  /// The tool offset as contact_wrench takes it.
+  const ToolOffset& tool() const { return tool_; }
+  /// The surface is a ceiling, normal (0, 0, -1): contact_wrench<true> applies.
+  bool ceiling() const { return ceiling_; }
 
   /// The integrator's flat form of a state, and back (with lag, the thrusts are states; without,
   /// `held_thrust_N` becomes the state's rotor thrust).
@@ -84,7 +88,7 @@ class Plant {
                                         const double (&z_W_in_B)[3]) const;
 
   /// The contact for plant_rates: contact_wrench inline for the tool at the centre of gravity,
-  /// else out of line; kCeiling: the law's branch for a normal (0, 0, +-1).
+  /// else out of line; kCeiling: the law's branch for a ceiling, normal (0, 0, -1).
   template <bool kCeiling, std::size_t n>
   ContactWrench<double> contact_wrench(const std::array<double, n>& s,
                                        const double (&z_W_in_B)[3]) const;
@@ -104,9 +108,8 @@ class Plant {
   RotorMixer mixer_;
   PlantCoefficients<double> coefficients_;
   bool has_lag_;
-  bool tool_at_cg_;  ///< the tool offset is zero: contact needs only the height
   ToolOffset tool_;  ///< the tool offset as contact_wrench takes it
-  bool ceiling_;  ///< the surface's normal is (0, 0, +-1): the law's faster branch
+  bool ceiling_;     ///< the surface's normal is (0, 0, -1): the law's ceiling branch
 };
 
 template <bool kLag>

@@ -288,6 +288,19 @@ template <bool kCeiling, class T>
   return out;
 }
 
+/// One episode's ContactWrench as the trajectory records it.
+inline ContactState contact_state_of(const ContactWrench<double>& f) {
+  ContactState c;
+  c.penetration_m = f.penetration_m;
+  c.normal_force_N = f.normal_force_N;
+  const Vec3 normal(f.force_normal_W_N[0], f.force_normal_W_N[1], f.force_normal_W_N[2]);
+  c.force_tangential_W_N =
+      Vec3(f.force_tangential_W_N[0], f.force_tangential_W_N[1], f.force_tangential_W_N[2]);
+  c.force_W_N = normal + c.force_tangential_W_N;
+  c.torque_B_Nm = Vec3(f.torque_B_Nm[0], f.torque_B_Nm[1], f.torque_B_Nm[2]);
+  return c;
+}
+
 /// contact_wrench of one episode as a ContactState: the state's position, velocity, attitude and
 /// body rates, z_W_in_B the last row of q_WB's rotation (formed by the caller).
 inline ContactState contact_state(const SurfaceParams& surface, const ToolOffset& tool,
@@ -299,19 +312,9 @@ inline ContactState contact_state(const SurfaceParams& surface, const ToolOffset
   const double z[3] = {z_W_in_B.x(), z_W_in_B.y(), z_W_in_B.z()};
   const double w[3] = {w_B.x(), w_B.y(), w_B.z()};
   const SurfaceCoefficients<double> coefficients = coefficients_of(surface);
-  const ContactWrench<double> f =
-      is_ceiling(coefficients)
-          ? contact_wrench<true>(coefficients, tool, p, v, q, z, w)
-          : contact_wrench<false>(coefficients, tool, p, v, q, z, w);
-  ContactState c;
-  c.penetration_m = f.penetration_m;
-  c.normal_force_N = f.normal_force_N;
-  const Vec3 normal(f.force_normal_W_N[0], f.force_normal_W_N[1], f.force_normal_W_N[2]);
-  c.force_tangential_W_N =
-      Vec3(f.force_tangential_W_N[0], f.force_tangential_W_N[1], f.force_tangential_W_N[2]);
-  c.force_W_N = normal + c.force_tangential_W_N;
-  c.torque_B_Nm = Vec3(f.torque_B_Nm[0], f.torque_B_Nm[1], f.torque_B_Nm[2]);
-  return c;
+  return contact_state_of(is_ceiling(coefficients)
+                              ? contact_wrench<true>(coefficients, tool, p, v, q, z, w)
+                              : contact_wrench<false>(coefficients, tool, p, v, q, z, w));
 }
 
 /// contact_state with the rotation's last row formed from q_WB (tests, tools).

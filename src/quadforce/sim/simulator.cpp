@@ -1,7 +1,5 @@
 #include "quadforce/sim/simulator.hpp"
 
-#include "quadforce/sim/paper_controller_params.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -32,9 +30,7 @@ SimulationDiverged::SimulationDiverged(double t_s, const std::string& cause)
 Simulator::Simulator(const Scenario& scenario)
     : scenario_(scenario),
       plant_(scenario.plant),
-      structure_{{scenario.force_control.mode, scenario.force_control.correction_sign,
-                  scenario.force_control.engage},
-                 scenario.gains.derivative},
+      structure_(closed_loop_structure(scenario.force_control, scenario.gains.derivative)),
       ticks_(tick_plan(scenario.time)),
       envelope_{scenario.envelope.max_distance_m * scenario.envelope.max_distance_m,
                 scenario.envelope.max_speed_m_s * scenario.envelope.max_speed_m_s,

@@ -103,8 +103,6 @@ class Simulator {
                               std::span<BatchRunResult> results);
 
   VehicleState initial_state() const;
-  /// The surface is a ceiling, normal (0, 0, -1): the branch of the contact law plain loops fix.
-  bool ceiling() const { return is_ceiling(plant_.coefficients().surface); }
   /// t_k (s) of tick k: k / rate when 1 / physics_dt is a whole number of ticks per second
   /// (so that t = 10.008 prints as 10.008), else k * physics_dt. Inline: every tick asks.
   double time_of(long long k) const {
@@ -117,8 +115,8 @@ class Simulator {
 
   Scenario scenario_;
   Plant plant_;
-  /// The paper's controller's structure when the scenario's kind is "paper" (what batches_with
-  /// compares), else that of a default scenario.
+  /// The structure of the paper's controller the scenario describes (what batches_with
+  /// compares: lanes share their law's branches).
   ClosedLoopStructure structure_;
   TickPlan ticks_;
   EnvelopeLimits<double> envelope_;

@@ -262,25 +262,15 @@ template <class Sensors, class L, bool kLag, bool kPlain, bool kCeiling, class C
     truth.R = rotation_entries(x[6], x[7], x[8], x[9]);
     truth.euler = euler_from_entries(truth.R);
     truth.euler.yaw_rad = yaw.update(truth.euler.yaw_rad);
-    if (tool_at_cg) [[likely]] {
-      const L z_W_in_B[3] = {truth.R.r20, truth.R.r21, truth.R.r22};
-      if constexpr (kBranch == batch_detail::ContactBranch::kPerCall) {
-        truth.contact = is_ceiling(plant.surface)
-                            ? contact_wrench_at<true>(plant.surface, ToolOffset{}, x, z_W_in_B)
-                            : contact_wrench_at<false>(plant.surface, ToolOffset{}, x, z_W_in_B);
-      } else {
-        truth.contact = contact_wrench_at<kCeiling>(plant.surface, ToolOffset{}, x, z_W_in_B);
-      }
-    } else if constexpr (!kPlain) {
-      const ContactState c =
-          first.plant_.contact(state_of_lane_0(), Vec3(truth.R.r20, truth.R.r21, truth.R.r22));
-      truth.contact.penetration_m = c.penetration_m;
-      truth.contact.normal_force_N = c.normal_force_N;
-      for (int i = 0; i < 3; ++i) {
-        truth.contact.force_normal_W_N[i] = c.force_W_N[i] - c.force_tangential_W_N[i];
-        truth.contact.force_tangential_W_N[i] = c.force_tangential_W_N[i];
-        truth.contact.torque_B_Nm[i] = c.torque_B_Nm[i];
-      }
+    const L z_W_in_B[3] = {truth.R.r20, truth.R.r21, truth.R.r22};
+    // The tool: at the centre of gravity in plain loops (known when compiling), else the plant's.
+    const ToolOffset tool = kPlain ? ToolOffset{} : first.plant_.tool();
+    if constexpr (kBranch == batch_detail::ContactBranch::kPerCall) {
+      truth.contact = is_ceiling(plant.surface)
+                          ? contact_wrench_at<true>(plant.surface, tool, x, z_W_in_B)
+                          : contact_wrench_at<false>(plant.surface, tool, x, z_W_in_B);
+    } else {
+      truth.contact = contact_wrench_at<kCeiling>(plant.surface, tool, x, z_W_in_B);
     }
     return truth;
   };
@@ -335,8 +325,7 @@ template <class Sensors, class L, bool kLag, bool kPlain, bool kCeiling, class C
         sample.t_s = t;
         sample.state = state_of_lane_0();
         sample.euler = {truth.euler.roll_rad, truth.euler.pitch_rad, truth.euler.yaw_rad};
-        sample.contact =
-            first.plant_.contact(sample.state, Vec3(truth.R.r20, truth.R.r21, truth.R.r22));
+        sample.contact = contact_state_of(truth.contact);  // the sense stage's, of this tick
         sample.f_measured_N = sample.contact.normal_force_N;  // ideal force sensor
         sink->on_sample(sample);
       }
