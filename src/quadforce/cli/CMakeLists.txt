@@ -1,21 +1,31 @@
-# The quadforce command line. tools/plot_runs.py is compiled in, so that `quadforce plot` works
-# from anywhere.
-set(plot_script ${PROJECT_SOURCE_DIR}/tools/plot_runs.py)
-set(plot_script_cpp ${CMAKE_CURRENT_BINARY_DIR}/plot_script_data.cpp)
-add_custom_command(
-  OUTPUT ${plot_script_cpp}
-  COMMAND ${CMAKE_COMMAND} "-DINPUT=${plot_script}" "-DNAME=tools/plot_runs.py"
-          "-DOUT=${plot_script_cpp}" "-DHEADER=quadforce/cli/plot_script.hpp"
-          "-DNAMESPACE=quadforce::cli" "-DFUNCTION=plot_script"
-          -P ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
-  DEPENDS ${plot_script} ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
-          ${PROJECT_SOURCE_DIR}/cmake/embed_text_functions.cmake
-  COMMENT "Embedding tools/plot_runs.py"
-  VERBATIM)
+# The command line. The Python scripts of tools/ are compiled in, so that the commands that
+# draw figures work from anywhere.
+
+# quadforce_embed_script(VAR tools/FILE.py FUNCTION): a source defining
+# `std::string_view quadforce::cli::FUNCTION()` (declared in cli/plot_script.hpp) that returns
+# the file's text; its path is appended to VAR.
+function(quadforce_embed_script var file function)
+  set(input ${PROJECT_SOURCE_DIR}/${file})
+  set(output ${CMAKE_CURRENT_BINARY_DIR}/${function}_data.cpp)
+  add_custom_command(
+    OUTPUT ${output}
+    COMMAND ${CMAKE_COMMAND} "-DINPUT=${input}" "-DNAME=${file}"
+            "-DOUT=${output}" "-DHEADER=quadforce/cli/plot_script.hpp"
+            "-DNAMESPACE=quadforce::cli" "-DFUNCTION=${function}"
+            -P ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
+    DEPENDS ${input} ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
+            ${PROJECT_SOURCE_DIR}/cmake/embed_text_functions.cmake
+    COMMENT "Embedding ${file}"
+    VERBATIM)
+  set(${var} ${${var}} ${output} PARENT_SCOPE)
+endfunction()
+
+set(embedded_scripts)
+quadforce_embed_script(embedded_scripts tools/plot_runs.py plot_script)
 
 # quadforce_cli: the command line as a library, quadforce::cli::run (cli.hpp), for programs that
 # register their own controllers and then are the quadforce command (examples/).
-add_library(quadforce_cli cli.cpp plot_command.cpp sweep_command.cpp ${plot_script_cpp})
+add_library(quadforce_cli cli.cpp plot_command.cpp sweep_command.cpp ${embedded_scripts})
 add_library(quadforce::cli ALIAS quadforce_cli)
 target_compile_definitions(quadforce_cli PRIVATE QUADFORCE_VERSION="${PROJECT_VERSION}")
 # CLI11 is header-only and appears in no installed header (plot_command.hpp and

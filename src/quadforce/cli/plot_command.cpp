@@ -146,11 +146,15 @@ int run_plot_command(const PlotOptions& options) {
   // figures are staged inside it and published only if the script succeeds.
   std::optional<io::OutputDir> out;
   if (const std::optional<std::string> dir = figures_directory(options)) out.emplace(*dir);
+  return run_python_script(plot_script(), script_arguments(options, out ? &*out : nullptr),
+                           out ? &*out : nullptr);
+}
+
+int run_python_script(std::string_view script, std::vector<std::string> args,
+                      io::OutputDir* out) {
   const std::string interpreter = plot_interpreter();
-  std::vector<std::string> argv{interpreter, "-c", std::string(plot_script())};
-  for (std::string& a : script_arguments(options, out ? &*out : nullptr)) {
-    argv.push_back(std::move(a));
-  }
+  std::vector<std::string> argv{interpreter, "-c", std::string(script)};
+  for (std::string& a : args) argv.push_back(std::move(a));
   std::vector<std::string> env = child_environment(interpreter);
   std::vector<char*> argv_c = c_strings(argv);
   std::vector<char*> env_c = c_strings(env);

@@ -1,11 +1,12 @@
-// The text of tools/plot_runs.py, compiled into the binary (cmake/embed_text.cmake).
+// The texts of the Python scripts in tools/, compiled into the binary (cmake/embed_text.cmake,
+// quadforce_embed_script in src/quadforce/cli/CMakeLists.txt).
 #pragma once
 
 #include <string_view>
 
 namespace quadforce::cli {
 
-/// The plot script, run by `quadforce plot` as `PYTHON -c <script> ARGS...`.
+/// tools/plot_runs.py, run by `quadforce plot` as `PYTHON -c <script> ARGS...`.
 std::string_view plot_script();
 
 }  // namespace quadforce::cli
