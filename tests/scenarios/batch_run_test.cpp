@@ -184,6 +184,19 @@ TEST(BatchRun, EveryForceLoopModeAndEngagementInLanes) {
   }
 }
 
+TEST(BatchRun, TheHybridModeInLanesEngagingAtDifferentTimes) {
+  // Lanes that touch at different times (heights), one that never does, with different
+  // stiffnesses (the estimator) and ramps: the approach, the estimator and the feed-forward
+  // select per lane.
+  expect_batch_equals_single_runs({
+      builtin("force-robust", {}),
+      builtin("force-robust", {"environment.surface.stiffness=100000", "environment.surface.distance=4.96"}),
+      builtin("force-robust", {"environment.surface.distance=6", "references.force=3"}),
+      builtin("force-robust", {"environment.surface.stiffness=150", "force_control.hybrid.force_ramp=0",
+                               "force_control.hybrid.stiffness=fixed"}),
+  });
+}
+
 TEST(BatchRun, AControllerThatOverflowsStopsItsLaneWithTheControllersMessage) {
   const std::vector<BatchRunResult> batch = expect_batch_equals_single_runs({
       builtin("paper-force", {}),

@@ -54,6 +54,26 @@ const char* PaperController::check(const PaperControllerParams& p) noexcept {
       !(f.filter.k > 0.0 && f.assumed_stiffness_N_per_m > 0.0)) {
     return "force_control: impedance_reference needs filter.k > 0 and an assumed stiffness > 0";
   }
+  if (f.mode == ForceControlMode::kHybrid) {
+    const HybridForceParams& h = f.hybrid;
+    if (f.engage != EngageMode::kOnContact) {
+      return "force_control: hybrid engages on contact only (engage.mode on_contact)";
+    }
+    if (!(f.assumed_stiffness_N_per_m > 0.0 && std::isfinite(f.assumed_stiffness_N_per_m))) {
+      return "force_control: hybrid needs an assumed stiffness > 0 (its estimator's prior, N/m)";
+    }
+    if (!(g.altitude.kp > 0.0)) {
+      return "force_control: hybrid needs the altitude PID's kp > 0 (its residual loop's k_s)";
+    }
+    if (!(h.search_range_m >= 0.0 && h.approach_speed_m_s > 0.0 && h.contact_speed_m_s > 0.0 &&
+          h.contact_speed_m_s <= h.approach_speed_m_s && h.braking_distance_m >= 0.0 &&
+          h.force_ramp_s >= 0.0 && h.residual_time_constant_s > 0.0 &&
+          h.estimation_window_s > 0.0 && h.damping_ratio >= 0.0)) {
+      return "force_control.hybrid: search_range, braking_distance, force_ramp and "
+             "damping_ratio must be >= 0; approach_speed >= contact_speed > 0; "
+             "residual_time_constant and estimation_window > 0";
+    }
+  }
   return nullptr;
 }
 
@@ -67,7 +87,8 @@ PaperController::PaperController(const PaperControllerParams& params)
 
 PaperController::PaperController(const PaperControllerParams& params, Checked) {
   // The controllers' constructors precompute their numbers (the filter's Phi and Gamma).
-  const ForceController force(params.force_control, params.control_dt_s);
+  const ForceController force(params.force_control, params.control_dt_s, params.gains.altitude,
+                              params.model.mass_kg);
   coefficients_ = {force.coefficients(),
                    flight_controller_coefficients(params.gains, params.model)};
   structure_ = closed_loop_structure(params.force_control, params.gains.derivative);

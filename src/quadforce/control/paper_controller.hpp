@@ -71,9 +71,15 @@ template <class T>
     const T& f_desired_N, double dt_s) {
   ClosedLoopOutput<T> out;
   out.force = force_control_law(c.force, structure.force, m.force, t_s, s.z_ref_m, f_measured_N,
-                                f_desired_N);
+                                f_desired_N, s.z_m, s.z_rate_m_s);
   s.z_ref_m = out.force.z_cmd_m;
   out.flight = flight_control_law(c.flight, structure.derivative, m.flight, s, dt_s);
+  if (structure.force.mode == ForceControlMode::kHybrid) {
+    // The feed-forward is a vertical force: tilt-compensated like eq. (4), through C_R.
+    const T extra_N = out.force.thrust_feedforward_N / s.cos_roll_cos_pitch;
+    out.flight.U[0] += extra_N;
+    for (int i = 0; i < 4; ++i) out.flight.rotor_forces_N[i] += c.flight.rotor_matrix_columns[0][i] * extra_N;
+  }
   return out;
 }
 

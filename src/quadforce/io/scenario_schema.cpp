@@ -184,7 +184,9 @@ const NameTable<ForceControlMode> kModeNames{
     {"none", ForceControlMode::kNone},
     {"force", ForceControlMode::kForce},
     {"force_error", ForceControlMode::kForceError},
-    {"impedance_reference", ForceControlMode::kImpedanceReference}};
+    {"impedance_reference", ForceControlMode::kImpedanceReference},
+    {"hybrid", ForceControlMode::kHybrid}};
+const NameTable<bool> kStiffnessEstimateNames{{"online", true}, {"fixed", false}};
 const NameTable<FilterDiscretisation> kDiscretisationNames{
     {"exact_zoh", FilterDiscretisation::kExactZoh},
     {"forward_euler", FilterDiscretisation::kForwardEuler}};
@@ -201,7 +203,7 @@ constexpr const char* kMultiple =
 
 struct Tables {
   SchemaTable pid, output, rotor, vehicle, surface, environment, controller, filter, engage,
-      correction_limits, assumed_ceiling, force_control, sensors, references, initial, envelope,
+      correction_limits, assumed_ceiling, hybrid, force_control, sensors, references, initial, envelope,
       root;
 
   Tables() {
@@ -394,16 +396,53 @@ struct Tables {
       Table<ForceControlParams> t("ForceControlParams (assumed_ceiling)");
       t.number("height",
                [](ForceControlParams& p) -> double& { return p.assumed_ceiling_height_m; }, "m",
-               kAny, "ẑ_e: the ceiling height the controller believes in (eq. 8; "
-               "impedance_reference only).")
+               kAny, "ẑ_e: the ceiling height the controller believes in (eq. 8, "
+               "impedance_reference; the centre of hybrid's search band).")
           .default_from = "environment.surface.distance";
       t.number("stiffness",
                [](ForceControlParams& p) -> double& { return p.assumed_stiffness_N_per_m; },
                "N/m", kNonNegative,
-               "k̂_e in k_eff = k k̂_e/(k + k̂_e) (eq. 8; impedance_reference only).")
+               "k̂_e in k_eff = k k̂_e/(k + k̂_e) (eq. 8, impedance_reference); hybrid's first "
+               "estimate.")
           .default_from = "environment.surface.stiffness";
       t.last().relation = "> 0 with mode impedance_reference";
       assumed_ceiling = t.done();
+    }
+    {
+      Table<HybridForceParams> t("HybridForceParams");
+      t.number("search_range", [](HybridForceParams& p) -> double& { return p.search_range_m; },
+               "m", kNonNegative,
+               "The true ceiling is within ± this of assumed_ceiling.height; the climb is at "
+               "contact_speed from the band's lower edge on.");
+      t.number("approach_speed",
+               [](HybridForceParams& p) -> double& { return p.approach_speed_m_s; }, "m/s",
+               kPositive, "Largest climb (and descent) speed of the reference far from the band.");
+      t.number("contact_speed", [](HybridForceParams& p) -> double& { return p.contact_speed_m_s; },
+               "m/s", kPositive,
+               "Largest climb speed of the reference within the band: the impact speed.")
+          .relation = "<= approach_speed";
+      t.number("braking_distance",
+               [](HybridForceParams& p) -> double& { return p.braking_distance_m; }, "m",
+               kNonNegative,
+               "Below the band, the speed limit falls linearly from approach_speed to "
+               "contact_speed over this distance.");
+      t.number("force_ramp", [](HybridForceParams& p) -> double& { return p.force_ramp_s; }, "s",
+               kNonNegative, "f_r rises linearly from 0 to f_d over this after first contact.");
+      t.number("residual_time_constant",
+               [](HybridForceParams& p) -> double& { return p.residual_time_constant_s; }, "s",
+               kPositive,
+               "τ of the residual loop z_c = (f_r − f_e)/(b s), b = τ k_s(k̂).");
+      t.number("estimation_window",
+               [](HybridForceParams& p) -> double& { return p.estimation_window_s; }, "s",
+               kPositive, "Forgetting time of the stiffness estimator.");
+      t.number("damping_ratio", [](HybridForceParams& p) -> double& { return p.damping_ratio; },
+               "1", kNonNegative,
+               "ζ given to the contact mode: total damping 2ζ√(m (k̂ + m k_p)).");
+      t.choice("stiffness", [](HybridForceParams& p) -> bool& { return p.estimate_stiffness; },
+               kStiffnessEstimateNames,
+               "online: k̂ estimated from the measured force and altitude while in contact. "
+               "fixed: k̂ = assumed_ceiling.stiffness throughout.");
+      hybrid = t.done();
     }
     {
       Table<ForceControlParams> t("ForceControlParams");
@@ -411,7 +450,8 @@ struct Tables {
                kModeNames,
                "none: track references.z. force: eq. (7)/(9), z_c = −Q(s) f_e. force_error: eq. "
                "(10)-(13), z_c = Q(s)(f_d − f_e). impedance_reference: eq. (8), track ẑ_e + "
-               "f_d/k_eff + z_c once engaged.");
+               "f_d/k_eff + z_c once engaged. hybrid: guarded approach, then thrust feed-forward with "
+               "an estimated stiffness (docs/controllers.md).");
       t.section("filter", [](ForceControlParams& p) -> AdmittanceParams& { return p.filter; },
                 filter, "The admittance filter Q(s).");
       t.choice("correction_sign",
@@ -424,7 +464,11 @@ struct Tables {
       t.section("engage", self, engage, "When the filter starts acting.");
       t.section("correction_limits", self, correction_limits, "Bounds on z_c.");
       t.section("assumed_ceiling", self, assumed_ceiling,
-                "The environment the controller believes in (eq. 8).");
+                "The environment the controller believes in (eq. 8; hybrid's expected ceiling "
+                "and its estimator's prior).");
+      t.section("hybrid", [](ForceControlParams& p) -> HybridForceParams& { return p.hybrid; },
+                hybrid, "The hybrid mode's approach, ramp, estimator and residual loop "
+                "(docs/controllers.md).");
       force_control = t.done();
     }
     {
