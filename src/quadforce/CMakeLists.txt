@@ -11,6 +11,7 @@ add_library(quadforce_core
   control/paper_controller.cpp
   control/pid.cpp
   control/rotor_replay.cpp
+  sim/contact_analysis.cpp
   sim/controller_registry.cpp
   sim/paper_controller_params.cpp
   sim/references.cpp

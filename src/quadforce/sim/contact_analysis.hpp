@@ -1,0 +1,76 @@
+// The linearised closed loop of the altitude/force loop in contact with a ceiling: its state
+// matrix, poles, the force time constant, damping and stability (docs/analysis.md). Eigen only.
+#pragma once
+
+#include <complex>
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "quadforce/control/admittance_filter.hpp"
+#include "quadforce/control/force_controller.hpp"
+#include "quadforce/control/pid.hpp"
+#include "quadforce/sim/scenario.hpp"
+
+namespace quadforce {
+
+/// The numbers the linear model reads, taken from a scenario (contact_loop_params).
+struct ContactLoopParams {
+  double mass_kg = 1.0;             ///< m, the plant's mass
+  double controller_mass_kg = 1.0;  ///< m^ of eq. (4): the controller's thrust is m^ (u_z + g)
+  PidGains altitude;                ///< u_z (m/s^2) per m of altitude error, eq. (5)
+  DerivativeSource derivative = DerivativeSource::kError;
+  double motor_time_constant_s = 0.0;  ///< first-order rotor lag; 0: thrust follows at once
+  double stiffness_N_per_m = 1000.0;   ///< k_e
+  double damping_N_s_per_m = 0.0;      ///< c_e
+  ForceControlMode mode = ForceControlMode::kNone;
+  CorrectionSign correction_sign = CorrectionSign::kRaiseOnDeficit;
+  AdmittanceParams filter;  ///< Q(s) = 1 / (a s^2 + b s + k)
+  double control_dt_s = 0.001;  ///< the sampling period of the control law (s)
+};
+
+/// The parameters of `scenario`'s loop. Throws std::invalid_argument, naming the key, when the
+/// model does not apply: a controller kind other than `paper`, a surface that is not a ceiling
+/// (environment.surface.normal [0, 0, -1]) or without stiffness.
+ContactLoopParams contact_loop_params(const Scenario& scenario);
+
+/// One closed-loop pole.
+struct ContactPole {
+  std::complex<double> s;           ///< the eigenvalue of A (1/s)
+  double time_constant_s = 0.0;     ///< 1 / |Re s| (infinite on the imaginary axis)
+  double natural_frequency_rad_s = 0.0;  ///< |s|
+  std::optional<double> damping_ratio;   ///< -Re s / |s| for a complex pole; none for a real one
+  /// How much of the contact force's step response the pole carries: |c_i / Re s_i| (N s per N
+  /// of step), c_i its modal amplitude in f_e(t) - f_e(inf) = sum c_i e^{s_i t}, for a step of
+  /// f_d (mode force_error) or of the altitude reference z_d (other modes).
+  double force_weight_s = 0.0;
+};
+
+/// The analysis of one loop.
+struct ContactAnalysis {
+  ContactLoopParams params;
+  std::vector<std::string> state_names;  ///< the state vector, in A's order
+  std::vector<std::string> state_units;
+  Eigen::MatrixXd A;                     ///< x_dot = A x (continuous; deviations from the rest)
+  std::vector<ContactPole> poles;        ///< slowest first (largest real part first)
+  std::size_t slowest = 0;               ///< index in poles of the pole with the largest Re
+  std::size_t force_dominant = 0;        ///< the pole with the largest force_weight_s
+  double force_time_constant_s = 0.0;    ///< 1 / |Re| of the force-dominant pole
+  bool stable = false;                   ///< every Re s < 0
+  /// The loop sampled at control_dt (the control law's inputs and output held over each
+  /// period, the plant continuous): the eigenvalues of the one-period map.
+  std::vector<std::complex<double>> sampled_poles;
+  double sampled_spectral_radius = 0.0;  ///< max |z|
+  bool sampled_stable = false;           ///< every |z| < 1
+};
+
+/// The linearised loop of `params` (docs/analysis.md): A, its poles and what they say.
+ContactAnalysis analyze_contact(const ContactLoopParams& params);
+
+/// analyze_contact(contact_loop_params(scenario)).
+ContactAnalysis analyze_contact(const Scenario& scenario);
+
+}  // namespace quadforce
