@@ -43,6 +43,7 @@ set(quadforce_private_headers
   # would make yaml-cpp's headers part of the package's interface.
   io/yaml_bounded.hpp
   # Name CLI11 types: the subcommands inside quadforce::cli::run, not an interface.
+  cli/analyze_command.hpp
   cli/plot_command.hpp
   cli/sweep_command.hpp
   # The accessor of the plot script embedded in quadforce_cli; used by plot_command.cpp only.

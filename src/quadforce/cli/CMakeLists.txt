@@ -22,10 +22,11 @@ endfunction()
 
 set(embedded_scripts)
 quadforce_embed_script(embedded_scripts tools/plot_runs.py plot_script)
+quadforce_embed_script(embedded_scripts tools/plot_sweep.py sweep_plot_script)
 
 # quadforce_cli: the command line as a library, quadforce::cli::run (cli.hpp), for programs that
 # register their own controllers and then are the quadforce command (examples/).
-add_library(quadforce_cli cli.cpp plot_command.cpp sweep_command.cpp ${embedded_scripts})
+add_library(quadforce_cli analyze_command.cpp cli.cpp plot_command.cpp sweep_command.cpp ${embedded_scripts})
 add_library(quadforce::cli ALIAS quadforce_cli)
 target_compile_definitions(quadforce_cli PRIVATE QUADFORCE_VERSION="${PROJECT_VERSION}")
 # CLI11 is header-only and appears in no installed header (plot_command.hpp and

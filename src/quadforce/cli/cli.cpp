@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "quadforce/cli/analyze_command.hpp"
 #include "quadforce/cli/plot_command.hpp"
 #include "quadforce/cli/sweep_command.hpp"
 #include "quadforce/control/rotor_replay.hpp"
@@ -341,6 +342,8 @@ int quadforce::cli::run(int argc, char** argv) {
   add_set(bench);
   bench->add_flag("--json", json, "Print one JSON object");
 
+  quadforce::cli::AnalyzeOptions analyze_options;
+  CLI::App* analyze = quadforce::cli::add_analyze_command(app, analyze_options);
   quadforce::cli::PlotOptions plot_options;
   CLI::App* plot = quadforce::cli::add_plot_command(app, plot_options);
   quadforce::cli::SweepOptions sweep_options;
@@ -360,6 +363,7 @@ int quadforce::cli::run(int argc, char** argv) {
     }
     if (replay->parsed()) return cmd_replay(inputs, scenario_arg, sets, out, trajectory_format);
     if (bench->parsed()) return cmd_bench(scenario_arg, sets, episodes, lanes, json);
+    if (analyze->parsed()) return quadforce::cli::run_analyze_command(analyze_options);
     if (plot->parsed()) return quadforce::cli::run_plot_command(plot_options);
     if (sweep->parsed()) return quadforce::cli::run_sweep_command(sweep_options);
     if (sweep_merge->parsed()) return quadforce::cli::run_sweep_merge_command(merge_options);
