@@ -37,6 +37,9 @@ std::vector<std::string> script_arguments(const PlotOptions& o, const io::Output
   if (!o.out.empty()) args.push_back("--out=" + o.out);
   if (staging != nullptr) args.push_back("--stage=" + staging->staging_path());
   for (const std::string& label : o.labels) args.push_back("--label=" + label);
+  if (!o.x.empty()) args.push_back("--x=" + o.x);
+  if (!o.y.empty()) args.push_back("--y=" + o.y);
+  for (const std::string& metric : o.metrics) args.push_back("--metric=" + metric);
   args.emplace_back("--");
   args.insert(args.end(), o.run_dirs.begin(), o.run_dirs.end());
   return args;
@@ -99,11 +102,12 @@ class SignalsIgnoredWhileWaiting {
 
 CLI::App* add_plot_command(CLI::App& app, PlotOptions& options) {
   CLI::App* plot = app.add_subcommand(
-      "plot", "Draw the figures of runs (the paper's Fig. 5 and 6 a-c) as PNG and SVG; needs "
-              "Python 3 with matplotlib");
+      "plot", "Draw the figures of runs (the paper's Fig. 5 and 6 a-c), or the maps of a sweep, "
+              "as PNG and SVG; needs Python 3 with matplotlib");
   plot->add_option("RUN_DIR", options.run_dirs,
                    "Run directories written by `quadforce run` (trajectory.csv or trajectory.npy, "
-                   "summary.json); several are overlaid")
+                   "summary.json); several are overlaid. Or one sweep directory written by "
+                   "`quadforce sweep` (results.csv, sweep.yaml), with --x and --metric")
       ->required();
   plot->add_option("--out", options.out,
                    "Output directory (default: the run directory; required with several runs)")
@@ -115,10 +119,23 @@ CLI::App* add_plot_command(CLI::App& app, PlotOptions& options) {
       ->expected(1)
       ->allow_extra_args(false)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  plot->add_option("--x", options.x, "Sweep directory: the swept param along x")
+      ->type_name("KEY");
+  plot->add_option("--y", options.y,
+                   "Sweep directory: the swept param along y (a heatmap; without it a line plot)")
+      ->type_name("KEY");
+  plot->add_option("--metric", options.metrics,
+                   "Sweep directory: a column of results.csv to draw; repeatable, one figure each")
+      ->type_name("NAME")
+      ->expected(1)
+      ->allow_extra_args(false)
+      ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   plot->footer(
-      "Writes fig5_altitude, fig6a_force, fig6b_altitude_zoom and fig6c_yaw, each as .png "
-      "(150 dpi) and .svg. Python: $QUADFORCE_PYTHON, else /usr/bin/python3, else python3 "
-      "from PATH.");
+      "A run directory: writes fig5_altitude, fig6a_force, fig6b_altitude_zoom and fig6c_yaw. "
+      "A sweep directory: writes map_METRIC__X__Y (with --y: a heatmap, each run's status "
+      "hatched, log axes where the sweep's range was :log) or line_METRIC__X (without --y). "
+      "Each as .png (150 dpi) and .svg. Python: $QUADFORCE_PYTHON, else /usr/bin/python3, else "
+      "python3 from PATH.");
   return plot;
 }
 
@@ -141,12 +158,52 @@ std::optional<std::string> figures_directory(const PlotOptions& o) {
   return std::nullopt;  // several runs without --out: the script says so
 }
 
+bool is_sweep_directory(const std::string& dir) {
+  std::error_code ec;
+  return std::filesystem::is_directory(dir, ec) &&
+         std::filesystem::exists(std::filesystem::path(dir) / "sweep.yaml", ec);
+}
+
+/// Refuses options that do not fit the directories: the sweep options on runs, or a sweep
+/// without them. Returns whether this is a sweep's map.
+bool check_plot_kind(const PlotOptions& o) {
+  const bool sweep_options = !o.x.empty() || !o.y.empty() || !o.metrics.empty();
+  const bool sweep = o.run_dirs.size() == 1 && is_sweep_directory(o.run_dirs[0]);
+  if (sweep) {
+    if (o.x.empty() || o.metrics.empty()) {
+      throw std::invalid_argument(fmt::format(
+          "{} is a sweep directory (sweep.yaml): give --x KEY (a swept param), optionally --y "
+          "KEY, and --metric NAME (a column of its results.csv)",
+          o.run_dirs[0]));
+    }
+    if (!o.labels.empty()) {
+      throw std::invalid_argument("--label names overlaid runs; a sweep's map has none");
+    }
+    return true;
+  }
+  if (sweep_options) {
+    for (const std::string& dir : o.run_dirs) {
+      if (is_sweep_directory(dir)) {
+        throw std::invalid_argument(fmt::format(
+            "{} is a sweep directory: plot one sweep at a time, without run directories", dir));
+      }
+    }
+    throw std::invalid_argument(fmt::format(
+        "--x, --y and --metric draw a sweep directory (sweep.yaml and results.csv, written by "
+        "`quadforce sweep`); {} is not one",
+        o.run_dirs.size() == 1 ? o.run_dirs[0] : "none of the directories given"));
+  }
+  return false;
+}
+
 int run_plot_command(const PlotOptions& options) {
+  const bool sweep = check_plot_kind(options);
   // Claimed before Python starts, so that a bad or busy --out fails before the drawing; the
   // figures are staged inside it and published only if the script succeeds.
   std::optional<io::OutputDir> out;
   if (const std::optional<std::string> dir = figures_directory(options)) out.emplace(*dir);
-  return run_python_script(plot_script(), script_arguments(options, out ? &*out : nullptr),
+  return run_python_script(sweep ? sweep_plot_script() : plot_script(),
+                           script_arguments(options, out ? &*out : nullptr),
                            out ? &*out : nullptr);
 }
 

@@ -1,5 +1,7 @@
 // `quadforce plot`: the figures of runs (the paper's Fig. 5 and Fig. 6 a-c), drawn by the
-// embedded tools/plot_runs.py in a Python 3 with matplotlib.
+// embedded tools/plot_runs.py, or the maps of a sweep directory (heatmaps and lines of
+// results.csv's metrics over the swept params), drawn by tools/plot_sweep.py; in a Python 3 with
+// matplotlib.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -17,7 +19,15 @@ struct PlotOptions {
   std::vector<std::string> run_dirs;
   std::string out;                  ///< empty: the run directory (one run only)
   std::vector<std::string> labels;  ///< legend names of the runs, in order
+  // A sweep directory (sweep.yaml and results.csv) only:
+  std::string x;                     ///< the swept param along x
+  std::string y;                     ///< the swept param along y (a heatmap); empty: a line plot
+  std::vector<std::string> metrics;  ///< results.csv's columns to draw, one figure each
 };
+
+/// Whether `dir` is a sweep directory: a directory holding sweep.yaml (written by `quadforce
+/// sweep`, beside its results.csv).
+bool is_sweep_directory(const std::string& dir);
 
 /// Python could not be started.
 class PlotError : public std::runtime_error {
@@ -39,7 +49,9 @@ std::string plot_interpreter();
 int run_python_script(std::string_view script, std::vector<std::string> args,
                       io::OutputDir* out);
 
-/// Runs the plot script; returns its exit status. The script prints the files written, or
+/// Runs the plot script (plot_sweep.py for a sweep directory); returns its exit status. Throws
+/// std::invalid_argument for options that do not fit the directory (--x on a run directory,
+/// a sweep directory without --x and --metric). The script prints the files written, or
 /// the error ("quadforce: error: ..."). Throws PlotError if Python cannot be started.
 int run_plot_command(const PlotOptions& options);
 

@@ -9,4 +9,7 @@ namespace quadforce::cli {
 /// tools/plot_runs.py, run by `quadforce plot` as `PYTHON -c <script> ARGS...`.
 std::string_view plot_script();
 
+/// tools/plot_sweep.py, run by `quadforce plot SWEEP_DIR` the same way.
+std::string_view sweep_plot_script();
+
 }  // namespace quadforce::cli
