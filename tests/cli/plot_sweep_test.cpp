@@ -85,6 +85,15 @@ TEST_F(PlotSweep, AHeatmapPerMetricWithTheStatusesAndTheLogAxis) {
   EXPECT_TRUE(contains(svg, "none (null metric)"));
   EXPECT_TRUE(contains(svg, ">5000</text>"));
   EXPECT_FALSE(contains(svg, "diverged"));  // no run diverged: no legend entry for it
+
+  // Deterministic: the same sweep drawn again (into another directory) gives the same bytes.
+  const Result again = quadforce({"plot", "sw", "--x", kStiffness, "--y", "vehicle.mass",
+                                  "--metric", "impact_peak_force_N", "--out", "again"});
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  for (const char* ext : {".png", ".svg"}) {
+    const std::string name = "map_impact_peak_force_N__" + kStiffness + "__vehicle.mass" + ext;
+    EXPECT_TRUE(read_file(path("sw/" + name)) == read_file(path("again/" + name))) << name;
+  }
 }
 
 TEST_F(PlotSweep, WithOnlyXALinePerValueOfTheOtherParam) {

@@ -1,6 +1,7 @@
 #include "quadforce/sim/contact_analysis.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -162,6 +163,13 @@ LinearLoop contact_loop(const ContactLoopParams& p) {
   return L;
 }
 
+/// x in the shortest form that reads back (as the loader's messages print numbers).
+std::string shortest(double x) {
+  char buffer[32];
+  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, x);
+  return ec == std::errc() ? std::string(buffer, end) : std::string("?");
+}
+
 std::string mode_name(ForceControlMode mode) {
   switch (mode) {
     case ForceControlMode::kNone: return "none";
@@ -184,13 +192,13 @@ ContactLoopParams contact_loop_params(const Scenario& s) {
         surface.normal_W.z() == -1.0)) {
     throw std::invalid_argument(
         "environment.surface.normal: the contact analysis is of a ceiling, normal [0, 0, -1] "
-        "(the vertical loop); got [" + std::to_string(surface.normal_W.x()) + ", " +
-        std::to_string(surface.normal_W.y()) + ", " + std::to_string(surface.normal_W.z()) + "]");
+        "(the vertical loop); got [" + shortest(surface.normal_W.x()) + ", " +
+        shortest(surface.normal_W.y()) + ", " + shortest(surface.normal_W.z()) + "]");
   }
   if (!(surface.stiffness_N_per_m > 0.0)) {
     throw std::invalid_argument("environment.surface.stiffness: the contact analysis needs a "
                                 "surface that pushes (k_e > 0 N/m), got " +
-                                std::to_string(surface.stiffness_N_per_m));
+                                shortest(surface.stiffness_N_per_m));
   }
   ContactLoopParams p;
   p.mass_kg = s.plant.vehicle.mass_kg;
@@ -213,7 +221,7 @@ ContactAnalysis analyze_contact(const ContactLoopParams& params) {
   }
   if (params.mode != ForceControlMode::kNone && !(params.filter.a > 0.0)) {
     throw std::invalid_argument("force_control.filter.a: must be > 0 N s^2/m, got " +
-                                std::to_string(params.filter.a) + " (mode " +
+                                shortest(params.filter.a) + " (mode " +
                                 mode_name(params.mode) + ")");
   }
   if (!(params.control_dt_s > 0.0)) {
@@ -269,8 +277,10 @@ ContactAnalysis analyze_contact(const ContactLoopParams& params) {
   });
   out.slowest = 0;
   out.force_dominant = 0;
+  // A pair's two poles have the same weight but for rounding: the first of it (Im > 0) is kept.
   for (std::size_t i = 1; i < out.poles.size(); ++i) {
-    if (out.poles[i].force_weight_s > out.poles[out.force_dominant].force_weight_s) {
+    if (out.poles[i].force_weight_s >
+        out.poles[out.force_dominant].force_weight_s * (1.0 + 1e-9)) {
       out.force_dominant = i;
     }
   }
