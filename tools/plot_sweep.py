@@ -159,6 +159,15 @@ def unit_of(name):
     return None
 
 
+def compact(v):
+    """v to 4 significant digits, without an exponent between 1e-3 and 1e7 (31620, not
+    3.162e+04)."""
+    text = f"{v:.4g}"
+    if "e" in text and 1e-3 <= abs(v) < 1e7:
+        text = f"{float(text):f}".rstrip("0").rstrip(".")
+    return text
+
+
 def label_of(name):
     unit = unit_of(name)
     return f"{name} ({unit})" if unit else name
@@ -287,7 +296,7 @@ class Axis:
 
     def short(self, text):
         v = number(text)
-        return f"{v:.4g}" if self.numeric and v is not None else text
+        return compact(v) if self.numeric and v is not None else text
 
 
 def import_plotting():
@@ -344,6 +353,14 @@ def others_of(sweep, keys):
 
 def combo_title(others, combo):
     return ", ".join(f"{k} = {v}" for k, v in zip(others, combo))
+
+
+def compact_cell(v):
+    """A cell's value to 3 significant digits, as compact() does."""
+    text = f"{v:.3g}"
+    if "e" in text and 1e-3 <= abs(v) < 1e7:
+        text = f"{float(text):f}".rstrip("0").rstrip(".")
+    return text
 
 
 def centre(edges, i, log):
@@ -408,7 +425,7 @@ def draw_map(ctx, sweep, metric, xa, ya):
             v = sweep.value(row, metric)
             if v is not None and max(len(xa.values), len(ya.values)) <= MAX_CELL_LABELS:
                 light = norm(v) < 0.6  # viridis is dark below
-                ax.text(centre(xe, j, xa.log), centre(ye, i, ya.log), f"{v:.3g}",
+                ax.text(centre(xe, j, xa.log), centre(ye, i, ya.log), compact_cell(v),
                         ha="center", va="center", fontsize=7,
                         color="white" if light else "black")
             status = row["status"]

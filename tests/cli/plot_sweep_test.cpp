@@ -96,6 +96,27 @@ TEST_F(PlotSweep, AHeatmapPerMetricWithTheStatusesAndTheLogAxis) {
   }
 }
 
+TEST_F(PlotSweep, EveryStatusHasItsHatchInTheLegend) {
+  // The statuses the metrics give (unstable, no_contact) beside rejected, written into the rows
+  // of the two ok runs (rows 2 and 4: mass 1 kg) as a sweep with them would write them.
+  make_sweep();
+  std::string csv = read_file(path("sw/results.csv"));
+  for (const char* status : {",unstable,", ",no_contact,"}) {
+    const std::size_t at = csv.find(",ok,");
+    ASSERT_NE(at, std::string::npos);
+    csv.replace(at, 4, status);
+  }
+  quadforce::testing_support::write_file(path("sw/results.csv"), csv);
+  const Result r = quadforce({"plot", "sw", "--x", kStiffness, "--y", "vehicle.mass", "--metric",
+                              "max_penetration_m", "--out", "figs"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string svg =
+      read_file(path("figs/map_max_penetration_m__" + kStiffness + "__vehicle.mass.svg"));
+  for (const char* entry : {"unstable", "no contact", "rejected (value refused)"}) {
+    EXPECT_TRUE(contains(svg, entry)) << entry;
+  }
+}
+
 TEST_F(PlotSweep, WithOnlyXALinePerValueOfTheOtherParam) {
   make_sweep();
   const Result r =
