@@ -13,6 +13,8 @@ packages=(
   libfmt-dev                # number and text formatting
   nlohmann-json3-dev        # summary.json
   libcli11-dev              # command line
+  libnlopt-cxx-dev          # `quadforce tune`: NLopt's derivative-free optimisers (COBYLA, ISRES)
+  libmuparser-dev           # `quadforce tune`: the objective and constraint expressions
   zlib1g-dev                # CRC-32 of a sweep's results.csv in sweep.yaml (sweep-merge, --resume)
   libgtest-dev libgmock-dev # tests
   libbenchmark-dev          # bench/ (Google Benchmark)

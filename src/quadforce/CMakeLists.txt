@@ -1,6 +1,6 @@
 # quadforce_core: the model (parameters and laws), the controllers, the simulation pipeline and
 # the SIMD lane machinery. Needs only Eigen. Layers above it, each its own library: io (YAML,
-# CSV, JSON), sweep, cli.
+# CSV, JSON), sweep, tune, cli.
 add_library(quadforce_core
   model/math.cpp
   model/plant.cpp
@@ -37,4 +37,5 @@ set_source_files_properties(lanes/dispatch.cpp
 
 add_subdirectory(io)
 add_subdirectory(sweep)
+add_subdirectory(tune)
 add_subdirectory(cli)

@@ -18,6 +18,7 @@
 
 #include "quadforce/cli/plot_command.hpp"
 #include "quadforce/cli/sweep_command.hpp"
+#include "quadforce/cli/tune_command.hpp"
 #include "quadforce/control/rotor_replay.hpp"
 #include "quadforce/sim/controller_registry.hpp"
 #include "quadforce/sim/simulator.hpp"
@@ -347,6 +348,8 @@ int quadforce::cli::run(int argc, char** argv) {
   CLI::App* sweep = quadforce::cli::add_sweep_command(app, sweep_options);
   quadforce::cli::SweepMergeOptions merge_options;
   CLI::App* sweep_merge = quadforce::cli::add_sweep_merge_command(app, merge_options);
+  quadforce::cli::TuneOptions tune_options;
+  CLI::App* tune = quadforce::cli::add_tune_command(app, tune_options);
 
   CLI11_PARSE(app, argc, argv);
 
@@ -363,6 +366,7 @@ int quadforce::cli::run(int argc, char** argv) {
     if (plot->parsed()) return quadforce::cli::run_plot_command(plot_options);
     if (sweep->parsed()) return quadforce::cli::run_sweep_command(sweep_options);
     if (sweep_merge->parsed()) return quadforce::cli::run_sweep_merge_command(merge_options);
+    if (tune->parsed()) return quadforce::cli::run_tune_command(tune_options);
   } catch (const std::exception& e) {
     std::cerr << "quadforce: error: " << e.what() << "\n";
     return 1;

@@ -8,5 +8,7 @@ namespace quadforce::cli {
 
 /// tools/plot_runs.py, run by `quadforce plot` as `PYTHON -c <script> ARGS...`.
 std::string_view plot_script();
+/// tools/plot_tune.py, run by `quadforce tune` for convergence.png and .svg.
+std::string_view tune_plot_script();
 
 }  // namespace quadforce::cli
