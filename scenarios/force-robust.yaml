@@ -26,7 +26,7 @@ environment:
     stiffness: 1000.0  # N/m: the true k_e (a sweep varies it)
     damping: 0.0       # N s/m
 controller:
-  derivative: error    # the paper's form; the guarded reference has no steps to kick
+  derivative: error    # the paper's form; its lead (kd/kp = 1 s) is part of the residual loop's time constant
   altitude: {kp: 30.0, ki: 0.1, kd: 30.0}   # Table 2
   roll: {kp: 10.0, ki: 0.0, kd: 4.0}
   pitch: {kp: 10.0, ki: 0.0, kd: 4.0}
@@ -47,7 +47,7 @@ force_control:
     contact_speed: 0.02      # m/s: the impact speed
     braking_distance: 0.5    # m
     force_ramp: 0.3          # s
-    residual_time_constant: 0.5   # s
+    residual_time_constant: 1.5   # s: at least kd/kp = 1 s with the derivative on the error
     estimation_window: 0.05  # s
     damping_ratio: 2.0       # sampled at 1 kHz, the 50 Hz contact mode of a 1e5 N/m ceiling
                              # keeps less damping than it is given; 1.0 lets it bounce

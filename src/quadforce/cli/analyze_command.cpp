@@ -15,16 +15,6 @@ namespace quadforce::cli {
 
 namespace {
 
-const char* mode_name(ForceControlMode mode) {
-  switch (mode) {
-    case ForceControlMode::kNone: return "none";
-    case ForceControlMode::kForce: return "force";
-    case ForceControlMode::kForceError: return "force_error";
-    case ForceControlMode::kImpedanceReference: return "impedance_reference";
-  }
-  return "?";
-}
-
 /// The correction law of the mode, as docs/analysis.md writes it.
 std::string correction_law(const ContactLoopParams& p) {
   switch (p.mode) {
@@ -34,6 +24,8 @@ std::string correction_law(const ContactLoopParams& p) {
                                                                   : "z_c = Q(s) (f_d - f_e)";
     case ForceControlMode::kForce:
     case ForceControlMode::kImpedanceReference: return "z_c = -Q(s) f_e";
+    case ForceControlMode::kHybrid:
+      return "z_cmd = z^_e + f_d/k^ + z_c, z_c = (f_d - f_e)/(b s), b = tau k_s(k^); thrust + f_d - c_v z'";
   }
   return "?";
 }
@@ -114,6 +106,10 @@ void print_text(const std::string& name, const ContactAnalysis& a) {
              p.derivative == DerivativeSource::kError ? "error" : "measurement");
   if (p.mode == ForceControlMode::kNone) {
     fmt::print("  force loop none\n");
+  } else if (p.mode == ForceControlMode::kHybrid) {
+    fmt::print("  force loop hybrid: {}, k^ = {:g} N/m, tau = {:g} s, zeta = {:g}\n",
+               correction_law(p), p.estimated_stiffness_N_per_m,
+               p.hybrid.residual_time_constant_s, p.hybrid.damping_ratio);
   } else {
     fmt::print("  force loop {}: {}, Q(s) = 1/({:g} s^2 + {:g} s + {:g})\n", mode_name(p.mode),
                correction_law(p), p.filter.a, p.filter.b, p.filter.k);

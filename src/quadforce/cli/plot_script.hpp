@@ -8,6 +8,8 @@ namespace quadforce::cli {
 
 /// tools/plot_runs.py, run by `quadforce plot` as `PYTHON -c <script> ARGS...`.
 std::string_view plot_script();
+/// tools/plot_tune.py, run by `quadforce tune` for convergence.png and .svg.
+std::string_view tune_plot_script();
 
 /// tools/plot_sweep.py, run by `quadforce plot SWEEP_DIR` the same way.
 std::string_view sweep_plot_script();

@@ -6,7 +6,8 @@
 namespace quadforce {
 
 ForceController::ForceController(const ForceControlParams& params, double dt_s,
-                                 const PidGains& altitude, double mass_kg)
+                                 const PidGains& altitude, double mass_kg,
+                                 DerivativeSource derivative)
     : structure_{params.mode, params.correction_sign, params.engage} {
   const double k = params.filter.k;
   const double k_e = params.assumed_stiffness_N_per_m;
@@ -31,7 +32,8 @@ ForceController::ForceController(const ForceControlParams& params, double dt_s,
   coefficients_.contact_step_m = h.contact_speed_m_s * dt_s;
   coefficients_.ramp_step = h.force_ramp_s > 0.0 ? dt_s / h.force_ramp_s : 1.0;
   coefficients_.forgetting = std::exp(-dt_s / h.estimation_window_s);
-  coefficients_.dt_over_residual_tau = dt_s / h.residual_time_constant_s;
+  coefficients_.residual_gain_dt =
+      dt_s / (h.residual_time_constant_s - hybrid_derivative_lead_s(altitude, derivative));
   coefficients_.prior_stiffness_N_per_m = k_e;
   coefficients_.mass_kg = mass_kg;
   coefficients_.position_stiffness_N_per_m = mass_kg * altitude.kp;

@@ -57,7 +57,8 @@ struct HybridForceParams {
   /// Below the band, the limit falls linearly from approach to contact speed over this (m).
   double braking_distance_m = 0.5;
   double force_ramp_s = 0.3;  ///< f_r rises from 0 to f_d over this after first contact (s)
-  /// Time constant of the residual loop (s): b = tau k_s(k^), k_s = m k_p k^ / (m k_p + k^).
+  /// Time constant of the residual loop (s): b = (tau - T_d) k_s(k^), k_s = m k_p k^ /
+  /// (m k_p + k^), T_d = k_d / k_p with the derivative on the error (0 on the measurement).
   double residual_time_constant_s = 1.0;
   double estimation_window_s = 0.05;  ///< forgetting time of the stiffness estimator (s)
   /// Damping ratio the contact mode is given: c = 2 zeta sqrt(m (k^ + m k_p)) in all, of which
@@ -72,6 +73,13 @@ inline constexpr double kHybridStiffnessMin_N_per_m = 1.0;
 inline constexpr double kHybridStiffnessMax_N_per_m = 1e9;
 /// The estimator uses its ratio once the summed squared motion exceeds (1 um)^2.
 inline constexpr double kHybridExcitation_m2 = 1e-12;
+
+/// T_d = k_d / k_p when the altitude PID differentiates the error (0 on the measurement): the
+/// lead that the PID's derivative adds to kHybrid's residual loop (docs/controllers.md).
+inline double hybrid_derivative_lead_s(const PidGains& altitude, DerivativeSource derivative) {
+  return derivative == DerivativeSource::kError && altitude.kp > 0.0 ? altitude.kd / altitude.kp
+                                                                      : 0.0;
+}
 
 struct ForceControlParams {
   ForceControlMode mode = ForceControlMode::kNone;
@@ -120,10 +128,12 @@ struct ForceControlCoefficients {
   T k_eff_N_per_m;  ///< k k_e / (k + k_e) of eq. (8), the filter spring and the assumed ceiling
   /// kHybrid, per control period dt: the band's lower edge (m), 1 / braking distance (1/m),
   /// the reference's largest steps (m) far and near, the ramp's step (dt / T_ramp), the
-  /// estimator's forgetting factor exp(-dt / T_est), dt / tau, the vehicle's m (kg), m k_p
-  /// (N/m) and m k_d (N s/m) of the altitude PID, and 2 zeta.
+  /// estimator's forgetting factor exp(-dt / T_est), dt / (tau - T_d) (T_d = k_d / k_p with
+  /// the derivative on the error, whose lead adds T_d to the residual loop's time constant;
+  /// else 0), the vehicle's m (kg), m k_p (N/m) and m k_d (N s/m) of the altitude PID, and
+  /// 2 zeta.
   T band_low_m, inverse_braking_distance_per_m, approach_step_m, contact_step_m;
-  T ramp_step, forgetting, dt_over_residual_tau, prior_stiffness_N_per_m;
+  T ramp_step, forgetting, residual_gain_dt, prior_stiffness_N_per_m;
   T mass_kg, position_stiffness_N_per_m, position_damping_N_s_per_m, two_zeta;
   T estimate_stiffness;  ///< 1 or 0
   T control_dt_s;
@@ -211,7 +221,7 @@ template <class T>
   // The residual integral 1/(b s) with b = tau k_s(k^): the residual loop keeps its time
   // constant tau whatever the stiffness.
   const T k_s = c.position_stiffness_N_per_m * k_hat / (c.position_stiffness_N_per_m + k_hat);
-  e.z_c_m = clamp_lanes(T(h.z_c_m + c.dt_over_residual_tau / k_s * (f_ref_N - f_measured_N)),
+  e.z_c_m = clamp_lanes(T(h.z_c_m + c.residual_gain_dt / k_s * (f_ref_N - f_measured_N)),
                         c.correction_min_m, c.correction_max_m);
   // The reference: the equilibrium the estimates predict for f_r, z^_e + f_r / k^, plus the
   // residual correction.
@@ -296,7 +306,8 @@ class ForceController {
   /// `mass_kg`: the altitude PID's gains and the vehicle mass the controller assumes (kHybrid
   /// reads them).
   ForceController(const ForceControlParams& params, double dt_s, const PidGains& altitude = {},
-                  double mass_kg = 1.0);
+                  double mass_kg = 1.0,
+                  DerivativeSource derivative = DerivativeSource::kMeasurement);
 
   /// force_control_law on one lane. No allocation, no I/O.
   ForceControlOutput update(double t_s, double z_d_m, double f_measured_N, double f_desired_N,

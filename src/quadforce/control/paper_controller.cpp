@@ -65,6 +65,11 @@ const char* PaperController::check(const PaperControllerParams& p) noexcept {
     if (!(g.altitude.kp > 0.0)) {
       return "force_control: hybrid needs the altitude PID's kp > 0 (its residual loop's k_s)";
     }
+    if (!(h.residual_time_constant_s > hybrid_derivative_lead_s(g.altitude, g.derivative))) {
+      return "force_control.hybrid.residual_time_constant must exceed the lead kd/kp that the "
+             "altitude PID's derivative on the error adds (s); or use controller.derivative "
+             "measurement";
+    }
     if (!(h.search_range_m >= 0.0 && h.approach_speed_m_s > 0.0 && h.contact_speed_m_s > 0.0 &&
           h.contact_speed_m_s <= h.approach_speed_m_s && h.braking_distance_m >= 0.0 &&
           h.force_ramp_s >= 0.0 && h.residual_time_constant_s > 0.0 &&
@@ -88,7 +93,7 @@ PaperController::PaperController(const PaperControllerParams& params)
 PaperController::PaperController(const PaperControllerParams& params, Checked) {
   // The controllers' constructors precompute their numbers (the filter's Phi and Gamma).
   const ForceController force(params.force_control, params.control_dt_s, params.gains.altitude,
-                              params.model.mass_kg);
+                              params.model.mass_kg, params.gains.derivative);
   coefficients_ = {force.coefficients(),
                    flight_controller_coefficients(params.gains, params.model)};
   structure_ = closed_loop_structure(params.force_control, params.gains.derivative);

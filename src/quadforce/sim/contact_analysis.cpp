@@ -95,7 +95,8 @@ class LinearLoop {
 /// state in contact: constants (g, z_e, z_d, f_d, the integral's rest value) drop out.
 /// A new term of the controller is a state (if it has one) and a few lines in its block.
 LinearLoop contact_loop(const ContactLoopParams& p) {
-  const bool filter = p.mode != ForceControlMode::kNone;
+  const bool hybrid = p.mode == ForceControlMode::kHybrid;
+  const bool filter = p.mode != ForceControlMode::kNone && !hybrid;
   const bool lag = p.motor_time_constant_s > 0.0;
   // Without k_i the integral feeds nothing back: a pole at 0 that no signal sees.
   const bool integral = p.altitude.ki != 0.0;
@@ -107,6 +108,7 @@ LinearLoop contact_loop(const ContactLoopParams& p) {
   const int I = integral ? L.add_state("altitude_error_integral", "m s", Role::kController) : -1;
   const int y = filter ? L.add_state("filter_y", "m", Role::kController) : -1;
   const int y_rate = filter ? L.add_state("filter_y_rate", "m/s", Role::kController) : -1;
+  const int residual = hybrid ? L.add_state("residual_z_c", "m", Role::kController) : -1;
   L.sized();
 
   // Contact (eq. 11 with damping), kept: f_e = k_e (z - z_e) + c_e z_dot.
@@ -128,6 +130,26 @@ LinearLoop contact_loop(const ContactLoopParams& p) {
     z_cmd_rate = sigma * L.x(y_rate);
   }
 
+  // kHybrid in contact, its ramp done and its estimate settled on k^ (docs/controllers.md):
+  // z_cmd = z^_e + f_d / k^ + z_c, z_c' = (f_d - f_e) / ((tau - T_d) k_s), k_s = m^ k_p k^ / (m^ k_p + k^),
+  // and the thrust gains f_d - c_v z' with c_v = max(0, 2 zeta sqrt(m^ (k^ + m^ k_p)) - m^ k_d).
+  double hybrid_damping_N_s_per_m = 0.0;
+  double hybrid_residual_gain = 0.0;  ///< 1 / ((tau - T_d) k_s), m/(N s)
+  if (hybrid) {
+    const double m_hat = p.controller_mass_kg;
+    const double k_hat = p.estimated_stiffness_N_per_m;
+    const double k_p = m_hat * p.altitude.kp;
+    const double k_s = k_p * k_hat / (k_p + k_hat);
+    hybrid_residual_gain =
+        1.0 / ((p.hybrid.residual_time_constant_s -
+                hybrid_derivative_lead_s(p.altitude, p.derivative)) * k_s);
+    hybrid_damping_N_s_per_m = std::max(
+        0.0, 2.0 * p.hybrid.damping_ratio * std::sqrt(m_hat * (k_hat + k_p)) - m_hat * p.altitude.kd);
+    L.rate(residual) = -hybrid_residual_gain * f_e;
+    z_cmd = L.x(residual);
+    z_cmd_rate = -hybrid_residual_gain * f_e;
+  }
+
   // The altitude PID (eq. 5): u_z = k_p e + k_i int e + k_d e_rate, e = z_cmd - z; the rate of
   // the error (reference rate included, kError) or of the measurement only (kMeasurement).
   const Row error = z_cmd - L.x(z);
@@ -137,6 +159,10 @@ LinearLoop contact_loop(const ContactLoopParams& p) {
   if (integral) {
     L.rate(I) = error;
     L.command += p.altitude.ki * L.x(I);
+  }
+
+  if (hybrid) {  // the feed-forward's damping, as a command (m/s^2 of m^)
+    L.command += -(hybrid_damping_N_s_per_m / p.controller_mass_kg) * L.x(v);
   }
 
   // Vertical dynamics at small tilt: m z'' = u_T - m g - f_e with u_T = m^ (u_z + g) (eq. 4),
@@ -156,6 +182,14 @@ LinearLoop contact_loop(const ContactLoopParams& p) {
   // it) in force_error; z_d (the PID's error rises by it) otherwise.
   if (p.mode == ForceControlMode::kForceError) {
     L.reference_rate(y_rate) = -1.0 / p.filter.a;
+  } else if (hybrid) {
+    // f_d enters the feed-forward (1/m^ in command units), the reference (k_p / k^, and k_d
+    // times its rate, which a step makes an impulse: left out), the residual integral and,
+    // through the error, the PID's integral.
+    const double k_hat = p.estimated_stiffness_N_per_m;
+    L.command_reference = 1.0 / p.controller_mass_kg + p.altitude.kp / k_hat;
+    L.reference_rate(residual) = hybrid_residual_gain;
+    if (integral) L.reference_rate(I) = 1.0 / k_hat;
   } else {
     L.command_reference = p.altitude.kp;
     if (integral) L.reference_rate(I) = 1.0;
@@ -170,17 +204,18 @@ std::string shortest(double x) {
   return ec == std::errc() ? std::string(buffer, end) : std::string("?");
 }
 
-std::string mode_name(ForceControlMode mode) {
+}  // namespace
+
+const char* mode_name(ForceControlMode mode) {
   switch (mode) {
     case ForceControlMode::kNone: return "none";
     case ForceControlMode::kForce: return "force";
     case ForceControlMode::kForceError: return "force_error";
     case ForceControlMode::kImpedanceReference: return "impedance_reference";
+    case ForceControlMode::kHybrid: return "hybrid";
   }
   return "?";
 }
-
-}  // namespace
 
 ContactLoopParams contact_loop_params(const Scenario& s) {
   if (s.controller_kind != "paper") {
@@ -212,6 +247,10 @@ ContactLoopParams contact_loop_params(const Scenario& s) {
   p.correction_sign = s.force_control.correction_sign;
   p.filter = s.force_control.filter;
   p.control_dt_s = s.time.control_dt_s;
+  p.hybrid = s.force_control.hybrid;
+  p.estimated_stiffness_N_per_m = s.force_control.hybrid.estimate_stiffness
+                                      ? surface.stiffness_N_per_m
+                                      : s.force_control.assumed_stiffness_N_per_m;
   return p;
 }
 
@@ -219,7 +258,8 @@ ContactAnalysis analyze_contact(const ContactLoopParams& params) {
   if (!(params.mass_kg > 0.0) || !(params.controller_mass_kg > 0.0)) {
     throw std::invalid_argument("contact analysis: the masses must be > 0 kg");
   }
-  if (params.mode != ForceControlMode::kNone && !(params.filter.a > 0.0)) {
+  if (params.mode != ForceControlMode::kNone && params.mode != ForceControlMode::kHybrid &&
+      !(params.filter.a > 0.0)) {
     throw std::invalid_argument("force_control.filter.a: must be > 0 N s^2/m, got " +
                                 shortest(params.filter.a) + " (mode " +
                                 mode_name(params.mode) + ")");
@@ -244,6 +284,7 @@ ContactAnalysis analyze_contact(const ContactLoopParams& params) {
   // c_i = (C v_i) (w_i b) / s_i, w_i the rows of V^-1. A defective A (repeated poles without
   // a full set of eigenvectors) has no such sum: the weights then stay 0.
   std::vector<double> weights(static_cast<std::size_t>(lambda.size()), 0.0);
+  std::vector<double> amplitudes(weights.size(), 0.0);
   const Eigen::FullPivLU<Eigen::MatrixXcd> lu(V);
   if (lu.isInvertible() && lu.rcond() > 1e-12) {
     const Eigen::MatrixXcd W = lu.inverse();
@@ -252,6 +293,7 @@ ContactAnalysis analyze_contact(const ContactLoopParams& params) {
     for (Eigen::Index i = 0; i < lambda.size(); ++i) {
       const std::complex<double> c = (C * V.col(i))(0) * (W.row(i) * b)(0) / lambda(i);
       const double re = std::abs(lambda(i).real());
+      amplitudes[static_cast<std::size_t>(i)] = std::abs(c);
       weights[static_cast<std::size_t>(i)] =
           re > 0.0 ? std::abs(c) / re : std::numeric_limits<double>::infinity();
     }
@@ -269,6 +311,7 @@ ContactAnalysis analyze_contact(const ContactLoopParams& params) {
       pole.s = {pole.s.real(), 0.0};
     }
     pole.force_weight_s = weights[static_cast<std::size_t>(i)];
+    pole.force_amplitude = amplitudes[static_cast<std::size_t>(i)];
     out.poles.push_back(pole);
   }
   std::sort(out.poles.begin(), out.poles.end(), [](const ContactPole& a, const ContactPole& b) {
@@ -277,11 +320,16 @@ ContactAnalysis analyze_contact(const ContactLoopParams& params) {
   });
   out.slowest = 0;
   out.force_dominant = 0;
-  // A pair's two poles have the same weight but for rounding: the first of it (Im > 0) is kept.
-  for (std::size_t i = 1; i < out.poles.size(); ++i) {
-    if (out.poles[i].force_weight_s >
-        out.poles[out.force_dominant].force_weight_s * (1.0 + 1e-9)) {
+  // The slowest pole that carries at least kSettlingBand of the force's response: a mode with
+  // less cannot hold the force outside a band that wide for long (a slow mode of the integrals
+  // can weigh much in time, |c| / |Re s|, and little in force). Slowest first, so a pair's
+  // first pole (Im > 0) is the one kept.
+  double largest = 0.0;
+  for (const ContactPole& pole : out.poles) largest = std::max(largest, pole.force_amplitude);
+  for (std::size_t i = 0; i < out.poles.size(); ++i) {
+    if (out.poles[i].force_amplitude >= kSettlingBand * largest) {
       out.force_dominant = i;
+      break;
     }
   }
   out.force_time_constant_s = out.poles[out.force_dominant].time_constant_s;

@@ -30,12 +30,23 @@ struct ContactLoopParams {
   CorrectionSign correction_sign = CorrectionSign::kRaiseOnDeficit;
   AdmittanceParams filter;  ///< Q(s) = 1 / (a s^2 + b s + k)
   double control_dt_s = 0.001;  ///< the sampling period of the control law (s)
+  /// kHybrid: its parameters, and the stiffness its estimate k^ has settled on (N/m): k_e with
+  /// `stiffness: online` (the estimate is exact for a spring), else the assumed stiffness.
+  HybridForceParams hybrid;
+  double estimated_stiffness_N_per_m = 1000.0;
 };
+
+/// The YAML name of a force-control mode (force_control.mode).
+const char* mode_name(ForceControlMode mode);
 
 /// The parameters of `scenario`'s loop. Throws std::invalid_argument, naming the key, when the
 /// model does not apply: a controller kind other than `paper`, a surface that is not a ceiling
 /// (environment.surface.normal [0, 0, -1]) or without stiffness.
 ContactLoopParams contact_loop_params(const Scenario& scenario);
+
+/// The share of the force's step response below which a pole is not the one that decides the
+/// force's settling (the default metrics.force_band).
+inline constexpr double kSettlingBand = 0.05;
 
 /// One closed-loop pole.
 struct ContactPole {
@@ -47,6 +58,8 @@ struct ContactPole {
   /// of step), c_i its modal amplitude in f_e(t) - f_e(inf) = sum c_i e^{s_i t}, for a step of
   /// f_d (mode force_error) or of the altitude reference z_d (other modes).
   double force_weight_s = 0.0;
+  /// |c_i|: the pole's share of that response at t = 0 (N per unit of the step).
+  double force_amplitude = 0.0;
 };
 
 /// The analysis of one loop.
@@ -57,7 +70,8 @@ struct ContactAnalysis {
   Eigen::MatrixXd A;                     ///< x_dot = A x (continuous; deviations from the rest)
   std::vector<ContactPole> poles;        ///< slowest first (largest real part first)
   std::size_t slowest = 0;               ///< index in poles of the pole with the largest Re
-  std::size_t force_dominant = 0;        ///< the pole with the largest force_weight_s
+  /// The slowest pole whose force_amplitude is at least kSettlingBand of the largest.
+  std::size_t force_dominant = 0;
   double force_time_constant_s = 0.0;    ///< 1 / |Re| of the force-dominant pole
   bool stable = false;                   ///< every Re s < 0
   /// The loop sampled at control_dt (the control law's inputs and output held over each
