@@ -129,7 +129,7 @@ TEST_F(Cli, RunWritesTheThreeFiles) {
   const Result r = run({"run", "paper-force", "--set", "duration=11", "--out", "out"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(contains(r.out, "scenario paper-force: 11 s"));
-  EXPECT_TRUE(contains(r.out, "first contact"));
+  EXPECT_TRUE(contains(r.out, "contact_time_s"));
   EXPECT_TRUE(contains(r.out, "wrote out/trajectory.csv, summary.json, scenario.yaml"));
 
   EXPECT_EQ(names_in(path("out")),
@@ -146,11 +146,15 @@ TEST_F(Cli, RunWritesTheThreeFiles) {
   for (const auto& item : j.items()) keys.push_back(item.key());
   // docs/outputs.md: "Its keys are always in this order".
   EXPECT_EQ(keys, (std::vector<std::string>{
-                      "scenario", "duration_s", "physics_dt_s", "control_dt_s", "steps",
-                      "surface_normal", "surface_distance_m", "surface_stiffness_N_per_m", "contact_time_s", "peak_force_N", "peak_force_time_s", "force_overshoot_N",
-                      "impact_peak_force_N", "impact_peak_time_s",
-                      "force_settling_time_s", "final_force_N", "final_z_m", "max_penetration_m",
-                      "max_tilt_rad", "yaw_rmse_rad", "wall_time_s"}));
+                      "scenario", "duration_s", "physics_dt_s", "control_dt_s",
+                      "surface_normal", "surface_distance_m", "surface_stiffness_N_per_m",
+                      "status", "contact_time_s", "force_settling_after_contact_s",
+                      "force_settling_time_from_start_s", "impact_peak_force_N",
+                      "impact_peak_time_s", "peak_force_N", "peak_force_time_s",
+                      "force_overshoot_N", "contact_losses", "force_error_zero_crossings",
+                      "force_rms_error_N", "rotor_saturation_s", "final_force_N", "final_z_m",
+                      "max_penetration_m", "max_tilt_rad", "yaw_rmse_rad", "steps",
+                      "diverged_time_s", "diverged_cause", "wall_time_s"}));
   EXPECT_EQ(j.at("scenario"), "paper-force");
   EXPECT_EQ(j.at("duration_s"), 11.0);
   EXPECT_EQ(j.at("physics_dt_s"), 0.001);
@@ -165,7 +169,13 @@ TEST_F(Cli, RunWritesTheThreeFiles) {
   EXPECT_LT(j.at("contact_time_s").get<double>(), 11.0);
   EXPECT_GT(j.at("peak_force_N").get<double>(), 0.0);
   EXPECT_EQ(j.at("force_overshoot_N").get<double>(), j.at("peak_force_N").get<double>() - 5.0);
-  EXPECT_TRUE(j.at("force_settling_time_s").is_null() || j.at("force_settling_time_s").is_number());
+  // 1 s after contact the force is still far from 5 N: not settled.
+  EXPECT_TRUE(j.at("force_settling_time_from_start_s").is_null());
+  EXPECT_TRUE(j.at("force_settling_after_contact_s").is_null());
+  EXPECT_EQ(j.at("status"), "ok");
+  EXPECT_TRUE(j.at("contact_losses").is_number_integer());
+  EXPECT_TRUE(j.at("diverged_time_s").is_null());
+  EXPECT_TRUE(j.at("diverged_cause").is_null());
   EXPECT_TRUE(j.at("final_force_N").is_number());
   EXPECT_NEAR(j.at("final_z_m").get<double>(), 5.0, 0.02);
   EXPECT_GE(j.at("max_tilt_rad").get<double>(), 0.0);
@@ -227,14 +237,16 @@ TEST_F(Cli, BadOverride) {
   EXPECT_FALSE(fs::exists(path("runs")));
 }
 
-TEST_F(Cli, DivergingRunReportsTimeAndCauseAndWritesNothing) {
+TEST_F(Cli, DivergingRunWritesItsFilesUpToTheDivergenceAndExitsThree) {
   // The roll loop's kd/Ixx = 4 / 0.0128 = 312 1/s times a 10 ms control period is 3.1 > 2: the
   // discretised D term is unstable, so a 0.01 rad initial roll grows until the envelope trips.
   const std::vector<std::string> coarse{"run", "paper-force", "--set", "duration=3",
                                         "--set", "initial.attitude=[0.01, 0, 0]",
                                         "--set", "control_dt=0.01", "--out", "out"};
   const Result r = run(coarse);
-  expect_failure(r, path("out"), {"simulation diverged at t = ", " s: ", "exceeds envelope."});
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_TRUE(contains(r.err, "quadforce: error: simulation diverged at t = ")) << r.err;
+  EXPECT_TRUE(contains(r.err, "exceeds envelope.")) << r.err;
   std::smatch m;
   ASSERT_TRUE(std::regex_search(r.err, m, std::regex("t = ([0-9.e+-]+) s: (.+)"))) << r.err;
   const double t = std::stod(m[1].str());
@@ -242,6 +254,25 @@ TEST_F(Cli, DivergingRunReportsTimeAndCauseAndWritesNothing) {
   EXPECT_LT(t, 3.0);
   EXPECT_FALSE(m[2].str().empty());
   EXPECT_FALSE(fs::exists(path("runs")));
+
+  // The files are there, for the failure to be looked at.
+  EXPECT_EQ(names_in(path("out")),
+            (std::set<std::string>{"scenario.yaml", "summary.json", "trajectory.csv"}));
+  const nlohmann::json j = nlohmann::json::parse(read_file(path("out/summary.json")));
+  EXPECT_EQ(j.at("status"), "diverged");
+  EXPECT_EQ(j.at("diverged_time_s").get<double>(), t);
+  EXPECT_TRUE(contains(m[2].str(), j.at("diverged_cause").get<std::string>()));
+  // One RK4 step of 1 ms per tick up to the divergence.
+  EXPECT_NEAR(j.at("steps").get<double>() * 1e-3, t, 1e-9);
+  // The trajectory ends before the divergence (every 1 ms output sample up to t - 1 ms), and
+  // holds no NaN: the state that left the envelope is not written.
+  const std::string csv = read_file(path("out/trajectory.csv"));
+  const std::vector<double> times = column(csv, "t");
+  ASSERT_FALSE(times.empty());
+  EXPECT_LT(times.back(), t);
+  EXPECT_NEAR(times.back(), t - 1e-3, 1e-9);
+  EXPECT_EQ(csv.find("nan"), std::string::npos);
+  EXPECT_EQ(csv.find("inf"), std::string::npos);
 
   // With the paper's 1 ms control period the same start is stable.
   std::vector<std::string> fine = coarse;
@@ -252,16 +283,18 @@ TEST_F(Cli, DivergingRunReportsTimeAndCauseAndWritesNothing) {
   EXPECT_TRUE(fs::exists(path("fine/trajectory.csv")));
 }
 
-TEST_F(Cli, FailedRunLeavesAnExistingDirectoryAlone) {
+TEST_F(Cli, DivergedRunIntoAnExistingDirectoryLeavesItsOtherFilesAlone) {
   fs::create_directory(path("out"));
   write_file(path("out/keep.txt"), "mine");
   // 10 ms control with the Table 2 roll gains is unstable (kd dt / Ixx = 3.1 > 2): the run
-  // fails part way, after the output directory was chosen.
+  // diverges part way, after the output directory was claimed; its files join keep.txt.
   const Result r = run({"run", "paper-force", "--set", "duration=3", "--set", "control_dt=0.01",
                         "--set", "initial.attitude=[0.01, 0, 0]", "--out", "out"});
-  EXPECT_NE(r.exit_code, 0);
+  EXPECT_EQ(r.exit_code, 3);
   EXPECT_TRUE(contains(r.err, "simulation diverged at t = ")) << r.err;
-  EXPECT_EQ(names_in(path("out")), std::set<std::string>{"keep.txt"});
+  EXPECT_EQ(names_in(path("out")),
+            (std::set<std::string>{"keep.txt", "scenario.yaml", "summary.json",
+                                   "trajectory.csv"}));
   EXPECT_EQ(read_file(path("out/keep.txt")), "mine");
 }
 

@@ -76,7 +76,7 @@ TEST_F(TrajectoryFormat, NpyHoldsTheNumbersOfTheCsv) {
   const Result r = short_run("npy", {"--trajectory", "npy"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(contains(r.out, "wrote npy/trajectory.npy, summary.json, scenario.yaml"));
-  EXPECT_TRUE(contains(r.out, "first contact"));
+  EXPECT_TRUE(contains(r.out, "contact_time_s"));
   EXPECT_EQ(names_in(path("npy")),
             (std::set<std::string>{"scenario.yaml", "summary.json", "trajectory.npy"}));
   expect_same_numbers("csv", "npy");
@@ -90,7 +90,7 @@ TEST_F(TrajectoryFormat, NpyHoldsTheNumbersOfTheCsv) {
 TEST_F(TrajectoryFormat, NoneWritesNoTrajectory) {
   const Result r = short_run("none", {"--trajectory", "none"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_TRUE(contains(r.out, "first contact"));
+  EXPECT_TRUE(contains(r.out, "contact_time_s"));
   EXPECT_TRUE(contains(r.out, "wrote none/summary.json, scenario.yaml"));
   EXPECT_EQ(names_in(path("none")), (std::set<std::string>{"scenario.yaml", "summary.json"}));
 }
@@ -125,17 +125,16 @@ TEST_F(TrajectoryFormat, ARerunSupersedesTheEarlierTrajectory) {
             (std::set<std::string>{"notes.txt", "scenario.yaml", "summary.json", "trajectory.csv"}));
 }
 
-TEST_F(TrajectoryFormat, AFailedRunTouchesNoTrajectory) {
+TEST_F(TrajectoryFormat, ADivergedRunWritesItsTrajectoryInTheChosenFormat) {
   ASSERT_EQ(short_run("run").exit_code, 0);
-  const std::string before = read_file(path("run/trajectory.csv"));
-  // Diverges part way (cli_test: 10 ms control makes the roll loop's D term unstable).
+  // Diverges part way (cli_test: 10 ms control makes the roll loop's D term unstable): its
+  // files up to the divergence replace the earlier run's, the CSV included (superseded).
   const Result r = short_run("run", {"--trajectory", "npy", "--set", "duration=3", "--set",
                                      "control_dt=0.01", "--set", "initial.attitude=[0.01, 0, 0]"});
-  EXPECT_NE(r.exit_code, 0);
+  EXPECT_EQ(r.exit_code, 3);
   EXPECT_TRUE(contains(r.err, "simulation diverged at t = ")) << r.err;
   EXPECT_EQ(names_in(path("run")),
-            (std::set<std::string>{"scenario.yaml", "summary.json", "trajectory.csv"}));
-  EXPECT_TRUE(read_file(path("run/trajectory.csv")) == before);
+            (std::set<std::string>{"scenario.yaml", "summary.json", "trajectory.npy"}));
 }
 
 TEST_F(TrajectoryFormat, ReplayTakesTheOptionToo) {

@@ -32,22 +32,14 @@ std::optional<std::uint64_t> bits(const std::optional<double>& x) {
   return x ? std::optional<std::uint64_t>(bits(*x)) : std::nullopt;
 }
 
-/// Every field, compared by its bits.
+/// Every metric of the table, the status and the divergence's cause, compared by their bits.
 void expect_identical(const RunSummary& a, const RunSummary& b, const std::string& what) {
   SCOPED_TRACE(what);
-  EXPECT_EQ(a.physics_steps, b.physics_steps);
-  EXPECT_EQ(bits(a.contact_time_s), bits(b.contact_time_s));
-  EXPECT_EQ(bits(a.peak_force_N), bits(b.peak_force_N));
-  EXPECT_EQ(bits(a.peak_force_time_s), bits(b.peak_force_time_s));
-  EXPECT_EQ(bits(a.force_overshoot_N), bits(b.force_overshoot_N));
-  EXPECT_EQ(bits(a.impact_peak_force_N), bits(b.impact_peak_force_N));
-  EXPECT_EQ(bits(a.impact_peak_time_s), bits(b.impact_peak_time_s));
-  EXPECT_EQ(bits(a.force_settling_time_s), bits(b.force_settling_time_s));
-  EXPECT_EQ(bits(a.final_force_N), bits(b.final_force_N));
-  EXPECT_EQ(bits(a.final_z_m), bits(b.final_z_m));
-  EXPECT_EQ(bits(a.max_penetration_m), bits(b.max_penetration_m));
-  EXPECT_EQ(bits(a.max_tilt_rad), bits(b.max_tilt_rad));
-  EXPECT_EQ(bits(a.yaw_rmse_rad), bits(b.yaw_rmse_rad));
+  EXPECT_EQ(a.status, b.status);
+  for (const MetricField& m : metric_fields()) {
+    EXPECT_EQ(bits(m.value(a)), bits(m.value(b))) << m.name;
+  }
+  EXPECT_EQ(a.diverged_cause, b.diverged_cause);
 }
 
 /// Takes every sample and keeps none: a run with output, without the cost of keeping it.
@@ -57,19 +49,16 @@ class DiscardingSink final : public SampleSink {
   long long samples = 0;
 };
 
-/// The outcome of one run alone: its summary, or its divergence.
-struct AloneOutcome {
-  std::optional<RunSummary> summary;
-  std::optional<SimulationDiverged> diverged;
-};
-
-AloneOutcome run_alone(const Scenario& scenario, SampleSink* sink) {
+/// One run alone, through simulate (no throw): its summary up to a divergence, and the
+/// divergence; run() must throw that same divergence.
+BatchRunResult run_alone(const Scenario& scenario, SampleSink* sink) {
   PaperController commander(paper_controller_params(scenario));
-  try {
-    return {Simulator(scenario).run(commander, sink), std::nullopt};
-  } catch (const SimulationDiverged& d) {
-    return {std::nullopt, d};
+  const Simulator simulator(scenario);
+  BatchRunResult r = simulator.simulate(commander, sink);
+  if (r.diverged) {
+    EXPECT_THROW(simulator.run(commander, nullptr), SimulationDiverged);
   }
+  return r;
 }
 
 /// Runs the scenarios alone (without and with output) and as one batch, compares every
@@ -91,13 +80,14 @@ std::vector<BatchRunResult> expect_batch_equals_single_runs(const std::vector<Sc
     for (SampleSink* output : {static_cast<SampleSink*>(nullptr), static_cast<SampleSink*>(&sink)}) {
       const std::string what =
           "lane " + std::to_string(i) + (output != nullptr ? ", alone with output" : ", alone");
-      const AloneOutcome alone = run_alone(scenarios[i], output);
-      if (alone.summary && output != nullptr) {
+      const BatchRunResult alone = run_alone(scenarios[i], output);
+      if (!alone.diverged && output != nullptr) {
         EXPECT_GT(sink.samples, 0) << what << ": recorded nothing";
       }
-      if (alone.summary) {
+      // The metrics agree whether or not the run diverged (a diverged run's up to then).
+      expect_identical(batch[i].summary, alone.summary, what);
+      if (!alone.diverged) {
         EXPECT_FALSE(batch[i].diverged) << what << ": " << batch[i].diverged->what();
-        expect_identical(batch[i].summary, *alone.summary, what);
       } else if (!batch[i].diverged) {
         ADD_FAILURE() << what << " should have diverged: " << alone.diverged->what();
       } else {
@@ -137,6 +127,21 @@ TEST(BatchRun, ALaneThatDivergesStopsAloneWithTheSameMessage) {
   ASSERT_TRUE(batch[3].diverged);
   EXPECT_NE(std::string(batch[3].diverged->what()).find("distance"), std::string::npos);
   EXPECT_GT(batch[3].diverged->time_s(), batch[1].diverged->time_s());
+  // The diverged lanes keep their metrics up to the divergence: lane 3 pressed the ceiling
+  // (5 m, the distance bound 5.003 m) before it left the envelope.
+  for (std::size_t i : {1u, 3u}) {
+    const RunSummary& r = batch[i].summary;
+    EXPECT_EQ(r.status, EpisodeStatus::kDiverged);
+    ASSERT_TRUE(r.diverged_time_s.has_value());
+    EXPECT_EQ(*r.diverged_time_s, batch[i].diverged->time_s());
+    EXPECT_EQ(r.diverged_cause, batch[i].diverged->cause());
+    // One RK4 step per tick observed before it: t = steps * physics_dt (1 ms).
+    EXPECT_NEAR(double(r.physics_steps) * 1e-3, *r.diverged_time_s, 1e-9);
+  }
+  ASSERT_TRUE(batch[3].summary.contact_time_s.has_value());
+  EXPECT_LT(*batch[3].summary.contact_time_s, *batch[3].summary.diverged_time_s);
+  EXPECT_GT(batch[3].summary.peak_force_N, 0.0);
+  EXPECT_FALSE(batch[1].summary.contact_time_s.has_value());
 }
 
 TEST(BatchRun, MotorLagAndAPartBatch) {

@@ -59,9 +59,21 @@ TEST(PaperForce, TouchesJustAfterTenSecondsAndNeverPulls) {
   for (const Sample& s : rec.samples) {
     if (s.t_s <= *r.contact_time_s + 1.0) largest = std::max(largest, s.contact.normal_force_N);
   }
-  EXPECT_EQ(r.impact_peak_force_N, largest);  // output.dt = physics_dt here: same ticks
+  ASSERT_TRUE(r.impact_peak_force_N.has_value());
+  EXPECT_EQ(*r.impact_peak_force_N, largest);  // output.dt = physics_dt here: same ticks
   ASSERT_TRUE(r.impact_peak_time_s.has_value());
   EXPECT_GT(*r.impact_peak_time_s, *r.contact_time_s);
+  // The impact bounces the tool off the ceiling once (8.8 N at 10.046 s, free again at about
+  // 10.12 s): contact_losses counts the ticks where f > 0 turned into f = 0 after first contact,
+  // the same ticks as the samples here.
+  long long losses = 0;
+  for (std::size_t i = 1; i < rec.samples.size(); ++i) {
+    losses += rec.samples[i - 1].t_s >= *r.contact_time_s &&
+              rec.samples[i - 1].contact.normal_force_N > 0.0 &&
+              rec.samples[i].contact.normal_force_N == 0.0;
+  }
+  EXPECT_EQ(losses, 1);
+  EXPECT_EQ(r.contact_losses, losses);
   for (const Sample& s : rec.samples) {
     ASSERT_GE(s.contact.normal_force_N, 0.0) << "t = " << s.t_s;
     if (s.contact.penetration_m <= 0.0) {
@@ -77,10 +89,22 @@ TEST(PaperForce, ConvergesToFiveNewtonsWithTheSteadyPenetrationFdOverKe) {
   Recorder rec;
   const Scenario s = builtin("paper-force", {"duration=80", "output.dt=0.1"});
   const RunSummary r = run(s, &rec);
-  ASSERT_TRUE(r.force_settling_time_s.has_value());
-  EXPECT_GT(*r.force_settling_time_s, 18.0);  // slower than the paper's 18 s: see the report
-  EXPECT_LT(*r.force_settling_time_s, 60.0);
-  EXPECT_NEAR(r.final_force_N, 5.0, 0.05 * 5.0);
+  ASSERT_TRUE(r.force_settling_time_from_start_s.has_value());
+  EXPECT_GT(*r.force_settling_time_from_start_s, 18.0);  // slower than the paper's 18 s
+  EXPECT_LT(*r.force_settling_time_from_start_s, 60.0);
+  // Measured from first contact: a first-order approach with tau ~= 13 s enters a 5 % band
+  // after ln(1 / 0.05) tau = 3.0 tau ~= 39 s; tau is known to about 15 %, hence 33 to 45 s.
+  ASSERT_TRUE(r.force_settling_after_contact_s.has_value());
+  EXPECT_GT(*r.force_settling_after_contact_s, 33.0);
+  EXPECT_LT(*r.force_settling_after_contact_s, 45.0);
+  EXPECT_DOUBLE_EQ(*r.force_settling_after_contact_s,
+                   *r.force_settling_time_from_start_s - *r.contact_time_s);
+  EXPECT_EQ(r.status, EpisodeStatus::kOk);
+  ASSERT_TRUE(r.final_force_N.has_value());
+  EXPECT_NEAR(*r.final_force_N, 5.0, 0.05 * 5.0);
+  // Settled: the RMS error over the last second is inside the band.
+  ASSERT_TRUE(r.force_rms_error_N.has_value());
+  EXPECT_LT(*r.force_rms_error_N, 0.05 * 5.0);
   const double penetration = rec.samples.back().contact.penetration_m;
   EXPECT_NEAR(penetration, 5.0 / 1000.0, 0.05 * 5.0 / 1000.0);
   EXPECT_NEAR(rec.samples.back().contact.normal_force_N, 1000.0 * penetration, 1e-9);
@@ -119,7 +143,8 @@ namespace {
 TEST(PaperForceDamped, ImpactPeakIsThePapersWithinTheFitTolerance) {
   // scripts/reproduce.py fits the damping by bisection until |peak - 37 N| < 0.05 N.
   const RunSummary r = run(builtin("paper-force-damped", {"duration=12"}), nullptr);
-  EXPECT_NEAR(r.impact_peak_force_N, 37.0, 0.05);
+  ASSERT_TRUE(r.impact_peak_force_N.has_value());
+  EXPECT_NEAR(*r.impact_peak_force_N, 37.0, 0.05);
   ASSERT_TRUE(r.contact_time_s.has_value());
   EXPECT_LT(*r.contact_time_s, 10.1);
 }

@@ -36,10 +36,13 @@ using quadforce::sweep_test::short_sweep;
 using quadforce::testing_support::contains;
 using quadforce::testing_support::error_message;
 
+// The contract of results.csv (docs/sweeps.md), written out: a renamed metric fails here.
 constexpr const char* kMetrics =
-    "contact_time_s,peak_force_N,peak_force_time_s,force_overshoot_N,impact_peak_force_N,"
-    "impact_peak_time_s,force_settling_time_s,final_force_N,final_z_m,max_penetration_m,"
-    "max_tilt_rad,yaw_rmse_rad,steps";
+    "contact_time_s,force_settling_after_contact_s,force_settling_time_from_start_s,"
+    "impact_peak_force_N,impact_peak_time_s,peak_force_N,peak_force_time_s,force_overshoot_N,"
+    "contact_losses,force_error_zero_crossings,force_rms_error_N,rotor_saturation_s,"
+    "final_force_N,final_z_m,max_penetration_m,max_tilt_rad,yaw_rmse_rad,steps,"
+    "diverged_time_s";
 
 /// A sweep with a grid and a random param: 3 x 4 = 12 runs.
 SweepDefinition mixed_sweep() {
@@ -66,15 +69,19 @@ TEST(SweepRun, ResultsCsvFormat) {
     quadforce::PaperController commander(paper_controller_params(s));
     const quadforce::RunSummary m = quadforce::Simulator(s).run(commander, nullptr);
     ASSERT_TRUE(m.contact_time_s.has_value());  // starts 1 mm into the ceiling
-    const auto f = [](double x) { return quadforce::sweep::format_number(x); };
+    const auto f = [](const std::optional<double>& x) {
+      return x ? quadforce::sweep::format_number(*x) : std::string();
+    };
     const std::string expected =
-        std::to_string(r) + "," + (r == 0 ? "1" : "1.2") + "," + f(*m.contact_time_s) + "," +
+        std::to_string(r) + "," + (r == 0 ? "1" : "1.2") + "," + f(m.contact_time_s) + "," +
+        f(m.force_settling_after_contact_s) + "," + f(m.force_settling_time_from_start_s) +
+        "," + f(m.impact_peak_force_N) + "," + f(m.impact_peak_time_s) + "," +
         f(m.peak_force_N) + "," + f(m.peak_force_time_s) + "," + f(m.force_overshoot_N) + "," +
-        f(m.impact_peak_force_N) + "," + f(*m.impact_peak_time_s) + "," +
-        (m.force_settling_time_s ? f(*m.force_settling_time_s) : std::string()) + "," +
+        std::to_string(m.contact_losses) + "," + std::to_string(m.force_error_zero_crossings) +
+        "," + f(m.force_rms_error_N) + "," + f(m.rotor_saturation_s) + "," +
         f(m.final_force_N) + "," + f(m.final_z_m) + "," + f(m.max_penetration_m) + "," +
         f(m.max_tilt_rad) + "," + f(m.yaw_rmse_rad) + "," + std::to_string(m.physics_steps) +
-        ",ok,";
+        ",," + quadforce::status_name(m.status) + ",";
     EXPECT_EQ(lines[r + 1], expected);
   }
 }
@@ -88,18 +95,26 @@ TEST(SweepRun, DivergedAndRejectedRunsAreRows) {
   ASSERT_EQ(results.outcomes.size(), 4u);
   EXPECT_FALSE(results.interrupted());
   EXPECT_EQ(results.outcomes[0].status, RunStatus::kRejected);
-  EXPECT_EQ(results.outcomes[1].status, RunStatus::kOk);
+  // 0.5 s of the climb toward the ceiling at 5 m never touches it: a force task without contact.
+  EXPECT_EQ(results.outcomes[1].status, RunStatus::kNoContact);
   EXPECT_EQ(results.outcomes[2].status, RunStatus::kRejected);
   EXPECT_EQ(results.outcomes[3].status, RunStatus::kDiverged);
   const std::vector<std::string> lines = lines_of(results_csv(plan, results.outcomes));
   ASSERT_EQ(lines.size(), 5u);
-  const std::string empty_metrics(13, ',');
+  const std::string empty_metrics(19, ',');
   EXPECT_EQ(lines[1], "0,0.001,-1" + empty_metrics +
                           ",rejected,\"--set vehicle.mass=-1: vehicle.mass: expected a number in "
                           "(0, 1000) (kg; a heavier value suggests grams), got -1\"");
-  EXPECT_TRUE(contains(lines[2], ",500,ok,"));
-  EXPECT_TRUE(quadforce::testing_support::starts_with(
-      lines[4], "3,0.01,1" + empty_metrics + ",diverged,\"simulation diverged at t = "));
+  EXPECT_TRUE(contains(lines[2], ",500,,no_contact,"));
+  // The diverged run keeps its metrics up to the divergence: its steps, and the time of the
+  // divergence, steps x physics_dt (1 ms), in diverged_time_s.
+  const quadforce::RunSummary& d = results.outcomes[3].summary;
+  ASSERT_TRUE(d.diverged_time_s.has_value());
+  EXPECT_NEAR(double(d.physics_steps) * 1e-3, *d.diverged_time_s, 1e-9);
+  EXPECT_TRUE(quadforce::testing_support::starts_with(lines[4], "3,0.01,1,"));
+  EXPECT_TRUE(contains(lines[4], "," + std::to_string(d.physics_steps) + "," +
+                                     quadforce::sweep::format_number(*d.diverged_time_s) +
+                                     ",diverged,\"simulation diverged at t = "));
   EXPECT_TRUE(contains(lines[4], "exceeds envelope."));
 }
 
@@ -129,8 +144,9 @@ TEST(SweepRun, RunsThatShareLanesGiveTheRowsOfRunsAlone) {
     return std::count_if(alone.begin(), alone.end(),
                          [&](const auto& o) { return o.status == status; });
   };
-  // Both outcomes are among the compared rows (10 ms control diverges without lag).
-  EXPECT_GT(count(RunStatus::kOk), 0);
+  // Both outcomes are among the compared rows (10 ms control diverges without lag; 0.5 s of
+  // the climb does not reach the ceiling).
+  EXPECT_GT(count(RunStatus::kNoContact), 0);
   EXPECT_GT(count(RunStatus::kDiverged), 0);
 }
 
@@ -278,7 +294,8 @@ TEST(SweepShards, MergeErrors) {
 
   // Rows changed after the sweep wrote them: the CRC-32 in sweep.yaml no longer matches.
   std::vector<ShardOutput> cut = shards;
-  const std::size_t ok = cut[1].results_csv.find(",ok,");
+  const std::size_t ok = cut[1].results_csv.find(",,ok,");  // after a row's steps
+  ASSERT_NE(ok, std::string::npos);
   cut[1].results_csv[ok - 1] = cut[1].results_csv[ok - 1] == '0' ? '1' : '0';
   EXPECT_EQ(merge_error(cut),
             "shard-1/results.csv: does not match the CRC-32 recorded in shard-1/sweep.yaml (the "
@@ -363,7 +380,7 @@ TEST(SweepFile, DerivedDefaultsAndMessagesRepeatToo) {
   const SweepPlan plan(d);
   EXPECT_EQ(plan.scenario(1).time.output_dt_s, 0.004);
   const std::string csv = results_of(plan, 1);
-  EXPECT_TRUE(contains(csv, "2,0.003,0.001" + std::string(13, ',') + ",rejected,\"")) << csv;
+  EXPECT_TRUE(contains(csv, "2,0.003,0.001" + std::string(19, ',') + ",rejected,\"")) << csv;
   const SweepPlan again(parse_sweep_yaml(sweep_yaml(plan, {}), "elsewhere/sweep.yaml"));
   EXPECT_EQ(results_of(again, 2), csv);
 }

@@ -102,7 +102,7 @@ TEST_F(SweepResume, SigtermThenResumeGivesTheUninterruptedFiles) {
   std::smatch m;
   ASSERT_TRUE(std::regex_search(
       stopped.err, m,
-      std::regex("quadforce: interrupted: ([0-9]+) of 4000 runs done \\([0-9]+ ok, 0 diverged, 0 "
+      std::regex("quadforce: interrupted: ([0-9]+) of 4000 runs done \\(0 ok, 0 unstable, [0-9]+ no_contact, 0 diverged, 0 "
                  "rejected\\); their rows are in out/results.partial.csv; continue with the same "
                  "command and --resume\n")))
       << stopped.err;
@@ -296,9 +296,10 @@ TEST_F(SweepMergeCli, AnotherSweepIsRefusedWithWhatDiffers) {
 TEST_F(SweepMergeCli, TamperedRowsAreRefused) {
   for (int i = 0; i < 3; ++i) shard("pf.yaml", "0.001", i);
   std::string csv = read_file(path("s1/results.csv"));
-  const std::size_t ok = csv.find(",ok,");
+  // A row's steps: its last digit comes before the empty diverged_time_s and the status.
+  const std::size_t ok = csv.find(",,no_contact,");
   ASSERT_NE(ok, std::string::npos);
-  csv[ok - 1] = csv[ok - 1] == '0' ? '1' : '0';  // the last metric of a row
+  csv[ok - 1] = csv[ok - 1] == '0' ? '1' : '0';
   write_file(path("s1/results.csv"), csv);
   expect_failure({"sweep-merge", "s0", "s1", "s2", "--out", "out"},
                  {"s1/results.csv: does not match the CRC-32 recorded in s1/sweep.yaml"});

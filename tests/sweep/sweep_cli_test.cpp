@@ -49,7 +49,7 @@ TEST_F(SweepCli, WritesResultsAndSweepFile) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(std::regex_search(
       r.out, std::regex("^sweep paper-force: 6 runs on [0-9]+ threads? in [0-9.]+ s \\([0-9.]+ "
-                        "runs/s\\): 6 ok, 0 diverged, 0 rejected\nwrote out/results.csv, "
+                        "runs/s\\): 6 ok, 0 unstable, 0 no_contact, 0 diverged, 0 rejected\nwrote out/results.csv, "
                         "sweep.yaml\n$")))
       << r.out;
   EXPECT_TRUE(r.err.empty()) << r.err;  // no progress line when stderr is not a terminal
@@ -61,7 +61,7 @@ TEST_F(SweepCli, WritesResultsAndSweepFile) {
   for (std::size_t r2 = 1; r2 < 7; ++r2) {
     EXPECT_TRUE(quadforce::testing_support::starts_with(
         lines[r2], std::to_string(r2 - 1) + (r2 <= 3 ? ",0.9," : ",1.1,")));
-    EXPECT_TRUE(contains(lines[r2], ",300,ok,"));
+    EXPECT_TRUE(contains(lines[r2], ",300,,ok,"));  // steps, no divergence, status
   }
   EXPECT_TRUE(contains(read_file(path("out/sweep.yaml")), "seed: 11\n"));
 }
@@ -111,12 +111,13 @@ TEST_F(SweepCli, DivergedAndRejectedRunsAreRowsNotErrors) {
       run({"sweep", "paper-force", "--set", "duration=0.5", "--set", "initial.attitude=[0.01,0,0]",
            "--param", "control_dt=0.001,0.01", "--param", "vehicle.mass=-1,1", "--out", "out"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_TRUE(contains(r.out, ": 1 ok, 1 diverged, 2 rejected\n"));
+  // The stable run is 0.5 s of the climb toward the ceiling at 5 m: a force task without contact.
+  EXPECT_TRUE(contains(r.out, ": 0 ok, 0 unstable, 1 no_contact, 1 diverged, 2 rejected\n"));
   const std::vector<std::string> lines = lines_of(read_file(path("out/results.csv")));
   ASSERT_EQ(lines.size(), 5u);
   EXPECT_TRUE(contains(lines[1], ",rejected,\"--set vehicle.mass=-1: vehicle.mass: expected"));
   EXPECT_TRUE(contains(lines[3], ",rejected,\""));
-  EXPECT_TRUE(contains(lines[2], ",ok,"));
+  EXPECT_TRUE(contains(lines[2], ",no_contact,"));
   EXPECT_TRUE(contains(lines[4], ",diverged,\"simulation diverged at t = "));
 }
 
@@ -126,10 +127,11 @@ TEST_F(SweepCli, RunsPastTheStepLimitAreRejectedRows) {
   const Result r = run({"sweep", "paper-force", "--param", "duration=0.01,1e20", "--param",
                         "physics_dt=0.001,1e-9", "--out", "out"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_TRUE(contains(r.out, ": 1 ok, 0 diverged, 3 rejected\n")) << r.out;
+  EXPECT_TRUE(contains(r.out, ": 0 ok, 0 unstable, 1 no_contact, 0 diverged, 3 rejected\n"))
+      << r.out;  // 10 ms of paper-force touches nothing
   const std::vector<std::string> lines = lines_of(read_file(path("out/results.csv")));
   ASSERT_EQ(lines.size(), 5u);
-  EXPECT_TRUE(contains(lines[1], ",ok,"));
+  EXPECT_TRUE(contains(lines[1], ",no_contact,"));
   EXPECT_TRUE(contains(lines[2], ",rejected,\"--set physics_dt=1e-09: physics_dt: expected a number "
                                  "in [1e-06, 1]"));
   EXPECT_TRUE(contains(lines[3], ",rejected,\"--set duration=1e+20: duration: expected at most "
@@ -258,7 +260,7 @@ TEST_F(SweepCli, InterruptKeepsTheFinishedRowsInTheJournal) {
   std::smatch m;
   ASSERT_TRUE(std::regex_search(r.err, m,
                                 std::regex("quadforce: interrupted: ([0-9]+) of 1000000 "
-                                           "runs done \\(([0-9]+) ok, 0 diverged, 0 "
+                                           "runs done \\(0 ok, 0 unstable, ([0-9]+) no_contact, 0 diverged, 0 "
                                            "rejected\\); their rows are in "
                                            "out/results.partial.csv; continue with the same "
                                            "command and --resume\n")))

@@ -41,30 +41,24 @@ double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-std::string optional_text(const std::optional<double>& v, const char* unit) {
-  return v ? fmt::format("{:.4f} {}", *v, unit) : std::string("none");
-}
-
+/// The metrics table, one row per metric_fields() entry (an absent value prints as none).
 void print_metrics(const Scenario& s, const RunSummary& r, double wall_time_s) {
   fmt::print("scenario {}: {:g} s, physics {:g} s, control {:g} s, {} steps\n", s.name,
              s.time.duration_s, s.time.physics_dt_s, s.time.control_dt_s, r.physics_steps);
   const auto row = [](const char* name, const std::string& value) {
-    fmt::print("  {:<24} {}\n", name, value);
+    fmt::print("  {:<34} {}\n", name, value);
   };
-  row("first contact", optional_text(r.contact_time_s, "s"));
-  row("peak force", fmt::format("{:.3f} N at {:.4f} s", r.peak_force_N, r.peak_force_time_s));
-  row("force overshoot", fmt::format("{:.3f} N", r.force_overshoot_N));
-  row("impact peak (1 s)", r.impact_peak_time_s
-                               ? fmt::format("{:.3f} N at {:.4f} s", r.impact_peak_force_N,
-                                             *r.impact_peak_time_s)
-                               : std::string("none"));
-  row("force settling (5 %)", optional_text(r.force_settling_time_s, "s"));
-  row("final force (last 1 s)", fmt::format("{:.4f} N", r.final_force_N));
-  row("final altitude", fmt::format("{:.6f} m", r.final_z_m));
-  row("max penetration", fmt::format("{:.6f} m", r.max_penetration_m));
-  row("max tilt", fmt::format("{:.3e} rad", r.max_tilt_rad));
-  row("yaw RMSE", fmt::format("{:.3e} rad", r.yaw_rmse_rad));
-  row("wall time", fmt::format("{:.4f} s", wall_time_s));
+  row("status", status_name(r.status));
+  for (const MetricField& m : metric_fields()) {
+    const std::optional<double> v = m.value(r);
+    if (m.is_count || !v) {
+      row(m.name, v ? fmt::format("{}", static_cast<long long>(*v)) : std::string("none"));
+    } else {
+      row(m.name, fmt::format("{:.6g} {}", *v, m.unit));
+    }
+  }
+  if (r.status == EpisodeStatus::kDiverged) row("diverged_cause", r.diverged_cause);
+  row("wall_time_s", fmt::format("{:.4f} s", wall_time_s));
 }
 
 Scenario load(const std::string& name_or_path, const std::vector<std::string>& sets) {
@@ -153,6 +147,23 @@ void write_run(io::OutputDir& out, const Scenario& s, TrajectoryOutput& trajecto
   fmt::print("wrote {}{}summary.json, scenario.yaml\n", out.path(""), listed);
 }
 
+/// Exit status of a run whose files are written but that diverged.
+constexpr int kExitDiverged = 3;
+
+/// Prints the metrics and writes the files of a finished run, a diverged one included (its
+/// trajectory up to the divergence); a divergence is then reported as an error, exit 3.
+int finish_run(io::OutputDir& out_dir, const Scenario& s, TrajectoryOutput& trajectory,
+               const BatchRunResult& r, double wall_time_s) {
+  print_metrics(s, r.summary, wall_time_s);
+  write_run(out_dir, s, trajectory, r.summary, wall_time_s);
+  if (r.diverged) {
+    std::cerr << "quadforce: error: " << r.diverged->what() << " (the files above hold the run "
+              << "up to then)\n";
+    return kExitDiverged;
+  }
+  return 0;
+}
+
 int cmd_run(const std::string& scenario_arg, const std::vector<std::string>& sets,
             std::string out, const std::string& trajectory_format) {
   const Scenario s = load(scenario_arg, sets);
@@ -163,11 +174,8 @@ int cmd_run(const std::string& scenario_arg, const std::vector<std::string>& set
   // Ctrl-C while it runs leaves nothing either.
   io::OutputDir out_dir(out.empty() ? default_out(s) : out, io::OutputDir::OnSignal::kRemove);
   const auto start = Clock::now();
-  const RunSummary r = sim.run(*controller, trajectory.sink());
-  const double wall = seconds_since(start);
-  print_metrics(s, r, wall);
-  write_run(out_dir, s, trajectory, r, wall);
-  return 0;
+  const BatchRunResult r = sim.simulate(*controller, trajectory.sink());
+  return finish_run(out_dir, s, trajectory, r, seconds_since(start));
 }
 
 int cmd_replay(const std::string& inputs, const std::string& scenario_arg,
@@ -180,11 +188,8 @@ int cmd_replay(const std::string& inputs, const std::string& scenario_arg,
   io::OutputDir out_dir(out.empty() ? default_out(s) + "-replay" : out,
                        io::OutputDir::OnSignal::kRemove);
   const auto start = Clock::now();
-  const RunSummary r = sim.run(replay, trajectory.sink());
-  const double wall = seconds_since(start);
-  print_metrics(s, r, wall);
-  write_run(out_dir, s, trajectory, r, wall);
-  return 0;
+  const BatchRunResult r = sim.simulate(replay, trajectory.sink());
+  return finish_run(out_dir, s, trajectory, r, seconds_since(start));
 }
 
 int cmd_bench(const std::string& scenario_arg, const std::vector<std::string>& sets,

@@ -232,9 +232,9 @@ CLI::App* add_sweep_merge_command(CLI::App& app, SweepMergeOptions& o) {
 
 namespace {
 
-/// Counts of the rows' statuses: ok, diverged, rejected.
-std::array<std::size_t, 3> status_counts(std::string_view csv_text) {
-  std::array<std::size_t, 3> counts{0, 0, 0};
+/// Counts of the rows' statuses, indexed by sweep::RunStatus.
+std::array<std::size_t, sweep::kRunStatusCount> status_counts(std::string_view csv_text) {
+  std::array<std::size_t, sweep::kRunStatusCount> counts{};
   std::vector<std::string_view> records = sweep::csv_records(csv_text);
   for (std::size_t i = 1; i < records.size(); ++i) {
     if (const auto status = sweep::status_of_record(records[i])) {
@@ -387,12 +387,18 @@ int run_sweep_command(const SweepOptions& o) {
     }
   }
 
-  const std::array<std::size_t, 3> counts = status_counts(journal.text());
+  const std::array<std::size_t, sweep::kRunStatusCount> counts = status_counts(journal.text());
+  // "3 ok, 1 unstable, 0 no_contact, 2 diverged, 0 rejected"
+  std::string tally;
+  for (std::size_t i = 0; i < counts.size(); ++i) {
+    tally += fmt::format("{}{} {}", i == 0 ? "" : ", ", counts[i],
+                         sweep::status_name(static_cast<sweep::RunStatus>(i)));
+  }
   if (results.interrupted()) {
     std::cerr << fmt::format(
-        "quadforce: interrupted: {} of {} runs done ({} ok, {} diverged, {} rejected); their "
-        "rows are in {}; continue with the same command and --resume\n",
-        results.done(), results.planned, counts[0], counts[1], counts[2], journal.csv_path());
+        "quadforce: interrupted: {} of {} runs done ({}); their rows are in {}; continue with "
+        "the same command and --resume\n",
+        results.done(), results.planned, tally, journal.csv_path());
     return 128 + stop_signal;
   }
   const std::size_t ran = results.outcomes.size();
@@ -401,10 +407,9 @@ int run_sweep_command(const SweepOptions& o) {
                            : fmt::format(" ({} kept from {}, {} run now)", results.skipped,
                                          journal.csv_path(), ran);
   fmt::print(
-      "sweep {}{}{} on {} thread{} in {:.2f} s ({:.1f} runs/s): {} ok, {} diverged, {} "
-      "rejected\n",
+      "sweep {}{}{} on {} thread{} in {:.2f} s ({:.1f} runs/s): {}\n",
       plan.base_scenario().name, scope, kept, threads, threads == 1 ? "" : "s", wall,
-      wall > 0.0 ? static_cast<double>(ran) / wall : 0.0, counts[0], counts[1], counts[2]);
+      wall > 0.0 ? static_cast<double>(ran) / wall : 0.0, tally);
   fmt::print("wrote {}/results.csv, sweep.yaml\n", out);
   return 0;
 }

@@ -202,7 +202,7 @@ constexpr const char* kMultiple =
 struct Tables {
   SchemaTable pid, output, rotor, vehicle, surface, environment, controller, filter, engage,
       correction_limits, assumed_ceiling, force_control, sensors, references, initial, envelope,
-      root;
+      metrics, root;
 
   Tables() {
     {
@@ -484,6 +484,31 @@ struct Tables {
       envelope = t.done();
     }
     {
+      Table<MetricsParams> t("MetricsParams");
+      t.number("force_band", [](MetricsParams& m) -> double& { return m.force_band; }, "1",
+               Range{0.0, 1.0, true, false},
+               "Half-width of the force band as a fraction of |f_d|: settling means staying "
+               "within |f − f_d| ≤ force_band |f_d| to the end; also the band of the unstable "
+               "rule.")
+          .hint = "0.05 is 5 %";
+      t.number("impact_window", [](MetricsParams& m) -> double& { return m.impact_window_s; },
+               "s", kPositive,
+               "impact_peak_force_N is the largest force within this time after first contact.");
+      t.number("final_window", [](MetricsParams& m) -> double& { return m.final_window_s; }, "s",
+               kPositive,
+               "final_force_N and force_rms_error_N are taken over the last final_window of the "
+               "run (the whole run if it is shorter).");
+      t.number("oscillation_window",
+               [](MetricsParams& m) -> double& { return m.oscillation_window_s; }, "s", kPositive,
+               "W of the unstable rule (docs/outputs.md): the last W against the W before it; "
+               "not judged when duration < 2 W.");
+      t.number("altitude_band", [](MetricsParams& m) -> double& { return m.altitude_band_m; },
+               "m", kPositive,
+               "An altitude error |z_ref − z| that stays below this never counts as "
+               "oscillating.");
+      metrics = t.done();
+    }
+    {
       Table<Scenario> t("Scenario");
       t.text("name", [](Scenario& s) -> std::string& { return s.name; },
              "Scenario name, reported in summary.json; the default output directory is "
@@ -531,6 +556,8 @@ struct Tables {
                 "The state at t = 0.");
       t.section("envelope", [](Scenario& s) -> Envelope& { return s.envelope; }, envelope,
                 "Bounds past which a run is declared diverged and stopped.");
+      t.section("metrics", [](Scenario& s) -> MetricsParams& { return s.metrics; }, metrics,
+                "How the run's metrics are taken (summary.json, results.csv).");
       root = t.done();
     }
   }

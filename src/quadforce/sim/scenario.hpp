@@ -83,6 +83,17 @@ struct InitialState {
   Vec3 body_rates_B_rad_s = Vec3::Zero();
 };
 
+/// How the run's metrics are taken (sim/metrics.hpp; YAML `metrics:`; docs/outputs.md).
+struct MetricsParams {
+  /// Half-width of the force band, as a fraction of |f_d|: a tick is "in the band" when
+  /// |f - f_d| <= force_band |f_d|. Settling is judged against it.
+  double force_band = 0.05;
+  double impact_window_s = 1.0;       ///< the impact peak is the largest force in this time after first contact (s)
+  double final_window_s = 1.0;        ///< final_force_N and force_rms_error_N: the last this many s
+  double oscillation_window_s = 5.0;  ///< W of the `unstable` rule: [T - 2W, T - W) vs [T - W, T] (s)
+  double altitude_band_m = 0.01;      ///< |z_ref - z| below this never counts as oscillating (m)
+};
+
 struct Scenario {
   std::string name;
   std::string description;
@@ -98,6 +109,7 @@ struct Scenario {
   References references;
   InitialState initial;
   Envelope envelope;
+  MetricsParams metrics;
 };
 
 }  // namespace quadforce

@@ -74,11 +74,16 @@ void Simulator::throw_diverged(const VehicleState& x, double t_s) const {
 }
 
 RunSummary Simulator::run(Controller& controller, SampleSink* sink) const {
+  BatchRunResult result = simulate(controller, sink);
+  if (result.diverged) throw *result.diverged;
+  return result.summary;
+}
+
+BatchRunResult Simulator::simulate(Controller& controller, SampleSink* sink) const {
   controller.reset();
   BatchRunResult result;
   run_one(*this, controller, sink, result);
-  if (result.diverged) throw *result.diverged;
-  return result.summary;
+  return result;
 }
 
 bool Simulator::batches_with(const Simulator& other) const {

@@ -37,7 +37,8 @@ class SampleSink {
   virtual void on_sample(const Sample& sample) = 0;
 };
 
-/// One run of a batch: its summary, or the divergence that stopped it.
+/// One run: its summary, and the divergence that stopped it if one did (the summary then holds
+/// the metrics up to the divergence, status kDiverged).
 struct BatchRunResult {
   RunSummary summary;
   std::optional<SimulationDiverged> diverged;
@@ -52,6 +53,11 @@ class Simulator {
   /// trajectory); it receives every sample up to a divergence. Throws SimulationDiverged. A
   /// PaperController's law runs inline, its memory held in the loop (its own is not advanced).
   RunSummary run(Controller& controller, SampleSink* sink) const;
+
+  /// run() without the throw: a divergence ends the run with its summary up to then (status
+  /// kDiverged, diverged_time_s, diverged_cause) and `diverged` set; `sink` has every sample
+  /// before it (all finite).
+  BatchRunResult simulate(Controller& controller, SampleSink* sink) const;
 
   /// Whether `other` can run in one batch with this simulator: the same physics and control
   /// steps and number of steps, plants that lanes can step together (tools at the centre of gravity, the same motor-lag setting), and the same

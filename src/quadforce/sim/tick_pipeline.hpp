@@ -200,15 +200,22 @@ template <class Sensors, class L, bool kLag, bool kPlain, bool kCeiling, class C
                           : batch_detail::ContactBranch::kGeneral);
   const bool tool_at_cg = kPlain || first.plant_.tool_at_cg();
 
-  // A lane runs while it has metrics.
+  // Every lane's metrics, kept up to its divergence; a lane runs while it is active.
   std::array<std::optional<episode::MetricsAccumulator>, kLanes> metrics;
-  const auto stop = [&](std::size_t i, const SimulationDiverged& d) {
+  std::array<bool, kLanes> active{};
+  // Lane i diverged: it stops, its metrics and the `steps` RK4 steps it took kept.
+  const auto stop = [&](std::size_t i, const SimulationDiverged& d, long long steps) {
     results[i].diverged = d;
-    metrics[i].reset();
+    RunSummary& r = results[i].summary;
+    r = metrics[i]->finish(steps, false);
+    r.status = EpisodeStatus::kDiverged;
+    r.diverged_time_s = d.time_s();
+    r.diverged_cause = d.cause();
+    active[i] = false;
   };
   const auto running = [&] {
     for (std::size_t i = 0; i < n; ++i) {
-      if (metrics[i]) return true;
+      if (active[i]) return true;
     }
     return false;
   };
@@ -219,11 +226,13 @@ template <class Sensors, class L, bool kLag, bool kPlain, bool kCeiling, class C
     set_lane(initial_yaw, lane, sim[lane]->scenario_.initial.attitude.yaw_rad);
   }
   for (std::size_t i = 0; i < n; ++i) {
-    metrics[i].emplace(sim[i]->scenario_.time.duration_s);
+    const Scenario& scenario = sim[i]->scenario_;
+    metrics[i].emplace(scenario.metrics, scenario.time.duration_s, scenario.time.physics_dt_s);
+    active[i] = true;
     try {
       sim[i]->check_envelope(initial[i], 0.0);
     } catch (const SimulationDiverged& d) {
-      stop(i, d);
+      stop(i, d, 0);
     }
   }
   // Each lane's reference schedules (they point into the lane's scenario: no copy).
@@ -232,6 +241,7 @@ template <class Sensors, class L, bool kLag, bool kPlain, bool kCeiling, class C
 
   FlatState<L, kLag> x = batch_detail::pack<L, kLag>(initial);
   L command[4] = {};  // saturated rotor command (N), held between control updates
+  Mask<L> saturated{};  // lanes whose held command the thrust limits clip
   L held_U[4] = {};   // its rotor wrench, for RK4 without lag
   pipeline::ReferenceSignals<L> reference{};  // of the last control update
   YawUnwrapper<L> yaw(initial_yaw);
@@ -294,12 +304,20 @@ template <class Sensors, class L, bool kLag, bool kPlain, bool kCeiling, class C
                             (rotor[2] - rotor[2]) + (rotor[3] - rotor[3])) == broadcast<L>(0.0);
     if (!all(finite)) {
       for (std::size_t i = 0; i < n; ++i) {
-        if (metrics[i] && !lane_value(finite, i)) {
-          stop(i, SimulationDiverged(t, "the controller produced a non-finite rotor command"));
+        if (active[i] && !lane_value(finite, i)) {
+          stop(i, SimulationDiverged(t, "the controller produced a non-finite rotor command"), k);
         }
       }
     }
     for (int j = 0; j < 4; ++j) command[j] = saturated_thrust(plant, rotor[j]);
+    // Clipped exactly where a command lies outside [thrust_min, thrust_max].
+    if constexpr (kIsLanes<L>) {
+      saturated = (rotor[0] != command[0]) | (rotor[1] != command[1]) |
+                  (rotor[2] != command[2]) | (rotor[3] != command[3]);
+    } else {
+      saturated = rotor[0] != command[0] || rotor[1] != command[1] ||
+                  rotor[2] != command[2] || rotor[3] != command[3];
+    }
     // Without lag the command acts at once; with lag the motors start at the first command.
     if constexpr (kLag) {
       if (k == 0) {
@@ -313,14 +331,15 @@ template <class Sensors, class L, bool kLag, bool kPlain, bool kCeiling, class C
   const auto observe = [&](long long k, const pipeline::TickTruth<L>& truth) QUADFORCE_STAGE {
     const L cos_tilt = episode::cos_tilt_of(&x[6]);
     for (std::size_t i = 0; i < n; ++i) {
-      if (!metrics[i]) continue;
+      if (!active[i]) continue;
       metrics[i]->add({t, lane_value(truth.contact.normal_force_N, i),
                        lane_value(reference.force_N, i), lane_value(truth.contact.penetration_m, i),
                        lane_value(cos_tilt, i), lane_value(reference.yaw_rad, i),
-                       lane_value(truth.euler.yaw_rad, i), lane_value(x[2], i)});
+                       lane_value(truth.euler.yaw_rad, i), lane_value(x[2], i),
+                       lane_value(reference.z_m, i), lane_value(saturated, i) != 0});
     }
     if constexpr (!kPlain) {
-      if (sink != nullptr && k == next_output && metrics[0]) [[unlikely]] {
+      if (sink != nullptr && k == next_output && active[0]) [[unlikely]] {
         next_output += first.ticks_.output_every;
         sample.t_s = t;
         sample.state = state_of_lane_0();
@@ -346,11 +365,11 @@ template <class Sensors, class L, bool kLag, bool kPlain, bool kCeiling, class C
         envelope, episode::StateView<L>{&x[0], &x[3], &x[6], &x[10], thrust});
     if (!all(inside)) {
       for (std::size_t i = 0; i < n; ++i) {
-        if (!metrics[i] || lane_value(inside, i)) continue;
+        if (!active[i] || lane_value(inside, i)) continue;
         try {
           sim[i]->throw_diverged(batch_detail::lane_of<L, kLag>(x, i, held_command(i)), t);
         } catch (const SimulationDiverged& d) {
-          stop(i, d);
+          stop(i, d, k + 1);
         }
       }
     }
@@ -369,7 +388,7 @@ template <class Sensors, class L, bool kLag, bool kPlain, bool kCeiling, class C
     integrate(k);
   }
   for (std::size_t i = 0; i < n; ++i) {
-    if (metrics[i]) results[i].summary = metrics[i]->finish(steps);
+    if (active[i]) results[i].summary = metrics[i]->finish(steps, true);
   }
 }
 

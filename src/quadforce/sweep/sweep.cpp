@@ -166,13 +166,31 @@ Scenario SweepPlan::scenario(std::size_t run) const { return variants_->load(par
 const char* status_name(RunStatus status) {
   switch (status) {
     case RunStatus::kOk:
-      return "ok";
+      return status_name(EpisodeStatus::kOk);
+    case RunStatus::kUnstable:
+      return status_name(EpisodeStatus::kUnstable);
+    case RunStatus::kNoContact:
+      return status_name(EpisodeStatus::kNoContact);
     case RunStatus::kDiverged:
-      return "diverged";
+      return status_name(EpisodeStatus::kDiverged);
     case RunStatus::kRejected:
       return "rejected";
   }
   return "?";
+}
+
+RunStatus run_status(EpisodeStatus status) {
+  switch (status) {
+    case EpisodeStatus::kOk:
+      return RunStatus::kOk;
+    case EpisodeStatus::kUnstable:
+      return RunStatus::kUnstable;
+    case EpisodeStatus::kNoContact:
+      return RunStatus::kNoContact;
+    case EpisodeStatus::kDiverged:
+      return RunStatus::kDiverged;
+  }
+  return RunStatus::kDiverged;
 }
 
 namespace {
@@ -203,18 +221,17 @@ std::unique_ptr<PreparedRun> prepare(const SweepPlan& plan, std::size_t run, Run
   return nullptr;
 }
 
-void record_divergence(const SimulationDiverged& e, RunOutcome& out) {
-  out.status = RunStatus::kDiverged;
-  out.message = e.what();
+/// A run's result into its outcome: the summary (up to a divergence), the status, and the
+/// divergence's message.
+void record(const BatchRunResult& result, RunOutcome& out) {
+  out.summary = result.summary;
+  out.status = run_status(result.summary.status);
+  if (result.diverged) out.message = result.diverged->what();
 }
 
-/// Runs a prepared run by itself, its summary or divergence into `out`.
+/// Runs a prepared run by itself, its result into `out`.
 void run_alone(PreparedRun& p, RunOutcome& out) {
-  try {
-    out.summary = p.simulator.run(*p.controller, nullptr);
-  } catch (const SimulationDiverged& e) {
-    record_divergence(e, out);
-  }
+  record(p.simulator.simulate(*p.controller, nullptr), out);
 }
 
 }  // namespace
@@ -245,12 +262,7 @@ std::vector<RunOutcome> run_several(const SweepPlan& plan, std::span<const std::
   if (!lanes.empty()) {
     const std::vector<BatchRunResult> results = Simulator::run_batch(sims, controllers);
     for (std::size_t j = 0; j < lanes.size(); ++j) {
-      RunOutcome& o = out[lanes[j]];
-      if (results[j].diverged) {
-        record_divergence(*results[j].diverged, o);
-      } else {
-        o.summary = results[j].summary;
-      }
+      record(results[j], out[lanes[j]]);
       prepared[lanes[j]].reset();
     }
   }
@@ -381,19 +393,11 @@ SweepResults execute(const SweepPlan& plan, const ExecuteOptions& options) {
 }
 
 const std::vector<std::string>& metric_names() {
-  static const std::vector<std::string> names{"contact_time_s",
-                                              "peak_force_N",
-                                              "peak_force_time_s",
-                                              "force_overshoot_N",
-                                              "impact_peak_force_N",
-                                              "impact_peak_time_s",
-                                              "force_settling_time_s",
-                                              "final_force_N",
-                                              "final_z_m",
-                                              "max_penetration_m",
-                                              "max_tilt_rad",
-                                              "yaw_rmse_rad",
-                                              "steps"};
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> out;
+    for (const MetricField& m : metric_fields()) out.emplace_back(m.name);
+    return out;
+  }();
   return names;
 }
 
@@ -429,18 +433,10 @@ std::string results_row(const SweepPlan& plan, const RunOutcome& o) {
     row += ',';
     row += csv_field(v);
   }
-  if (o.status == RunStatus::kOk) {
-    const RunSummary& r = o.summary;
-    for (const std::string& field :
-         {optional_field(r.contact_time_s), format_number(r.peak_force_N),
-          format_number(r.peak_force_time_s), format_number(r.force_overshoot_N),
-          format_number(r.impact_peak_force_N), optional_field(r.impact_peak_time_s),
-          optional_field(r.force_settling_time_s), format_number(r.final_force_N),
-          format_number(r.final_z_m), format_number(r.max_penetration_m),
-          format_number(r.max_tilt_rad), format_number(r.yaw_rmse_rad),
-          fmt::format("{}", r.physics_steps)}) {
+  if (o.status != RunStatus::kRejected) {
+    for (const MetricField& m : metric_fields()) {
       row += ',';
-      row += field;
+      row += optional_field(m.value(o.summary));
     }
   } else {
     row += std::string(metrics, ',');
@@ -492,7 +488,8 @@ std::optional<RunStatus> status_of_record(std::string_view record) {
   }
   if (fields.size() < 2) return std::nullopt;
   const std::string_view status = fields[fields.size() - 2];
-  for (RunStatus s : {RunStatus::kOk, RunStatus::kDiverged, RunStatus::kRejected}) {
+  for (RunStatus s : {RunStatus::kOk, RunStatus::kUnstable, RunStatus::kNoContact,
+                      RunStatus::kDiverged, RunStatus::kRejected}) {
     if (status == status_name(s)) return s;
   }
   return std::nullopt;

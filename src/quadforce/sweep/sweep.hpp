@@ -97,14 +97,18 @@ class SweepPlan {
   std::vector<double> draws_;  ///< draws_[run * random_.size() + j]
 };
 
-enum class RunStatus { kOk, kDiverged, kRejected };
+/// A run's status in results.csv: the episode's (EpisodeStatus), or kRejected when its values
+/// do not make a scenario (it never ran).
+enum class RunStatus { kOk, kUnstable, kNoContact, kDiverged, kRejected };
+inline constexpr std::size_t kRunStatusCount = 5;
 const char* status_name(RunStatus status);
+RunStatus run_status(EpisodeStatus status);
 
 struct RunOutcome {
   std::size_t run = 0;
   RunStatus status = RunStatus::kOk;
-  RunSummary summary;   ///< meaningful only with kOk
-  std::string message;  ///< why, for kDiverged and kRejected
+  RunSummary summary;   ///< all but kRejected (a diverged run's: up to the divergence)
+  std::string message;  ///< why, for kDiverged (the divergence) and kRejected
 };
 
 /// Loads and runs one run (no trajectory). A rejected value or a divergence is an outcome.
@@ -142,8 +146,8 @@ struct SweepResults {
 /// stopped, the finished runs are the next ones of the shard, in order.
 SweepResults execute(const SweepPlan& plan, const ExecuteOptions& options);
 
-/// summary.json's metrics in results.csv, in order (wall_time_s and the scenario's constants
-/// left out).
+/// summary.json's metrics in results.csv, in order: the names of metric_fields()
+/// (sim/metrics.hpp); status and message follow them.
 const std::vector<std::string>& metric_names();
 std::string results_csv_header(const SweepDefinition& definition);
 /// One row of results.csv, its newline included.

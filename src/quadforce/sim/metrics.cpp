@@ -1,0 +1,76 @@
+#include "quadforce/sim/metrics.hpp"
+
+#include <array>
+
+namespace quadforce {
+
+const char* status_name(EpisodeStatus status) {
+  switch (status) {
+    case EpisodeStatus::kOk:
+      return "ok";
+    case EpisodeStatus::kUnstable:
+      return "unstable";
+    case EpisodeStatus::kNoContact:
+      return "no_contact";
+    case EpisodeStatus::kDiverged:
+      return "diverged";
+  }
+  return "?";
+}
+
+namespace {
+
+using Value = std::optional<double>;
+
+// The definitions in full are in docs/outputs.md (summary.json); keep the two in step.
+const std::array kFields{
+    MetricField{"contact_time_s", "s", "first tick with a contact force f > 0",
+                [](const RunSummary& r) -> Value { return r.contact_time_s; }},
+    MetricField{"force_settling_after_contact_s", "s",
+                "from first contact until f stays within metrics.force_band of f_d to the end",
+                [](const RunSummary& r) -> Value { return r.force_settling_after_contact_s; }},
+    MetricField{"force_settling_time_from_start_s", "s",
+                "absolute time from which f stays within metrics.force_band of f_d to the end",
+                [](const RunSummary& r) -> Value { return r.force_settling_time_from_start_s; }},
+    MetricField{"impact_peak_force_N", "N",
+                "largest f within metrics.impact_window after first contact",
+                [](const RunSummary& r) -> Value { return r.impact_peak_force_N; }},
+    MetricField{"impact_peak_time_s", "s", "the tick of impact_peak_force_N",
+                [](const RunSummary& r) -> Value { return r.impact_peak_time_s; }},
+    MetricField{"peak_force_N", "N", "largest f over the run",
+                [](const RunSummary& r) -> Value { return r.peak_force_N; }},
+    MetricField{"peak_force_time_s", "s", "the tick of peak_force_N",
+                [](const RunSummary& r) -> Value { return r.peak_force_time_s; }},
+    MetricField{"force_overshoot_N", "N", "peak_force_N minus f_d at that tick",
+                [](const RunSummary& r) -> Value { return r.force_overshoot_N; }},
+    MetricField{"contact_losses", "1", "times f > 0 became f = 0 after first contact",
+                [](const RunSummary& r) -> Value { return double(r.contact_losses); }, true},
+    MetricField{"force_error_zero_crossings", "1", "sign changes of f - f_d after first contact",
+                [](const RunSummary& r) -> Value { return double(r.force_error_zero_crossings); },
+                true},
+    MetricField{"force_rms_error_N", "N", "RMS of f - f_d over metrics.final_window",
+                [](const RunSummary& r) -> Value { return r.force_rms_error_N; }},
+    MetricField{"rotor_saturation_s", "s",
+                "time with a rotor command outside [thrust_min, thrust_max]",
+                [](const RunSummary& r) -> Value { return r.rotor_saturation_s; }},
+    MetricField{"final_force_N", "N", "mean f over metrics.final_window",
+                [](const RunSummary& r) -> Value { return r.final_force_N; }},
+    MetricField{"final_z_m", "m", "altitude z at the last tick",
+                [](const RunSummary& r) -> Value { return r.final_z_m; }},
+    MetricField{"max_penetration_m", "m", "largest tool-point penetration",
+                [](const RunSummary& r) -> Value { return r.max_penetration_m; }},
+    MetricField{"max_tilt_rad", "rad", "largest angle between z_B and z_W",
+                [](const RunSummary& r) -> Value { return r.max_tilt_rad; }},
+    MetricField{"yaw_rmse_rad", "rad", "RMS of the wrapped yaw error",
+                [](const RunSummary& r) -> Value { return r.yaw_rmse_rad; }},
+    MetricField{"steps", "1", "RK4 steps taken",
+                [](const RunSummary& r) -> Value { return double(r.physics_steps); }, true},
+    MetricField{"diverged_time_s", "s", "time of the divergence (status diverged)",
+                [](const RunSummary& r) -> Value { return r.diverged_time_s; }},
+};
+
+}  // namespace
+
+std::span<const MetricField> metric_fields() { return kFields; }
+
+}  // namespace quadforce
