@@ -73,12 +73,12 @@ def fmt(x, digits=3):
 def distance_to_paper(summary):
     """Relative distance to the paper's three facts: contact just after 10 s, a 37 N impact
     peak, settled by 18 s. Infinite without contact or settling."""
-    if (summary is None or summary["force_settling_time_from_start_s"] is None or
+    if (summary is None or summary['force_settling_time_from_start_s'] is None or
             summary["contact_time_s"] is None):
         return math.inf
     return (abs(summary["contact_time_s"] - PAPER["contact_s"]) / PAPER["contact_s"] +
             abs(summary["impact_peak_force_N"] - PAPER["peak_N"]) / PAPER["peak_N"] +
-            abs(summary["force_settling_time_from_start_s"] - PAPER["settle_s"]) / PAPER["settle_s"])
+            abs(summary['force_settling_time_from_start_s'] - PAPER["settle_s"]) / PAPER["settle_s"])
 
 
 def fit_damping(quadforce, work, target_N, lo=0.0, hi=200.0, tol_N=0.05):
@@ -143,7 +143,7 @@ def main():
                   f"{fmt(alt['contact_time_s'])} s / {alt['peak_force_N']:.3f} N |",
                   f"| paper-force | first contact | just after 10 s | {fmt(force['contact_time_s'])} s |",
                   f"| paper-force | peak force at first contact | 37 N | {force['impact_peak_force_N']:.2f} N at {force['impact_peak_time_s']:.3f} s |",
-                  f"| paper-force | force settled to 5 N (5 % band) | by 18 s | {fmt(force["force_settling_time_from_start_s"], 2)} s |",
+                  f"| paper-force | force settled to 5 N (5 % band) | by 18 s | {fmt(force['force_settling_time_from_start_s'], 2)} s |",
                   f"| paper-force | mean force over the last second | 5 N | {force['final_force_N']:.3f} N |",
                   f"| paper-force | yaw RMS error during the run | tracked | {force['yaw_rmse_rad']:.2e} rad |", ""]
 
@@ -179,19 +179,19 @@ def main():
                 continue
             d = distance_to_paper(s)
             lines.append(f"| {name} | {what} | {fmt(s['contact_time_s'])} | {s['impact_peak_force_N']:.2f} | "
-                         f"{fmt(s['impact_peak_time_s'])} | {fmt(s['force_settling_time_s'], 2)} | "
+                         f"{fmt(s['impact_peak_time_s'])} | {fmt(s['force_settling_time_from_start_s'], 2)} | "
                          f"{s['final_force_N']:.3f} | {'—' if math.isinf(d) else f'{d:.2f}'} |")
         ok = [r for r in results if r[3] is not None]
         closest_peak = min(ok, key=lambda r: abs(r[3]["impact_peak_force_N"] - PAPER["peak_N"]))
-        settled = [r for r in ok if r[3]["force_settling_time_from_start_s"] is not None]
-        closest_settle = min(settled, key=lambda r: abs(r[3]["force_settling_time_from_start_s"] - PAPER["settle_s"]))
+        settled = [r for r in ok if r[3]['force_settling_time_from_start_s'] is not None]
+        closest_settle = min(settled, key=lambda r: abs(r[3]['force_settling_time_from_start_s'] - PAPER["settle_s"]))
         closest = min(ok, key=lambda r: distance_to_paper(r[3]))
         lines += ["", "Impact peak: the largest force within 1 s of first contact. Distance to paper = "
                   "|contact - 10 s| / 10 s + |impact peak - 37 N| / 37 N + |settled - 18 s| / 18 s "
                   "(— where a run never touches or never settles).", "",
                   f"- Closest on the peak: **{closest_peak[0]}** ({closest_peak[3]['impact_peak_force_N']:.2f} N).",
                   f"- Closest on settling: **{closest_settle[0]}** "
-                  f"({closest_settle[3]["force_settling_time_from_start_s"]:.2f} s).",
+                  f"({closest_settle[3]['force_settling_time_from_start_s']:.2f} s).",
                   f"- Closest on all three: **{closest[0]}** (distance {distance_to_paper(closest[3]):.2f}).",
                   f"- Fitted ceiling damping: {damping:g} N s/m.", ""]
         # Not readings: what the paper states would have to change to settle by 18 s.
@@ -206,7 +206,7 @@ def main():
             if s is None:
                 lines.append(f"| {what} | failed: {err} | | |")
             else:
-                lines.append(f"| {what} | {fmt(s['force_settling_time_s'], 2)} | "
+                lines.append(f"| {what} | {fmt(s['force_settling_time_from_start_s'], 2)} | "
                              f"{s['impact_peak_force_N']:.2f} | {s['final_force_N']:.3f} |")
         lines.append("")
         (out / "results.md").write_text("\n".join(lines) + "\n")
