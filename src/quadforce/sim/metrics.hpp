@@ -34,7 +34,8 @@ struct RunSummary {
   long long physics_steps = 0;
   std::optional<double> contact_time_s;  ///< first tick with a contact force > 0
   /// Settling: from force_settling_time_from_start_s on, every tick has |f - f_d| <=
-  /// force_band |f_d| up to the end; null when the last tick is outside the band.
+  /// force_band |f_d| up to the end; null when the last tick is outside the band, and for an
+  /// unstable or diverged run.
   std::optional<double> force_settling_time_from_start_s;
   /// force_settling_time_from_start_s - contact_time_s; null without contact or settling.
   std::optional<double> force_settling_after_contact_s;
@@ -172,7 +173,10 @@ class MetricsAccumulator {
     RunSummary r = summary_;
     r.physics_steps = physics_steps;
     if (r.contact_time_s) r.impact_peak_force_N = impact_peak_N_;
-    if (in_band_) {
+    // An oscillating run may end while it passes through the band, and a diverged one ends
+    // early: neither has settled.
+    const bool oscillates = oscillating();
+    if (in_band_ && completed && !oscillates) {
       r.force_settling_time_from_start_s = in_band_since_s_;
       if (r.contact_time_s) r.force_settling_after_contact_s = in_band_since_s_ - *r.contact_time_s;
     }
@@ -186,7 +190,7 @@ class MetricsAccumulator {
     r.max_tilt_rad = std::acos(std::clamp(min_cos_tilt_, -1.0, 1.0));
     if (force_task_ && !r.contact_time_s) {
       r.status = EpisodeStatus::kNoContact;
-    } else if (oscillating()) {
+    } else if (oscillates) {
       r.status = EpisodeStatus::kUnstable;
     }
     return r;
