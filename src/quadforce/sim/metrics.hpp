@@ -107,6 +107,7 @@ class MetricsAccumulator {
     judged_ = duration_s >= 2.0 * w;
     previous_window_start_s_ = judged_ ? duration_s - 2.0 * w : kNever;
     last_window_start_s_ = judged_ ? duration_s - w : kNever;
+    end_windows_start_s_ = std::min(final_window_start_s_, previous_window_start_s_);
   }
 
   void add(const TickSignals& s) {
@@ -114,45 +115,44 @@ class MetricsAccumulator {
     const double f = s.f_contact_N;
     const double f_d = s.f_desired_N;
     const double e = f - f_d;
-    const double abs_e = std::abs(e);
-    const bool touching = f > 0.0;
     force_task_ |= f_d > 0.0;
-    if (!summary_.contact_time_s && touching) {
-      summary_.contact_time_s = t;
-      impact_end_s_ = t + impact_window_s_;
-    }
-    const int sign = (e > 0.0) - (e < 0.0);
-    if (summary_.contact_time_s) {
+    if (contact_) [[likely]] {
       if (t <= impact_end_s_ && f > impact_peak_N_) {
         impact_peak_N_ = f;
         summary_.impact_peak_time_s = t;
       }
+      const bool touching = f > 0.0;
       summary_.contact_losses += was_touching_ && !touching;
-      if (sign != 0) {
-        summary_.force_error_zero_crossings += sign == -last_sign_;
-        last_sign_ = sign;
-      }
+      was_touching_ = touching;
+      // A sign change of e against the last nonzero e (e = 0 exactly is no sign).
+      summary_.force_error_zero_crossings += e * last_error_N_ < 0.0;
+      last_error_N_ = e != 0.0 ? e : last_error_N_;
+    } else if (f > 0.0) {
+      contact_ = true;
+      was_touching_ = true;
+      last_error_N_ = e;
+      summary_.contact_time_s = t;
+      impact_end_s_ = t + impact_window_s_;
+      impact_peak_N_ = f;
+      summary_.impact_peak_time_s = t;
     }
-    was_touching_ = touching;
     if (f > summary_.peak_force_N) {
       summary_.peak_force_N = f;
       summary_.peak_force_time_s = t;
-      summary_.force_overshoot_N = f - f_d;
+      summary_.force_overshoot_N = e;
     }
-    const bool outside = abs_e > band_ * std::abs(f_d);
-    if (outside) {
-      in_band_ = false;
-    } else if (!in_band_) {
-      in_band_ = true;
-      in_band_since_s_ = t;
-    }
-    if (t >= final_window_start_s_) {
-      final_force_sum_ += f;
-      final_error_square_sum_ += e * e;
-      ++final_count_;
-    }
-    if (t >= previous_window_start_s_) [[unlikely]] {
-      observe_oscillation(t, abs_e, sign, outside, s.z_ref_m - s.z_m);
+    // Settling: the time of the first tick of the last stretch in the band.
+    const bool outside = std::abs(e) > band_ * std::abs(f_d);
+    in_band_since_s_ = !outside && !in_band_ ? t : in_band_since_s_;
+    in_band_ = !outside;
+    // The windows at the end of the run: one test on the usual path.
+    if (t >= end_windows_start_s_) [[unlikely]] {
+      if (t >= final_window_start_s_) {
+        final_force_sum_ += f;
+        final_error_square_sum_ += e * e;
+        ++final_count_;
+      }
+      if (t >= previous_window_start_s_) observe_oscillation(t, e, outside, s.z_ref_m - s.z_m);
     }
     saturated_ticks_ += s.rotor_saturated;
     last_saturated_ = s.rotor_saturated;
@@ -169,7 +169,7 @@ class MetricsAccumulator {
   /// The summary after `physics_steps` RK4 steps. `completed`: the run reached its duration
   /// (its last tick starts no step, so its command counts for no saturation time); else it
   /// diverged, and the caller sets the status and the divergence.
-  RunSummary finish(long long physics_steps, bool completed) {
+  [[gnu::noinline]] RunSummary finish(long long physics_steps, bool completed) {
     RunSummary r = summary_;
     r.physics_steps = physics_steps;
     if (r.contact_time_s) r.impact_peak_force_N = impact_peak_N_;
@@ -226,11 +226,11 @@ class MetricsAccumulator {
     }
   };
 
-  void observe_oscillation(double t, double abs_e, int sign, bool outside, double e_z) {
+  void observe_oscillation(double t, double e, bool outside, double e_z) {
     const bool in_last = t >= last_window_start_s_;
     // The force is judged only with contact before both windows.
     if (summary_.contact_time_s && *summary_.contact_time_s < previous_window_start_s_) {
-      force_.add(in_last, abs_e, sign, outside);
+      force_.add(in_last, std::abs(e), (e > 0.0) - (e < 0.0), outside);
     }
     const double abs_z = std::abs(e_z);
     altitude_.add(in_last, abs_z, (e_z > 0.0) - (e_z < 0.0), abs_z > altitude_band_m_);
@@ -252,11 +252,13 @@ class MetricsAccumulator {
   bool judged_ = false;
   double previous_window_start_s_ = kNever;
   double last_window_start_s_ = kNever;
+  double end_windows_start_s_ = kNever;  ///< the earlier of the final and oscillation windows
   double impact_end_s_ = 0.0;
   double impact_peak_N_ = 0.0;
   bool force_task_ = false;
+  bool contact_ = false;
   bool was_touching_ = false;
-  int last_sign_ = 0;
+  double last_error_N_ = 0.0;  ///< the last nonzero f - f_d after first contact
   bool in_band_ = false;
   double in_band_since_s_ = 0.0;
   double final_force_sum_ = 0.0;
