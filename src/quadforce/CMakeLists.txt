@@ -13,6 +13,7 @@ add_library(quadforce_core
   control/rotor_replay.cpp
   sim/contact_analysis.cpp
   sim/controller_registry.cpp
+  sim/metrics.cpp
   sim/paper_controller_params.cpp
   sim/references.cpp
   sim/scenario.cpp

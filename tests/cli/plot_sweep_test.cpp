@@ -140,7 +140,7 @@ TEST_F(PlotSweep, ErrorsNameWhatIsThere) {
                  {"--y gravity: not a swept param"});
   expect_failure(quadforce({"plot", "sw", "--x", kStiffness, "--metric", "peak_force"}),
                  {"--metric peak_force: not a column of sw/results.csv",
-                  "its metrics are: contact_time_s, peak_force_N"});
+                  "its metrics are: contact_time_s, force_settling_after_contact_s"});
   expect_failure(quadforce({"plot", "sw", "--x", kStiffness}),
                  {"sw is a sweep directory", "--metric NAME"});
   expect_failure(quadforce({"plot", "sw", "--x", kStiffness, "--y", kStiffness, "--metric",

@@ -63,6 +63,7 @@ TEST(HybridForce, ReachesAnyCeilingInTheSearchBandAtTheContactSpeed) {
 TEST(HybridForce, ACeilingAboveTheBandIsNeverTouchedAndTheClimbStopsAtTheReference) {
   const RunResult r = run(robust({"environment.surface.distance=5.5"}));
   EXPECT_FALSE(r.summary.contact_time_s.has_value());
+  EXPECT_EQ(r.summary.status, EpisodeStatus::kNoContact);
   // references.z = 5.13 m: the reference stops there, and the PID holds it.
   EXPECT_NEAR(r.summary.final_z_m, 5.13, 1e-3);
 }
@@ -75,9 +76,11 @@ TEST(HybridForce, TheForceSettlesWithinTwoSecondsOfContactFromFoamToConcrete) {
       SCOPED_TRACE(std::string(k) + " N/m at " + height + " m");
       const RunResult r = run(robust({std::string("environment.surface.stiffness=") + k,
                                 std::string("environment.surface.distance=") + height}));
-      ASSERT_TRUE(r.summary.contact_time_s && r.summary.force_settling_time_s);
-      EXPECT_LT(*r.summary.force_settling_time_s - *r.summary.contact_time_s, 2.0);
-      EXPECT_LE(r.summary.impact_peak_force_N, 1.3 * 5.0);
+      EXPECT_EQ(r.summary.status, EpisodeStatus::kOk);
+      ASSERT_TRUE(r.summary.force_settling_after_contact_s && r.summary.impact_peak_force_N);
+      EXPECT_LT(*r.summary.force_settling_after_contact_s, 2.0);
+      EXPECT_LE(*r.summary.impact_peak_force_N, 1.3 * 5.0);
+      EXPECT_EQ(r.summary.contact_losses, 0);
       EXPECT_LT(r.summary.max_tilt_rad, 0.05);
       const std::size_t i = first_contact(r.samples);
       for (std::size_t j = i; j < r.samples.size(); ++j) {
@@ -105,8 +108,10 @@ TEST(HybridForce, FixedStiffnessFarFromTheTruthIsSlowerThanTheEstimate) {
   // loop (tau = 0.5 s, started 1.5 N short) brings the force in; online it settles sooner.
   const RunResult online = run(robust({"environment.surface.stiffness=100"}));
   const RunResult fixed = run(robust({"environment.surface.stiffness=100", "force_control.hybrid.stiffness=fixed"}));
-  ASSERT_TRUE(online.summary.force_settling_time_s && fixed.summary.force_settling_time_s);
-  EXPECT_LT(*online.summary.force_settling_time_s, *fixed.summary.force_settling_time_s);
+  ASSERT_TRUE(online.summary.force_settling_after_contact_s &&
+              fixed.summary.force_settling_after_contact_s);
+  EXPECT_LT(*online.summary.force_settling_after_contact_s,
+            *fixed.summary.force_settling_after_contact_s);
 }
 
 }  // namespace

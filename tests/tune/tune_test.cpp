@@ -260,20 +260,23 @@ TEST(TuneErrors, AlgorithmAndAggregateNames) {
   EXPECT_THROW(tune::parse_aggregate("max"), TuneError);
 }
 
-TEST(TuneMetrics, EveryNameHasAValueForAnOkRun) {
+TEST(TuneMetrics, EveryMetricOfTheTableAndOnlyOkRuns) {
   sweep::RunOutcome o;
   o.summary.contact_time_s = 1.0;
-  o.summary.force_settling_time_s = 3.5;
-  o.summary.impact_peak_time_s = 1.2;
-  o.summary.impact_peak_force_N = 7.0;
+  o.summary.force_settling_time_from_start_s = 3.5;
+  o.summary.force_settling_after_contact_s = 2.5;
   o.summary.physics_steps = 10;
-  for (std::string_view n : tune::metric_names()) {
-    EXPECT_TRUE(tune::metric_value(o, n).has_value()) << n;
-  }
+  EXPECT_EQ(tune::metric_names().size(), metric_fields().size());
   EXPECT_EQ(*tune::metric_value(o, "force_settling_after_contact_s"), 2.5);
   EXPECT_EQ(*tune::metric_value(o, "force_settling_time_from_start_s"), 3.5);
-  o.status = sweep::RunStatus::kDiverged;
-  EXPECT_FALSE(tune::metric_value(o, "steps").has_value());
+  EXPECT_EQ(*tune::metric_value(o, "steps"), 10.0);
+  EXPECT_FALSE(tune::metric_value(o, "impact_peak_force_N").has_value());  // null: no impact
+  EXPECT_THROW(tune::metric_value(o, "no_such_metric"), std::invalid_argument);
+  for (sweep::RunStatus s : {sweep::RunStatus::kDiverged, sweep::RunStatus::kUnstable,
+                             sweep::RunStatus::kNoContact, sweep::RunStatus::kRejected}) {
+    o.status = s;
+    EXPECT_FALSE(tune::metric_value(o, "steps").has_value()) << sweep::status_name(s);
+  }
 }
 
 }  // namespace

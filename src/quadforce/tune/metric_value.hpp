@@ -1,6 +1,6 @@
 // The metrics of a run that `quadforce tune` expressions may name, read from a sweep's run
-// outcome. One place on purpose: once quadforce::metric_fields() (sim/metrics.hpp) exists,
-// these two functions become a loop over it.
+// outcome: those of quadforce::metric_fields() (sim/metrics.hpp), as summary.json and
+// results.csv name them.
 #pragma once
 
 #include <optional>
@@ -15,7 +15,7 @@ namespace quadforce::tune {
 std::span<const std::string_view> metric_names();
 
 /// The value of metric `name` for a run: nullopt when the run did not finish ok (diverged,
-/// rejected) or the metric is null for it (contact_time_s without contact, the settling
+/// unstable, no_contact, rejected) or the metric is null for it (contact_time_s without contact, the settling
 /// times when the force does not settle, ...). Throws std::invalid_argument for a name not
 /// in metric_names().
 std::optional<double> metric_value(const sweep::RunOutcome& outcome, std::string_view name);
