@@ -143,5 +143,41 @@ TEST(ContactAnalysisAgainstSimulation, ASampledLoopTheAnalysisCallsUnstableBounc
   }
 }
 
+TEST(ContactAnalysisHybrid, TheResidualLoopKeepsItsTimeConstantFromFoamToConcrete) {
+  // force-robust's residual loop is designed for tau = 1.5 s: b = (tau - kd/kp) k_s(k^), with
+  // k^ = k_e once estimated. Quasi-statically its pole is -1/tau whatever k_e; the contact
+  // mode's finite speed moves it by a few % on foam (k_e = 100 N/m: contact mode ~5 1/s).
+  for (const char* k : {"100", "1000", "100000"}) {
+    SCOPED_TRACE(k);
+    const ContactAnalysis a = analyze_contact(
+        contact_loop_params(builtin("force-robust", {std::string("environment.surface.stiffness=") + k})));
+    EXPECT_TRUE(a.stable);
+    bool found = false;
+    for (const ContactPole& p : a.poles) {
+      if (p.s.imag() == 0.0 && std::abs(p.time_constant_s - 1.5) < 0.1 * 1.5) found = true;
+    }
+    EXPECT_TRUE(found) << "no pole near -1/1.5 1/s";
+  }
+}
+
+TEST(ContactAnalysisHybrid, AFixedWrongStiffnessLeavesTheResidualLoopToDoTheWork) {
+  // With k^ fixed at 1000 N/m on a 100 N/m foam the reference sits short and the residual loop
+  // brings the force in (overshooting once: the two residual poles are close, at 1.04 s and
+  // 0.59 s here); once the faster has died out, the error decays with the analysis's dominant
+  // time constant. Measured from 4 s to 7 s after contact (the 0.59 s mode down by e^-7).
+  const Scenario s = builtin("force-robust", {"environment.surface.stiffness=100",
+                                              "force_control.hybrid.stiffness=fixed"});
+  const ContactAnalysis a = analyze_contact(contact_loop_params(s));
+  RunSummary summary;
+  const ForceRecorder rec = simulate(s, &summary);
+  ASSERT_TRUE(summary.contact_time_s);
+  const double t0 = *summary.contact_time_s + 4.0, t1 = t0 + 3.0;
+  const double e0 = rec.f[at(rec, t0)] - 5.0, e1 = rec.f[at(rec, t1)] - 5.0;
+  ASSERT_GT(e0, 0.0);  // above f_d after the overshoot, and decaying
+  ASSERT_GT(e1, 0.0);
+  const double tau_simulated = (t1 - t0) / std::log(e0 / e1);
+  EXPECT_NEAR(tau_simulated, a.force_time_constant_s, 0.1 * a.force_time_constant_s);
+}
+
 }  // namespace
 }  // namespace quadforce

@@ -76,7 +76,8 @@ nlohmann::ordered_json to_json(const std::string& name, const ContactAnalysis& a
                      {"natural_frequency_rad_s", pole.natural_frequency_rad_s},
                      {"damping_ratio", pole.damping_ratio ? nlohmann::ordered_json(*pole.damping_ratio)
                                                           : nlohmann::ordered_json(nullptr)},
-                     {"force_weight_s", finite_or_null(pole.force_weight_s)}});
+                     {"force_weight_s", finite_or_null(pole.force_weight_s)},
+                     {"force_amplitude", pole.force_amplitude}});
   }
   j["poles"] = poles;
   j["slowest_pole"] = a.slowest;
