@@ -237,15 +237,7 @@ Tuner::Tuner(TuneDefinition definition) : def_(std::move(definition)) {
   }
   // The robust set, checked as a sweep: its keys, sizes and draws.
   try {
-    sweep::SweepDefinition d;
-    d.base = sweep::BaseScenario{def_.base.origin, def_.base.default_name, def_.base.text,
-                                 overrides(x0)};
-    d.params = def_.robust;
-    if (d.params.empty()) d.params.push_back(sweep::parse_param(def_.params[0].key, format_number(x0[0])));
-    d.samples = def_.samples;
-    d.seed = def_.seed;
-    const sweep::SweepPlan plan(std::move(d));
-    runs_per_evaluation_ = plan.run_count();
+    runs_per_evaluation_ = robust_plan(x0).run_count();
   } catch (const sweep::SweepError& e) {
     throw TuneError(as_robust(e.what()));
   }
@@ -261,13 +253,8 @@ std::vector<std::string> Tuner::overrides(const std::vector<double>& x) const {
   return o;
 }
 
-Evaluation Tuner::evaluate(const std::vector<double>& x) const {
-  Evaluation ev;
-  ev.values = x;
-  const std::size_t m = constraints_.size();
-
-  // The robust set as a sweep of the scenario with these values (without --robust, a sweep of
-  // one run: the first tuned key at its own value).
+sweep::SweepPlan Tuner::robust_plan(const std::vector<double>& x) const {
+  // Without --robust, a sweep of one run: the first tuned key at its own value.
   sweep::SweepDefinition d;
   d.base = sweep::BaseScenario{def_.base.origin, def_.base.default_name, def_.base.text,
                                overrides(x)};
@@ -275,7 +262,16 @@ Evaluation Tuner::evaluate(const std::vector<double>& x) const {
   if (d.params.empty()) d.params.push_back(sweep::parse_param(def_.params[0].key, format_number(x[0])));
   d.samples = def_.samples;
   d.seed = def_.seed;
-  const sweep::SweepPlan plan(std::move(d));
+  return sweep::SweepPlan(std::move(d));
+}
+
+Evaluation Tuner::evaluate(const std::vector<double>& x) const {
+  Evaluation ev;
+  ev.values = x;
+  const std::size_t m = constraints_.size();
+
+  // The robust set as a sweep of the scenario with these values.
+  const sweep::SweepPlan plan = robust_plan(x);
   sweep::ExecuteOptions options;
   options.threads = def_.threads;
   const sweep::SweepResults results = sweep::execute(plan, options);

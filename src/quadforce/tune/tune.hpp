@@ -137,6 +137,8 @@ class Tuner {
 
  private:
   std::vector<std::string> overrides(const std::vector<double>& x) const;
+  /// The robust set at x as a sweep (throws sweep::SweepError, io::ScenarioError).
+  sweep::SweepPlan robust_plan(const std::vector<double>& x) const;
 
   TuneDefinition def_;
   Scenario base_;
