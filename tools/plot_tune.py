@@ -108,8 +108,12 @@ def render(evals, has_constraints, title):
         ax.plot([e["i"] for e in penalised], [y] * len(penalised), "x", ms=5, color=PENALISED,
                 label="penalised (a run failed)")
     ax.set_ylabel("objective")
-    ax.set_title(title, fontsize=10)
-    ax.legend(loc="upper right")
+    # The legend sits between the title and the axes: inside, it hid the penalised row on the
+    # top edge (and, with many evaluations, feasible points too).
+    handles, _ = ax.get_legend_handles_labels()
+    ax.set_title(title, fontsize=10, pad=20)
+    ax.legend(loc="lower center", bbox_to_anchor=(0.5, 1.0), ncol=len(handles), frameon=False,
+              handletextpad=0.3, columnspacing=1.0, borderaxespad=0.2)
     if has_constraints:
         gx = axes[1][0]
         gx.plot([e["i"] for e in scored], [e["g"] for e in scored], ".", color="0.2", ms=4)
