@@ -29,14 +29,15 @@ import io
 import json
 import math
 import os
-import shutil
 import struct
 import sys
-import tempfile
 
-if sys.argv and sys.argv[0] == "-c":
-    # Run as `python -c`: do not import modules from the current directory.
-    sys.path = [p for p in sys.path if p not in ("", os.getcwd())]
+if "PlotError" not in globals():
+    # Run by itself from tools/: plot_common.py beside this file. (In the binary its text
+    # comes first, cmake/embed_text.cmake -DPREFIX, and these names are already defined.)
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    from plot_common import GRID_STYLE, LABEL_STYLE, Parser, PlotError, import_plotting, \
+        publish, run_main, style_matplotlib
 
 ADVICE = ("quadforce plot needs Python 3 with matplotlib: install Debian's python3-matplotlib "
           "(scripts/install-deps.sh does it), or set QUADFORCE_PYTHON")
@@ -70,17 +71,6 @@ CONTACT_STYLE = {"linestyle": (0, (7, 3)), "linewidth": 0.9}
 CEILING_STYLE = {"linestyle": "-", "linewidth": 2.5, "alpha": 0.45}
 STEP_STYLE = {"linestyle": ":", "linewidth": 1.2}
 CONTACT_GREY, STEP_GREY, CEILING_GREY = "0.1", "0.45", "0.4"
-
-
-class PlotError(Exception):
-    """A user-facing error: printed as `quadforce: error: MESSAGE`."""
-
-
-class Parser(argparse.ArgumentParser):
-    def error(self, message):
-        self.print_usage(sys.stderr)
-        sys.stderr.write(f"quadforce: error: {message}\n")
-        sys.exit(2)
 
 
 def parse_args(argv):
@@ -281,47 +271,20 @@ class Run:
         return None
 
 
-def import_plotting():
+def import_plotting_runs():
     """numpy and matplotlib (Agg), with the advice when this interpreter lacks them."""
-    try:
-        import numpy as np
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-        from matplotlib.legend import Legend
-        from matplotlib.lines import Line2D
-    except ImportError as e:
-        interpreter = os.environ.get("QUADFORCE_PLOT_PYTHON") or sys.executable or "python3"
-        running = "" if os.path.realpath(interpreter) == os.path.realpath(sys.executable or "") \
-            else f" (running {sys.executable})"
-        raise PlotError(f"{interpreter}{running} cannot import numpy and matplotlib: {e}. "
-                        f"{ADVICE}") from None
+    np, matplotlib, plt = import_plotting(ADVICE)
+    from matplotlib.legend import Legend
+    from matplotlib.lines import Line2D
     return np, matplotlib, plt, Line2D, Legend
 
 
-def style_matplotlib(matplotlib):
-    matplotlib.rcdefaults()  # ignore any matplotlibrc: the same figures everywhere
-    matplotlib.rcParams.update({
+def style_runs(matplotlib):
+    style_matplotlib(matplotlib, "quadforce-plot", LABEL_STYLE, GRID_STYLE, {
         "figure.figsize": (6.4, 3.8),
-        "figure.dpi": 150,
-        "savefig.dpi": 150,
-        "font.family": "DejaVu Sans",
-        "font.size": 10,
         "axes.titlesize": 11,
-        "axes.labelsize": 10,
-        "xtick.labelsize": 9,
-        "ytick.labelsize": 9,
-        "legend.fontsize": 8.5,
-        "legend.framealpha": 0.9,
-        "axes.grid": True,
-        "grid.linewidth": 0.5,
-        "grid.alpha": 0.4,
         "axes.xmargin": 0.0,
         "lines.markersize": 4.5,
-        "mathtext.default": "regular",
-        "svg.fonttype": "none",  # text stays text: searchable and editable
-        "svg.hashsalt": "quadforce-plot",
-        "path.simplify": True,
     })
 
 
@@ -571,48 +534,6 @@ def render(ctx, runs):
     return files
 
 
-def write_outputs(out_dir, files):
-    """Run by itself: all files into a staging directory inside out_dir (so on its file
-    system), then moved into place one rename each. A failure removes the staging directory
-    and the directories made here. (`quadforce plot` does this itself, with a lock and the
-    manifest of docs/outputs.md; this script then only writes into its staging directory.)"""
-    if os.path.exists(out_dir) and not os.path.isdir(out_dir):
-        raise PlotError(f"{out_dir}: exists and is not a directory")
-    target = os.path.abspath(out_dir)
-    created = []  # the directories made here, outermost first
-    missing = target
-    while not os.path.exists(missing):
-        created.insert(0, missing)
-        missing = os.path.dirname(missing)
-    stage = None
-    try:
-        for d in created:
-            os.mkdir(d)
-        stage = tempfile.mkdtemp(prefix=".plot-staging-", dir=target)
-        write_staged(stage, files)
-        for name, _ in files:
-            os.replace(os.path.join(stage, name), os.path.join(target, name))
-    except OSError as e:
-        if stage is not None:
-            shutil.rmtree(stage, ignore_errors=True)
-            stage = None
-        for d in reversed(created):
-            try:
-                os.rmdir(d)
-            except OSError:
-                break
-        raise PlotError(f"{out_dir}: cannot write the figures: {e.strerror or e}") from None
-    finally:
-        if stage is not None:
-            shutil.rmtree(stage, ignore_errors=True)
-
-
-def write_staged(stage, files):
-    for name, data in files:
-        with open(os.path.join(stage, name), "wb") as f:
-            f.write(data)
-
-
 class Context:
     def __init__(self, np, matplotlib, plt, Line2D, Legend):
         self.np, self.matplotlib, self.plt = np, matplotlib, plt
@@ -630,33 +551,14 @@ def main(argv):
         run.check()
     if len(runs) == 1 and not args.label and runs[0].scenario:
         runs[0].label = runs[0].scenario
-    ctx = Context(*import_plotting())
-    style_matplotlib(ctx.matplotlib)
+    ctx = Context(*import_plotting_runs())
+    style_runs(ctx.matplotlib)
     for run in runs:
         run.load(ctx.np)
     files = render(ctx, runs)
-    if args.stage:
-        try:
-            write_staged(args.stage, files)
-        except OSError as e:
-            raise PlotError(f"{args.out or args.run_dirs[0]}: cannot write the figures: "
-                            f"{e.strerror or e}") from None
-        return 0  # quadforce publishes them and says so
-    out_dir = args.out or args.run_dirs[0]
-    write_outputs(out_dir, files)
-    for name, _ in files:
-        print(f"wrote {os.path.join(out_dir, name)}")
+    publish(files, args.stage, args.out or args.run_dirs[0])
     return 0
 
 
 if __name__ == "__main__":
-    try:
-        sys.exit(main(sys.argv[1:]))
-    except PlotError as e:
-        sys.stderr.write(f"quadforce: error: {e}\n")
-        sys.exit(1)
-    except KeyboardInterrupt:
-        sys.exit(130)
-    except Exception as e:  # a bug, or data the script did not foresee: say so briefly
-        sys.stderr.write(f"quadforce: error: plotting failed: {type(e).__name__}: {e}\n")
-        sys.exit(1)
+    run_main(main)

@@ -30,13 +30,13 @@ import json
 import math
 import os
 import re
-import shutil
 import sys
-import tempfile
 
-if sys.argv and sys.argv[0] == "-c":
-    # Run as `python -c`: do not import modules from the current directory.
-    sys.path = [p for p in sys.path if p not in ("", os.getcwd())]
+if "PlotError" not in globals():
+    # Run by itself from tools/: plot_common.py beside this file (see plot_runs.py).
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    from plot_common import LABEL_STYLE, Parser, PlotError, import_plotting, publish, \
+        run_main, style_matplotlib
 
 ADVICE = ("quadforce plot needs Python 3 with matplotlib: install Debian's python3-matplotlib "
           "(scripts/install-deps.sh does it), or set QUADFORCE_PYTHON")
@@ -60,17 +60,6 @@ MAX_TICKS = 10  # an axis with at most this many values is ticked at each
 MAX_CELL_LABELS = 15  # a map at most this many cells wide and high prints each cell's value
 UNITS = (("_N_per_m", "N/m"), ("_N_s_per_m", "N s/m"), ("_rad_s", "rad/s"), ("_rad", "rad"),
          ("_s", "s"), ("_N", "N"), ("_m", "m"))
-
-
-class PlotError(Exception):
-    """A user-facing error: printed as `quadforce: error: MESSAGE`."""
-
-
-class Parser(argparse.ArgumentParser):
-    def error(self, message):
-        self.print_usage(sys.stderr)
-        sys.stderr.write(f"quadforce: error: {message}\n")
-        sys.exit(2)
 
 
 def parse_args(argv):
@@ -299,44 +288,20 @@ class Axis:
         return compact(v) if self.numeric and v is not None else text
 
 
-def import_plotting():
-    try:
-        import numpy as np
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-        from matplotlib.patches import Patch, Rectangle
-        from matplotlib.lines import Line2D
-        from matplotlib.ticker import NullFormatter
-        globals()["NullFormatter"] = NullFormatter
-    except ImportError as e:
-        interpreter = os.environ.get("QUADFORCE_PLOT_PYTHON") or sys.executable or "python3"
-        running = "" if os.path.realpath(interpreter) == os.path.realpath(sys.executable or "") \
-            else f" (running {sys.executable})"
-        raise PlotError(f"{interpreter}{running} cannot import numpy and matplotlib: {e}. "
-                        f"{ADVICE}") from None
+def import_plotting_sweep():
+    np, matplotlib, plt = import_plotting(ADVICE)
+    from matplotlib.patches import Patch, Rectangle
+    from matplotlib.lines import Line2D
+    from matplotlib.ticker import NullFormatter
+    globals()["NullFormatter"] = NullFormatter
     return np, matplotlib, plt, Patch, Rectangle, Line2D
 
 
-def style_matplotlib(matplotlib):
-    matplotlib.rcdefaults()  # ignore any matplotlibrc: the same figures everywhere
-    matplotlib.rcParams.update({
-        "figure.dpi": 150,
-        "savefig.dpi": 150,
-        "font.family": "DejaVu Sans",
-        "font.size": 10,
+def style_sweep(matplotlib):
+    style_matplotlib(matplotlib, "quadforce-plot-sweep", LABEL_STYLE, {
         "axes.titlesize": 10,
-        "axes.labelsize": 10,
-        "xtick.labelsize": 9,
-        "ytick.labelsize": 9,
-        "legend.fontsize": 8.5,
-        "legend.framealpha": 0.9,
         "hatch.color": HATCH_COLOUR,
         "hatch.linewidth": 0.8,
-        "mathtext.default": "regular",
-        "svg.fonttype": "none",
-        "svg.hashsalt": "quadforce-plot-sweep",
-        "path.simplify": True,
     })
 
 
@@ -534,45 +499,6 @@ def render(ctx, sweep, args):
     return files
 
 
-def write_staged(stage, files):
-    for name, data in files:
-        with open(os.path.join(stage, name), "wb") as f:
-            f.write(data)
-
-
-def write_outputs(out_dir, files):
-    """Run by itself: staged inside out_dir, then renamed into place (see plot_runs.py)."""
-    if os.path.exists(out_dir) and not os.path.isdir(out_dir):
-        raise PlotError(f"{out_dir}: exists and is not a directory")
-    target = os.path.abspath(out_dir)
-    created = []
-    missing = target
-    while not os.path.exists(missing):
-        created.insert(0, missing)
-        missing = os.path.dirname(missing)
-    stage = None
-    try:
-        for d in created:
-            os.mkdir(d)
-        stage = tempfile.mkdtemp(prefix=".plot-staging-", dir=target)
-        write_staged(stage, files)
-        for name, _ in files:
-            os.replace(os.path.join(stage, name), os.path.join(target, name))
-    except OSError as e:
-        if stage is not None:
-            shutil.rmtree(stage, ignore_errors=True)
-            stage = None
-        for d in reversed(created):
-            try:
-                os.rmdir(d)
-            except OSError:
-                break
-        raise PlotError(f"{out_dir}: cannot write the figures: {e.strerror or e}") from None
-    finally:
-        if stage is not None:
-            shutil.rmtree(stage, ignore_errors=True)
-
-
 def main(argv):
     args = parse_args(argv)
     sweep = Sweep(args.sweep_dir)
@@ -584,33 +510,14 @@ def main(argv):
                         f"are: {', '.join(k for k, _ in sweep.params)}")
     for metric in args.metric:
         sweep.check_metric(metric)
-    np, matplotlib, plt, Patch, Rectangle, Line2D = import_plotting()
-    style_matplotlib(matplotlib)
+    np, matplotlib, plt, Patch, Rectangle, Line2D = import_plotting_sweep()
+    style_sweep(matplotlib)
     ctx = {"np": np, "matplotlib": matplotlib, "plt": plt, "Patch": Patch,
            "Rectangle": Rectangle, "Line2D": Line2D}
     files = render(ctx, sweep, args)
-    if args.stage:
-        try:
-            write_staged(args.stage, files)
-        except OSError as e:
-            raise PlotError(f"{args.out or args.sweep_dir}: cannot write the figures: "
-                            f"{e.strerror or e}") from None
-        return 0
-    out_dir = args.out or args.sweep_dir
-    write_outputs(out_dir, files)
-    for name, _ in files:
-        print(f"wrote {os.path.join(out_dir, name)}")
+    publish(files, args.stage, args.out or args.sweep_dir)
     return 0
 
 
 if __name__ == "__main__":
-    try:
-        sys.exit(main(sys.argv[1:]))
-    except PlotError as e:
-        sys.stderr.write(f"quadforce: error: {e}\n")
-        sys.exit(1)
-    except KeyboardInterrupt:
-        sys.exit(130)
-    except Exception as e:  # a bug, or data the script did not foresee: say so briefly
-        sys.stderr.write(f"quadforce: error: plotting failed: {type(e).__name__}: {e}\n")
-        sys.exit(1)
+    run_main(main)

@@ -11,8 +11,9 @@ unpenalised evaluation (feasible at g <= 0).
 
 The quadforce binary embeds this file and runs it as `PYTHON -c <this text> ARGS...` with
 --stage (the staging directory of the output, which quadforce publishes); run by itself, use
---out. The output is deterministic: the same CSV gives byte-identical files. Errors go to
-stderr as "quadforce: error: ...", exit status 1.
+--out (the files staged inside DIR, then renamed into place). The output is deterministic:
+the same CSV gives byte-identical files. Errors go to stderr as "quadforce: error: ...", with
+exit status 1 (2 for usage errors).
 """
 
 import argparse
@@ -21,21 +22,22 @@ import io
 import os
 import sys
 
-if sys.argv and sys.argv[0] == "-c":
-    # Run as `python -c`: do not import modules from the current directory.
-    sys.path = [p for p in sys.path if p not in ("", os.getcwd())]
+if "PlotError" not in globals():
+    # Run by itself from tools/: plot_common.py beside this file (see plot_runs.py).
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    from plot_common import GRID_STYLE, Parser, PlotError, import_plotting, publish, run_main, \
+        style_matplotlib
 
 ADVICE = ("quadforce tune draws convergence.png with Python 3 and matplotlib: install Debian's "
           "python3-matplotlib (scripts/install-deps.sh does it), or set QUADFORCE_PYTHON")
 FEASIBLE, INFEASIBLE, PENALISED, BEST = "#1f77b4", "#d62728", "0.45", "#2ca02c"
 
 
-class PlotError(Exception):
-    """A user-facing error: printed as `quadforce: error: MESSAGE`."""
-
-
 def parse_args(argv):
-    p = argparse.ArgumentParser(prog="plot_tune.py", description=__doc__.splitlines()[0])
+    # Not __doc__: in the binary's text plot_common.py comes first, so this file's docstring
+    # is not the program's.
+    p = Parser(prog="plot_tune.py",
+               description="Convergence figure of a `quadforce tune` search.")
     p.add_argument("--csv", required=True, help="evaluations.csv of a tune")
     p.add_argument("--stage", help=argparse.SUPPRESS)
     p.add_argument("--out", help="output directory (run by itself)")
@@ -71,18 +73,8 @@ def read_evaluations(path):
 
 
 def render(evals, has_constraints, title):
-    try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError as e:
-        raise PlotError(f"{sys.executable} cannot import matplotlib: {e}. {ADVICE}") from None
-    matplotlib.rcdefaults()  # ignore any matplotlibrc: the same figure everywhere
-    matplotlib.rcParams.update({
-        "font.family": "DejaVu Sans", "font.size": 10, "axes.grid": True, "grid.alpha": 0.4,
-        "grid.linewidth": 0.5, "legend.fontsize": 8.5, "svg.fonttype": "none",
-        "svg.hashsalt": "quadforce-tune", "path.simplify": True,
-    })
+    _, matplotlib, plt = import_plotting(ADVICE)
+    style_matplotlib(matplotlib, "quadforce-tune", GRID_STYLE)
     rows = 2 if has_constraints else 1
     fig, axes = plt.subplots(rows, 1, figsize=(6.4, 3.0 + 2.0 * (rows - 1)), sharex=True,
                              squeeze=False, gridspec_kw={"height_ratios": [3, 2][:rows]})
@@ -130,29 +122,9 @@ def main(argv):
     args = parse_args(argv)
     evals, has_constraints = read_evaluations(args.csv)
     files = render(evals, has_constraints, args.title)
-    target = args.stage or args.out
-    try:
-        os.makedirs(target, exist_ok=True)
-        for name, data in files:
-            with open(os.path.join(target, name), "wb") as f:
-                f.write(data)
-    except OSError as e:
-        raise PlotError(f"{target}: cannot write the figure: {e.strerror or e}") from None
-    if not args.stage:
-        for name, _ in files:
-            print(f"wrote {os.path.join(target, name)}")
+    publish(files, args.stage, args.out or args.stage)
     return 0
 
 
 if __name__ == "__main__":
-    try:
-        sys.exit(main(sys.argv[1:]))
-    except PlotError as e:
-        sys.stderr.write(f"quadforce: error: {e}\n")
-        sys.exit(1)
-    except KeyboardInterrupt:
-        sys.exit(130)
-    except Exception as e:  # a bug, or data the script did not foresee: say so briefly
-        sys.stderr.write(f"quadforce: error: plotting the convergence failed: "
-                         f"{type(e).__name__}: {e}\n")
-        sys.exit(1)
+    run_main(main, "plotting the convergence failed")

@@ -1,29 +1,42 @@
 # The command line. The Python scripts of tools/ are compiled in, so that the commands that
 # draw figures work from anywhere.
 
-# quadforce_embed_script(VAR tools/FILE.py FUNCTION): a source defining
+# quadforce_embed_script(VAR tools/FILE.py FUNCTION [PREFIX tools/OTHER.py]): a source defining
 # `std::string_view quadforce::cli::FUNCTION()` (declared in cli/plot_script.hpp) that returns
-# the file's text; its path is appended to VAR.
+# the file's text, after PREFIX's when given; its path is appended to VAR.
 function(quadforce_embed_script var file function)
+  cmake_parse_arguments(PARSE_ARGV 3 arg "" "PREFIX" "")
+  if(arg_UNPARSED_ARGUMENTS)
+    message(FATAL_ERROR "quadforce_embed_script(${file}): unexpected ${arg_UNPARSED_ARGUMENTS}")
+  endif()
   set(input ${PROJECT_SOURCE_DIR}/${file})
   set(output ${CMAKE_CURRENT_BINARY_DIR}/${function}_data.cpp)
+  set(prefix_args)
+  set(prefix_input)
+  if(arg_PREFIX)
+    set(prefix_input ${PROJECT_SOURCE_DIR}/${arg_PREFIX})
+    set(prefix_args "-DPREFIX=${prefix_input}" "-DPREFIX_NAME=${arg_PREFIX}")
+  endif()
   add_custom_command(
     OUTPUT ${output}
-    COMMAND ${CMAKE_COMMAND} "-DINPUT=${input}" "-DNAME=${file}"
+    COMMAND ${CMAKE_COMMAND} "-DINPUT=${input}" "-DNAME=${file}" ${prefix_args}
             "-DOUT=${output}" "-DHEADER=quadforce/cli/plot_script.hpp"
             "-DNAMESPACE=quadforce::cli" "-DFUNCTION=${function}"
             -P ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
-    DEPENDS ${input} ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
+    DEPENDS ${input} ${prefix_input} ${PROJECT_SOURCE_DIR}/cmake/embed_text.cmake
             ${PROJECT_SOURCE_DIR}/cmake/embed_text_functions.cmake
     COMMENT "Embedding ${file}"
     VERBATIM)
   set(${var} ${${var}} ${output} PARENT_SCOPE)
 endfunction()
 
+# Each plot script after tools/plot_common.py, what they share: one program for `python -c`.
 set(embedded_scripts)
-quadforce_embed_script(embedded_scripts tools/plot_runs.py plot_script)
-quadforce_embed_script(embedded_scripts tools/plot_sweep.py sweep_plot_script)
-quadforce_embed_script(embedded_scripts tools/plot_tune.py tune_plot_script)
+quadforce_embed_script(embedded_scripts tools/plot_runs.py plot_script PREFIX tools/plot_common.py)
+quadforce_embed_script(embedded_scripts tools/plot_sweep.py sweep_plot_script
+                       PREFIX tools/plot_common.py)
+quadforce_embed_script(embedded_scripts tools/plot_tune.py tune_plot_script
+                       PREFIX tools/plot_common.py)
 
 # quadforce_cli: the command line as a library, quadforce::cli::run (cli.hpp), for programs that
 # register their own controllers and then are the quadforce command (examples/).

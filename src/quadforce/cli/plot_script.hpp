@@ -1,5 +1,6 @@
 // The texts of the Python scripts in tools/, compiled into the binary (cmake/embed_text.cmake,
-// quadforce_embed_script in src/quadforce/cli/CMakeLists.txt).
+// quadforce_embed_script in src/quadforce/cli/CMakeLists.txt). Each is tools/plot_common.py
+// (what the scripts share) followed by the script: one self-contained program.
 #pragma once
 
 #include <string_view>

@@ -1,0 +1,162 @@
+# What the plot scripts of tools/ (plot_runs.py, plot_sweep.py, plot_tune.py) share: the
+# user-facing error, the argument parser, importing and styling matplotlib, writing the
+# figures (staged, then published) and the `__main__` wrapper.
+#
+# Two ways in, the same code: the quadforce binary embeds this file's text before each
+# script's (cmake/embed_text.cmake -DPREFIX, quadforce_embed_script in
+# src/quadforce/cli/CMakeLists.txt), so that `PYTHON -c <text>` is one self-contained program;
+# a script run by itself from tools/ imports this file as the module plot_common. So no
+# module docstring here (it would take the script's place in the embedded text), and nothing
+# in here may refer to a script's own globals: what differs comes in as an argument.
+
+import os
+import sys
+
+if sys.argv and sys.argv[0] == "-c":
+    # Run as `python -c`: do not import modules from the current directory. First, before
+    # any import that a file there could shadow (os and sys are loaded with the interpreter).
+    sys.path = [p for p in sys.path if p not in ("", os.getcwd())]
+
+import argparse
+import shutil
+import tempfile
+
+
+class PlotError(Exception):
+    """A user-facing error: printed as `quadforce: error: MESSAGE`."""
+
+
+class Parser(argparse.ArgumentParser):
+    """Usage errors in quadforce's form: the usage, then `quadforce: error: ...`, status 2."""
+
+    def error(self, message):
+        self.print_usage(sys.stderr)
+        sys.stderr.write(f"quadforce: error: {message}\n")
+        sys.exit(2)
+
+
+def import_plotting(advice):
+    """(numpy, matplotlib, matplotlib.pyplot) with the Agg backend; without them a PlotError
+    naming the interpreter (the one chosen by quadforce, QUADFORCE_PLOT_PYTHON, and the one
+    running where a wrapper started another) and `advice`, what to install."""
+    try:
+        import numpy as np
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError as e:
+        interpreter = os.environ.get("QUADFORCE_PLOT_PYTHON") or sys.executable or "python3"
+        running = "" if os.path.realpath(interpreter) == os.path.realpath(sys.executable or "") \
+            else f" (running {sys.executable})"
+        raise PlotError(f"{interpreter}{running} cannot import numpy and matplotlib: {e}. "
+                        f"{advice}") from None
+    return np, matplotlib, plt
+
+
+# rcParams every script sets (the rest of matplotlib's defaults are the same everywhere, as
+# style_matplotlib starts from rcdefaults).
+BASE_STYLE = {
+    "font.family": "DejaVu Sans",
+    "font.size": 10,
+    "legend.fontsize": 8.5,
+    "svg.fonttype": "none",  # text stays text: searchable and editable
+    "path.simplify": True,
+}
+# The figures of runs and sweeps: 150 dpi, smaller ticks, legends over data readable.
+LABEL_STYLE = {
+    "figure.dpi": 150,
+    "savefig.dpi": 150,
+    "axes.labelsize": 10,
+    "xtick.labelsize": 9,
+    "ytick.labelsize": 9,
+    "legend.framealpha": 0.9,
+    "mathtext.default": "regular",
+}
+# A light grid on every axes (runs, tune).
+GRID_STYLE = {"axes.grid": True, "grid.linewidth": 0.5, "grid.alpha": 0.4}
+
+
+def style_matplotlib(matplotlib, hashsalt, *styles):
+    """matplotlib's defaults (any matplotlibrc ignored: the same figures everywhere), then
+    BASE_STYLE, each of `styles` in order, and svg.hashsalt (the SVG's ids: fixed, so the same
+    data gives the same bytes)."""
+    matplotlib.rcdefaults()
+    settings = dict(BASE_STYLE)
+    for style in styles:
+        settings.update(style)
+    settings["svg.hashsalt"] = hashsalt
+    matplotlib.rcParams.update(settings)
+
+
+def write_staged(stage, files):
+    """Each (name, bytes) of `files` into the existing directory `stage`."""
+    for name, data in files:
+        with open(os.path.join(stage, name), "wb") as f:
+            f.write(data)
+
+
+def write_outputs(out_dir, files):
+    """Run by itself: all files into a staging directory inside out_dir (so on its file
+    system), then moved into place one rename each. A failure removes the staging directory
+    and the directories made here. (`quadforce plot` does this itself, with a lock and the
+    manifest of docs/outputs.md; the script then only writes into its staging directory.)"""
+    if os.path.exists(out_dir) and not os.path.isdir(out_dir):
+        raise PlotError(f"{out_dir}: exists and is not a directory")
+    target = os.path.abspath(out_dir)
+    created = []  # the directories made here, outermost first
+    missing = target
+    while not os.path.exists(missing):
+        created.insert(0, missing)
+        missing = os.path.dirname(missing)
+    stage = None
+    try:
+        for d in created:
+            os.mkdir(d)
+        stage = tempfile.mkdtemp(prefix=".plot-staging-", dir=target)
+        write_staged(stage, files)
+        for name, _ in files:
+            os.replace(os.path.join(stage, name), os.path.join(target, name))
+    except OSError as e:
+        if stage is not None:
+            shutil.rmtree(stage, ignore_errors=True)
+            stage = None
+        for d in reversed(created):
+            try:
+                os.rmdir(d)
+            except OSError:
+                break
+        raise PlotError(f"{out_dir}: cannot write the figures: {e.strerror or e}") from None
+    finally:
+        if stage is not None:
+            shutil.rmtree(stage, ignore_errors=True)
+
+
+def publish(files, stage, out_dir):
+    """With `stage` (from quadforce, which publishes the files and says so): the files into
+    it, a failure named by out_dir, the directory the user asked for. Without: write_outputs
+    into out_dir, and a `wrote PATH` line per file."""
+    if stage:
+        try:
+            write_staged(stage, files)
+        except OSError as e:
+            raise PlotError(f"{out_dir}: cannot write the figures: {e.strerror or e}") from None
+        return
+    write_outputs(out_dir, files)
+    for name, _ in files:
+        print(f"wrote {os.path.join(out_dir, name)}")
+
+
+def run_main(main, failure="plotting failed"):
+    """The scripts' `__main__`: exit with main(ARGS)'s status; a PlotError printed as
+    `quadforce: error: ...`, status 1; Ctrl-C 130; any other exception (a bug, or data the
+    script did not foresee) said briefly after `failure`, status 1."""
+    try:
+        sys.exit(main(sys.argv[1:]))
+    except PlotError as e:
+        sys.stderr.write(f"quadforce: error: {e}\n")
+        sys.exit(1)
+    except KeyboardInterrupt:
+        sys.exit(130)
+    except Exception as e:
+        sys.stderr.write(f"quadforce: error: {failure}: {type(e).__name__}: {e}\n")
+        sys.exit(1)
