@@ -9,8 +9,10 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <type_traits>
 
 #include "quadforce/model/math.hpp"
+#include "quadforce/model/number.hpp"
 #include "quadforce/sim/scenario.hpp"
 
 namespace quadforce {
@@ -77,29 +79,187 @@ std::span<const MetricField> metric_fields();
 
 namespace episode {
 
-/// What the metrics read at one tick.
-struct TickSignals {
-  double t_s;
-  double f_contact_N;
-  double f_desired_N;
-  double penetration_m;
-  double cos_tilt;
-  double yaw_ref_rad;
-  double yaw_rad;  ///< unwrapped
-  double z_m;
-  double z_ref_m;        ///< the altitude reference of the last control update
-  bool rotor_saturated;  ///< the held command is clipped by the thrust limits
-};
+// `&`, not `&&`: one template serves bool (one episode) and Lanes4 masks, for which `&&` is no
+// mask operation. clang's -Wbitwise-instead-of-logical asks for `&&` on the bool instance.
+#if defined(__clang__)
+#pragma clang diagnostic push
+#pragma clang diagnostic ignored "-Wbitwise-instead-of-logical"
+#endif
+/// The metrics' every-tick part, in lane form: one instance serves all the lanes of a loop (L =
+/// Lanes4) or one episode (L = double), with no per-lane loop. Only compares, selects, adds and
+/// products, each lane's in the order of the scalar rules (docs/outputs.md), so that every lane
+/// gets the bits of its episode run alone. The rest (the windows at the end, and finishing) is
+/// MetricsAccumulator's, per lane. A lane that stopped keeps being advanced; nothing reads it.
+template <class L>
+struct LaneMetrics {
+  using M = Mask<L>;
+  /// A count per lane: a comparison's mask (all ones, -1, where it holds) is subtracted.
+  using Count = std::conditional_t<kIsLanes<L>, M, long long>;
 
-/// Running metrics over every physics tick. Per tick only compares, adds and a few products:
-/// no trajectory is stored. The oscillation rule's windows are fixed from the duration, so
-/// that it needs two running maxima and two crossing counters.
+  L band{};              ///< metrics.force_band per lane
+  L impact_window_s{};   ///< metrics.impact_window per lane (s)
+  long long ticks = 0;   ///< ticks added (every lane is added at every tick while it runs)
+  M contact{};           ///< a tick with f > 0 has been seen
+  M touching{};          ///< f > 0 at the last tick
+  M force_task{};        ///< f_d > 0 at some tick
+  M in_band{};           ///< the last tick in the band
+  M last_saturated{};    ///< the last tick's command clipped
+  L contact_time_s{};    ///< valid where `contact`
+  L impact_end_s{};
+  L impact_peak_N{};
+  L impact_peak_time_s{};
+  L last_error_N{};      ///< the last nonzero f - f_d after first contact
+  L in_band_since_s{};
+  L peak_force_N{};
+  L peak_force_time_s{};
+  L force_overshoot_N{};
+  L max_penetration_m{};
+  L min_cos_tilt = broadcast<L>(1.0);
+  L yaw_square_sum{};
+  L z_m{};               ///< altitude at the last tick
+  Count contact_losses{};
+  Count force_error_zero_crossings{};
+  Count saturated_ticks{};
+
+  static M mask_not(const M& m) {
+    if constexpr (kIsLanes<L>) {
+      return ~m;
+    } else {
+      return !m;
+    }
+  }
+  static void count_where(Count& c, const M& m) {
+    if constexpr (kIsLanes<L>) {
+      c -= m;
+    } else {
+      c += m;
+    }
+  }
+  /// |x| for comparisons only (-0 and NaN stay as they are: they compare as std::abs's).
+  static L abs_of(const L& x) {
+    if constexpr (kIsLanes<L>) {
+      return select(x < broadcast<L>(0.0), -x, x);
+    } else {
+      return std::abs(x);
+    }
+  }
+
+  /// One tick at t_s; returns where the tick is outside the force band.
+  [[gnu::always_inline]] M add(double t_s, const L& f, const L& f_d, const L& penetration_m,
+                               const L& cos_tilt, const L& yaw_ref_rad, const L& yaw_rad,
+                               const L& z, const M& saturated) {
+    const L t = broadcast<L>(t_s);
+    const L zero = broadcast<L>(0.0);
+    const L e = f - f_d;
+    force_task |= f_d > zero;
+    const M now_touching = f > zero;
+    // (Before first contact nothing touched: `touching` is false there.)
+    count_where(contact_losses, touching & mask_not(now_touching));
+    touching = now_touching;
+    if constexpr (kIsLanes<L>) {
+      // After first contact (before this tick): the impact peak and the crossings.
+      const M impact = contact & (t <= impact_end_s) & (f > impact_peak_N);
+      impact_peak_N = select(impact, f, impact_peak_N);
+      impact_peak_time_s = select(impact, t, impact_peak_time_s);
+      // A sign change of e against the last nonzero e (e = 0 exactly is no sign).
+      count_where(force_error_zero_crossings, contact & (e * last_error_N < zero));
+      last_error_N = select(contact & (e != zero), e, last_error_N);
+      // First contact.
+      const M first = mask_not(contact) & now_touching;
+      contact_time_s = select(first, t, contact_time_s);
+      impact_end_s = select(first, t + impact_window_s, impact_end_s);
+      impact_peak_N = select(first, f, impact_peak_N);
+      impact_peak_time_s = select(first, t, impact_peak_time_s);
+      last_error_N = select(first, e, last_error_N);
+      contact |= first;
+      const M peak = f > peak_force_N;
+      peak_force_N = select(peak, f, peak_force_N);
+      peak_force_time_s = select(peak, t, peak_force_time_s);
+      force_overshoot_N = select(peak, e, force_overshoot_N);
+    } else {
+      // The same rules with branches: one episode's updates are rarely taken.
+      if (contact) [[likely]] {
+        if (t <= impact_end_s && f > impact_peak_N) {
+          impact_peak_N = f;
+          impact_peak_time_s = t;
+        }
+        force_error_zero_crossings += e * last_error_N < 0.0;
+        last_error_N = e != 0.0 ? e : last_error_N;
+      } else if (now_touching) {
+        contact = true;
+        contact_time_s = t;
+        impact_end_s = t + impact_window_s;
+        impact_peak_N = f;
+        impact_peak_time_s = t;
+        last_error_N = e;
+      }
+      if (f > peak_force_N) {
+        peak_force_N = f;
+        peak_force_time_s = t;
+        force_overshoot_N = e;
+      }
+    }
+    // Settling: the time of the first tick of the last stretch in the band.
+    const M outside = abs_of(e) > band * abs_of(f_d);
+    const M inside = mask_not(outside);
+    in_band_since_s = select(inside & mask_not(in_band), t, in_band_since_s);
+    in_band = inside;
+    count_where(saturated_ticks, saturated);
+    last_saturated = saturated;
+    // std::max and std::min's choices: (a < b) ? b : a and (b < a) ? b : a.
+    max_penetration_m = select(max_penetration_m < penetration_m, penetration_m, max_penetration_m);
+    // The angle itself is taken once, at the end.
+    min_cos_tilt = select(cos_tilt < min_cos_tilt, cos_tilt, min_cos_tilt);
+    // Wrapped like the yaw controller's error: a reference a full turn away is no error.
+    const L yaw_error = wrap_angle(yaw_ref_rad - yaw_rad);
+    yaw_square_sum += yaw_error * yaw_error;
+    z_m = z;
+    ++ticks;
+    return outside;
+  }
+
+  /// Lane i's values.
+  LaneMetrics<double> lane(std::size_t i) const {
+    LaneMetrics<double> s;
+    s.band = lane_value(band, i);
+    s.impact_window_s = lane_value(impact_window_s, i);
+    s.ticks = ticks;
+    s.contact = lane_value(contact, i) != 0;
+    s.touching = lane_value(touching, i) != 0;
+    s.force_task = lane_value(force_task, i) != 0;
+    s.in_band = lane_value(in_band, i) != 0;
+    s.last_saturated = lane_value(last_saturated, i) != 0;
+    s.contact_time_s = lane_value(contact_time_s, i);
+    s.impact_end_s = lane_value(impact_end_s, i);
+    s.impact_peak_N = lane_value(impact_peak_N, i);
+    s.impact_peak_time_s = lane_value(impact_peak_time_s, i);
+    s.last_error_N = lane_value(last_error_N, i);
+    s.in_band_since_s = lane_value(in_band_since_s, i);
+    s.peak_force_N = lane_value(peak_force_N, i);
+    s.peak_force_time_s = lane_value(peak_force_time_s, i);
+    s.force_overshoot_N = lane_value(force_overshoot_N, i);
+    s.max_penetration_m = lane_value(max_penetration_m, i);
+    s.min_cos_tilt = lane_value(min_cos_tilt, i);
+    s.yaw_square_sum = lane_value(yaw_square_sum, i);
+    s.z_m = lane_value(z_m, i);
+    s.contact_losses = lane_value(contact_losses, i) * (kIsLanes<L> ? -1 : 1);
+    s.force_error_zero_crossings =
+        lane_value(force_error_zero_crossings, i) * (kIsLanes<L> ? -1 : 1);
+    s.saturated_ticks = lane_value(saturated_ticks, i) * (kIsLanes<L> ? -1 : 1);
+    return s;
+  }
+};
+#if defined(__clang__)
+#pragma clang diagnostic pop
+#endif
+
+/// The metrics of one run beyond LaneMetrics: the windows at the end of the run and the summary.
+/// The oscillation rule's windows are fixed from the duration, so that it needs two running
+/// maxima and two crossing counters.
 class MetricsAccumulator {
  public:
   MetricsAccumulator(const MetricsParams& p, double duration_s, double physics_dt_s)
-      : band_(p.force_band),
-        impact_window_s_(p.impact_window_s),
-        final_window_start_s_(duration_s - p.final_window_s),
+      : final_window_start_s_(duration_s - p.final_window_s),
         altitude_band_m_(p.altitude_band_m),
         physics_dt_s_(physics_dt_s) {
     // Not judged when the run is shorter than both windows.
@@ -110,85 +270,66 @@ class MetricsAccumulator {
     end_windows_start_s_ = std::min(final_window_start_s_, previous_window_start_s_);
   }
 
-  void add(const TickSignals& s) {
-    const double t = s.t_s;
-    const double f = s.f_contact_N;
-    const double f_d = s.f_desired_N;
-    const double e = f - f_d;
-    force_task_ |= f_d > 0.0;
-    if (contact_) [[likely]] {
-      if (t <= impact_end_s_ && f > impact_peak_N_) {
-        impact_peak_N_ = f;
-        summary_.impact_peak_time_s = t;
+  /// The earlier of the final and oscillation windows: add_end_windows from this time on.
+  double end_windows_start_s() const { return end_windows_start_s_; }
+
+  /// A tick at t >= end_windows_start_s(): f, its error e = f - f_d, whether it is outside the
+  /// force band, whether first contact has been (at this tick or before) and its time, and the
+  /// altitude error z_ref - z.
+  void add_end_windows(double t, double f, double e, bool outside, bool contact,
+                       double contact_time_s, double e_z) {
+    if (t >= final_window_start_s_) {
+      final_force_sum_ += f;
+      final_error_square_sum_ += e * e;
+      ++final_count_;
+    }
+    if (t >= previous_window_start_s_) {
+      const bool in_last = t >= last_window_start_s_;
+      // The force is judged only with contact before both windows.
+      if (contact && contact_time_s < previous_window_start_s_) {
+        force_.add(in_last, std::abs(e), (e > 0.0) - (e < 0.0), outside);
       }
-      const bool touching = f > 0.0;
-      summary_.contact_losses += was_touching_ && !touching;
-      was_touching_ = touching;
-      // A sign change of e against the last nonzero e (e = 0 exactly is no sign).
-      summary_.force_error_zero_crossings += e * last_error_N_ < 0.0;
-      last_error_N_ = e != 0.0 ? e : last_error_N_;
-    } else if (f > 0.0) {
-      contact_ = true;
-      was_touching_ = true;
-      last_error_N_ = e;
-      summary_.contact_time_s = t;
-      impact_end_s_ = t + impact_window_s_;
-      impact_peak_N_ = f;
-      summary_.impact_peak_time_s = t;
+      const double abs_z = std::abs(e_z);
+      altitude_.add(in_last, abs_z, (e_z > 0.0) - (e_z < 0.0), abs_z > altitude_band_m_);
     }
-    if (f > summary_.peak_force_N) {
-      summary_.peak_force_N = f;
-      summary_.peak_force_time_s = t;
-      summary_.force_overshoot_N = e;
-    }
-    // Settling: the time of the first tick of the last stretch in the band.
-    const bool outside = std::abs(e) > band_ * std::abs(f_d);
-    in_band_since_s_ = !outside && !in_band_ ? t : in_band_since_s_;
-    in_band_ = !outside;
-    // The windows at the end of the run: one test on the usual path.
-    if (t >= end_windows_start_s_) [[unlikely]] {
-      if (t >= final_window_start_s_) {
-        final_force_sum_ += f;
-        final_error_square_sum_ += e * e;
-        ++final_count_;
-      }
-      if (t >= previous_window_start_s_) observe_oscillation(t, e, outside, s.z_ref_m - s.z_m);
-    }
-    saturated_ticks_ += s.rotor_saturated;
-    last_saturated_ = s.rotor_saturated;
-    summary_.max_penetration_m = std::max(summary_.max_penetration_m, s.penetration_m);
-    // The angle itself is taken once, at the end.
-    min_cos_tilt_ = std::min(min_cos_tilt_, s.cos_tilt);
-    // Wrapped like the yaw controller's error: a reference a full turn away is no error.
-    const double yaw_error = wrap_angle(s.yaw_ref_rad - s.yaw_rad);
-    yaw_square_sum_ += yaw_error * yaw_error;
-    ++count_;
-    summary_.final_z_m = s.z_m;
   }
 
-  /// The summary after `physics_steps` RK4 steps. `completed`: the run reached its duration
-  /// (its last tick starts no step, so its command counts for no saturation time); else it
-  /// diverged, and the caller sets the status and the divergence.
-  [[gnu::noinline]] RunSummary finish(long long physics_steps, bool completed) {
-    RunSummary r = summary_;
+  /// The summary after `physics_steps` RK4 steps, with the lane's every-tick part `h`.
+  /// `completed`: the run reached its duration (its last tick starts no step, so its command
+  /// counts for no saturation time); else it diverged, and the caller sets the status and the
+  /// divergence.
+  [[gnu::noinline]] RunSummary finish(long long physics_steps, bool completed,
+                                      const LaneMetrics<double>& h) const {
+    RunSummary r;
     r.physics_steps = physics_steps;
-    if (r.contact_time_s) r.impact_peak_force_N = impact_peak_N_;
+    if (h.contact) {
+      r.contact_time_s = h.contact_time_s;
+      r.impact_peak_force_N = h.impact_peak_N;
+      r.impact_peak_time_s = h.impact_peak_time_s;
+    }
+    r.peak_force_N = h.peak_force_N;
+    r.peak_force_time_s = h.peak_force_time_s;
+    r.force_overshoot_N = h.force_overshoot_N;
+    r.contact_losses = h.contact_losses;
+    r.force_error_zero_crossings = h.force_error_zero_crossings;
+    r.final_z_m = h.z_m;
+    r.max_penetration_m = h.max_penetration_m;
     // An oscillating run may end while it passes through the band, and a diverged one ends
     // early: neither has settled.
-    const bool oscillates = oscillating();
-    if (in_band_ && completed && !oscillates) {
-      r.force_settling_time_from_start_s = in_band_since_s_;
-      if (r.contact_time_s) r.force_settling_after_contact_s = in_band_since_s_ - *r.contact_time_s;
+    const bool oscillates = oscillating(h);
+    if (h.in_band && completed && !oscillates) {
+      r.force_settling_time_from_start_s = h.in_band_since_s;
+      if (r.contact_time_s) r.force_settling_after_contact_s = h.in_band_since_s - *r.contact_time_s;
     }
     if (final_count_ > 0) {
       r.final_force_N = final_force_sum_ / double(final_count_);
       r.force_rms_error_N = std::sqrt(final_error_square_sum_ / double(final_count_));
     }
-    const long long saturated_steps = saturated_ticks_ - (completed && last_saturated_ ? 1 : 0);
+    const long long saturated_steps = h.saturated_ticks - (completed && h.last_saturated ? 1 : 0);
     r.rotor_saturation_s = double(saturated_steps) * physics_dt_s_;
-    r.yaw_rmse_rad = count_ > 0 ? std::sqrt(yaw_square_sum_ / double(count_)) : 0.0;
-    r.max_tilt_rad = std::acos(std::clamp(min_cos_tilt_, -1.0, 1.0));
-    if (force_task_ && !r.contact_time_s) {
+    r.yaw_rmse_rad = h.ticks > 0 ? std::sqrt(h.yaw_square_sum / double(h.ticks)) : 0.0;
+    r.max_tilt_rad = std::acos(std::clamp(h.min_cos_tilt, -1.0, 1.0));
+    if (h.force_task && !h.contact) {
       r.status = EpisodeStatus::kNoContact;
     } else if (oscillates) {
       r.status = EpisodeStatus::kUnstable;
@@ -226,26 +367,16 @@ class MetricsAccumulator {
     }
   };
 
-  void observe_oscillation(double t, double e, bool outside, double e_z) {
-    const bool in_last = t >= last_window_start_s_;
-    // The force is judged only with contact before both windows.
-    if (summary_.contact_time_s && *summary_.contact_time_s < previous_window_start_s_) {
-      force_.add(in_last, std::abs(e), (e > 0.0) - (e < 0.0), outside);
-    }
-    const double abs_z = std::abs(e_z);
-    altitude_.add(in_last, abs_z, (e_z > 0.0) - (e_z < 0.0), abs_z > altitude_band_m_);
+  bool contact_before_windows(const LaneMetrics<double>& h) const {
+    return h.contact && h.contact_time_s < previous_window_start_s_;
   }
 
-  bool oscillating() const {
+  bool oscillating(const LaneMetrics<double>& h) const {
     if (!judged_) return false;
-    const bool force = force_task_ && summary_.contact_time_s &&
-                       *summary_.contact_time_s < previous_window_start_s_ && force_.oscillating();
+    const bool force = h.force_task && contact_before_windows(h) && force_.oscillating();
     return force || altitude_.oscillating();
   }
 
-  RunSummary summary_;
-  double band_;
-  double impact_window_s_;
   double final_window_start_s_;
   double altitude_band_m_;
   double physics_dt_s_;
@@ -253,24 +384,11 @@ class MetricsAccumulator {
   double previous_window_start_s_ = kNever;
   double last_window_start_s_ = kNever;
   double end_windows_start_s_ = kNever;  ///< the earlier of the final and oscillation windows
-  double impact_end_s_ = 0.0;
-  double impact_peak_N_ = 0.0;
-  bool force_task_ = false;
-  bool contact_ = false;
-  bool was_touching_ = false;
-  double last_error_N_ = 0.0;  ///< the last nonzero f - f_d after first contact
-  bool in_band_ = false;
-  double in_band_since_s_ = 0.0;
   double final_force_sum_ = 0.0;
   double final_error_square_sum_ = 0.0;
   long long final_count_ = 0;
-  long long saturated_ticks_ = 0;
-  bool last_saturated_ = false;
   WindowedError force_;
   WindowedError altitude_;
-  double yaw_square_sum_ = 0.0;
-  long long count_ = 0;
-  double min_cos_tilt_ = 1.0;
 };
 
 }  // namespace episode

@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <optional>
 
 #include "quadforce/lanes/rk4_kernel.hpp"
@@ -200,14 +201,16 @@ template <class Sensors, class L, bool kLag, bool kPlain, bool kCeiling, class C
                           : batch_detail::ContactBranch::kGeneral);
   const bool tool_at_cg = kPlain || first.plant_.tool_at_cg();
 
-  // Every lane's metrics, kept up to its divergence; a lane runs while it is active.
+  // Every lane's metrics, kept up to its divergence; a lane runs while it is active. The
+  // every-tick part in lane form (all lanes at once), the rest per lane.
+  episode::LaneMetrics<L> hot;
   std::array<std::optional<episode::MetricsAccumulator>, kLanes> metrics;
   std::array<bool, kLanes> active{};
   // Lane i diverged: it stops, its metrics and the `steps` RK4 steps it took kept.
   const auto stop = [&](std::size_t i, const SimulationDiverged& d, long long steps) {
     results[i].diverged = d;
     RunSummary& r = results[i].summary;
-    r = metrics[i]->finish(steps, false);
+    r = metrics[i]->finish(steps, false, hot.lane(i));
     r.status = EpisodeStatus::kDiverged;
     r.diverged_time_s = d.time_s();
     r.diverged_cause = d.cause();
@@ -225,9 +228,16 @@ template <class Sensors, class L, bool kLag, bool kPlain, bool kCeiling, class C
     initial[lane] = sim[lane]->initial_state();
     set_lane(initial_yaw, lane, sim[lane]->scenario_.initial.attitude.yaw_rad);
   }
+  // Lanes beyond n take lane 0's parameters (they repeat it).
+  for (std::size_t lane = 0; lane < kLanes; ++lane) {
+    set_lane(hot.band, lane, sim[lane]->scenario_.metrics.force_band);
+    set_lane(hot.impact_window_s, lane, sim[lane]->scenario_.metrics.impact_window_s);
+  }
+  double end_windows_start_s = std::numeric_limits<double>::infinity();  // the earliest lane's
   for (std::size_t i = 0; i < n; ++i) {
     const Scenario& scenario = sim[i]->scenario_;
     metrics[i].emplace(scenario.metrics, scenario.time.duration_s, scenario.time.physics_dt_s);
+    end_windows_start_s = std::min(end_windows_start_s, metrics[i]->end_windows_start_s());
     active[i] = true;
     try {
       sim[i]->check_envelope(initial[i], 0.0);
@@ -330,13 +340,20 @@ template <class Sensors, class L, bool kLag, bool kPlain, bool kCeiling, class C
   };
   const auto observe = [&](long long k, const pipeline::TickTruth<L>& truth) QUADFORCE_STAGE {
     const L cos_tilt = episode::cos_tilt_of(&x[6]);
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!active[i]) continue;
-      metrics[i]->add({t, lane_value(truth.contact.normal_force_N, i),
-                       lane_value(reference.force_N, i), lane_value(truth.contact.penetration_m, i),
-                       lane_value(cos_tilt, i), lane_value(reference.yaw_rad, i),
-                       lane_value(truth.euler.yaw_rad, i), lane_value(x[2], i),
-                       lane_value(reference.z_m, i), lane_value(saturated, i) != 0});
+    const L& f = truth.contact.normal_force_N;
+    const Mask<L> outside =
+        hot.add(t, f, reference.force_N, truth.contact.penetration_m, cos_tilt, reference.yaw_rad,
+                truth.euler.yaw_rad, x[2], saturated);
+    // The windows at the end of the run, per lane: one test on the usual path.
+    if (t >= end_windows_start_s) [[unlikely]] {
+      for (std::size_t i = 0; i < n; ++i) {
+        if (!active[i]) continue;
+        const double f_i = lane_value(f, i);
+        metrics[i]->add_end_windows(t, f_i, f_i - lane_value(reference.force_N, i),
+                                    lane_value(outside, i) != 0, lane_value(hot.contact, i) != 0,
+                                    lane_value(hot.contact_time_s, i),
+                                    lane_value(reference.z_m, i) - lane_value(x[2], i));
+      }
     }
     if constexpr (!kPlain) {
       if (sink != nullptr && k == next_output && active[0]) [[unlikely]] {
@@ -388,7 +405,7 @@ template <class Sensors, class L, bool kLag, bool kPlain, bool kCeiling, class C
     integrate(k);
   }
   for (std::size_t i = 0; i < n; ++i) {
-    if (active[i]) results[i].summary = metrics[i]->finish(steps, true);
+    if (active[i]) results[i].summary = metrics[i]->finish(steps, true, hot.lane(i));
   }
 }
 
