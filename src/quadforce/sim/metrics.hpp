@@ -242,10 +242,10 @@ struct LaneMetrics {
     s.min_cos_tilt = lane_value(min_cos_tilt, i);
     s.yaw_square_sum = lane_value(yaw_square_sum, i);
     s.z_m = lane_value(z_m, i);
-    s.contact_losses = lane_value(contact_losses, i) * (kIsLanes<L> ? -1 : 1);
+    s.contact_losses = lane_value(contact_losses, i);
     s.force_error_zero_crossings =
-        lane_value(force_error_zero_crossings, i) * (kIsLanes<L> ? -1 : 1);
-    s.saturated_ticks = lane_value(saturated_ticks, i) * (kIsLanes<L> ? -1 : 1);
+        lane_value(force_error_zero_crossings, i);
+    s.saturated_ticks = lane_value(saturated_ticks, i);
     return s;
   }
 };
