@@ -40,7 +40,6 @@ ForceController::ForceController(const ForceControlParams& params, double dt_s,
   coefficients_.position_damping_N_s_per_m = mass_kg * altitude.kd;
   coefficients_.two_zeta = 2.0 * h.damping_ratio;
   coefficients_.estimate_stiffness = h.estimate_stiffness ? 1.0 : 0.0;
-  coefficients_.control_dt_s = dt_s;
 }
 
 }  // namespace quadforce

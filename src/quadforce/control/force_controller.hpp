@@ -136,7 +136,6 @@ struct ForceControlCoefficients {
   T ramp_step, forgetting, residual_gain_dt, prior_stiffness_N_per_m;
   T mass_kg, position_stiffness_N_per_m, position_damping_N_s_per_m, two_zeta;
   T estimate_stiffness;  ///< 1 or 0
-  T control_dt_s;
 };
 
 /// kHybrid's state: the guarded reference, the ramp, the estimator and the residual integral.
