@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -112,6 +113,26 @@ TEST(HybridForce, FixedStiffnessFarFromTheTruthIsSlowerThanTheEstimate) {
               fixed.summary.force_settling_after_contact_s);
   EXPECT_LT(*online.summary.force_settling_after_contact_s,
             *fixed.summary.force_settling_after_contact_s);
+}
+
+TEST(HybridForce, ParametersTheLawCannotUseAreRefusedByName) {
+  const auto message = [](const std::vector<std::string>& sets) {
+    try {
+      (void)controller_registry().make(robust(sets));
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_NE(message({"force_control.hybrid.contact_speed=1"})
+                .find("contact_speed must be <= approach_speed"),
+            std::string::npos);
+  EXPECT_NE(message({"force_control.hybrid.residual_time_constant=0.5"})
+                .find("residual_time_constant must exceed the lead kd/kp"),
+            std::string::npos);
+  EXPECT_NE(message({"force_control.engage.mode=always"}).find("hybrid engages on contact only"),
+            std::string::npos);
+  EXPECT_EQ(message({}), "accepted");
 }
 
 }  // namespace

@@ -70,13 +70,20 @@ const char* PaperController::check(const PaperControllerParams& p) noexcept {
              "altitude PID's derivative on the error adds (s); or use controller.derivative "
              "measurement";
     }
-    if (!(h.search_range_m >= 0.0 && h.approach_speed_m_s > 0.0 && h.contact_speed_m_s > 0.0 &&
-          h.contact_speed_m_s <= h.approach_speed_m_s && h.braking_distance_m >= 0.0 &&
-          h.force_ramp_s >= 0.0 && h.residual_time_constant_s > 0.0 &&
-          h.estimation_window_s > 0.0 && h.damping_ratio >= 0.0)) {
-      return "force_control.hybrid: search_range, braking_distance, force_ramp and "
-             "damping_ratio must be >= 0; approach_speed >= contact_speed > 0; "
-             "residual_time_constant and estimation_window > 0";
+    if (!(h.search_range_m >= 0.0 && h.braking_distance_m >= 0.0 && h.force_ramp_s >= 0.0 &&
+          h.damping_ratio >= 0.0)) {
+      return "force_control.hybrid: search_range (m), braking_distance (m), force_ramp (s) and "
+             "damping_ratio must be >= 0";
+    }
+    if (!(h.contact_speed_m_s > 0.0)) {
+      return "force_control.hybrid.contact_speed must be > 0 (m/s)";
+    }
+    if (!(h.contact_speed_m_s <= h.approach_speed_m_s)) {
+      return "force_control.hybrid.contact_speed must be <= approach_speed (m/s): the climb "
+             "slows down to it";
+    }
+    if (!(h.residual_time_constant_s > 0.0 && h.estimation_window_s > 0.0)) {
+      return "force_control.hybrid: residual_time_constant and estimation_window must be > 0 (s)";
     }
   }
   return nullptr;
