@@ -249,10 +249,11 @@ template <class T>
 /// force f_e (N, compressive positive), desired force f_d (N), and the measured altitude z (m)
 /// and its rate (m/s) (kHybrid reads them). Written once for one lane or
 /// several; a lane not yet engaged gives z_c = 0, z_cmd = z_d and leaves its filter at rest.
-template <class T>
+/// Time: double (every lane at one time) or T (lanes at times of their own).
+template <class T, class Time = double>
 [[gnu::always_inline]] inline BasicForceControlOutput<T> force_control_law(
     const ForceControlCoefficients<T>& c, ForceControlStructure structure,
-    ForceControlMemory<T>& m, double t_s, const T& z_d_m, const T& f_measured_N,
+    ForceControlMemory<T>& m, const Time& t_s, const T& z_d_m, const T& f_measured_N,
     const T& f_desired_N, const T& z_m, const T& z_rate_m_s) {
   BasicForceControlOutput<T> out;
   out.z_cmd_m = z_d_m;
@@ -262,7 +263,7 @@ template <class T>
   if (!all(m.engaged)) {  // engagement latches
     switch (structure.engage) {
       case EngageMode::kOnContact: m.engaged |= f_measured_N > c.engage_threshold_N; break;
-      case EngageMode::kAtTime: m.engaged |= broadcast<T>(t_s) >= c.engage_time_s; break;
+      case EngageMode::kAtTime: m.engaged |= as_lanes<T>(t_s) >= c.engage_time_s; break;
       case EngageMode::kAlways: m.engaged = m.engaged == m.engaged; break;
     }
   }

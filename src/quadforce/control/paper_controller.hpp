@@ -63,11 +63,12 @@ struct ClosedLoopOutput {
 
 /// One update of the force loop (section 3) around the flight controller (section 2) at time
 /// t_s: the force loop corrects the scheduled altitude s.z_ref_m (eq. 12, z'_d = z_d + z_c),
-/// which the altitude loop then tracks. Written once for one lane or several.
-template <class T>
+/// which the altitude loop then tracks. Written once for one lane or several; Time: double, or
+/// T for lanes at times of their own.
+template <class T, class Time = double>
 [[gnu::always_inline]] inline ClosedLoopOutput<T> closed_loop_law(
     const ClosedLoopCoefficients<T>& c, const ClosedLoopStructure& structure,
-    ClosedLoopMemory<T>& m, double t_s, FlightSignals<T> s, const T& f_measured_N,
+    ClosedLoopMemory<T>& m, const Time& t_s, FlightSignals<T> s, const T& f_measured_N,
     const T& f_desired_N, double dt_s) {
   ClosedLoopOutput<T> out;
   out.force = force_control_law(c.force, structure.force, m.force, t_s, s.z_ref_m, f_measured_N,

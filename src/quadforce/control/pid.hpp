@@ -46,7 +46,8 @@ template <class T>
 struct PidMemory {
   T integral{};
   T previous_reference{};
-  bool has_previous_reference = false;  ///< the same in every lane: lanes start together
+  /// Per lane: the lanes of a batch of episodes may restart one by one (sim/episode_batch.hpp).
+  Mask<T> has_previous_reference{};
 };
 
 /// u = kp e + ki int(e) dt + kd e_dot, with e = y_d - y: one update of period dt_s (> 0).
@@ -68,11 +69,12 @@ template <class T>
   m.integral = clamp_lanes(T(m.integral + error * dt_s), T(-c.integral_bound), c.integral_bound);
 
   T reference_rate = broadcast<T>(0.0);
-  if (structure.derivative == DerivativeSource::kError && m.has_previous_reference) {
-    reference_rate = (reference - m.previous_reference) / dt_s;
+  if (structure.derivative == DerivativeSource::kError && any(m.has_previous_reference)) {
+    reference_rate = select(m.has_previous_reference, T((reference - m.previous_reference) / dt_s),
+                            reference_rate);
   }
   m.previous_reference = reference;
-  m.has_previous_reference = true;
+  m.has_previous_reference = m.has_previous_reference == m.has_previous_reference;  // all set
   const T error_rate = reference_rate - measurement_rate;
 
   return c.kp * error + c.ki * m.integral + c.kd * error_rate;

@@ -51,6 +51,46 @@ S<Lanes4> gather_lanes(const std::array<const S<double>*, kLaneCount>& scalars) 
   return lanes;
 }
 
+/// The inverse of gather_lanes for one lane: lane `lane` of every number of `lanes` becomes
+/// scalar's (an episode of a batch restarting with parameters of its own).
+template <template <class> class S>
+void scatter_lane(S<Lanes4>& lanes, std::size_t lane, const S<double>& scalar) {
+  constexpr std::size_t n = sizeof(S<double>) / sizeof(double);
+  static_assert(std::is_trivially_copyable_v<S<double>> && std::is_trivially_copyable_v<S<Lanes4>>);
+  static_assert(sizeof(S<double>) == n * sizeof(double) && sizeof(S<Lanes4>) == n * sizeof(Lanes4),
+                "S<T> must hold only T");
+  std::array<double, n> one;
+  std::memcpy(one.data(), &scalar, sizeof(one));
+  std::array<Lanes4, n> numbers;
+  std::memcpy(numbers.data(), &lanes, sizeof(lanes));
+  for (std::size_t j = 0; j < n; ++j) numbers[j][lane] = one[j];
+  std::memcpy(&lanes, numbers.data(), sizeof(lanes));
+}
+
+/// Lane `lane` of every element of `lanes`, a struct made only of Lanes4 and Mask<Lanes4>
+/// (64-bit elements, four per element), set to all-zero bits: 0.0, or false. A controller
+/// memory's lane at its reset, where the scalar memory value-initialised is all zeros.
+template <class S>
+void zero_lane(S& lanes, std::size_t lane) {
+  static_assert(std::is_trivially_copyable_v<S> && sizeof(S) % sizeof(Lanes4) == 0);
+  auto* bytes = reinterpret_cast<unsigned char*>(&lanes);
+  for (std::size_t j = 0; j < sizeof(S) / sizeof(Lanes4); ++j) {
+    std::memset(bytes + j * sizeof(Lanes4) + lane * sizeof(double), 0, sizeof(double));
+  }
+}
+
+/// Lane `lane` of every element of `to` set to `from`'s (S as in zero_lane).
+template <class S>
+void copy_lane(S& to, const S& from, std::size_t lane) {
+  static_assert(std::is_trivially_copyable_v<S> && sizeof(S) % sizeof(Lanes4) == 0);
+  auto* out = reinterpret_cast<unsigned char*>(&to);
+  const auto* in = reinterpret_cast<const unsigned char*>(&from);
+  for (std::size_t j = 0; j < sizeof(S) / sizeof(Lanes4); ++j) {
+    const std::size_t at = j * sizeof(Lanes4) + lane * sizeof(double);
+    std::memcpy(out + at, in + at, sizeof(double));
+  }
+}
+
 /// gather_lanes of the numbers that each lane's object holds: get(object) gives its S<double>.
 /// For T = double, the one object's own numbers.
 template <template <class> class S, class T = Lanes4, class Object, class Get>

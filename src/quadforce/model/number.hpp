@@ -54,6 +54,16 @@ template <class T>
   }
 }
 
+/// x as a T: a double in every lane, or a T itself (a time per lane, say).
+template <class T, class X>
+[[gnu::always_inline]] inline T as_lanes(const X& x) {
+  if constexpr (std::is_same_v<X, T>) {
+    return x;
+  } else {
+    return broadcast<T>(x);
+  }
+}
+
 /// Whether a comparison (or the & of comparisons) holds in any lane; for double, whether it
 /// holds.
 template <class M>

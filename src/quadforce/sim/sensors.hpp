@@ -64,6 +64,9 @@ class YawUnwrapper {
     unwrapped_ += wrap_angle(T(yaw_rad - unwrapped_));
     return unwrapped_;
   }
+  const T& unwrapped() const { return unwrapped_; }
+  /// Lane `lane` starts again from yaw_rad (an episode of a batch restarting).
+  void restart_lane(std::size_t lane, double yaw_rad) { set_lane(unwrapped_, lane, yaw_rad); }
 
  private:
   T unwrapped_;

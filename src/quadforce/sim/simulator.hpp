@@ -75,9 +75,12 @@ class Simulator {
                                                std::span<const PaperController* const> controllers);
 
   const Plant& plant() const { return plant_; }
+  const Scenario& scenario() const { return scenario_; }
   const TickPlan& ticks() const { return ticks_; }
 
  private:
+  friend class EpisodeBatch;  // steps episodes of simulators one control period at a time
+
   /// The tick pipeline of every run (sim/tick_pipeline.hpp) on the number type L: double for
   /// one episode (any controller, any tool offset, `sink` optional), lanes for up to four runs of
   /// the paper's controller without output (sink null); all with or without motor lag.

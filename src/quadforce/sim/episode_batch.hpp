@@ -1,0 +1,120 @@
+// Episodes advanced one control period at a time, from outside: the engine of a step-by-step
+// simulator and of a vectorised environment (the Python module's Simulator and VectorEnv).
+// Each step takes an action per episode (rotor thrusts, or the desired force of the scenario's
+// paper controller) and runs the tick pipeline of sim/tick_pipeline.hpp for one control period:
+// actuate, then per physics tick integrate, test the envelope and sense. The episodes run four
+// at a time in SIMD lanes; each lane gives the bits of its episode run alone by the Simulator
+// with the same commands (tested). An episode that ends (diverged, or at its duration) keeps
+// its last signals until it is reset; episodes restart one by one (reset), so lanes need not
+// be at the same tick.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "quadforce/control/controller.hpp"
+#include "quadforce/control/paper_controller.hpp"
+#include "quadforce/sim/scenario.hpp"
+
+namespace quadforce {
+
+/// What an episode's action is, at each control update.
+enum class BatchAction {
+  /// Rotor thrust commands [F_F, F_B, R_R, F_L] (N), before the rotors' thrust limits: 4 values.
+  kRotorThrusts,
+  /// The desired contact force f_d (N, compressive positive) handed to the scenario's paper
+  /// controller in place of its `references.force` schedule: 1 value.
+  kForceSetpoint,
+};
+
+/// Values of one episode's action.
+constexpr std::size_t action_size(BatchAction action) {
+  return action == BatchAction::kRotorThrusts ? 4 : 1;
+}
+
+/// How an episode stands.
+enum class EpisodeEnd : std::uint8_t {
+  kRunning,   ///< it runs
+  kDiverged,  ///< it left the envelope, or its action was not finite (divergence() says which)
+  kDuration,  ///< it reached the scenario's duration
+};
+
+/// One episode at its current tick (or at the tick it ended): what observations are made of.
+/// Frames and units as in ControllerInput (docs/conventions.md).
+struct EpisodeSignals {
+  long long tick = 0;  ///< physics ticks since the episode's start
+  /// What a controller is given at this tick: the measured state and contact, and the
+  /// scenario's references at measured.t_s (f_desired_N is the schedule's, not the action's).
+  ControllerInput measured;
+  double rotor_thrust_N[4] = {};  ///< the rotors' thrust now (N): the lag's states, or the command
+  double command_N[4] = {};       ///< the command in force, after the thrust limits (N)
+  double penetration_m = 0.0;     ///< tool depth beyond the surface (m); negative when apart
+  bool saturated = false;         ///< the thrust limits clip the command in force
+  /// kForceSetpoint: the paper controller's signals at its last update (else 0, z_ref, false).
+  double z_c_m = 0.0, z_cmd_m = 0.0;
+  bool force_control_engaged = false;
+  EpisodeEnd end = EpisodeEnd::kRunning;
+};
+
+class Simulator;
+
+class EpisodeBatch {
+ public:
+  /// One episode per scenario, each at its start (reset). They must run in lanes together: the
+  /// same physics and control periods, sensor model, motor-lag setting and kind of surface
+  /// (a ceiling, or not), tools at the centre of gravity; with kForceSetpoint, controller.kind
+  /// paper with one structure (Simulator::batches_with). Durations may differ. Throws
+  /// std::invalid_argument naming the first scenario that does not fit, and why.
+  EpisodeBatch(std::span<const Scenario> scenarios, BatchAction action);
+  ~EpisodeBatch();
+  EpisodeBatch(const EpisodeBatch&) = delete;
+  EpisodeBatch& operator=(const EpisodeBatch&) = delete;
+
+  std::size_t size() const { return episodes_.size(); }
+  BatchAction action() const { return action_; }
+
+  /// Episode i again from its scenario's initial state.
+  void reset(std::size_t i);
+  /// Episode i from `scenario`'s initial state, with its parameters (it must fit the batch as
+  /// in the constructor; std::invalid_argument otherwise, episode i unchanged).
+  void reset(std::size_t i, const Scenario& scenario);
+
+  /// Advances every running episode by one control period (the last may be cut by the
+  /// duration), episode i with actions[i * action_size(action()) ...]. Episodes that have
+  /// ended stay as they were (their actions are not read), and so do those with hold[i] != 0
+  /// (hold empty: none; a vector environment's episodes just reset). No allocation but on a
+  /// divergence.
+  void step(std::span<const double> actions, std::span<const std::uint8_t> hold = {});
+
+  const EpisodeSignals& signals(std::size_t i) const { return episodes_[i].signals; }
+  /// Why episode i diverged (SimulationDiverged's cause), or empty.
+  const std::string& divergence(std::size_t i) const { return episodes_[i].cause; }
+  const Scenario& scenario(std::size_t i) const;
+  /// Physics ticks per control period (every episode's).
+  long long control_every() const { return control_every_; }
+
+ private:
+  struct Engine;  // the lanes and their step, compiled per instruction set (lanes/)
+  template <class Sensors, bool kLag, bool kCeiling>
+  struct LaneEngine;
+
+  struct Episode {
+    std::unique_ptr<const Simulator> simulator;
+    std::unique_ptr<const PaperController> controller;  // kForceSetpoint
+    EpisodeSignals signals;
+    std::string cause;
+  };
+  /// Why `scenario` cannot join this batch as episode i, or empty.
+  std::string misfit(const Scenario& scenario, const Simulator& simulator) const;
+
+  BatchAction action_;
+  long long control_every_ = 1;
+  std::vector<Episode> episodes_;
+  std::unique_ptr<Engine> engine_;
+};
+
+}  // namespace quadforce

@@ -1,0 +1,233 @@
+// EpisodeBatch: episodes stepped one control period at a time in SIMD lanes give, lane by lane,
+// the bits of the Simulator's run of the same scenario with the same commands; they end at
+// their duration or at a divergence as the Simulator's run does, restart one by one, and
+// refuse scenarios that cannot share lanes.
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "quadforce/control/rotor_replay.hpp"
+#include "quadforce/io/builtin_scenarios.hpp"
+#include "quadforce/io/scenario_yaml.hpp"
+#include "quadforce/sim/controller_registry.hpp"
+#include "quadforce/sim/episode_batch.hpp"
+#include "quadforce/sim/simulator.hpp"
+
+namespace quadforce {
+namespace {
+
+Scenario builtin(const std::string& name, std::vector<std::string> sets = {}) {
+  sets.push_back("output.dt=0.001");  // a sample at every tick (physics_dt)
+  return io::load_scenario(*io::builtin_source(name), sets);
+}
+
+struct Recorder final : SampleSink {
+  std::vector<Sample> samples;
+  void on_sample(const Sample& s) override { samples.push_back(s); }
+};
+
+/// The Simulator's run of s with its own controller (or `controller`): a sample at every tick.
+BatchRunResult reference_run(const Scenario& s, Recorder& rec, Controller* controller = nullptr) {
+  std::unique_ptr<Controller> own;
+  if (controller == nullptr) {
+    own = controller_registry().make(s);
+    controller = own.get();
+  }
+  return Simulator(s).simulate(*controller, &rec);
+}
+
+std::uint64_t bits(double x) { return std::bit_cast<std::uint64_t>(x); }
+
+/// The state and contact of signals equal sample k's, bit for bit, of samples (a sample at
+/// every tick); k = e.tick. The rotors' thrust: sample k shows the command of the update at k
+/// (made after sensing), the signals the thrust before it: with lag the state's (the same but
+/// at tick 0, where the motors start at the first command), without lag the previous command.
+void expect_state_bits(const EpisodeSignals& e, const std::vector<Sample>& samples, bool lag,
+                       const std::string& where) {
+  ASSERT_LT(std::size_t(e.tick), samples.size());
+  const Sample& s = samples[std::size_t(e.tick)];
+  SCOPED_TRACE(where + " t = " + std::to_string(s.t_s));
+  const ControllerInput& m = e.measured;
+  ASSERT_EQ(bits(m.t_s), bits(s.t_s));
+  for (int k = 0; k < 3; ++k) {
+    ASSERT_EQ(bits(m.p_W_m[k]), bits(s.state.p_W_m[k]));
+    ASSERT_EQ(bits(m.v_W_m_s[k]), bits(s.state.v_W_m_s[k]));
+    ASSERT_EQ(bits(m.w_B_rad_s[k]), bits(s.state.w_B_rad_s[k]));
+  }
+  const double q[4] = {s.state.q_WB.x(), s.state.q_WB.y(), s.state.q_WB.z(), s.state.q_WB.w()};
+  for (int k = 0; k < 4; ++k) {
+    ASSERT_EQ(bits(m.q_WB[k]), bits(q[k]));
+    if (e.tick == 0) {
+      ASSERT_EQ(e.rotor_thrust_N[k], 0.0);
+    } else {
+      const Sample& held = lag ? s : samples[std::size_t(e.tick - 1)];
+      ASSERT_EQ(bits(e.rotor_thrust_N[k]), bits(held.state.rotor_thrust_N[k]));
+    }
+  }
+  ASSERT_EQ(bits(m.roll_rad), bits(s.euler.roll_rad));
+  ASSERT_EQ(bits(m.pitch_rad), bits(s.euler.pitch_rad));
+  ASSERT_EQ(bits(m.yaw_rad), bits(s.euler.yaw_rad));
+  ASSERT_EQ(bits(m.f_contact_N), bits(s.contact.normal_force_N));
+  ASSERT_EQ(bits(e.penetration_m), bits(s.contact.penetration_m));
+}
+
+/// Steps `batch` with each episode's scheduled f_d as its force setpoint and checks every
+/// episode against its run, sample by sample, to the end; episode i's samples are runs[i].
+void step_force_setpoints_to_the_end(EpisodeBatch& batch, const std::vector<Recorder>& runs) {
+  std::vector<double> actions(batch.size());
+  for (;;) {
+    bool running = false;
+    for (std::size_t i = 0; i < batch.size(); ++i) {
+      const EpisodeSignals& e = batch.signals(i);
+      const std::vector<Sample>& samples = runs[i].samples;
+      expect_state_bits(e, samples, false, "episode " + std::to_string(i));
+      if (e.tick > 0) {  // the controller's signals of the update that began this period
+        const ControllerOutput& c = samples[std::size_t(e.tick - 1)].control;
+        ASSERT_EQ(bits(e.z_c_m), bits(c.z_c_m));
+        ASSERT_EQ(bits(e.z_cmd_m), bits(c.z_cmd_m));
+        ASSERT_EQ(e.force_control_engaged, c.force_control_engaged);
+      }
+      actions[i] = e.measured.f_desired_N;
+      running = running || e.end == EpisodeEnd::kRunning;
+    }
+    if (!running) break;
+    batch.step(actions);
+  }
+  for (std::size_t i = 0; i < batch.size(); ++i) {
+    EXPECT_EQ(batch.signals(i).end, EpisodeEnd::kDuration);
+    EXPECT_EQ(std::size_t(batch.signals(i).tick) + 1, runs[i].samples.size());
+  }
+}
+
+TEST(EpisodeBatch, ForceSetpointsOfTheScheduleGiveEachEpisodesRunBitForBit) {
+  // Five episodes (two groups, three idle lanes), with different parameters and durations.
+  const std::vector<Scenario> scenarios = {
+      builtin("paper-force", {"duration=14"}),
+      builtin("paper-force", {"duration=13", "vehicle.mass=1.1"}),
+      builtin("paper-force", {"duration=14", "environment.surface.stiffness=5000"}),
+      builtin("paper-force", {"duration=12", "environment.surface.distance=4.97"}),
+      builtin("paper-force", {"duration=14", "vehicle.inertia=[0.02,0.02,0.04]"})};
+  std::vector<Recorder> runs(scenarios.size());
+  for (std::size_t i = 0; i < scenarios.size(); ++i) reference_run(scenarios[i], runs[i]);
+  EpisodeBatch batch(scenarios, BatchAction::kForceSetpoint);
+  step_force_setpoints_to_the_end(batch, runs);
+}
+
+TEST(EpisodeBatch, TheHybridModeAndAYawTurnStepInLanesBitForBit) {
+  const std::vector<Scenario> scenarios = {
+      builtin("force-robust", {"duration=31"}),
+      builtin("force-robust", {"duration=31", "environment.surface.distance=5.04",
+                               "environment.surface.stiffness=100000"})};
+  std::vector<Recorder> runs(scenarios.size());
+  for (std::size_t i = 0; i < scenarios.size(); ++i) reference_run(scenarios[i], runs[i]);
+  EpisodeBatch batch(scenarios, BatchAction::kForceSetpoint);
+  step_force_setpoints_to_the_end(batch, runs);
+}
+
+TEST(EpisodeBatch, RotorThrustsReplayTheRunsCommandsThroughLagLimitsAndALongControlPeriod) {
+  // Motor lag, thrust limits that clip, five physics ticks per control period.
+  const Scenario s = builtin("paper-force", {"duration=12", "control_dt=0.005",
+                                             "vehicle.rotor.time_constant=0.02",
+                                             "vehicle.rotor.thrust_max=4.5",
+                                             "vehicle.rotor.thrust_min=0"});
+  Recorder run;
+  reference_run(s, run);
+  const Scenario scenarios[] = {s};
+  EpisodeBatch batch(scenarios, BatchAction::kRotorThrusts);
+  ASSERT_EQ(batch.control_every(), 5);
+  bool clipped = false;
+  while (batch.signals(0).end == EpisodeEnd::kRunning) {
+    const EpisodeSignals& e = batch.signals(0);
+    expect_state_bits(e, run.samples, true, "replay");
+    const double* F = run.samples[std::size_t(e.tick)].control.rotor_thrust_N;
+    batch.step(std::vector<double>(F, F + 4));
+    clipped = clipped || batch.signals(0).saturated;
+  }
+  EXPECT_TRUE(clipped) << "the limits never clipped: the test does not exercise them";
+  EXPECT_EQ(batch.signals(0).end, EpisodeEnd::kDuration);
+  EXPECT_EQ(std::size_t(batch.signals(0).tick) + 1, run.samples.size());
+  expect_state_bits(batch.signals(0), run.samples, true, "last");
+}
+
+TEST(EpisodeBatch, AnEpisodeRestartedMidwayRunsFromItsStartWhileTheOthersGoOn) {
+  const Scenario s = builtin("paper-force", {"duration=13"});
+  Recorder run;
+  reference_run(s, run);
+  const std::vector<Scenario> scenarios(3, s);
+  EpisodeBatch batch(scenarios, BatchAction::kForceSetpoint);
+  std::vector<double> actions(3);
+  const long long restart_at = 10500;  // in contact: filter, PID and engagement all in use
+  for (long long k = 0; k < 12000; ++k) {
+    if (k == restart_at) batch.reset(1);
+    for (std::size_t i = 0; i < 3; ++i) {
+      const EpisodeSignals& e = batch.signals(i);
+      const long long expected_tick = i == 1 && k >= restart_at ? k - restart_at : k;
+      ASSERT_EQ(e.tick, expected_tick);
+      expect_state_bits(e, run.samples, false, "episode " + std::to_string(i));
+      actions[i] = e.measured.f_desired_N;
+    }
+    batch.step(actions);
+  }
+}
+
+TEST(EpisodeBatch, ADivergenceEndsTheEpisodeAtTheSimulatorsTimeWithItsCause) {
+  // Front and right rotors only: the vehicle flips; the body-rate bound stops it.
+  const Scenario s = builtin("paper-force", {"duration=5"});
+  RotorReplayController replay({RotorInputRow{0.0, Vec4(6.0, 0.0, 6.0, 0.0)}});
+  Recorder run;
+  const BatchRunResult r = reference_run(s, run, &replay);
+  ASSERT_TRUE(r.diverged.has_value());
+  const Scenario scenarios[] = {s, builtin("paper-force", {"duration=5"})};
+  EpisodeBatch batch(scenarios, BatchAction::kRotorThrusts);
+  const std::vector<double> actions = {6.0, 0.0, 6.0, 0.0, 2.0, 2.0, 2.0, 2.0};
+  while (batch.signals(0).end == EpisodeEnd::kRunning) batch.step(actions);
+  EXPECT_EQ(batch.signals(0).end, EpisodeEnd::kDiverged);
+  EXPECT_EQ(bits(batch.signals(0).measured.t_s), bits(r.diverged->time_s()));
+  EXPECT_EQ(batch.divergence(0), r.diverged->cause());
+  EXPECT_EQ(batch.signals(1).end, EpisodeEnd::kRunning) << "the other lane goes on";
+  // An ended episode stays as it ended.
+  const long long tick = batch.signals(0).tick;
+  batch.step(actions);
+  EXPECT_EQ(batch.signals(0).tick, tick);
+  // A non-finite action ends only its episode.
+  batch.reset(0);
+  batch.step(std::vector<double>{std::numeric_limits<double>::quiet_NaN(), 1, 1, 1, 2, 2, 2, 2});
+  EXPECT_EQ(batch.signals(0).end, EpisodeEnd::kDiverged);
+  EXPECT_EQ(batch.divergence(0), "the action holds a non-finite rotor thrust");
+  EXPECT_EQ(batch.signals(0).tick, 0);
+}
+
+TEST(EpisodeBatch, ScenariosThatCannotShareLanesAreRefusedWithTheKeyAndWhy) {
+  const Scenario a = builtin("paper-force");
+  const auto refused = [&](const Scenario& b, BatchAction action) -> std::string {
+    const Scenario both[] = {a, b};
+    try {
+      EpisodeBatch batch(both, action);
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    return "accepted";
+  };
+  EXPECT_NE(refused(builtin("paper-force", {"vehicle.tool_offset=[0,0,0.1]"}),
+                    BatchAction::kRotorThrusts)
+                .find("episode 1 (scenario paper-force): vehicle.tool_offset"),
+            std::string::npos);
+  EXPECT_NE(refused(builtin("paper-force", {"control_dt=0.002"}), BatchAction::kRotorThrusts)
+                .find("control_dt: 0.002 s, but the batch's is 0.001 s"),
+            std::string::npos);
+  EXPECT_NE(refused(builtin("force-robust"), BatchAction::kForceSetpoint).find("force_control.mode"),
+            std::string::npos);
+  EXPECT_EQ(refused(builtin("force-robust"), BatchAction::kRotorThrusts), "accepted");
+  EpisodeBatch batch(std::vector<Scenario>{a}, BatchAction::kRotorThrusts);
+  EXPECT_THROW(batch.reset(0, builtin("paper-force", {"vehicle.rotor.time_constant=0.02"})),
+               std::invalid_argument);
+  EXPECT_THROW(batch.step(std::vector<double>{1.0, 2.0}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace quadforce
