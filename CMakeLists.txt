@@ -15,6 +15,10 @@ option(QUADFORCE_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" ON)
 option(QUADFORCE_BUILD_FUZZERS "Build the libFuzzer harnesses (fuzz/; clang, the `asan` preset)" OFF)
 option(QUADFORCE_TEST_INSTALL
        "Test the installed package: build examples/ against a temporary install (tests/install)" ON)
+option(QUADFORCE_BUILD_PYTHON
+       "Build the Python module quadforce (python/; pybind11, numpy) and its tests (tests/python)" ON)
+# (OFF in the asan preset: a sanitized extension would need the ASan runtime preloaded into
+# python3, which is not how anyone imports it.)
 
 # One warning set for every target of the project.
 add_library(quadforce_warnings INTERFACE)
@@ -33,6 +37,18 @@ find_package(CLI11 REQUIRED)
 include(GNUInstallDirs)
 add_subdirectory(src/quadforce)
 include(cmake/install.cmake)
+
+if(QUADFORCE_BUILD_PYTHON)
+  # Debian's interpreter: the module is built for /usr/bin/python3, whose numpy and pytest come
+  # from Debian's packages (python3-numpy, python3-pytest). Another python3 first on PATH (a
+  # pyenv or conda build) has another ABI and no numpy; an extension built for it would not
+  # import into /usr/bin/python3.
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH
+      "The Python interpreter the module is built for (Debian's)")
+  find_package(Python3 3.11 REQUIRED COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 CONFIG REQUIRED)
+  add_subdirectory(python)
+endif()
 
 if(QUADFORCE_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

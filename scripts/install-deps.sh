@@ -19,6 +19,10 @@ packages=(
   libgtest-dev libgmock-dev # tests
   libbenchmark-dev          # bench/ (Google Benchmark)
   python3-matplotlib        # `quadforce plot` (figures; brings numpy), for /usr/bin/python3
+  pybind11-dev              # the Python module `quadforce` (python/bindings): C++ <-> Python bindings
+  python3-dev               #   Python.h and the extension suffix of /usr/bin/python3, to build it
+  python3-numpy             #   trajectories as numpy structured arrays (its headers and module)
+  python3-pytest            #   tests/python, the module's test suite (ctest runs it)
   clang-14                  # make test-sanitize / test-fuzz: clang's UBSan has float-cast-overflow
   libclang-rt-14-dev        #   and libFuzzer: the sanitizer and libFuzzer runtimes (not a dependency)
   llvm-14                   #   llvm-symbolizer, for file:line in sanitizer reports

@@ -1,0 +1,78 @@
+// The pieces of the extension module quadforce._quadforce (module.cpp) and what they share.
+// Each bind_* function adds one concern's classes and functions to the module; the pure-Python
+// package python/quadforce/__init__.py builds the public API on top of them.
+#pragma once
+
+#include <pybind11/pybind11.h>
+
+#include <stdexcept>
+#include <string>
+#include <utility>
+
+#include "quadforce/control/controller.hpp"
+#include "quadforce/io/scenario_yaml.hpp"
+
+namespace quadforce::python {
+
+namespace py = pybind11;
+
+/// ScenarioError, Scenario, _scenarios, _load, _reload (scenarios.cpp).
+void bind_scenarios(py::module_& m);
+/// Measurement, References, ControlOutput, PaperController (controllers.cpp).
+void bind_controllers(py::module_& m);
+/// _run: a whole run, the built-in controller or a Python one (runs.cpp).
+void bind_runs(py::module_& m);
+/// The step-by-step simulator and the vector environment's core (stepping_bindings.cpp).
+void bind_stepping(py::module_& m);
+
+/// Thrown by the bindings for a bad scenario or override; the module translates it into the
+/// Python exception quadforce.ScenarioError (a ValueError) with the same message.
+class ScenarioErrorForPython : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Runs f() and turns what the CLI reports as a bad input (io::ScenarioError, std::invalid_argument:
+/// the scenario reader, the time plan, the controller registry and the controllers' checks)
+/// into ScenarioErrorForPython, its what() unchanged: the text the CLI prints after
+/// "quadforce: error: ".
+template <class F>
+decltype(auto) scenario_errors(F&& f) {
+  try {
+    return std::forward<F>(f)();
+  } catch (const io::ScenarioError& e) {
+    throw ScenarioErrorForPython(e.what());
+  } catch (const std::invalid_argument& e) {
+    throw ScenarioErrorForPython(e.what());
+  }
+}
+
+/// The references a controller is given at one update (Python: quadforce.References).
+struct ReferencesValues {
+  double z_m = 0.0;        ///< altitude reference z_d (m, world z up)
+  double roll_rad = 0.0;   ///< roll reference (rad)
+  double pitch_rad = 0.0;  ///< pitch reference (rad)
+  double yaw_rad = 0.0;    ///< yaw reference (rad)
+  double force_N = 0.0;    ///< desired contact force f_d (N, compressive positive)
+};
+
+inline ReferencesValues references_of(const ControllerInput& in) {
+  return {in.z_ref_m, in.roll_ref_rad, in.pitch_ref_rad, in.yaw_ref_rad, in.f_desired_N};
+}
+
+/// `in` with the references of `r`.
+inline ControllerInput with_references(ControllerInput in, const ReferencesValues& r) {
+  in.z_ref_m = r.z_m;
+  in.roll_ref_rad = r.roll_rad;
+  in.pitch_ref_rad = r.pitch_rad;
+  in.yaw_ref_rad = r.yaw_rad;
+  in.f_desired_N = r.force_N;
+  return in;
+}
+
+/// quadforce.Measurement is a ControllerInput (its measured part is what Python sees);
+/// quadforce.ControlOutput is a ControllerOutput. Python objects of both, by copy.
+inline py::object measurement_object(const ControllerInput& in) { return py::cast(in); }
+inline py::object references_object(const ControllerInput& in) { return py::cast(references_of(in)); }
+
+}  // namespace quadforce::python

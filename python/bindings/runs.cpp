@@ -1,0 +1,208 @@
+// quadforce._run, behind quadforce.run(): one whole run in C++ (Simulator::simulate), its
+// trajectory collected into one buffer that numpy then owns without a copy, and its summary as
+// summary.json's text. The built-in controller runs without the GIL; a Python controller is
+// called through PythonController, with the GIL held, once per control period.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "bindings.hpp"
+#include "quadforce/io/summary_json.hpp"
+#include "quadforce/io/system_memory.hpp"
+#include "quadforce/io/trajectory_columns.hpp"
+#include "quadforce/sim/controller_registry.hpp"
+#include "quadforce/sim/simulator.hpp"
+
+namespace quadforce::python {
+
+namespace {
+
+/// The trajectory's rows, each io::trajectory_row() of a sample (trajectory.csv's values in its
+/// column order), one after the other in one vector.
+class TrajectoryBuffer final : public SampleSink {
+ public:
+  explicit TrajectoryBuffer(std::size_t expected_samples) {
+    values_.reserve(expected_samples * io::kTrajectoryColumnCount);
+  }
+  void on_sample(const Sample& sample) override {
+    const io::TrajectoryRow row = io::trajectory_row(sample);
+    values_.insert(values_.end(), row.begin(), row.end());
+  }
+  std::vector<double> take() { return std::move(values_); }
+
+ private:
+  std::vector<double> values_;
+};
+
+/// The structured dtype of trajectory.npy: one float64 field per trajectory column, in order.
+py::dtype trajectory_dtype() {
+  py::list fields;
+  for (const io::TrajectoryColumn& c : io::kTrajectoryColumns) {
+    fields.append(py::make_tuple(std::string(c.name), "f8"));
+  }
+  return py::dtype::from_args(fields);
+}
+
+/// The rows as a 1-D structured array that owns the vector (no copy).
+py::array trajectory_array(std::vector<double> values) {
+  auto* owned = new std::vector<double>(std::move(values));
+  const py::capsule owner(owned, [](void* p) { delete static_cast<std::vector<double>*>(p); });
+  const auto rows = static_cast<py::ssize_t>(owned->size() / io::kTrajectoryColumnCount);
+  const auto row_bytes = static_cast<py::ssize_t>(io::kTrajectoryColumnCount * sizeof(double));
+  return py::array(trajectory_dtype(), {rows}, {row_bytes}, owned->data(), owner);
+}
+
+/// Refuses, before the run, a trajectory that cannot fit in this process's memory.
+void check_memory(std::size_t samples) {
+  const std::uint64_t needed = std::uint64_t{samples} * io::kTrajectoryColumnCount * sizeof(double);
+  const std::uint64_t usable = io::usable_memory_bytes();
+  if (usable == 0 || needed <= usable) return;
+  const std::uint64_t coarser = (needed + usable - 1) / usable;
+  PyErr_SetString(PyExc_MemoryError,
+                  ("run: the trajectory of " + std::to_string(samples) + " samples needs about " +
+                   io::describe_bytes(needed) + " of memory, more than the " +
+                   io::describe_bytes(usable) + " this process can use; use an output.dt at least " +
+                   std::to_string(coarser) + " times coarser")
+                      .c_str());
+  throw py::error_already_set();
+}
+
+std::string type_name(py::handle value) {
+  return py::str(py::type::of(value).attr("__name__"));
+}
+
+/// A Python callable as a Controller: fn(t_s, measurement, references) -> 4 rotor thrusts or a
+/// ControlOutput, called with the GIL held (the caller holds it for the whole run). update() is
+/// noexcept: an exception of fn, or a wrong return, is kept and the update returns NaN thrusts,
+/// which stop the run; the caller raises the kept exception after it.
+class PythonController final : public Controller {
+ public:
+  explicit PythonController(py::object fn) : fn_(std::move(fn)) {}
+
+  void reset() noexcept override {}
+
+  void update(const ControllerInput& in, double /*dt_s*/, ControllerOutput& out) noexcept override {
+    if (!error_) {
+      try {
+        apply(fn_(in.t_s, measurement_object(in), references_object(in)), in.t_s, out);
+        return;
+      } catch (py::error_already_set& e) {
+        error_ = std::move(e);
+      } catch (py::builtin_exception& e) {
+        e.set_error();
+        error_ = py::error_already_set();
+      } catch (const std::exception& e) {
+        PyErr_SetString(PyExc_RuntimeError, e.what());
+        error_ = py::error_already_set();
+      }
+    }
+    for (double& f : out.rotor_thrust_N) f = std::numeric_limits<double>::quiet_NaN();
+  }
+
+  /// Raises the exception that stopped the run, if one did.
+  void raise_kept_error() {
+    if (error_) {
+      py::error_already_set e = std::move(*error_);
+      error_.reset();
+      throw e;
+    }
+  }
+
+ private:
+  static void check_finite(const double (&f)[4], double t_s, const char* what) {
+    for (double v : f) {
+      if (!std::isfinite(v)) {
+        throw py::value_error(std::string("controller at t = ") + std::string(py::repr(py::float_(t_s))) +
+                              " s: " + what + " must be 4 finite rotor thrusts (N), got " +
+                              std::string(py::repr(py::make_tuple(f[0], f[1], f[2], f[3]))));
+      }
+    }
+  }
+
+  static void apply(const py::object& result, double t_s, ControllerOutput& out) {
+    if (py::isinstance<ControllerOutput>(result)) {
+      const auto& o = result.cast<const ControllerOutput&>();
+      check_finite(o.rotor_thrust_N, t_s, "ControlOutput.rotor_thrust_N");
+      const double z_cmd_m = std::isnan(o.z_cmd_m) ? out.z_cmd_m : o.z_cmd_m;
+      out = o;
+      out.z_cmd_m = z_cmd_m;
+      return;
+    }
+    const char* expected =
+        "expected 4 rotor thrusts (F_F, F_B, F_R, F_L) in N, or a quadforce.ControlOutput";
+    if (!PySequence_Check(result.ptr()) || py::isinstance<py::str>(result) ||
+        py::isinstance<py::bytes>(result)) {
+      throw py::type_error("controller returned " + type_name(result) + ": " + expected);
+    }
+    const py::sequence seq = py::reinterpret_borrow<py::sequence>(result);
+    if (seq.size() != 4) {
+      throw py::value_error("controller returned " + std::to_string(seq.size()) + " values: " +
+                            expected);
+    }
+    double f[4];
+    for (std::size_t i = 0; i < 4; ++i) {
+      const py::object item = seq[i];
+      f[i] = PyFloat_AsDouble(item.ptr());
+      if (f[i] == -1.0 && PyErr_Occurred()) {
+        PyErr_Clear();
+        throw py::type_error("controller returned a " + type_name(item) + " as rotor thrust " +
+                             std::to_string(i) + ": " + expected);
+      }
+    }
+    check_finite(f, t_s, "its return");
+    for (int i = 0; i < 4; ++i) out.rotor_thrust_N[i] = f[i];
+  }
+
+  py::object fn_;
+  std::optional<py::error_already_set> error_;
+};
+
+/// (trajectory, summary.json's text, None or (time_s, cause, message) of a divergence).
+py::tuple run(const Scenario& scenario, const py::object& controller) {
+  const Simulator sim = scenario_errors([&] { return Simulator(scenario); });
+  const std::size_t samples = io::trajectory_samples(sim.ticks());
+  check_memory(samples);
+  TrajectoryBuffer trajectory(samples);
+  BatchRunResult r;
+  double wall_time_s = 0.0;
+  using Clock = std::chrono::steady_clock;
+  if (controller.is_none()) {
+    const std::unique_ptr<Controller> built_in =
+        scenario_errors([&] { return controller_registry().make(scenario); });
+    const py::gil_scoped_release no_gil;
+    const auto start = Clock::now();
+    r = sim.simulate(*built_in, &trajectory);
+    wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
+  } else {
+    PythonController python(controller);
+    const auto start = Clock::now();
+    r = sim.simulate(python, &trajectory);
+    wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
+    python.raise_kept_error();
+  }
+  py::object diverged = py::none();
+  if (r.diverged) {
+    diverged = py::make_tuple(r.diverged->time_s(), r.diverged->cause(), std::string(r.diverged->what()));
+  }
+  const std::string summary = io::summary_json(scenario, r.summary, wall_time_s).dump();
+  return py::make_tuple(trajectory_array(trajectory.take()), summary, diverged);
+}
+
+}  // namespace
+
+void bind_runs(py::module_& m) {
+  m.def("_run", &run, py::arg("scenario"), py::arg("controller"),
+        "One whole run: (trajectory, summary.json's text, None or (time_s, cause, message) "
+        "when it diverged). controller: None (the scenario's controller.kind) or "
+        "fn(t_s, measurement, references).");
+}
+
+}  // namespace quadforce::python
