@@ -48,3 +48,15 @@ if(QUADFORCE_TEST_INSTALL)
                    ${PROJECT_BINARY_DIR} ${CMAKE_CXX_COMPILER} "${CMAKE_CXX_COMPILER_LAUNCHER}")
   set_tests_properties(install_package PROPERTIES LABELS install TIMEOUT 300)
 endif()
+
+# The Python module's pytest suite (tests/python): its runs against the CLI's files, bit for bit.
+# Debian's interpreter, the one the module is built for (see the top CMakeLists.txt); no
+# .pytest_cache or __pycache__ written into the source tree.
+if(QUADFORCE_BUILD_PYTHON)
+  add_test(NAME python_tests
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python_tests PROPERTIES
+    LABELS python
+    TIMEOUT 120
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;QUADFORCE_CLI=$<TARGET_FILE:quadforce>;PYTHONDONTWRITEBYTECODE=1")
+endif()
