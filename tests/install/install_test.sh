@@ -9,6 +9,10 @@
 #  4. both run paper-force with the example's controller; their trajectory.csv must be
 #     identical byte for byte, and differ from the built-in `paper` kind's (the user's
 #     controller really ran); the example's `paper` kind must equal the installed quadforce's.
+#  5. (a build with QUADFORCE_BUILD_PYTHON) the Python module is installed where Debian's
+#     /usr/bin/python3 looks under the prefix (PREFIX/lib/python3.<minor>/dist-packages, one of
+#     site.getsitepackages([PREFIX])), imports from there and runs paper-force bit for bit as
+#     the installed quadforce does.
 # Usage: install_test.sh SOURCE_DIR BINARY_DIR CXX_COMPILER [COMPILER_LAUNCHER]
 set -euo pipefail
 
@@ -154,4 +158,34 @@ if ! cmp -s "$paper" "$paper_from_example"; then
        "$(first_difference "$paper" "$paper_from_example")"
 fi
 step "  the example's paper kind equals the installed quadforce's"
+
+cache_value() { sed -n "s/^$1:[A-Z]*=//p" "$binary_dir/CMakeCache.txt"; }
+if [[ $(cache_value QUADFORCE_BUILD_PYTHON) == ON ]]; then
+  python=$(cache_value Python3_EXECUTABLE)
+  site=$("$python" -c 'import sys; print("lib/python{}.{}/dist-packages".format(*sys.version_info[:2]))')
+  step "Python module in $site"
+  for f in __init__.py "_quadforce$("$python" -c 'import sysconfig; print(sysconfig.get_config_var("EXT_SUFFIX"))')"; do
+    [[ -e $prefix/$site/quadforce/$f ]] || fail "the install has no $site/quadforce/$f"
+  done
+  "$python" -c 'import site, sys; sys.exit(sys.argv[2] not in site.getsitepackages([sys.argv[1]]))' \
+    "$prefix" "$prefix/$site" || fail "$prefix/$site is not where $python looks under $prefix"
+  quiet "run the installed quadforce with --trajectory npy" "$prefix/bin/quadforce" run paper-force \
+    --trajectory npy --out "$work/run-npy"
+  # From another directory, with only the install on the path: not the build's module.
+  (cd "$work" && PYTHONPATH=$prefix/$site PYTHONDONTWRITEBYTECODE=1 "$python" - "$prefix/$site" \
+     "$work/run-npy/trajectory.npy" >"$log" 2>&1 <<'PY'
+import os, sys
+import numpy as np
+import quadforce
+where = os.path.dirname(quadforce.__file__)
+assert where == os.path.join(sys.argv[1], "quadforce"), "imported from " + where
+r = quadforce.run("paper-force")
+cli = np.load(sys.argv[2])
+assert r.trajectory.dtype == cli.dtype and np.array_equal(r.trajectory.view(np.uint64), cli.view(np.uint64)), \
+    "the installed module's paper-force differs from the installed quadforce's"
+print(len(r.trajectory), "samples")
+PY
+  ) || { cat "$log" >&2; fail "the installed Python module"; }
+  step "  imports from the install and runs paper-force as the installed quadforce: $(cat "$log")"
+fi
 step "PASS"
