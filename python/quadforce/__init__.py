@@ -35,6 +35,11 @@ from ._quadforce import (
     ScenarioError,
 )
 
+# The extension's classes present themselves as quadforce's (tracebacks, help, repr).
+for _cls in (ControlOutput, Measurement, PaperController, References, Scenario, ScenarioError):
+    _cls.__module__ = __name__
+del _cls
+
 __all__ = [
     "ControlOutput",
     "DivergenceError",

@@ -97,3 +97,23 @@ def test_divergence_raises_with_the_partial_run(cli_run):
     assert e.summary["status"] == "diverged" and e.summary["diverged_time_s"] == e.time_s
     assert without_wall_time(e.summary) == without_wall_time(cli.summary())
     assert e.scenario.name == "paper-altitude"
+
+
+def test_a_run_without_python_controller_releases_the_gil():
+    # 3 M physics steps (about 0.3 s) with a sample every 10 s. While it runs in a thread, this
+    # thread keeps running Python: its longest pause between two iterations stays far below
+    # the run's time. With the GIL held by the run, that pause would be the whole run.
+    import threading
+    import time
+    overrides = {"duration": 3000.0, "output.dt": 10.0}
+    start = time.perf_counter()
+    quadforce.run("paper-force", set=overrides)
+    alone_s = time.perf_counter() - start
+    worker = threading.Thread(target=quadforce.run, args=("paper-force",), kwargs={"set": overrides})
+    longest_s, last = 0.0, time.perf_counter()
+    worker.start()
+    while worker.is_alive():
+        now = time.perf_counter()
+        longest_s, last = max(longest_s, now - last), now
+    worker.join()
+    assert longest_s < 0.5 * alone_s, (longest_s, alone_s)
