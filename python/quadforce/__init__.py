@@ -118,23 +118,33 @@ def scenarios():
 
 
 def _yaml_text(value, key):
-    """One --set value's text: numbers in repr() form, bools true/false, lists and tuples as
-    YAML flow lists, strings as given."""
+    """One --set value's text: numbers in repr() form (infinities and NaN as YAML's .inf,
+    -.inf, .nan), bools true/false, None null, lists and tuples as YAML flow lists, dicts as
+    flow maps, strings as given."""
+    if value is None:
+        return "null"
     if isinstance(value, bool):
         return "true" if value else "false"
     if isinstance(value, _numbers.Integral):
         return str(int(value))
     if isinstance(value, _numbers.Real):
-        return repr(float(value))
+        x = float(value)
+        if x != x:
+            return ".nan"
+        if x in (float("inf"), float("-inf")):
+            return ".inf" if x > 0 else "-.inf"
+        return repr(x)
     if isinstance(value, str):
         return value
     if isinstance(value, (list, tuple)):
         return "[" + ", ".join(_yaml_text(v, key) for v in value) + "]"
+    if isinstance(value, _Mapping):
+        return "{" + ", ".join("{}: {}".format(k, _yaml_text(v, key)) for k, v in value.items()) + "}"
     if hasattr(value, "tolist") and hasattr(value, "ndim") and value.ndim <= 1:  # numpy
         return _yaml_text(value.tolist(), key)
     raise TypeError(
-        "set[{!r}]: expected a number, bool, str, or a list or tuple of them, got {}".format(
-            key, type(value).__name__))
+        "set[{!r}]: expected a number, bool, None, str, or a list, tuple or dict of them, got {}"
+        .format(key, type(value).__name__))
 
 
 def _overrides(set):
@@ -160,8 +170,9 @@ def load(name_or_path, set=None):
     as `quadforce validate` checks it. Built-in names win over files of the same name.
 
     set: a dict of scenario keys (dotted, as in docs/scenario-format.md) to values, applied in
-    order like the CLI's --set key=value: numbers are written in repr() form, bools as
-    true/false, lists and tuples as YAML flow lists, strings as given (parsed as YAML):
+    order like the CLI's --set key=value: numbers are written in repr() form (infinities and
+    NaN as .inf, -.inf, .nan), bools as true/false, None as null, lists and tuples as YAML flow
+    lists, dicts as flow maps, strings as given (parsed as YAML):
         load("paper-force", set={"vehicle.mass": 1.2, "vehicle.inertia": [0.02, 0.02, 0.04]})
     A Scenario may be passed too: set= then applies to its resolved text (to_yaml()).
 

@@ -64,7 +64,15 @@ def test_set_values_become_yaml_texts():
     with pytest.raises(TypeError, match="set"):
         quadforce.load("paper-force", set=["vehicle.mass=1.2"])
     with pytest.raises(TypeError, match=r"set\['vehicle.mass'\]"):
-        quadforce.load("paper-force", set={"vehicle.mass": None})
+        quadforce.load("paper-force", set={"vehicle.mass": object()})
+    # None is null (no bound), a dict a flow map; an infinity is YAML's .inf, which the
+    # reader knows as a number (and refuses as the CLI does).
+    bounded = quadforce.load("paper-force", set={"vehicle.rotor": {"thrust_max": 10.0}})
+    assert "thrust_max: 10" in bounded.to_yaml()
+    unbounded = quadforce.load(bounded, set={"vehicle.rotor.thrust_max": None})
+    assert unbounded.to_yaml() == quadforce.load("paper-force").to_yaml()
+    with pytest.raises(quadforce.ScenarioError, match=r"thrust_max=\.inf: .*got \.inf"):
+        quadforce.load("paper-force", set={"vehicle.rotor.thrust_max": float("inf")})
 
 
 def test_scenario_properties():
