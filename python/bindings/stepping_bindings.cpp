@@ -1,8 +1,376 @@
-// quadforce.Simulator (step by step) and the vector environment's C++ core: filled by the lead.
+// The cores of quadforce.Simulator (one episode, stepped from Python) and quadforce.VectorEnv
+// (many, stepped together): both are an EpisodeBatch (sim/episode_batch.hpp), which runs the
+// episodes in SIMD lanes. python/quadforce/stepping.py builds the public classes on them.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <cstdint>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
 #include "bindings.hpp"
+#include "quadforce/io/scenario_yaml.hpp"
+#include "quadforce/sim/episode_batch.hpp"
+#include "quadforce/sweep/param_spec.hpp"
 
 namespace quadforce::python {
 
-void bind_stepping(pybind11::module_&) {}
+namespace {
+
+/// A numpy copy of n doubles.
+py::array_t<double> array_of(const double* v, std::size_t n) {
+  py::array_t<double> a(static_cast<py::ssize_t>(n));
+  std::copy(v, v + n, a.mutable_data());
+  return a;
+}
+
+/// The vehicle's state at a tick (quadforce.State): the integrator's state, named.
+struct StateValues {
+  double p_W_m[3], v_W_m_s[3], q_WB[4], w_B_rad_s[3], rotor_thrust_N[4];
+  double roll_rad, pitch_rad, yaw_rad;
+};
+
+/// The contact at a tick (quadforce.Contact), the true one.
+struct ContactValues {
+  double penetration_m, normal_force_N, force_W_N[3], torque_B_Nm[3];
+};
+
+StateValues state_of(const EpisodeSignals& s) {
+  const ControllerInput& m = s.measured;
+  StateValues v{};
+  std::copy(m.p_W_m, m.p_W_m + 3, v.p_W_m);
+  std::copy(m.v_W_m_s, m.v_W_m_s + 3, v.v_W_m_s);
+  std::copy(m.q_WB, m.q_WB + 4, v.q_WB);
+  std::copy(m.w_B_rad_s, m.w_B_rad_s + 3, v.w_B_rad_s);
+  std::copy(s.rotor_thrust_N, s.rotor_thrust_N + 4, v.rotor_thrust_N);
+  v.roll_rad = m.roll_rad;
+  v.pitch_rad = m.pitch_rad;
+  v.yaw_rad = m.yaw_rad;
+  return v;
+}
+
+ContactValues contact_of(const EpisodeSignals& s) {
+  const ControllerInput& m = s.measured;
+  ContactValues c{};
+  c.penetration_m = s.penetration_m;
+  c.normal_force_N = m.f_contact_N;
+  std::copy(m.force_W_N, m.force_W_N + 3, c.force_W_N);
+  std::copy(m.torque_B_Nm, m.torque_B_Nm + 3, c.torque_B_Nm);
+  return c;
+}
+
+const char* end_name(EpisodeEnd e) {
+  switch (e) {
+    case EpisodeEnd::kRunning: return "running";
+    case EpisodeEnd::kDiverged: return "diverged";
+    case EpisodeEnd::kDuration: return "duration";
+  }
+  return "running";
+}
+
+BatchAction action_of(const std::string& name) {
+  if (name == "rotor_thrusts") return BatchAction::kRotorThrusts;
+  if (name == "force_setpoint") return BatchAction::kForceSetpoint;
+  throw py::value_error("action: expected 'rotor_thrusts' or 'force_setpoint', got '" + name + "'");
+}
+
+/// An EpisodeBatch made from Python: bad scenarios are ScenarioErrors.
+std::unique_ptr<EpisodeBatch> make_batch(const std::vector<Scenario>& scenarios, BatchAction action) {
+  return scenario_errors([&] { return std::make_unique<EpisodeBatch>(scenarios, action); });
+}
+
+/// quadforce.Simulator's core: one episode, rotor thrusts in.
+class SimulatorCore {
+ public:
+  explicit SimulatorCore(const Scenario& scenario)
+      : batch_(make_batch({scenario}, BatchAction::kRotorThrusts)) {}
+  void reset() { batch_->reset(0); }
+  /// One control period with these commands; the episode's end afterwards.
+  std::string step(const std::array<double, 4>& thrusts_N) {
+    if (signals().end != EpisodeEnd::kRunning) {
+      throw py::value_error("Simulator.step: the episode has ended (" +
+                            std::string(end_name(signals().end)) + ") at t = " +
+                            std::to_string(signals().measured.t_s) + " s; call reset()");
+    }
+    batch_->step(thrusts_N);
+    return end_name(signals().end);
+  }
+  const EpisodeSignals& signals() const { return batch_->signals(0); }
+  const EpisodeBatch& batch() const { return *batch_; }
+
+ private:
+  std::unique_ptr<EpisodeBatch> batch_;
+};
+
+/// The observation's names, in order: trajectory.csv's names for the same quantities.
+const std::vector<std::string>& observation_names() {
+  static const std::vector<std::string> names = {
+      "t",   "x",   "y",   "z",   "vx",  "vy",       "vz",        "roll",  "pitch",   "yaw", "p",
+      "q",   "r",   "F_F", "F_B", "F_R", "F_L",      "f_contact", "f_desired", "z_ref", "yaw_ref"};
+  return names;
+}
+
+void write_observation(const EpisodeSignals& s, double* o) {
+  const ControllerInput& m = s.measured;
+  o[0] = m.t_s;
+  for (int k = 0; k < 3; ++k) {
+    o[1 + k] = m.p_W_m[k];
+    o[4 + k] = m.v_W_m_s[k];
+    o[10 + k] = m.w_B_rad_s[k];
+  }
+  o[7] = m.roll_rad;
+  o[8] = m.pitch_rad;
+  o[9] = m.yaw_rad;
+  for (int k = 0; k < 4; ++k) o[13 + k] = s.rotor_thrust_N[k];
+  o[17] = m.f_contact_N;
+  o[18] = m.f_desired_N;
+  o[19] = m.z_ref_m;
+  o[20] = m.yaw_ref_rad;
+}
+
+/// The default reward of one step (docs/python.md): minus the force error relative to the
+/// desired force (at least 1 N), minus the tilt (rad), minus 0.1 while the thrust limits clip.
+double default_reward(const EpisodeSignals& s) {
+  const ControllerInput& m = s.measured;
+  const double scale = std::max(std::abs(m.f_desired_N), 1.0);
+  const double tilt_rad = std::acos(std::clamp(m.cos_roll_cos_pitch, -1.0, 1.0));
+  return -std::abs(m.f_contact_N - m.f_desired_N) / scale - tilt_rad - (s.saturated ? 0.1 : 0.0);
+}
+
+/// quadforce.VectorEnv's core: num_envs episodes, their parameters drawn per episode from
+/// sweep SPECs, auto-reset on the step after an episode ends (Gymnasium's next-step mode).
+class VectorEnvCore {
+ public:
+  VectorEnvCore(const Scenario& base, std::size_t num_envs, const std::vector<std::string>& params,
+                const std::string& action, std::uint64_t seed)
+      : action_(action_of(action)),
+        variants_(scenario_errors([&] {
+          return io::ScenarioVariants(io::ScenarioSource{"scenario " + base.name,
+                                                         io::scenario_to_yaml(base), base.name},
+                                      {});
+        })),
+        base_(base),
+        rngs_(num_envs),
+        values_(num_envs * params.size()),
+        pending_reset_(num_envs, 0) {
+    if (num_envs == 0) throw py::value_error("num_envs: expected at least 1, got 0");
+    for (const std::string& p : params) {
+      try {
+        params_.push_back(sweep::parse_param(p));
+      } catch (const sweep::SweepError& e) {
+        throw ScenarioErrorForPython(e.what());
+      }
+    }
+    reseed(seed);
+    std::vector<Scenario> scenarios;
+    scenarios.reserve(num_envs);
+    for (std::size_t i = 0; i < num_envs; ++i) scenarios.push_back(draw(i));
+    batch_ = make_batch(scenarios, action_);
+  }
+
+  void reseed(std::uint64_t seed) {
+    for (std::size_t i = 0; i < rngs_.size(); ++i) {
+      std::seed_seq seq{std::uint32_t(seed), std::uint32_t(seed >> 32), std::uint32_t(i)};
+      rngs_[i].seed(seq);
+    }
+  }
+
+  std::size_t size() const { return rngs_.size(); }
+
+  /// Every episode from its start, with new draws of the random parameters.
+  py::array_t<double> reset_all() {
+    for (std::size_t i = 0; i < size(); ++i) restart(i);
+    std::fill(pending_reset_.begin(), pending_reset_.end(), 0);
+    return observations();
+  }
+
+  /// One control period: (obs, reward, terminated, truncated, reset) as numpy arrays.
+  py::tuple step(const py::array_t<double, py::array::c_style | py::array::forcecast>& actions) {
+    const std::size_t width = action_size(action_);
+    const bool one_value = width == 1 && actions.ndim() == 1;
+    if (!(one_value && std::size_t(actions.shape(0)) == size()) &&
+        !(actions.ndim() == 2 && std::size_t(actions.shape(0)) == size() &&
+          std::size_t(actions.shape(1)) == width)) {
+      throw py::value_error("VectorEnv.step: actions of shape (" + std::to_string(size()) + ", " +
+                            std::to_string(width) + ") expected, got " +
+                            std::string(py::str(py::tuple(actions.attr("shape")))));
+    }
+    // Next-step auto-reset: episodes that ended at the last step start again now, unstepped.
+    std::vector<std::uint8_t> reset = pending_reset_;
+    for (std::size_t i = 0; i < size(); ++i) {
+      if (reset[i] != 0) restart(i);
+    }
+    {
+      py::gil_scoped_release unlocked;
+      batch_->step(std::span<const double>(actions.data(), size() * width), reset);
+    }
+    const std::size_t n = size();
+    py::array_t<double> reward(static_cast<py::ssize_t>(n));
+    py::array_t<bool> terminated(static_cast<py::ssize_t>(n));
+    py::array_t<bool> truncated(static_cast<py::ssize_t>(n));
+    py::array_t<bool> was_reset(static_cast<py::ssize_t>(n));
+    double* r = reward.mutable_data();
+    bool* term = terminated.mutable_data();
+    bool* trunc = truncated.mutable_data();
+    bool* res = was_reset.mutable_data();
+    for (std::size_t i = 0; i < n; ++i) {
+      const EpisodeSignals& s = batch_->signals(i);
+      res[i] = reset[i] != 0;
+      term[i] = !res[i] && s.end == EpisodeEnd::kDiverged;
+      trunc[i] = !res[i] && s.end == EpisodeEnd::kDuration;
+      r[i] = res[i] ? 0.0 : default_reward(s);
+      pending_reset_[i] = term[i] || trunc[i] ? 1 : 0;
+    }
+    return py::make_tuple(observations(), reward, terminated, truncated, was_reset);
+  }
+
+  py::array_t<double> observations() const {
+    const std::size_t k = observation_names().size();
+    py::array_t<double> obs({static_cast<py::ssize_t>(size()), static_cast<py::ssize_t>(k)});
+    double* o = obs.mutable_data();
+    for (std::size_t i = 0; i < size(); ++i) write_observation(batch_->signals(i), o + i * k);
+    return obs;
+  }
+
+  /// The randomised parameters of each episode now: shape (num_envs, number of params).
+  py::array_t<double> parameter_values() const {
+    py::array_t<double> a({static_cast<py::ssize_t>(size()), static_cast<py::ssize_t>(params_.size())});
+    std::copy(values_.begin(), values_.end(), a.mutable_data());
+    return a;
+  }
+  std::vector<std::string> parameter_names() const {
+    std::vector<std::string> names;
+    for (const sweep::Param& p : params_) names.push_back(p.key);
+    return names;
+  }
+  /// Why each episode diverged ("" where it did not), as the last step left them.
+  std::vector<std::string> divergences() const {
+    std::vector<std::string> causes;
+    for (std::size_t i = 0; i < size(); ++i) causes.push_back(batch_->divergence(i));
+    return causes;
+  }
+  const EpisodeBatch& batch() const { return *batch_; }
+  BatchAction action() const { return action_; }
+
+ private:
+  /// Episode i's scenario: the base with its parameters (random ones drawn anew; a list or a
+  /// range gives episode i its value i modulo the count).
+  Scenario draw(std::size_t i) {
+    if (params_.empty()) return base_;
+    std::vector<std::string> overrides;
+    for (std::size_t j = 0; j < params_.size(); ++j) {
+      const sweep::Param& p = params_[j];
+      std::string text;
+      if (p.is_random()) {
+        const double v = sweep::draw(p, rngs_[i]);
+        values_[i * params_.size() + j] = v;
+        text = sweep::format_number(v);
+      } else {
+        text = p.values[i % p.values.size()];
+        values_[i * params_.size() + j] = io::yaml_number(text).value_or(std::nan(""));
+      }
+      overrides.push_back(p.key + "=" + text);
+    }
+    try {
+      return variants_.load(overrides);
+    } catch (const io::ScenarioError& e) {
+      std::string drawn;
+      for (const std::string& o : overrides) drawn += (drawn.empty() ? "" : ", ") + o;
+      throw ScenarioErrorForPython("env " + std::to_string(i) + " (" + drawn + "): " + e.what());
+    }
+  }
+
+  void restart(std::size_t i) {
+    if (params_.empty()) {
+      batch_->reset(i);
+    } else {
+      const Scenario s = draw(i);
+      scenario_errors([&] { batch_->reset(i, s); });
+    }
+  }
+
+  BatchAction action_;
+  io::ScenarioVariants variants_;
+  Scenario base_;
+  std::vector<sweep::Param> params_;
+  std::vector<std::mt19937_64> rngs_;
+  std::vector<double> values_;
+  std::vector<std::uint8_t> pending_reset_;
+  std::unique_ptr<EpisodeBatch> batch_;
+};
+
+}  // namespace
+
+void bind_stepping(py::module_& m) {
+  py::class_<StateValues>(m, "State",
+                          "The vehicle's true state at a tick (world frame W z up; body frame B "
+                          "x forward, y left, z up; SI units).")
+      .def_property_readonly("position_W_m", [](const StateValues& s) { return array_of(s.p_W_m, 3); },
+                             "Centre-of-gravity position in W (m), shape (3,).")
+      .def_property_readonly("velocity_W_m_s", [](const StateValues& s) { return array_of(s.v_W_m_s, 3); },
+                             "Centre-of-gravity velocity in W (m/s), shape (3,).")
+      .def_property_readonly("quaternion_WB", [](const StateValues& s) { return array_of(s.q_WB, 4); },
+                             "Attitude B -> W as a unit quaternion (x, y, z, w).")
+      .def_property_readonly("body_rates_B_rad_s", [](const StateValues& s) { return array_of(s.w_B_rad_s, 3); },
+                             "Angular velocity of B in W, expressed in B (rad/s), shape (3,).")
+      .def_property_readonly("rotor_thrust_N", [](const StateValues& s) { return array_of(s.rotor_thrust_N, 4); },
+                             "The rotors' thrust now [F_F, F_B, F_R, F_L] (N): the motor-lag "
+                             "states, or (without lag) the command in force.")
+      .def_readonly("roll_rad", &StateValues::roll_rad, "Z-Y-X roll (rad).")
+      .def_readonly("pitch_rad", &StateValues::pitch_rad, "Z-Y-X pitch (rad).")
+      .def_readonly("yaw_rad", &StateValues::yaw_rad, "Z-Y-X yaw (rad), unwrapped (continuous over turns).");
+
+  py::class_<ContactValues>(m, "Contact", "The true contact with the surface at a tick.")
+      .def_readonly("penetration_m", &ContactValues::penetration_m,
+                    "Depth of the tool point beyond the surface (m); negative when apart.")
+      .def_readonly("normal_force_N", &ContactValues::normal_force_N,
+                    "Normal contact force, compressive positive (N): f_e.")
+      .def_property_readonly("force_W_N", [](const ContactValues& c) { return array_of(c.force_W_N, 3); },
+                             "Contact force on the vehicle in W (N), shape (3,).")
+      .def_property_readonly("torque_B_Nm", [](const ContactValues& c) { return array_of(c.torque_B_Nm, 3); },
+                             "Contact torque about the centre of gravity in B (N m), shape (3,).");
+
+  py::class_<SimulatorCore>(m, "_SimulatorCore")
+      .def(py::init<const Scenario&>(), py::arg("scenario"))
+      .def("reset", &SimulatorCore::reset)
+      .def("step", &SimulatorCore::step, py::arg("thrusts_N"))
+      .def_property_readonly("time_s", [](const SimulatorCore& s) { return s.signals().measured.t_s; })
+      .def_property_readonly("tick", [](const SimulatorCore& s) { return s.signals().tick; })
+      .def_property_readonly("control_every", [](const SimulatorCore& s) { return s.batch().control_every(); })
+      .def_property_readonly("end", [](const SimulatorCore& s) { return end_name(s.signals().end); })
+      .def_property_readonly("cause", [](const SimulatorCore& s) { return s.batch().divergence(0); })
+      .def_property_readonly("measurement", [](const SimulatorCore& s) { return s.signals().measured; })
+      .def_property_readonly("references", [](const SimulatorCore& s) { return references_of(s.signals().measured); })
+      .def_property_readonly("state", [](const SimulatorCore& s) { return state_of(s.signals()); })
+      .def_property_readonly("contact", [](const SimulatorCore& s) { return contact_of(s.signals()); })
+      .def_property_readonly("command_N", [](const SimulatorCore& s) { return array_of(s.signals().command_N, 4); })
+      .def_property_readonly("saturated", [](const SimulatorCore& s) { return s.signals().saturated; })
+      .def_property_readonly("scenario", [](const SimulatorCore& s) { return s.batch().scenario(0); });
+
+  py::class_<VectorEnvCore>(m, "_VectorEnvCore")
+      .def(py::init<const Scenario&, std::size_t, const std::vector<std::string>&, const std::string&,
+                    std::uint64_t>(),
+           py::arg("scenario"), py::arg("num_envs"), py::arg("params"), py::arg("action"),
+           py::arg("seed"))
+      .def("reseed", &VectorEnvCore::reseed, py::arg("seed"))
+      .def("reset_all", &VectorEnvCore::reset_all)
+      .def("step", &VectorEnvCore::step, py::arg("actions"))
+      .def("observations", &VectorEnvCore::observations)
+      .def("parameter_values", &VectorEnvCore::parameter_values)
+      .def("parameter_names", &VectorEnvCore::parameter_names)
+      .def("divergences", &VectorEnvCore::divergences)
+      .def("scenario", [](const VectorEnvCore& e, std::size_t i) { return e.batch().scenario(i); })
+      .def_property_readonly("num_envs", &VectorEnvCore::size)
+      .def_property_readonly("thrust_limits", [](const VectorEnvCore& e) {
+        const RotorParams& r = e.batch().scenario(0).plant.vehicle.rotor;
+        return py::make_tuple(r.thrust_min_N, r.thrust_max_N);
+      })
+      .def_property_readonly("control_every", [](const VectorEnvCore& e) { return e.batch().control_every(); })
+      .def_property_readonly_static("observation_names", [](py::object) { return observation_names(); });
+}
 
 }  // namespace quadforce::python

@@ -54,19 +54,14 @@ __all__ = [
     "scenarios",
 ]
 
-# The step-by-step simulator and the vector environment (bound in stepping_bindings.cpp and
-# vector_env.py), when this build has them.
-if hasattr(_quadforce, "Simulator"):
-    from ._quadforce import Simulator  # noqa: F401
+# The step-by-step simulator and the vector environment (stepping.py, on the C++ EpisodeBatch).
+from ._quadforce import Contact, State  # noqa: E402
+from .stepping import Box, Simulator, VectorEnv  # noqa: E402
 
-    __all__.append("Simulator")
-try:
-    from .vector_env import VectorEnv  # noqa: F401
-
-    __all__.append("VectorEnv")
-except ImportError as _error:
-    if getattr(_error, "name", None) != __name__ + ".vector_env":
-        raise
+for _cls in (Contact, State):
+    _cls.__module__ = __name__
+del _cls
+__all__ += ["Box", "Contact", "Simulator", "State", "VectorEnv"]
 
 
 class DivergenceError(RuntimeError):

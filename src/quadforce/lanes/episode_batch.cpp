@@ -47,8 +47,10 @@ struct EpisodeBatch::LaneEngine final : EpisodeBatch::Engine {
   static constexpr batch_detail::ContactBranch kBranch =
       kCeiling ? batch_detail::ContactBranch::kCeiling : batch_detail::ContactBranch::kGeneral;
 
-  /// Four episodes' numbers, lane i of each the episode of slot 4 g + i.
-  struct Group {
+  /// Four episodes' numbers, lane i of each the episode of slot 4 g + i. Aligned for AVX:
+  /// code compiled for the baseline gives Lanes4 16-byte alignment, and the AVX2 copy of the
+  /// engine's functions, which assumes 32, would otherwise fault on half of the heap's groups.
+  struct alignas(32) Group {
     PlantCoefficients<L> plant;
     EnvelopeLimits<L> envelope;
     ClosedLoopCoefficients<L> law;  // kForceSetpoint
@@ -277,10 +279,10 @@ struct EpisodeBatch::LaneEngine final : EpisodeBatch::Engine {
           Episode& episode = b.episodes_[i];
           const long long tick = ++episode.signals.tick;
           if (inside[lane] == 0) {
-            const Vec4 held(g.command[0][lane], g.command[1][lane], g.command[2][lane],
+            const Vec4 command(g.command[0][lane], g.command[1][lane], g.command[2][lane],
                             g.command[3][lane]);
             try {
-              episode.simulator->throw_diverged(batch_detail::lane_of<L, kLag>(g.x, lane, held),
+              episode.simulator->throw_diverged(batch_detail::lane_of<L, kLag>(g.x, lane, command),
                                                 episode.simulator->time_of(tick));
             } catch (const SimulationDiverged& d) {
               e.write_signals(g, lane, i, Sensors::measure(pipeline::true_state<L>(g.x, g.truth)));

@@ -1,0 +1,243 @@
+"""Step-by-step simulation: quadforce.Simulator (one episode, your controller in the loop) and
+quadforce.VectorEnv (many episodes at once, Gymnasium's vector-environment API without
+depending on gymnasium). Both run on the C++ core's EpisodeBatch: the episodes advance in SIMD
+lanes, four at a time, each with the bits of the same episode run by quadforce.run().
+"""
+
+import random as _random
+
+import numpy as _np
+
+from . import _quadforce
+
+
+def _scenario(scenario, set):
+    from . import load  # the package's loader (set= dicts, the CLI's messages)
+
+    return load(scenario, set)
+
+
+class Simulator:
+    """Simulator(scenario, set=None): one episode, stepped one control period at a time.
+
+        sim = quadforce.Simulator("paper-force")
+        while sim.step([4.0, 4.0, 4.0, 4.0]):   # F_F, F_B, F_R, F_L (N), held for control_dt_s
+            print(sim.time_s, sim.state.position_W_m[2], sim.contact.normal_force_N)
+
+    scenario: a built-in name, a YAML path or a Scenario (set= as in quadforce.load). The
+    scenario's vehicle, surface, initial state, envelope and duration apply; its controller does
+    not run (you are the controller). The rotor commands pass the scenario's thrust limits and
+    motor lag. Frames and units: docs/conventions.md (world z up; body x forward, y left, z up;
+    SI units).
+
+    Raises ScenarioError for a bad scenario, and for one the lanes cannot run (a tool away from
+    the centre of gravity: use quadforce.run(scenario, controller=fn) for those).
+    """
+
+    def __init__(self, scenario, set=None):
+        self.scenario = _scenario(scenario, set)
+        self._core = _quadforce._SimulatorCore(self.scenario)
+
+    def reset(self):
+        """Back to the scenario's initial state at t = 0."""
+        self._core.reset()
+
+    def step(self, rotor_thrusts_N):
+        """Holds these 4 rotor thrust commands (F_F, F_B, F_R, F_L in N, before the thrust
+        limits) for one control period. Returns True while the episode runs, False once it has
+        reached the scenario's duration (the last period may be shorter). Raises
+        DivergenceError (with time_s and cause; no trajectory) when the vehicle leaves the
+        envelope or a command is not finite, and ValueError when the episode has already ended
+        (call reset())."""
+        thrusts = [float(x) for x in rotor_thrusts_N]
+        if len(thrusts) != 4:
+            raise ValueError("Simulator.step: expected 4 rotor thrusts (F_F, F_B, F_R, F_L), got {}"
+                             .format(len(thrusts)))
+        end = self._core.step(thrusts)
+        if end == "diverged":
+            from . import DivergenceError
+
+            t, cause = self._core.time_s, self._core.cause
+            message = "simulation diverged at t = {:.9g} s: {}".format(t, cause)
+            raise DivergenceError(message, t, cause, None, None, self.scenario)
+        return end == "running"
+
+    @property
+    def time_s(self):
+        """The time now (s): physics ticks times physics_dt_s."""
+        return self._core.time_s
+
+    time = time_s
+
+    @property
+    def done(self):
+        """Whether the episode has ended (duration reached, or diverged)."""
+        return self._core.end != "running"
+
+    @property
+    def state(self):
+        """The true state now (quadforce.State: position_W_m, velocity_W_m_s, quaternion_WB,
+        body_rates_B_rad_s, rotor_thrust_N, roll_rad, pitch_rad, yaw_rad)."""
+        return self._core.state
+
+    @property
+    def measurement(self):
+        """What a controller is given now (quadforce.Measurement): with the scenario's ideal
+        sensors, the true state and contact wrench."""
+        return self._core.measurement
+
+    @property
+    def references(self):
+        """The scenario's reference schedules now (quadforce.References)."""
+        return self._core.references
+
+    @property
+    def contact(self):
+        """The true contact now (quadforce.Contact: penetration_m, normal_force_N, force_W_N,
+        torque_B_Nm)."""
+        return self._core.contact
+
+    @property
+    def command_N(self):
+        """The rotor command in force, after the thrust limits (N), shape (4,)."""
+        return self._core.command_N
+
+    @property
+    def saturated(self):
+        """Whether the thrust limits clip the command in force."""
+        return self._core.saturated
+
+
+class Box:
+    """The bounds and shape of an array space (what gymnasium.spaces.Box describes): low, high
+    (numpy arrays of `shape`), shape, dtype. contains(x) tells whether x lies within."""
+
+    def __init__(self, low, high, shape, dtype=_np.float64):
+        self.shape = tuple(shape)
+        self.dtype = _np.dtype(dtype)
+        self.low = _np.broadcast_to(_np.asarray(low, dtype=self.dtype), self.shape).copy()
+        self.high = _np.broadcast_to(_np.asarray(high, dtype=self.dtype), self.shape).copy()
+
+    def contains(self, x):
+        x = _np.asarray(x)
+        return x.shape == self.shape and bool(_np.all(x >= self.low) and _np.all(x <= self.high))
+
+    def __repr__(self):
+        return "Box(shape={}, dtype={})".format(self.shape, self.dtype)
+
+
+OBSERVATION_NAMES = tuple(_quadforce._VectorEnvCore.observation_names)
+
+
+def _param_arguments(params):
+    """The sweep SPEC arguments "key=SPEC" of a params= dict or list."""
+    if params is None:
+        return []
+    if isinstance(params, dict):
+        return ["{}={}".format(k, v) for k, v in params.items()]
+    return [str(p) for p in params]
+
+
+class VectorEnv:
+    """VectorEnv(scenario, num_envs, set=None, action="rotor_thrusts", seed=None, params=None,
+    reward=None): num_envs episodes of one scenario stepped together, with Gymnasium's
+    vector-environment API (reset, step, spaces) and no dependency on gymnasium.
+
+    scenario, set=: as in quadforce.load.
+    action: "rotor_thrusts", actions of shape (num_envs, 4): the rotor thrust commands F_F, F_B,
+        F_R, F_L (N), before the thrust limits; or "force_setpoint", shape (num_envs, 1) (or
+        (num_envs,)): the desired contact force f_d (N) given to the scenario's paper
+        controller in place of its references.force schedule (its force loop then acts as the
+        paper's). Either is held for one control period (control_dt_s) per step.
+    params: per-episode parameters, the sweep's SPEC strings ("key=SPEC", a list, or a dict key
+        -> SPEC; docs/sweeps.md): random forms (uniform:lo:hi, loguniform:lo:hi, normal:mean:sd)
+        are drawn anew at every reset of an episode from the episode's own random stream; a list
+        or range gives episode i its value i modulo the count.
+            params=["vehicle.mass=uniform:0.9:1.1",
+                    "environment.surface.stiffness=loguniform:100:100000"]
+    seed: the random streams' seed (int); None draws one. reset(seed=s) seeds them again.
+    reward: None for the default, or a function reward(obs, actions, info) -> (num_envs,) array.
+
+    Observations, shape (num_envs, len(observation_names)), float64, named as trajectory.csv's
+    columns: t, x, y, z, vx, vy, vz, roll, pitch, yaw, p, q, r, F_F, F_B, F_R, F_L, f_contact,
+    f_desired, z_ref, yaw_ref (f_desired and the references are the scenario's schedules).
+
+    Default reward, per step: -|f_contact - f_desired| / max(|f_desired|, 1 N) - tilt (rad) -
+    0.1 while the thrust limits clip the command.
+
+    Episodes end terminated (the vehicle left the envelope, or an action was not finite) or
+    truncated (the scenario's duration). Auto-reset is Gymnasium's "next-step" mode (the
+    default of gymnasium 1.x vector envs): the step that ends an episode returns its last
+    observation with terminated or truncated set; the next step() starts it again from its
+    initial state (with new random parameters), ignores its action, and returns its first
+    observation with reward 0 and terminated = truncated = False; info["reset"] marks it.
+    """
+
+    def __init__(self, scenario, num_envs, set=None, action="rotor_thrusts", seed=None,
+                 params=None, reward=None):
+        self.scenario = _scenario(scenario, set)
+        self.num_envs = int(num_envs)
+        self.action_type = action
+        self.seed = _random.SystemRandom().getrandbits(64) if seed is None else int(seed)
+        self.reward_function = reward
+        self._core = _quadforce._VectorEnvCore(self.scenario, self.num_envs,
+                                               _param_arguments(params), action, self.seed)
+        self.observation_names = OBSERVATION_NAMES
+        plant_limits = self._thrust_limits()
+        if action == "rotor_thrusts":
+            self.action_names = ("F_F", "F_B", "F_R", "F_L")
+            low, high = plant_limits
+        else:
+            self.action_names = ("f_desired",)
+            low, high = 0.0, _np.inf
+        n_act = len(self.action_names)
+        self.action_low = _np.full(n_act, low)
+        self.action_high = _np.full(n_act, high)
+        n_obs = len(self.observation_names)
+        self.single_observation_space = Box(-_np.inf, _np.inf, (n_obs,))
+        self.single_action_space = Box(self.action_low, self.action_high, (n_act,))
+        self.observation_space = Box(-_np.inf, _np.inf, (self.num_envs, n_obs))
+        self.action_space = Box(_np.broadcast_to(self.action_low, (self.num_envs, n_act)),
+                                _np.broadcast_to(self.action_high, (self.num_envs, n_act)),
+                                (self.num_envs, n_act))
+        self.control_dt_s = self.scenario.control_dt_s
+
+    def _thrust_limits(self):
+        """The scenario's rotor thrust limits (N): -inf and inf for an ideal actuator."""
+        return self._core.thrust_limits
+
+    def reset(self, seed=None, options=None):
+        """reset(seed=None) -> (obs, info): every episode from its initial state, random
+        parameters drawn anew (seed, if given, seeds the random streams again first)."""
+        if seed is not None:
+            self.seed = int(seed)
+            self._core.reseed(self.seed)
+        obs = self._core.reset_all()
+        return obs, self._info(_np.zeros(self.num_envs, dtype=bool))
+
+    def step(self, actions):
+        """step(actions) -> (obs, reward, terminated, truncated, info), all numpy arrays with
+        num_envs rows; one control period for every episode (see the class's auto-reset)."""
+        actions = _np.ascontiguousarray(actions, dtype=_np.float64)
+        obs, reward, terminated, truncated, was_reset = self._core.step(actions)
+        info = self._info(was_reset)
+        if terminated.any():
+            info["divergence"] = self._core.divergences()
+        if self.reward_function is not None:
+            reward = _np.asarray(self.reward_function(obs, actions, info), dtype=_np.float64)
+            if reward.shape != (self.num_envs,):
+                raise ValueError("reward function: expected an array of shape ({},), got {}"
+                                 .format(self.num_envs, reward.shape))
+            reward = _np.where(was_reset, 0.0, reward)
+        return obs, reward, terminated, truncated, info
+
+    def _info(self, was_reset):
+        info = {"reset": was_reset}
+        names = self._core.parameter_names()
+        if names:
+            values = self._core.parameter_values()
+            info["parameters"] = {name: values[:, j].copy() for j, name in enumerate(names)}
+        return info
+
+    def close(self):
+        """Nothing to release (Gymnasium's API)."""
