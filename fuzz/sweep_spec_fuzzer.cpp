@@ -1,7 +1,8 @@
 // Sweep arguments on arbitrary text: `--param key.path=SPEC` (sweep::parse_param), `--shard i/N`
 // (parse_shard) and a count (parse_count) throw sweep::SweepError or give what docs/sweeps.md
 // promises: the argument kept as given, a list or range of 1 to 10^7 values that read back as
-// numbers, random params with finite bounds, uniform draws in [lo, hi), normal ones not NaN; 0 <= i < N for a shard.
+// numbers, random params with finite bounds, uniform and loguniform draws in [lo, hi) (loguniform:
+// 0 < lo), normal ones not NaN; 0 <= i < N for a shard.
 #include <cmath>
 #include <random>
 #include <string>
@@ -47,12 +48,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     check(p.argument() == text, "parse_param does not keep the argument as given: " + p.argument());
     if (p.is_random()) {
       check(p.values.empty() && std::isfinite(p.a) && std::isfinite(p.b), "a random param's bounds");
-      // uniform: in [lo, hi). normal: unclipped (an overflow to inf is a rejected run, as
-      // documented), but never NaN.
+      // uniform, loguniform: in [lo, hi) (loguniform: 0 < lo). normal: unclipped (an overflow
+      // to inf is a rejected run, as documented), but never NaN.
+      using quadforce::sweep::ParamKind;
+      const bool bounded = p.kind == ParamKind::kUniform || p.kind == ParamKind::kLogUniform;
+      check(p.kind != ParamKind::kLogUniform || p.a > 0.0, "a loguniform param with lo <= 0");
       std::mt19937_64 rng(1);
       for (int i = 0; i < 4; ++i) {
         const double x = quadforce::sweep::draw(p, rng);
-        check(p.kind == quadforce::sweep::ParamKind::kUniform ? (p.a <= x && x < p.b) : !std::isnan(x),
+        check(bounded ? (p.a <= x && x < p.b) : !std::isnan(x),
               "a draw out of its distribution's range: " + text);
       }
     } else {

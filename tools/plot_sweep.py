@@ -14,8 +14,9 @@ Writes, as PNG (150 dpi) and SVG, into DIR (default SWEEP_DIR), for each --metri
                         swept params, each run's status by its marker; a null metric as a
                         marker on the bottom edge
 
-An axis is logarithmic where the sweep's range was `start:stop:count:log` (sweep.yaml). A
-param whose values are not numbers (a word such as `error`) is an axis of categories.
+An axis is logarithmic where the sweep's range was `start:stop:count:log` or
+`loguniform:lo:hi` (sweep.yaml). A param whose values are not numbers (a word such as `error`)
+is an axis of categories.
 
 The quadforce binary embeds this file and runs it as `PYTHON -c <this text> ARGS...`
 (`quadforce plot SWEEP_DIR ...`); it can also be run by itself with the same arguments. The
@@ -126,11 +127,13 @@ def read_params(path):
 
 
 def is_log(spec):
-    return re.fullmatch(r"[^:]*:[^:]*:[^:]*:\s*log\s*", spec) is not None
+    """A log range start:stop:count:log, or a log-uniform draw loguniform:lo:hi (lo > 0)."""
+    return re.fullmatch(r"[^:]*:[^:]*:[^:]*:\s*log\s*", spec) is not None or \
+        spec.strip().startswith("loguniform:")
 
 
 def is_random(spec):
-    return spec.strip().startswith(("uniform:", "normal:"))
+    return spec.strip().startswith(("uniform:", "loguniform:", "normal:"))
 
 
 def number(text):

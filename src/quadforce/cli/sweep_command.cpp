@@ -152,8 +152,8 @@ sweep::SweepDefinition definition(const SweepOptions& o) {
   if (given(o.samples_option)) {
     if (!d.has_random()) {
       throw sweep::SweepError(fmt::format(
-          "--samples {}: only with a random param (uniform:lo:hi or normal:mean:sd); a grid runs "
-          "each point once",
+          "--samples {}: only with a random param (uniform:lo:hi, loguniform:lo:hi or "
+          "normal:mean:sd); a grid runs each point once",
           o.samples));
     }
     d.samples = sweep::parse_count(o.samples, 1, sweep::kMaxRuns, "--samples " + o.samples);
@@ -186,8 +186,9 @@ CLI::App* add_sweep_command(CLI::App& app, SweepOptions& o) {
         ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   };
   repeated("--param", o.params, "KEY=SPEC",
-           "A swept key: SPEC is a list a,b,c, a range start:stop:count[:log], uniform:lo:hi or "
-           "normal:mean:sd (repeatable; lists and ranges form a grid, the first varying slowest)");
+           "A swept key: SPEC is a list a,b,c, a range start:stop:count[:log], uniform:lo:hi, "
+           "loguniform:lo:hi or normal:mean:sd (repeatable; lists and ranges form a grid, the "
+           "first varying slowest)");
   repeated("--set", o.sets, "KEY=VALUE",
            "Override a value of the base scenario for every run, e.g. --set duration=10");
   o.samples_option = sub->add_option("--samples", o.samples,
@@ -210,6 +211,8 @@ CLI::App* add_sweep_command(CLI::App& app, SweepOptions& o) {
       "  quadforce sweep paper-force --param environment.surface.stiffness=500:5000:10 "
       "--set duration=30\n"
       "  quadforce sweep paper-force --param vehicle.mass=uniform:0.9:1.1 --samples 100 --seed 7\n"
+      "  quadforce sweep paper-force --param environment.surface.stiffness=loguniform:100:100000 "
+      "--samples 100\n"
       "  quadforce sweep runs/sweep-paper-force/sweep.yaml --out again   # the same results.csv\n"
       "  quadforce sweep ... --resume   # after Ctrl-C, SIGTERM or a kill: the same command\n"
       "Finished rows go to DIR/results.partial.csv as they finish; results.csv appears when every "

@@ -73,8 +73,8 @@ CLI::App* add_tune_command(CLI::App& app, TuneOptions& o) {
            "A constraint EXPR <= NUMBER or EXPR >= NUMBER over the metrics; repeatable");
   repeated("--robust", o.robust, "KEY=SPEC",
            "A key varied over the robust set, SPEC as `sweep --param` (list, "
-           "start:stop:count[:log], uniform:lo:hi, normal:mean:sd); every evaluation runs the "
-           "whole set");
+           "start:stop:count[:log], uniform:lo:hi, loguniform:lo:hi, normal:mean:sd); every "
+           "evaluation runs the whole set");
   sub->add_option("--samples", o.samples,
                   "Draws per grid point of the robust set's random params (default 1)")
       ->type_name("M");
@@ -128,7 +128,8 @@ int run_tune_command(const TuneOptions& o) {
   if (d.samples != 1 && !std::any_of(d.robust.begin(), d.robust.end(),
                                      [](const sweep::Param& p) { return p.is_random(); })) {
     throw tune::TuneError(fmt::format(
-        "--samples {}: only with a random --robust param (uniform:lo:hi or normal:mean:sd)",
+        "--samples {}: only with a random --robust param (uniform:lo:hi, loguniform:lo:hi or "
+        "normal:mean:sd)",
         o.samples));
   }
   d.budget = count(o.budget, 1, 1'000'000, "--budget");

@@ -15,8 +15,8 @@ namespace quadforce::sweep {
 namespace {
 
 constexpr const char* kForms =
-    "expected a list a,b,c, a range start:stop:count or start:stop:count:log, uniform:lo:hi or "
-    "normal:mean:sd";
+    "expected a list a,b,c, a range start:stop:count or start:stop:count:log, uniform:lo:hi, "
+    "loguniform:lo:hi or normal:mean:sd";
 
 /// The most points one range may have (the whole sweep has its own limit).
 constexpr std::uint64_t kMaxCount = 10'000'000;
@@ -195,7 +195,7 @@ class SpecParser {
       parse_list(spec);
     } else {
       const std::string_view head = trim(fields[0]);
-      if (head == "uniform" || head == "normal") {
+      if (head == "uniform" || head == "loguniform" || head == "normal") {
         parse_random(head, fields);
       } else if (!head.empty() && std::all_of(head.begin(), head.end(), [](char c) {
                    return std::isalpha(static_cast<unsigned char>(c)) != 0 || c == '_';
@@ -329,24 +329,35 @@ class SpecParser {
   }
 
   void parse_random(std::string_view head, const std::vector<std::string_view>& fields) {
-    const bool uniform = head == "uniform";
-    const char* form = uniform ? "uniform:lo:hi" : "normal:mean:sd";
+    const bool normal = head == "normal";
+    const bool log = head == "loguniform";
+    const char* form = normal ? "normal:mean:sd" : log ? "loguniform:lo:hi" : "uniform:lo:hi";
     if (fields.size() != 3) {
       fail(fmt::format("expected {} (3 fields separated by ':'), got {} fields", form,
                        fields.size()));
     }
-    param_.kind = uniform ? ParamKind::kUniform : ParamKind::kNormal;
-    param_.a = number(fields[1], uniform ? "lo" : "mean", form);
-    param_.b = number(fields[2], uniform ? "hi" : "sd", form);
-    if (uniform && !(param_.a < param_.b)) {
-      fail(fmt::format("uniform:lo:hi needs lo < hi, got lo = {}, hi = {}", format_number(param_.a),
+    param_.kind = normal ? ParamKind::kNormal : log ? ParamKind::kLogUniform : ParamKind::kUniform;
+    param_.a = number(fields[1], normal ? "mean" : "lo", form);
+    param_.b = number(fields[2], normal ? "sd" : "hi", form);
+    if (normal) {
+      if (!(param_.b > 0.0)) {
+        fail(fmt::format("normal:mean:sd needs sd > 0, got sd = {}", format_number(param_.b)));
+      }
+      return;
+    }
+    // The bounds' order first, as for uniform; then what only the log form needs.
+    if (!(param_.a < param_.b)) {
+      fail(fmt::format("{} needs lo < hi, got lo = {}, hi = {}", form, format_number(param_.a),
                        format_number(param_.b)));
     }
-    if (uniform && !std::isfinite(param_.b - param_.a)) {
-      fail("uniform:lo:hi: hi - lo is too large to be a finite number");
+    if (log && !(param_.a > 0.0)) {
+      fail(fmt::format("loguniform:lo:hi needs lo > 0 (ln x is drawn uniformly between ln lo and "
+                       "ln hi), got lo = {}",
+                       format_number(param_.a)));
     }
-    if (!uniform && !(param_.b > 0.0)) {
-      fail(fmt::format("normal:mean:sd needs sd > 0, got sd = {}", format_number(param_.b)));
+    // ln hi - ln lo is at most about 1454 for positive finite doubles: always finite.
+    if (!log && !std::isfinite(param_.b - param_.a)) {
+      fail("uniform:lo:hi: hi - lo is too large to be a finite number");
     }
   }
 
@@ -390,12 +401,33 @@ namespace {
 constexpr double kTwoToMinus53 = 1.0 / 9007199254740992.0;
 }  // namespace
 
-double draw(const Param& param, std::mt19937_64& rng) {
+double quantile(const Param& param, double u) {
+  if (!(u >= 0.0 && u < 1.0)) {
+    throw std::invalid_argument(fmt::format("sweep::quantile: u = {} is not in [0, 1)", u));
+  }
   if (param.kind == ParamKind::kUniform) {
-    // 53 random bits: u in [0, 1) on a grid of 2^-53, the same with any standard library.
-    const double u = static_cast<double>(rng() >> 11) * kTwoToMinus53;
     const double v = param.a + (param.b - param.a) * u;
     return v < param.b ? v : std::nextafter(param.b, param.a);
+  }
+  if (param.kind == ParamKind::kLogUniform) {
+    // ln x uniform in [ln lo, ln hi). exp and log round (within an ulp or so in the C library),
+    // so exp(ln lo) may fall just below lo, and a u near 1 may give hi or above (inf near the
+    // largest double): both ends are clamped into [lo, hi).
+    const double l0 = std::log(param.a);
+    const double l1 = std::log(param.b);
+    const double v = std::exp(l0 + (l1 - l0) * u);
+    if (v < param.a) return param.a;
+    return v < param.b ? v : std::nextafter(param.b, param.a);
+  }
+  throw std::invalid_argument(fmt::format(
+      "sweep::quantile: --param {} is not uniform:lo:hi or loguniform:lo:hi",
+      io::echoed_option(param.argument())));
+}
+
+double draw(const Param& param, std::mt19937_64& rng) {
+  if (param.kind == ParamKind::kUniform || param.kind == ParamKind::kLogUniform) {
+    // 53 random bits: u in [0, 1) on a grid of 2^-53, the same with any standard library.
+    return quantile(param, static_cast<double>(rng() >> 11) * kTwoToMinus53);
   }
   // Box-Muller, one value from two draws: u1 in (0, 1], u2 in [0, 1).
   const double u1 = static_cast<double>((rng() >> 11) + 1) * kTwoToMinus53;

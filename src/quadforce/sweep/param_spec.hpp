@@ -23,8 +23,9 @@ enum class ParamKind {
   kList,     ///< a,b,c
   kLinear,   ///< start:stop:count
   kLog,      ///< start:stop:count:log
-  kUniform,  ///< uniform:lo:hi
-  kNormal,   ///< normal:mean:sd
+  kUniform,     ///< uniform:lo:hi
+  kNormal,      ///< normal:mean:sd
+  kLogUniform,  ///< loguniform:lo:hi (ln x uniform in [ln lo, ln hi))
 };
 
 struct Param {
@@ -33,10 +34,13 @@ struct Param {
   ParamKind kind = ParamKind::kList;
   /// List and ranges: the values, in order, as override texts (numbers in shortest form).
   std::vector<std::string> values;
-  double a = 0.0;  ///< uniform: lo; normal: mean
-  double b = 0.0;  ///< uniform: hi; normal: sd
+  double a = 0.0;  ///< uniform, loguniform: lo; normal: mean
+  double b = 0.0;  ///< uniform, loguniform: hi; normal: sd
 
-  bool is_random() const { return kind == ParamKind::kUniform || kind == ParamKind::kNormal; }
+  bool is_random() const {
+    return kind == ParamKind::kUniform || kind == ParamKind::kNormal ||
+           kind == ParamKind::kLogUniform;
+  }
   /// "key=SPEC", as on the command line (and in messages).
   std::string argument() const { return key + "=" + spec; }
 };
@@ -46,8 +50,16 @@ Param parse_param(const std::string& argument);
 /// Parses SPEC for `key` (throws SweepError naming "--param key=SPEC").
 Param parse_param(const std::string& key, const std::string& spec);
 
-/// One draw of a random param from `rng` (uniform: one engine output; normal: two).
+/// One draw of a random param from `rng`. uniform: lo + (hi - lo) u, in [lo, hi), from one
+/// engine output (u = (x >> 11) 2^-53). loguniform: exp(ln lo + (ln hi - ln lo) u) with the
+/// same u (one engine output), kept in [lo, hi) (a rounding below lo gives lo, one at or above
+/// hi the double below hi). normal: Box-Muller from two engine outputs, unclipped.
 double draw(const Param& param, std::mt19937_64& rng);
+/// The value of a uniform or loguniform param at u in [0, 1): what draw() returns for the u of
+/// its engine output, in [lo, hi) for every such u (uniform: lo at u = 0; loguniform:
+/// exp(ln lo), lo to the rounding of exp and ln). Throws std::invalid_argument for another kind
+/// or a u outside [0, 1).
+double quantile(const Param& param, double u);
 
 /// The shortest text that reads back as exactly `x` (fmt "{}").
 std::string format_number(double x);

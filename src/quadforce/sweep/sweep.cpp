@@ -66,7 +66,7 @@ SweepPlan::SweepPlan(SweepDefinition definition) : def_(std::move(definition)) {
   }
   if (random_.empty() && def_.samples != 1) {
     throw SweepError(
-        fmt::format("--samples {}: only with a random param (uniform:lo:hi or "
+        fmt::format("--samples {}: only with a random param (uniform:lo:hi, loguniform:lo:hi or "
                     "normal:mean:sd); a grid runs each point once",
                     def_.samples));
   }
