@@ -131,6 +131,21 @@ TEST_F(PlotSweep, WithOnlyXALinePerValueOfTheOtherParam) {
   EXPECT_EQ(names_in(path("sw")), kSweepFiles);
 }
 
+TEST_F(PlotSweep, ALogUniformParamIsALogAxis) {
+  // Draws spread over three decades of stiffness: on a linear axis the lower two would sit in
+  // the first tenth of it. The log axis is ticked at powers of ten (matplotlib's mathtext).
+  const Result sweep = quadforce({"sweep", "paper-force", "--param",
+                                  kStiffness + "=loguniform:100:100000", "--samples", "12",
+                                  "--set", "duration=0.2", "--threads", "1", "--out", "lu"});
+  ASSERT_EQ(sweep.exit_code, 0) << sweep.err;
+  const Result r =
+      quadforce({"plot", "lu", "--x", kStiffness, "--metric", "final_z_m", "--out", "figs"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string svg = read_file(path("figs/line_final_z_m__" + kStiffness + ".svg"));
+  EXPECT_TRUE(contains(svg, "$\\mathdefault{10^{3}}$")) << "no log axis";
+  EXPECT_TRUE(contains(svg, "$\\mathdefault{10^{4}}$")) << "no log axis";
+}
+
 TEST_F(PlotSweep, ErrorsNameWhatIsThere) {
   make_sweep();
   expect_failure(quadforce({"plot", "sw", "--x", "vehicle.inertia", "--metric", "peak_force_N"}),
