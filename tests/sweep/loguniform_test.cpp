@@ -4,6 +4,7 @@
 // sweep.yaml, through the library and through the CLI.
 #include <gtest/gtest.h>
 
+#include "quadforce/sweep/compare.hpp"
 #include "quadforce/sweep/param_spec.hpp"
 #include "support/text_assertions.hpp"
 #include "sweep/sweep_cli_fixture.hpp"
@@ -227,6 +228,26 @@ TEST(LogUniformSweep, PlanDrawsAndTheSweepFileRoundTrip) {
   const SweepPlan again(file.definition);
   EXPECT_EQ(quadforce::sweep::sweep_yaml(again, *file.results), yaml);
   for (std::size_t r = 0; r < plan.run_count(); ++r) EXPECT_EQ(again.values(r), plan.values(r));
+}
+
+TEST(LogUniformSweep, ResumeAndMergeTellItFromUniform) {
+  // The same bounds drawn uniformly are another sweep (other values), for --resume and
+  // sweep-merge; the same bounds spelt otherwise are the same sweep.
+  const auto diff = [](const quadforce::sweep::SweepDefinition& a,
+                       const quadforce::sweep::SweepDefinition& b) {
+    return quadforce::sweep::sweep_difference(a, SweepPlan(a).base_scenario(), b,
+                                              SweepPlan(b).base_scenario(),
+                                              quadforce::sweep::ShardMatch::kCount);
+  };
+  auto a = short_sweep({"environment.surface.stiffness=loguniform:100:100000"}, {"duration=0.1"});
+  a.samples = 2;
+  auto b = a;
+  b.params[0] = parse_param("environment.surface.stiffness=loguniform:1e2:1e5");
+  EXPECT_EQ(diff(a, b), "");
+  b.params[0] = parse_param("environment.surface.stiffness=uniform:100:100000");
+  EXPECT_EQ(diff(a, b),
+            "params --param environment.surface.stiffness=uniform:100:100000 instead of --param "
+            "environment.surface.stiffness=loguniform:100:100000");
 }
 
 using quadforce::sweep_test::SweepCli;
