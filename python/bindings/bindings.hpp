@@ -3,11 +3,13 @@
 // package python/quadforce/__init__.py builds the public API on top of them.
 #pragma once
 
+#include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
 #include <stdexcept>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "quadforce/control/controller.hpp"
 #include "quadforce/io/scenario_yaml.hpp"
@@ -69,6 +71,14 @@ inline ControllerInput with_references(ControllerInput in, const ReferencesValue
   in.f_desired_N = r.force_N;
   return in;
 }
+
+/// The structured dtype of trajectory.npy: one float64 field per trajectory column
+/// (io::kTrajectoryColumns), in order (runs.cpp).
+py::dtype trajectory_dtype();
+
+/// Rows of io::trajectory_row() values, one after the other, as a 1-D array of
+/// trajectory_dtype() that owns the vector (no copy; runs.cpp).
+py::array trajectory_array(std::vector<double> values);
 
 /// quadforce.Measurement is a ControllerInput (its measured part is what Python sees);
 /// quadforce.ControlOutput is a ControllerOutput. Python objects of both, by copy.

@@ -42,24 +42,6 @@ class TrajectoryBuffer final : public SampleSink {
   std::vector<double> values_;
 };
 
-/// The structured dtype of trajectory.npy: one float64 field per trajectory column, in order.
-py::dtype trajectory_dtype() {
-  py::list fields;
-  for (const io::TrajectoryColumn& c : io::kTrajectoryColumns) {
-    fields.append(py::make_tuple(std::string(c.name), "f8"));
-  }
-  return py::dtype::from_args(fields);
-}
-
-/// The rows as a 1-D structured array that owns the vector (no copy).
-py::array trajectory_array(std::vector<double> values) {
-  auto* owned = new std::vector<double>(std::move(values));
-  const py::capsule owner(owned, [](void* p) { delete static_cast<std::vector<double>*>(p); });
-  const auto rows = static_cast<py::ssize_t>(owned->size() / io::kTrajectoryColumnCount);
-  const auto row_bytes = static_cast<py::ssize_t>(io::kTrajectoryColumnCount * sizeof(double));
-  return py::array(trajectory_dtype(), {rows}, {row_bytes}, owned->data(), owner);
-}
-
 /// Refuses, before the run, a trajectory that cannot fit in this process's memory.
 void check_memory(std::size_t samples) {
   const std::uint64_t needed = std::uint64_t{samples} * io::kTrajectoryColumnCount * sizeof(double);
@@ -197,6 +179,22 @@ py::tuple run(const Scenario& scenario, const py::object& controller) {
 }
 
 }  // namespace
+
+py::dtype trajectory_dtype() {
+  py::list fields;
+  for (const io::TrajectoryColumn& c : io::kTrajectoryColumns) {
+    fields.append(py::make_tuple(std::string(c.name), "f8"));
+  }
+  return py::dtype::from_args(fields);
+}
+
+py::array trajectory_array(std::vector<double> values) {
+  auto* owned = new std::vector<double>(std::move(values));
+  const py::capsule owner(owned, [](void* p) { delete static_cast<std::vector<double>*>(p); });
+  const auto rows = static_cast<py::ssize_t>(owned->size() / io::kTrajectoryColumnCount);
+  const auto row_bytes = static_cast<py::ssize_t>(io::kTrajectoryColumnCount * sizeof(double));
+  return py::array(trajectory_dtype(), {rows}, {row_bytes}, owned->data(), owner);
+}
 
 void bind_runs(py::module_& m) {
   m.def("_run", &run, py::arg("scenario"), py::arg("controller"),
