@@ -84,6 +84,9 @@ class PythonController final : public Controller {
       } catch (const std::exception& e) {
         PyErr_SetString(PyExc_RuntimeError, e.what());
         error_ = py::error_already_set();
+      } catch (...) {
+        PyErr_SetString(PyExc_RuntimeError, "controller: an unknown C++ exception");
+        error_ = py::error_already_set();
       }
     }
     for (double& f : out.rotor_thrust_N) f = std::numeric_limits<double>::quiet_NaN();

@@ -32,6 +32,7 @@ def test_run_equals_cli_bit_for_bit(name, cli_run):
 def test_trajectory_is_handed_over_without_a_copy():
     r = quadforce.run("paper-altitude", set={"duration": 0.1})
     assert not r.trajectory.flags.owndata  # its buffer is the C++ vector, kept by a capsule
+    assert type(r.trajectory.base).__name__ == "PyCapsule"
     assert r.trajectory.flags.c_contiguous and r.trajectory.flags.writeable
 
 
