@@ -54,6 +54,19 @@ void bind_scenarios(py::module_& m) {
            "The fully resolved scenario as YAML text: every key with its value, numbers in their "
            "shortest exact form, so that loading it again gives the same scenario (what the CLI "
            "writes as scenario.yaml).")
+      .def("__eq__", [](const Scenario& a, const Scenario& b) {
+             return io::scenario_to_yaml(a) == io::scenario_to_yaml(b);
+           }, py::is_operator(),
+           "Two scenarios are equal when their resolved texts (to_yaml()) are.")
+      .def(py::pickle(
+          [](const Scenario& s) { return py::make_tuple(io::scenario_to_yaml(s)); },
+          [](const py::tuple& state) {
+            if (state.size() != 1 || !py::isinstance<py::str>(state[0])) {
+              throw py::value_error("Scenario: a pickled scenario is (its to_yaml() text,)");
+            }
+            const std::string text = state[0].cast<std::string>();
+            return load_checked(io::ScenarioSource{"a pickled scenario", text, ""}, {});
+          }))
       .def("__repr__", [](const Scenario& s) {
         return py::str("<quadforce.Scenario '{}': {} s>").format(s.name, s.time.duration_s);
       });

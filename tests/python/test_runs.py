@@ -81,6 +81,12 @@ def test_scenario_properties():
     assert (s.name, s.duration_s, s.physics_dt_s, s.control_dt_s) == ("paper-force", 60.0, 0.001, 0.001)
     assert s.description and s.controller_kind == "paper"
     assert quadforce.load(s) is s
+    # Pickled (multiprocessing, copy) as its resolved text: the same scenario back.
+    import copy
+    import pickle
+    back = pickle.loads(pickle.dumps(quadforce.load("paper-force", set={"vehicle.mass": 1.1})))
+    assert back == quadforce.load("paper-force", set={"vehicle.mass": 1.1}) and back != s
+    assert copy.deepcopy(s) == s and back.name == "paper-force"
 
 
 def test_divergence_raises_with_the_partial_run(cli_run):
