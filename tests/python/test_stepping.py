@@ -1,0 +1,199 @@
+"""quadforce.Simulator and quadforce.VectorEnv: stepped episodes give the bits of run(); the
+vector environment's shapes, seeds, parameter draws, rewards, termination, truncation and
+next-step auto-reset."""
+import math
+
+import numpy as np
+import pytest
+
+import quadforce
+
+STATE_COLUMNS = ["x", "y", "z", "vx", "vy", "vz", "roll", "pitch", "yaw", "p", "q", "r"]
+
+
+def bits(a):
+    return np.ascontiguousarray(a, dtype=np.float64).view(np.uint64)
+
+
+def test_simulator_replaying_a_runs_commands_gives_its_trajectory_bit_for_bit():
+    # paper-force samples every control period: row k holds the command applied from t_k on.
+    r = quadforce.run("paper-force", set={"duration": 12})
+    traj = r.trajectory
+    sim = quadforce.Simulator("paper-force", set={"duration": 12})
+    for k in range(len(traj) - 1):
+        row = traj[k]
+        m = sim.measurement
+        got = [m.position_W_m[0], m.position_W_m[1], m.position_W_m[2], m.velocity_W_m_s[0],
+               m.velocity_W_m_s[1], m.velocity_W_m_s[2], m.roll_rad, m.pitch_rad, m.yaw_rad,
+               m.body_rates_B_rad_s[0], m.body_rates_B_rad_s[1], m.body_rates_B_rad_s[2]]
+        want = [row[c] for c in STATE_COLUMNS]
+        assert np.array_equal(bits(got), bits(want)), "t = {}".format(row["t"])
+        assert sim.contact.normal_force_N == row["f_contact"]
+        running = sim.step([row["F_F"], row["F_B"], row["F_R"], row["F_L"]])
+    assert not running and sim.done
+    assert sim.time_s == traj["t"][-1] == 12.0
+    assert sim.state.position_W_m[2] == traj["z"][-1]
+    with pytest.raises(ValueError, match="the episode has ended"):
+        sim.step([0, 0, 0, 0])
+    sim.reset()
+    assert sim.time_s == 0.0 and not sim.done
+
+
+def test_simulator_divergence_raises_with_time_and_cause():
+    sim = quadforce.Simulator("paper-force")
+    with pytest.raises(quadforce.DivergenceError) as e:
+        while sim.step([6.0, 0.0, 6.0, 0.0]):  # front and right only: it flips
+            pass
+    assert "exceeds envelope" in e.value.cause
+    assert e.value.time_s == sim.time_s > 0
+    assert str(e.value).startswith("simulation diverged at t = ")
+
+
+def test_simulator_refuses_what_lanes_cannot_run_with_the_key():
+    with pytest.raises(quadforce.ScenarioError, match="vehicle.tool_offset"):
+        quadforce.Simulator("paper-force", set={"vehicle.tool_offset": [0, 0, 0.1]})
+
+
+def test_vector_env_force_setpoints_of_the_schedule_give_the_built_in_run():
+    r = quadforce.run("paper-force", set={"duration": 11})
+    env = quadforce.VectorEnv("paper-force", 5, set={"duration": 11}, action="force_setpoint",
+                              seed=3)
+    obs, info = env.reset()
+    names = list(env.observation_names)
+    columns = [c for c in names if c not in ("F_F", "F_B", "F_R", "F_L")]
+    idx = [names.index(c) for c in columns]
+    for k in range(len(r.trajectory) - 1):
+        want = np.array([r.trajectory[c][k] for c in columns])
+        for i in range(5):
+            assert np.array_equal(bits(obs[i, idx]), bits(want)), "env {} t = {}".format(i, k)
+        f_d = obs[:, names.index("f_desired")][:, None]
+        obs, reward, terminated, truncated, info = env.step(f_d)
+    assert truncated.all() and not terminated.any()
+    assert obs[0, names.index("t")] == 11.0
+
+
+def test_vector_env_shapes_names_and_spaces():
+    env = quadforce.VectorEnv("paper-force", 6, action="rotor_thrusts", seed=0,
+                              set={"vehicle.rotor.thrust_min": 0, "vehicle.rotor.thrust_max": 8})
+    obs, info = env.reset()
+    assert obs.shape == (6, len(env.observation_names)) == env.observation_space.shape
+    assert env.single_observation_space.shape == (len(env.observation_names),)
+    assert env.observation_names[:4] == ("t", "x", "y", "z")
+    assert env.action_names == ("F_F", "F_B", "F_R", "F_L")
+    assert env.single_action_space.shape == (4,) and env.action_space.shape == (6, 4)
+    assert list(env.action_low) == [0.0] * 4 and list(env.action_high) == [8.0] * 4
+    obs, reward, terminated, truncated, info = env.step(np.full((6, 4), 2.0))
+    assert reward.shape == terminated.shape == truncated.shape == info["reset"].shape == (6,)
+    assert terminated.dtype == bool
+    with pytest.raises(ValueError, match=r"shape \(6, 4\)"):
+        env.step(np.zeros((6, 1)))
+    fs = quadforce.VectorEnv("paper-force", 3, action="force_setpoint", seed=0)
+    assert fs.action_names == ("f_desired",) and fs.single_action_space.shape == (1,)
+    fs.reset()
+    fs.step(np.full(3, 5.0))  # (num_envs,) is accepted for one value per env
+    with pytest.raises(ValueError, match="rotor_thrusts' or 'force_setpoint'"):
+        quadforce.VectorEnv("paper-force", 2, action="torques")
+
+
+def test_vector_env_default_reward_is_the_documented_formula():
+    env = quadforce.VectorEnv("paper-force", 4, action="rotor_thrusts", seed=0,
+                              set={"vehicle.rotor.thrust_max": 3})
+    env.reset()
+    names = list(env.observation_names)
+    a = np.array([[2.5, 2.5, 2.5, 2.5], [2.6, 2.4, 2.5, 2.5], [4, 4, 4, 4], [2.5, 2.5, 2.4, 2.6]])
+    for _ in range(200):
+        obs, reward, *_ = env.step(a)
+    f, fd = obs[:, names.index("f_contact")], obs[:, names.index("f_desired")]
+    roll, pitch = obs[:, names.index("roll")], obs[:, names.index("pitch")]
+    tilt = np.arccos(np.clip(np.cos(roll) * np.cos(pitch), -1, 1))
+    saturated = np.array([0, 0, 1, 0])  # 4 N > thrust_max
+    want = -np.abs(f - fd) / np.maximum(np.abs(fd), 1.0) - tilt - 0.1 * saturated
+    assert np.allclose(reward, want, rtol=0, atol=1e-12)
+    custom = quadforce.VectorEnv("paper-force", 4, seed=0,
+                                 reward=lambda obs, act, info: -obs[:, names.index("z")])
+    custom.reset()
+    obs, reward, *_ = custom.step(a)
+    assert np.array_equal(reward, -obs[:, names.index("z")])
+
+
+def test_vector_env_seeds_reproduce_and_parameters_stay_within_their_specs():
+    params = ["vehicle.mass=uniform:0.9:1.1", "environment.surface.stiffness=loguniform:100:100000",
+              "environment.surface.distance=4.9,5.0"]
+    short = {"duration": 0.005}  # five control periods: episodes restart often
+    a = quadforce.VectorEnv("paper-force", 64, set=short, action="force_setpoint", seed=7, params=params)
+    b = quadforce.VectorEnv("paper-force", 64, set=short, action="force_setpoint", seed=7, params=params)
+    c = quadforce.VectorEnv("paper-force", 64, set=short, action="force_setpoint", seed=8, params=params)
+    drawn = {"vehicle.mass": [], "environment.surface.stiffness": []}
+    oa, ia = a.reset()
+    ob, ib = b.reset()
+    oc, ic = c.reset()
+    assert np.array_equal(oa, ob)
+    assert not np.array_equal(ia["parameters"]["vehicle.mass"], ic["parameters"]["vehicle.mass"])
+    f = np.full((64, 1), 5.0)
+    for _ in range(40):
+        ra = a.step(f)
+        rb = b.step(f)
+        for x, y in zip(ra[:4], rb[:4]):
+            assert np.array_equal(x, y)
+        for key in drawn:
+            drawn[key].extend(ra[4]["parameters"][key])
+        assert np.array_equal(ra[4]["parameters"]["environment.surface.distance"],
+                              np.tile([4.9, 5.0], 32))
+    mass = np.array(drawn["vehicle.mass"])
+    k = np.array(drawn["environment.surface.stiffness"])
+    assert mass.min() >= 0.9 and mass.max() < 1.1
+    assert k.min() >= 100 and k.max() < 100000
+    assert len(np.unique(mass)) > 64  # redrawn at the auto-resets
+    # ln k is uniform over [ln 100, ln 1e5): its mean within 5 standard errors.
+    n_draws = len(np.unique(k))
+    sd = (math.log(1e5) - math.log(100)) / math.sqrt(12 * n_draws)
+    assert abs(np.log(np.unique(k)).mean() - 0.5 * (math.log(100) + math.log(1e5))) < 5 * sd
+    # reset(seed=) starts the streams again
+    o1, i1 = a.reset(seed=11)
+    o2, i2 = b.reset(seed=11)
+    assert np.array_equal(i1["parameters"]["vehicle.mass"], i2["parameters"]["vehicle.mass"])
+
+
+def test_vector_env_truncates_at_the_duration_and_auto_resets_on_the_next_step():
+    env = quadforce.VectorEnv("paper-force", 3, set={"duration": 0.003}, action="force_setpoint",
+                              seed=0)
+    obs, _ = env.reset()
+    first = obs.copy()
+    t = list(env.observation_names).index("t")
+    f = np.full((3, 1), 5.0)
+    for k in range(1, 4):
+        obs, reward, terminated, truncated, info = env.step(f)
+        assert obs[0, t] == pytest.approx(0.001 * k)
+        assert truncated.all() == (k == 3) and not terminated.any()
+    obs, reward, terminated, truncated, info = env.step(f)  # the auto-reset step
+    assert info["reset"].all() and not truncated.any() and not terminated.any()
+    assert np.array_equal(reward, np.zeros(3)) and np.array_equal(obs, first)
+    obs, *_ = env.step(f)
+    assert obs[0, t] == 0.001
+
+
+def test_vector_env_terminates_a_diverging_env_alone_with_its_cause():
+    env = quadforce.VectorEnv("paper-force", 2, action="rotor_thrusts", seed=0)
+    env.reset()
+    a = np.array([[6.0, 0.0, 6.0, 0.0], [2.45, 2.45, 2.45, 2.45]])
+    for _ in range(5000):
+        obs, reward, terminated, truncated, info = env.step(a)
+        if terminated.any():
+            break
+    assert terminated[0] and not terminated[1] and not truncated.any()
+    assert "exceeds envelope" in info["divergence"][0] and info["divergence"][1] == ""
+    obs, reward, terminated, truncated, info = env.step(a)
+    assert info["reset"][0] and not info["reset"][1]
+    assert obs[0, list(env.observation_names).index("t")] == 0.0
+    nan = np.array([[math.nan, 1, 1, 1], [2.45, 2.45, 2.45, 2.45]])
+    obs, reward, terminated, truncated, info = env.step(nan)
+    assert terminated[0] and info["divergence"][0] == "the action holds a non-finite rotor thrust"
+
+
+def test_vector_env_bad_specs_and_bad_draws_raise_scenario_errors():
+    with pytest.raises(quadforce.ScenarioError, match="loguniform:lo:hi needs lo > 0"):
+        quadforce.VectorEnv("paper-force", 2, params=["environment.surface.stiffness=loguniform:0:10"])
+    with pytest.raises(quadforce.ScenarioError, match=r"env \d+ \(vehicle.mass=-"):
+        quadforce.VectorEnv("paper-force", 64, params=["vehicle.mass=normal:0:1"], seed=1)
+    with pytest.raises(quadforce.ScenarioError, match="tool_offset"):
+        quadforce.VectorEnv("paper-force", 2, set={"vehicle.tool_offset": [0.1, 0, 0]})
