@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "quadforce/control/admittance_filter.hpp"
+#include "quadforce/sim/episode_batch.hpp"
 #include "quadforce/sim/paper_controller_params.hpp"
 #include "quadforce/sim/simulator.hpp"
 
@@ -55,6 +56,21 @@ TEST(NoAllocation, AWholeEpisodeWithOutputOffAllocatesNothing) {
   const long long during = g_allocations.load() - before;
   ASSERT_TRUE(r.contact_time_s.has_value());  // the contact branch ran too
   EXPECT_EQ(during, 0) << during << " allocations in " << r.physics_steps << " steps";
+}
+
+TEST(NoAllocation, SteppingAndRestartingTheEpisodesOfABatchAllocatesNothing) {
+  const std::vector<Scenario> scenarios(6, pressing_scenario());  // two groups of lanes
+  EpisodeBatch batch(scenarios, BatchAction::kForceSetpoint);
+  const std::vector<double> f_d(6, 5.0);
+  const long long before = g_allocations.load();
+  for (int k = 0; k < 11000; ++k) {
+    if (k == 10500) batch.reset(4);  // in contact: every lane's law and filter running
+    batch.step(f_d);
+  }
+  const long long during = g_allocations.load() - before;
+  ASSERT_GT(batch.signals(0).measured.f_contact_N, 0.0);  // the contact branch ran too
+  EXPECT_EQ(batch.signals(4).tick, 500);
+  EXPECT_EQ(during, 0) << during << " allocations in 11000 steps of 6 episodes";
 }
 
 TEST(NoAllocation, ABatchOfFourAllocatesTheSameForAnyLength) {
