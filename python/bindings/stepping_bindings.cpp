@@ -170,6 +170,8 @@ class VectorEnvCore {
     scenarios.reserve(num_envs);
     for (std::size_t i = 0; i < num_envs; ++i) scenarios.push_back(draw(i));
     batch_ = make_batch(scenarios, action_);
+    // The first reset() draws these again: VectorEnv(seed=s).reset() == reset(seed=s).
+    reseed(seed);
   }
 
   void reseed(std::uint64_t seed) {

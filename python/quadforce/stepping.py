@@ -30,8 +30,7 @@ class Simulator:
     motor lag. Frames and units: docs/conventions.md (world z up; body x forward, y left, z up;
     SI units).
 
-    Raises ScenarioError for a bad scenario, and for one the lanes cannot run (a tool away from
-    the centre of gravity: use quadforce.run(scenario, controller=fn) for those).
+    Raises ScenarioError for a bad scenario.
     """
 
     def __init__(self, scenario, set=None):
@@ -155,7 +154,12 @@ class VectorEnv:
         or range gives episode i its value i modulo the count.
             params=["vehicle.mass=uniform:0.9:1.1",
                     "environment.surface.stiffness=loguniform:100:100000"]
-    seed: the random streams' seed (int); None draws one. reset(seed=s) seeds them again.
+    seed: the random streams' seed (int); None draws one. reset(seed=s) seeds them again;
+        VectorEnv(..., seed=s).reset() and reset(seed=s) draw the same parameters.
+    The episodes run in SIMD lanes, four at a time: they must share the physics and control
+    periods, motor-lag setting, kind of surface and (force_setpoint) controller structure, and
+    with more than one environment their tools must sit at the centre of gravity
+    (ScenarioError names the key otherwise).
     reward: None for the default, or a function reward(obs, actions, info) -> (num_envs,) array.
 
     Observations, shape (num_envs, len(observation_names)), float64, named as trajectory.csv's

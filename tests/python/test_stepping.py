@@ -15,11 +15,11 @@ def bits(a):
     return np.ascontiguousarray(a, dtype=np.float64).view(np.uint64)
 
 
-def test_simulator_replaying_a_runs_commands_gives_its_trajectory_bit_for_bit():
-    # paper-force samples every control period: row k holds the command applied from t_k on.
-    r = quadforce.run("paper-force", set={"duration": 12})
-    traj = r.trajectory
-    sim = quadforce.Simulator("paper-force", set={"duration": 12})
+def replay_and_compare(set):
+    """Steps a Simulator with the commands of run()'s trajectory (paper-force samples every
+    control period: row k holds the command applied from t_k on) and compares each state."""
+    traj = quadforce.run("paper-force", set=set).trajectory
+    sim = quadforce.Simulator("paper-force", set=set)
     for k in range(len(traj) - 1):
         row = traj[k]
         m = sim.measurement
@@ -29,14 +29,29 @@ def test_simulator_replaying_a_runs_commands_gives_its_trajectory_bit_for_bit():
         want = [row[c] for c in STATE_COLUMNS]
         assert np.array_equal(bits(got), bits(want)), "t = {}".format(row["t"])
         assert sim.contact.normal_force_N == row["f_contact"]
+        assert sim.contact.penetration_m == row["penetration"]
         running = sim.step([row["F_F"], row["F_B"], row["F_R"], row["F_L"]])
     assert not running and sim.done
-    assert sim.time_s == traj["t"][-1] == 12.0
+    assert sim.time_s == traj["t"][-1]
     assert sim.state.position_W_m[2] == traj["z"][-1]
+    return sim, traj
+
+
+def test_simulator_replaying_a_runs_commands_gives_its_trajectory_bit_for_bit():
+    sim, traj = replay_and_compare({"duration": 12})
+    assert traj["f_contact"].max() > 0  # through the contact
     with pytest.raises(ValueError, match="the episode has ended"):
         sim.step([0, 0, 0, 0])
     sim.reset()
     assert sim.time_s == 0.0 and not sim.done
+
+
+def test_simulator_runs_a_tool_away_from_the_centre_of_gravity():
+    # Tool 5 cm ahead and 10 cm above: off-centre pressing pitches the vehicle.
+    sim, traj = replay_and_compare({"duration": 12, "vehicle.tool_offset": [0.05, 0, 0.1]})
+    assert traj["f_contact"].max() > 0 and np.abs(traj["pitch"]).max() > 0
+    with pytest.raises(quadforce.ScenarioError, match="vehicle.tool_offset"):
+        quadforce.VectorEnv("paper-force", 2, set={"vehicle.tool_offset": [0.05, 0, 0.1]})
 
 
 def test_simulator_divergence_raises_with_time_and_cause():
@@ -47,11 +62,6 @@ def test_simulator_divergence_raises_with_time_and_cause():
     assert "exceeds envelope" in e.value.cause
     assert e.value.time_s == sim.time_s > 0
     assert str(e.value).startswith("simulation diverged at t = ")
-
-
-def test_simulator_refuses_what_lanes_cannot_run_with_the_key():
-    with pytest.raises(quadforce.ScenarioError, match="vehicle.tool_offset"):
-        quadforce.Simulator("paper-force", set={"vehicle.tool_offset": [0, 0, 0.1]})
 
 
 def test_vector_env_force_setpoints_of_the_schedule_give_the_built_in_run():
@@ -148,10 +158,12 @@ def test_vector_env_seeds_reproduce_and_parameters_stay_within_their_specs():
     n_draws = len(np.unique(k))
     sd = (math.log(1e5) - math.log(100)) / math.sqrt(12 * n_draws)
     assert abs(np.log(np.unique(k)).mean() - 0.5 * (math.log(100) + math.log(1e5))) < 5 * sd
-    # reset(seed=) starts the streams again
+    # reset(seed=s) starts the streams again; VectorEnv(seed=s).reset() draws the same.
     o1, i1 = a.reset(seed=11)
-    o2, i2 = b.reset(seed=11)
+    d = quadforce.VectorEnv("paper-force", 64, set=short, action="force_setpoint", seed=11, params=params)
+    o2, i2 = d.reset()
     assert np.array_equal(i1["parameters"]["vehicle.mass"], i2["parameters"]["vehicle.mass"])
+    assert np.array_equal(o1, o2)
 
 
 def test_vector_env_truncates_at_the_duration_and_auto_resets_on_the_next_step():
@@ -195,5 +207,5 @@ def test_vector_env_bad_specs_and_bad_draws_raise_scenario_errors():
         quadforce.VectorEnv("paper-force", 2, params=["environment.surface.stiffness=loguniform:0:10"])
     with pytest.raises(quadforce.ScenarioError, match=r"env \d+ \(vehicle.mass=-"):
         quadforce.VectorEnv("paper-force", 64, params=["vehicle.mass=normal:0:1"], seed=1)
-    with pytest.raises(quadforce.ScenarioError, match="tool_offset"):
-        quadforce.VectorEnv("paper-force", 2, set={"vehicle.tool_offset": [0.1, 0, 0]})
+    with pytest.raises(quadforce.ScenarioError, match="control_dt"):
+        quadforce.VectorEnv("paper-force", 2, set={"control_dt": 0.0015})

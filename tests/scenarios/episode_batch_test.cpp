@@ -154,6 +154,20 @@ TEST(EpisodeBatch, RotorThrustsReplayTheRunsCommandsThroughLagLimitsAndALongCont
   expect_state_bits(batch.signals(0), run.samples, true, "last");
 }
 
+TEST(EpisodeBatch, ABatchOfOneRunsAToolAwayFromTheCentreOfGravityAsTheSimulatorDoes) {
+  // The tool 10 cm above and 5 cm ahead of the centre of gravity: contact comes earlier, and
+  // pressing off-centre pitches the vehicle. The one-episode engine, the Simulator's own steps.
+  const std::vector<Scenario> scenarios = {
+      builtin("paper-force", {"duration=13", "vehicle.tool_offset=[0.05,0,0.1]"})};
+  std::vector<Recorder> runs(1);
+  reference_run(scenarios[0], runs[0]);
+  ASSERT_GT(runs[0].samples.back().contact.normal_force_N, 0.0);
+  EpisodeBatch batch(scenarios, BatchAction::kForceSetpoint);
+  step_force_setpoints_to_the_end(batch, runs);
+  const Scenario two[] = {scenarios[0], scenarios[0]};
+  EXPECT_THROW(EpisodeBatch(two, BatchAction::kForceSetpoint), std::invalid_argument);
+}
+
 TEST(EpisodeBatch, AnEpisodeRestartedMidwayRunsFromItsStartWhileTheOthersGoOn) {
   const Scenario s = builtin("paper-force", {"duration=13"});
   Recorder run;

@@ -9,6 +9,7 @@
 
 #include <array>
 #include <optional>
+#include <type_traits>
 #include <sstream>
 #include <stdexcept>
 
@@ -32,6 +33,46 @@ std::string text(const A&... parts) {
   return s.str();
 }
 
+/// Lane `lane` of a mask (a bool for one episode) set to b.
+template <class M>
+void set_mask_lane(M& m, std::size_t lane, bool b) {
+  if constexpr (std::is_same_v<M, bool>) {
+    (void)lane;
+    m = b;
+  } else {
+    m[lane] = b ? -1 : 0;
+  }
+}
+
+// scatter_lane, zero_lane and copy_lane (lanes/lanes4.hpp), and their one-episode forms.
+template <template <class> class S, class L>
+void scatter_to_lane(S<L>& lanes, std::size_t lane, const S<double>& one) {
+  if constexpr (kIsLanes<L>) {
+    scatter_lane<S>(lanes, lane, one);
+  } else {
+    (void)lane;
+    lanes = one;
+  }
+}
+template <bool kLanes, class S>
+void zero_the_lane(S& lanes, std::size_t lane) {
+  if constexpr (kLanes) {
+    zero_lane(lanes, lane);
+  } else {
+    (void)lane;
+    lanes = S{};
+  }
+}
+template <bool kLanes, class S>
+void copy_the_lane(S& to, const S& from, std::size_t lane) {
+  if constexpr (kLanes) {
+    copy_lane(to, from, lane);
+  } else {
+    (void)lane;
+    to = from;
+  }
+}
+
 }  // namespace
 
 struct EpisodeBatch::Engine {
@@ -41,9 +82,10 @@ struct EpisodeBatch::Engine {
   virtual void step(std::span<const double> actions, std::span<const std::uint8_t> hold) = 0;
 };
 
-template <class Sensors, bool kLag, bool kCeiling>
+template <class Sensors, class L, bool kLag, bool kCeiling, bool kTool>
 struct EpisodeBatch::LaneEngine final : EpisodeBatch::Engine {
-  using L = Lanes4;
+  static constexpr std::size_t kWidth = kLanesOf<L>;  // episodes per group
+  static_assert(!kTool || !kIsLanes<L>, "lanes run tools at the centre of gravity only");
   static constexpr batch_detail::ContactBranch kBranch =
       kCeiling ? batch_detail::ContactBranch::kCeiling : batch_detail::ContactBranch::kGeneral;
 
@@ -65,9 +107,9 @@ struct EpisodeBatch::LaneEngine final : EpisodeBatch::Engine {
   };
 
   explicit LaneEngine(EpisodeBatch& b)
-      : batch(b), groups((b.size() + kLanes - 1) / kLanes), references(b.size()) {
+      : batch(b), groups((b.size() + kWidth - 1) / kWidth), references(b.size()) {
     if (const PaperController* c = b.episodes_[0].controller.get()) structure = c->structure();
-    for (std::size_t i = 0; i < groups.size() * kLanes; ++i) restart(i);
+    for (std::size_t i = 0; i < groups.size() * kWidth; ++i) restart(i);
   }
 
   void restart(std::size_t i) override { restart_slot(*this, i); }
@@ -75,15 +117,31 @@ struct EpisodeBatch::LaneEngine final : EpisodeBatch::Engine {
     step_groups(*this, actions, hold);
   }
 
+  /// The one episode's plant (kTool: the tool away from the centre of gravity).
+  const Plant& lone_plant() const { return batch.episodes_[0].simulator->plant_; }
+
   /// The sense stage at the group's state; `yaw` unwraps (a copy when only some lanes take it).
-  [[gnu::always_inline]] static pipeline::TickTruth<L> sense(const Group& g, YawUnwrapper<L>& yaw) {
+  [[gnu::always_inline]] pipeline::TickTruth<L> sense(const Group& g, YawUnwrapper<L>& yaw) const {
     pipeline::TickTruth<L> truth;
     truth.R = rotation_entries(g.x[6], g.x[7], g.x[8], g.x[9]);
     truth.euler = euler_from_entries(truth.R);
     truth.euler.yaw_rad = yaw.update(truth.euler.yaw_rad);
     const L z_W_in_B[3] = {truth.R.r20, truth.R.r21, truth.R.r22};
-    truth.contact = contact_wrench_at<kCeiling>(g.plant.surface, ToolOffset{}, g.x, z_W_in_B);
+    if constexpr (kTool) {  // the Simulator's loop with a tool: its branch chosen per call
+      const ToolOffset& tool = lone_plant().tool();
+      truth.contact = is_ceiling(g.plant.surface)
+                          ? contact_wrench_at<true>(g.plant.surface, tool, g.x, z_W_in_B)
+                          : contact_wrench_at<false>(g.plant.surface, tool, g.x, z_W_in_B);
+    } else {
+      truth.contact = contact_wrench_at<kCeiling>(g.plant.surface, ToolOffset{}, g.x, z_W_in_B);
+    }
     return truth;
+  }
+
+  /// Lane `lane`'s held command (N).
+  static Vec4 held_command(const Group& g, std::size_t lane) {
+    return Vec4(lane_value(g.command[0], lane), lane_value(g.command[1], lane),
+                lane_value(g.command[2], lane), lane_value(g.command[3], lane));
   }
 
   /// Episode `i` (lane `lane` of g) at its current tick: its signals, from the measurement m.
@@ -92,25 +150,25 @@ struct EpisodeBatch::LaneEngine final : EpisodeBatch::Engine {
     Episode& e = batch.episodes_[i];
     EpisodeSignals& s = e.signals;
     const double t = e.simulator->time_of(s.tick);
-    g.t_s[lane] = t;
+    set_lane(g.t_s, lane, t);
     ControllerInput& in = s.measured;
     in.t_s = t;
     for (int k = 0; k < 3; ++k) {
-      in.p_W_m[k] = m.state[k][lane];
-      in.v_W_m_s[k] = m.state[3 + k][lane];
-      in.w_B_rad_s[k] = m.state[10 + k][lane];
-      in.force_W_N[k] = m.force_W_N[k][lane];
-      in.torque_B_Nm[k] = m.torque_B_Nm[k][lane];
+      in.p_W_m[k] = lane_value(m.state[k], lane);
+      in.v_W_m_s[k] = lane_value(m.state[3 + k], lane);
+      in.w_B_rad_s[k] = lane_value(m.state[10 + k], lane);
+      in.force_W_N[k] = lane_value(m.force_W_N[k], lane);
+      in.torque_B_Nm[k] = lane_value(m.torque_B_Nm[k], lane);
     }
-    for (int k = 0; k < 4; ++k) in.q_WB[k] = m.state[6 + k][lane];
-    in.roll_rad = m.roll_rad[lane];
-    in.pitch_rad = m.pitch_rad[lane];
-    in.yaw_rad = m.yaw_rad[lane];
-    in.roll_rate_rad_s = m.roll_rate_rad_s[lane];
-    in.pitch_rate_rad_s = m.pitch_rate_rad_s[lane];
-    in.yaw_rate_rad_s = m.yaw_rate_rad_s[lane];
-    in.cos_roll_cos_pitch = m.cos_roll_cos_pitch[lane];
-    in.f_contact_N = m.f_contact_N[lane];
+    for (int k = 0; k < 4; ++k) in.q_WB[k] = lane_value(m.state[6 + k], lane);
+    in.roll_rad = lane_value(m.roll_rad, lane);
+    in.pitch_rad = lane_value(m.pitch_rad, lane);
+    in.yaw_rad = lane_value(m.yaw_rad, lane);
+    in.roll_rate_rad_s = lane_value(m.roll_rate_rad_s, lane);
+    in.pitch_rate_rad_s = lane_value(m.pitch_rate_rad_s, lane);
+    in.yaw_rate_rad_s = lane_value(m.yaw_rate_rad_s, lane);
+    in.cos_roll_cos_pitch = lane_value(m.cos_roll_cos_pitch, lane);
+    in.f_contact_N = lane_value(m.f_contact_N, lane);
     const ReferencesAt& r = references[i]->at(t);
     in.z_ref_m = r.flight.z_m;
     in.roll_ref_rad = r.flight.roll_rad;
@@ -118,42 +176,45 @@ struct EpisodeBatch::LaneEngine final : EpisodeBatch::Engine {
     in.yaw_ref_rad = r.flight.yaw_rad;
     in.f_desired_N = r.force_N;
     for (std::size_t k = 0; k < 4; ++k) {
-      s.command_N[k] = g.command[k][lane];
+      s.command_N[k] = lane_value(g.command[k], lane);
       if constexpr (kLag) {
-        s.rotor_thrust_N[k] = g.x[13 + k][lane];
+        s.rotor_thrust_N[k] = lane_value(g.x[13 + k], lane);
       } else {
-        s.rotor_thrust_N[k] = g.command[k][lane];
+        s.rotor_thrust_N[k] = lane_value(g.command[k], lane);
       }
     }
-    s.penetration_m = g.truth.contact.penetration_m[lane];
-    s.saturated = g.saturated[lane] != 0;
+    s.penetration_m = lane_value(g.truth.contact.penetration_m, lane);
+    s.saturated = lane_value(g.saturated, lane) != 0;
     if (batch.action_ == BatchAction::kRotorThrusts) s.z_cmd_m = in.z_ref_m;
   }
 
   static QUADFORCE_LANE_CLONES void restart_slot(LaneEngine& e, std::size_t slot) {
-    Group& g = e.groups[slot / kLanes];
-    const std::size_t lane = slot % kLanes;
+    Group& g = e.groups[slot / kWidth];
+    const std::size_t lane = slot % kWidth;
     // An idle lane of the last group repeats the group's first episode; nothing reads it.
     const std::size_t i = slot < e.batch.size() ? slot : slot - lane;
     Episode& episode = e.batch.episodes_[i];
     const Simulator& sim = *episode.simulator;
-    scatter_lane<PlantCoefficients>(g.plant, lane, sim.plant_.coefficients());
-    scatter_lane<EnvelopeLimits>(g.envelope, lane, sim.envelope_);
+    scatter_to_lane<PlantCoefficients>(g.plant, lane, sim.plant_.coefficients());
+    scatter_to_lane<EnvelopeLimits>(g.envelope, lane, sim.envelope_);
     if (episode.controller) {
-      scatter_lane<ClosedLoopCoefficients>(g.law, lane, episode.controller->coefficients());
+      scatter_to_lane<ClosedLoopCoefficients>(g.law, lane, episode.controller->coefficients());
     }
-    zero_lane(g.memory, lane);  // ClosedLoopMemory<double>{} is all zeros
+    zero_the_lane<kIsLanes<L>>(g.memory, lane);  // ClosedLoopMemory<double>{} is all zeros
     const VehicleState x0 = sim.initial_state();
     const FlatState<double, kLag> flat = Plant::flatten<kLag>(x0);
-    for (std::size_t k = 0; k < flat.size(); ++k) g.x[k][lane] = flat[k];
-    for (int k = 0; k < 4; ++k) g.command[k][lane] = g.held_U[k][lane] = 0.0;
-    g.saturated[lane] = 0;
+    for (std::size_t k = 0; k < flat.size(); ++k) set_lane(g.x[k], lane, flat[k]);
+    for (int k = 0; k < 4; ++k) {
+      set_lane(g.command[k], lane, 0.0);
+      set_lane(g.held_U[k], lane, 0.0);
+    }
+    set_mask_lane(g.saturated, lane, false);
     g.yaw.restart_lane(lane, sim.scenario_.initial.attitude.yaw_rad);
     // The sense stage of tick 0 for this lane alone: the other lanes keep their tick's.
     YawUnwrapper<L> yaw = g.yaw;
-    const pipeline::TickTruth<L> truth = sense(g, yaw);
-    copy_lane(g.truth, truth, lane);
-    g.yaw.restart_lane(lane, yaw.unwrapped()[lane]);
+    const pipeline::TickTruth<L> truth = e.sense(g, yaw);
+    copy_the_lane<kIsLanes<L>>(g.truth, truth, lane);
+    g.yaw.restart_lane(lane, lane_value(yaw.unwrapped(), lane));
     if (slot != i) return;
     e.references[i].emplace(sim.scenario_.references);
     EpisodeSignals& s = episode.signals;
@@ -179,11 +240,11 @@ struct EpisodeBatch::LaneEngine final : EpisodeBatch::Engine {
     const double control_dt = first.time.control_dt_s;
     for (std::size_t gi = 0; gi < e.groups.size(); ++gi) {
       Group& g = e.groups[gi];
-      std::array<bool, kLanes> running{};
-      std::array<bool, kLanes> held{};  // running, but held where they are this step
+      std::array<bool, kWidth> running{};
+      std::array<bool, kWidth> held{};  // running, but held where they are this step
       bool any_running = false, any_held = false;
-      for (std::size_t lane = 0; lane < kLanes; ++lane) {
-        const std::size_t i = gi * kLanes + lane;
+      for (std::size_t lane = 0; lane < kWidth; ++lane) {
+        const std::size_t i = gi * kWidth + lane;
         const bool runs = i < n && b.episodes_[i].signals.end == EpisodeEnd::kRunning;
         held[lane] = runs && !hold.empty() && hold[i] != 0;
         running[lane] = runs && !held[lane];
@@ -196,7 +257,7 @@ struct EpisodeBatch::LaneEngine final : EpisodeBatch::Engine {
       if (any_held) before.emplace(g);
       // Lane `lane` ends now: its signals stay as they are at this tick.
       const auto end = [&](std::size_t lane, EpisodeEnd how, const std::string& cause) {
-        Episode& episode = b.episodes_[gi * kLanes + lane];
+        Episode& episode = b.episodes_[gi * kWidth + lane];
         episode.signals.end = how;
         episode.cause = cause;
         running[lane] = false;
@@ -206,23 +267,24 @@ struct EpisodeBatch::LaneEngine final : EpisodeBatch::Engine {
       L rotor[4] = {};
       const SensedState<L> m = Sensors::measure(pipeline::true_state<L>(g.x, g.truth));
       if (b.action_ == BatchAction::kRotorThrusts) {
-        for (std::size_t lane = 0; lane < kLanes; ++lane) {
-          const std::size_t i = gi * kLanes + lane;
+        for (std::size_t lane = 0; lane < kWidth; ++lane) {
+          const std::size_t i = gi * kWidth + lane;
           for (std::size_t j = 0; j < 4; ++j) {
-            rotor[j][lane] = running[lane] ? actions[i * width + j] : g.command[j][lane];
+            set_lane(rotor[j], lane,
+                     running[lane] ? actions[i * width + j] : lane_value(g.command[j], lane));
           }
         }
       } else {
         pipeline::ReferenceSignals<L> r{};
-        for (std::size_t lane = 0; lane < kLanes; ++lane) {
-          const std::size_t i = gi * kLanes + lane;
+        for (std::size_t lane = 0; lane < kWidth; ++lane) {
+          const std::size_t i = gi * kWidth + lane;
           if (!running[lane]) continue;
           const ControllerInput& in = b.episodes_[i].signals.measured;
-          r.z_m[lane] = in.z_ref_m;
-          r.roll_rad[lane] = in.roll_ref_rad;
-          r.pitch_rad[lane] = in.pitch_ref_rad;
-          r.yaw_rad[lane] = in.yaw_ref_rad;
-          r.force_N[lane] = actions[i * width];
+          set_lane(r.z_m, lane, in.z_ref_m);
+          set_lane(r.roll_rad, lane, in.roll_ref_rad);
+          set_lane(r.pitch_rad, lane, in.pitch_ref_rad);
+          set_lane(r.yaw_rad, lane, in.yaw_ref_rad);
+          set_lane(r.force_N, lane, actions[i * width]);
         }
         const FlightSignals<L> s{r.z_m,       r.roll_rad,          r.pitch_rad,
                                  r.yaw_rad,   m.state[2],          m.state[5],
@@ -232,19 +294,19 @@ struct EpisodeBatch::LaneEngine final : EpisodeBatch::Engine {
         const ClosedLoopOutput<L> o = closed_loop_law(g.law, e.structure, g.memory, g.t_s, s,
                                                       m.f_contact_N, r.force_N, control_dt);
         for (int j = 0; j < 4; ++j) rotor[j] = o.flight.rotor_forces_N[j];
-        for (std::size_t lane = 0; lane < kLanes; ++lane) {
+        for (std::size_t lane = 0; lane < kWidth; ++lane) {
           if (!running[lane]) continue;
-          EpisodeSignals& sig = b.episodes_[gi * kLanes + lane].signals;
-          sig.z_c_m = o.force.z_c_m[lane];
-          sig.z_cmd_m = o.force.z_cmd_m[lane];
-          sig.force_control_engaged = o.force.engaged[lane] != 0;
+          EpisodeSignals& sig = b.episodes_[gi * kWidth + lane].signals;
+          sig.z_c_m = lane_value(o.force.z_c_m, lane);
+          sig.z_cmd_m = lane_value(o.force.z_cmd_m, lane);
+          sig.force_control_engaged = lane_value(o.force.engaged, lane) != 0;
         }
       }
       // actuate
       const Mask<L> finite = ((rotor[0] - rotor[0]) + (rotor[1] - rotor[1]) +
                               (rotor[2] - rotor[2]) + (rotor[3] - rotor[3])) == broadcast<L>(0.0);
-      for (std::size_t lane = 0; lane < kLanes; ++lane) {
-        if (running[lane] && finite[lane] == 0) {
+      for (std::size_t lane = 0; lane < kWidth; ++lane) {
+        if (running[lane] && lane_value(finite, lane) == 0) {
           end(lane, EpisodeEnd::kDiverged,
               b.action_ == BatchAction::kRotorThrusts
                   ? "the action holds a non-finite rotor thrust"
@@ -252,13 +314,18 @@ struct EpisodeBatch::LaneEngine final : EpisodeBatch::Engine {
         }
       }
       for (int j = 0; j < 4; ++j) g.command[j] = saturated_thrust(g.plant, rotor[j]);
-      g.saturated = (rotor[0] != g.command[0]) | (rotor[1] != g.command[1]) |
-                    (rotor[2] != g.command[2]) | (rotor[3] != g.command[3]);
+      if constexpr (kIsLanes<L>) {
+        g.saturated = (rotor[0] != g.command[0]) | (rotor[1] != g.command[1]) |
+                      (rotor[2] != g.command[2]) | (rotor[3] != g.command[3]);
+      } else {
+        g.saturated = rotor[0] != g.command[0] || rotor[1] != g.command[1] ||
+                      rotor[2] != g.command[2] || rotor[3] != g.command[3];
+      }
       if constexpr (kLag) {
         // The motors start at the first command.
-        for (std::size_t lane = 0; lane < kLanes; ++lane) {
-          if (!running[lane] || b.episodes_[gi * kLanes + lane].signals.tick != 0) continue;
-          for (std::size_t j = 0; j < 4; ++j) g.x[13 + j][lane] = g.command[j][lane];
+        for (std::size_t lane = 0; lane < kWidth; ++lane) {
+          if (!running[lane] || b.episodes_[gi * kWidth + lane].signals.tick != 0) continue;
+          for (std::size_t j = 0; j < 4; ++j) set_lane(g.x[13 + j], lane, lane_value(g.command[j], lane));
         }
       } else {
         rotor_wrench(g.plant, g.command, g.held_U);
@@ -266,21 +333,30 @@ struct EpisodeBatch::LaneEngine final : EpisodeBatch::Engine {
 
       // integrate and sense, tick by tick, to the end of the control period
       for (long long k = 0; k < b.control_every_; ++k) {
-        g.x = batch_detail::rk4_lane_step<L, kLag, kBranch>(g.plant, g.x, g.command, g.held_U, dt);
+        if constexpr (kTool) {  // as the Simulator's loop integrates one episode with a tool
+          if (e.lone_plant().tool_at_cg()) {
+            g.x = batch_detail::rk4_lane_step<L, kLag>(g.plant, g.x, g.command, g.held_U, dt);
+          } else {
+            const Vec4 F = held_command(g, 0);
+            g.x = Plant::flatten<kLag>(
+                e.lone_plant().rk4_step(batch_detail::lane_of<L, kLag>(g.x, 0, F), F, dt));
+          }
+        } else {
+          g.x = batch_detail::rk4_lane_step<L, kLag, kBranch>(g.plant, g.x, g.command, g.held_U, dt);
+        }
         const L* thrust = g.command;
         if constexpr (kLag) thrust = &g.x[13];
         const Mask<L> inside = episode::inside_envelope(
             g.envelope, episode::StateView<L>{&g.x[0], &g.x[3], &g.x[6], &g.x[10], thrust});
-        g.truth = sense(g, g.yaw);
+        g.truth = e.sense(g, g.yaw);
         bool still = false;
-        for (std::size_t lane = 0; lane < kLanes; ++lane) {
+        for (std::size_t lane = 0; lane < kWidth; ++lane) {
           if (!running[lane]) continue;
-          const std::size_t i = gi * kLanes + lane;
+          const std::size_t i = gi * kWidth + lane;
           Episode& episode = b.episodes_[i];
           const long long tick = ++episode.signals.tick;
-          if (inside[lane] == 0) {
-            const Vec4 command(g.command[0][lane], g.command[1][lane], g.command[2][lane],
-                            g.command[3][lane]);
+          if (lane_value(inside, lane) == 0) {
+            const Vec4 command = held_command(g, lane);
             try {
               episode.simulator->throw_diverged(batch_detail::lane_of<L, kLag>(g.x, lane, command),
                                                 episode.simulator->time_of(tick));
@@ -297,9 +373,9 @@ struct EpisodeBatch::LaneEngine final : EpisodeBatch::Engine {
         if (!still) break;
       }
       const SensedState<L> now = Sensors::measure(pipeline::true_state<L>(g.x, g.truth));
-      for (std::size_t lane = 0; lane < kLanes; ++lane) {
-        if (running[lane]) e.write_signals(g, lane, gi * kLanes + lane, now);
-        if (held[lane]) copy_lane(g, *before, lane);
+      for (std::size_t lane = 0; lane < kWidth; ++lane) {
+        if (running[lane]) e.write_signals(g, lane, gi * kWidth + lane, now);
+        if (held[lane]) copy_the_lane<kIsLanes<L>>(g, *before, lane);
       }
     }
   }
@@ -316,6 +392,7 @@ EpisodeBatch::EpisodeBatch(std::span<const Scenario> scenarios, BatchAction acti
   episodes_.reserve(scenarios.size());
   for (std::size_t i = 0; i < scenarios.size(); ++i) {
     auto sim = std::make_unique<const Simulator>(scenarios[i]);
+    if (i == 0) tool_engine_ = scenarios.size() == 1 && !sim->plant_.tool_at_cg();
     if (const std::string why = misfit(scenarios[i], *sim); !why.empty()) {
       throw std::invalid_argument(text("episode ", i, " (scenario ", scenarios[i].name, "): ", why));
     }
@@ -329,26 +406,25 @@ EpisodeBatch::EpisodeBatch(std::span<const Scenario> scenarios, BatchAction acti
   }
   const Simulator& first = *episodes_[0].simulator;
   with_sensor_model(first.scenario_.sensors.model, [&]<class Sensors>() {
-    if (first.plant_.has_lag()) {
+    const auto make = [&]<bool kLag>() -> std::unique_ptr<Engine> {
+      if (tool_engine_) return std::make_unique<LaneEngine<Sensors, double, kLag, false, true>>(*this);
       if (first.plant_.ceiling()) {
-        engine_ = std::make_unique<LaneEngine<Sensors, true, true>>(*this);
-      } else {
-        engine_ = std::make_unique<LaneEngine<Sensors, true, false>>(*this);
+        return std::make_unique<LaneEngine<Sensors, Lanes4, kLag, true, false>>(*this);
       }
-    } else if (first.plant_.ceiling()) {
-      engine_ = std::make_unique<LaneEngine<Sensors, false, true>>(*this);
-    } else {
-      engine_ = std::make_unique<LaneEngine<Sensors, false, false>>(*this);
-    }
+      return std::make_unique<LaneEngine<Sensors, Lanes4, kLag, false, false>>(*this);
+    };
+    engine_ = first.plant_.has_lag() ? make.template operator()<true>()
+                                     : make.template operator()<false>();
   });
 }
 
 EpisodeBatch::~EpisodeBatch() = default;
 
 std::string EpisodeBatch::misfit(const Scenario& scenario, const Simulator& simulator) const {
-  if (!simulator.plant_.tool_at_cg()) {
-    return "vehicle.tool_offset: a batch runs tools at the centre of gravity only (lanes); "
-           "run this scenario with quadforce.run(scenario, controller=...)";
+  if (!simulator.plant_.tool_at_cg() && !tool_engine_) {
+    return "vehicle.tool_offset: the lanes of a batch of several episodes run tools at the "
+           "centre of gravity only (a batch of one episode, such as quadforce.Simulator, runs "
+           "any tool; so does quadforce.run(scenario, controller=...))";
   }
   if (action_ == BatchAction::kForceSetpoint && scenario.controller_kind != kPaperControllerKind) {
     return text("controller.kind: force-setpoint actions drive the paper controller, got '",

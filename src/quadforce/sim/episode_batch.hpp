@@ -66,7 +66,7 @@ class EpisodeBatch {
  public:
   /// One episode per scenario, each at its start (reset). They must run in lanes together: the
   /// same physics and control periods, sensor model, motor-lag setting and kind of surface
-  /// (a ceiling, or not), tools at the centre of gravity; with kForceSetpoint, controller.kind
+  /// (a ceiling, or not), tools at the centre of gravity (but for a batch of one); with kForceSetpoint, controller.kind
   /// paper with one structure (Simulator::batches_with). Durations may differ. Throws
   /// std::invalid_argument naming the first scenario that does not fit, and why.
   EpisodeBatch(std::span<const Scenario> scenarios, BatchAction action);
@@ -99,7 +99,9 @@ class EpisodeBatch {
 
  private:
   struct Engine;  // the lanes and their step, compiled per instruction set (lanes/)
-  template <class Sensors, bool kLag, bool kCeiling>
+  /// L = Lanes4: four episodes per group; L = double with kTool: the one episode of a batch
+  /// whose tool is away from the centre of gravity (the Simulator's one-episode loop).
+  template <class Sensors, class L, bool kLag, bool kCeiling, bool kTool>
   struct LaneEngine;
 
   struct Episode {
@@ -112,6 +114,7 @@ class EpisodeBatch {
   std::string misfit(const Scenario& scenario, const Simulator& simulator) const;
 
   BatchAction action_;
+  bool tool_engine_ = false;  ///< one episode with its tool away from the centre of gravity
   long long control_every_ = 1;
   std::vector<Episode> episodes_;
   std::unique_ptr<Engine> engine_;
