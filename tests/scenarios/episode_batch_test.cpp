@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <bit>
+#include <cstring>
 #include <cstdint>
 #include <limits>
 #include <memory>
@@ -186,6 +187,28 @@ TEST(EpisodeBatch, AnEpisodeRestartedMidwayRunsFromItsStartWhileTheOthersGoOn) {
       actions[i] = e.measured.f_desired_N;
     }
     batch.step(actions);
+  }
+}
+
+TEST(EpisodeBatch, AHeldEpisodeStaysAtItsTickWhileItsLaneNeighboursAdvance) {
+  const Scenario s = builtin("paper-force", {"duration=12"});
+  Recorder run;
+  reference_run(s, run);
+  const std::vector<Scenario> scenarios(3, s);
+  EpisodeBatch batch(scenarios, BatchAction::kForceSetpoint);
+  std::vector<double> f_d(3, 5.0);
+  for (int k = 0; k < 10200; ++k) batch.step(f_d);  // in contact
+  batch.reset(1);
+  const EpisodeSignals start = batch.signals(1);
+  const std::vector<std::uint8_t> hold = {0, 1, 0};
+  for (int k = 0; k < 7; ++k) batch.step(f_d, hold);  // a vector env's reset steps
+  EXPECT_EQ(std::memcmp(&batch.signals(1), &start, sizeof(start)), 0) << "the held lane moved";
+  EXPECT_EQ(batch.signals(0).tick, 10207);
+  for (int k = 0; k < 3000; ++k) {
+    for (std::size_t i = 0; i < 3; ++i) {
+      expect_state_bits(batch.signals(i), run.samples, false, "episode " + std::to_string(i));
+    }
+    batch.step(f_d);
   }
 }
 
