@@ -22,8 +22,6 @@
 namespace quadforce {
 namespace {
 
-constexpr std::size_t kLanes = batch_detail::kLanes;
-
 /// The text of its arguments, numbers in full precision (messages: the core has no fmt).
 template <class... A>
 std::string text(const A&... parts) {
