@@ -46,6 +46,7 @@ set(quadforce_private_headers
   io/yaml_bounded.hpp
   # Name CLI11 types: the subcommands inside quadforce::cli::run, not an interface.
   cli/analyze_command.hpp
+  cli/export_command.hpp
   cli/plot_command.hpp
   cli/sweep_command.hpp
   cli/tune_command.hpp

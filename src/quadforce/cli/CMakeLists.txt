@@ -40,7 +40,7 @@ quadforce_embed_script(embedded_scripts tools/plot_tune.py tune_plot_script
 
 # quadforce_cli: the command line as a library, quadforce::cli::run (cli.hpp), for programs that
 # register their own controllers and then are the quadforce command (examples/).
-add_library(quadforce_cli analyze_command.cpp cli.cpp plot_command.cpp sweep_command.cpp
+add_library(quadforce_cli analyze_command.cpp cli.cpp export_command.cpp plot_command.cpp sweep_command.cpp
             tune_command.cpp ${embedded_scripts})
 add_library(quadforce::cli ALIAS quadforce_cli)
 target_compile_definitions(quadforce_cli PRIVATE QUADFORCE_VERSION="${PROJECT_VERSION}")

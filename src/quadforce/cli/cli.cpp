@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "quadforce/cli/analyze_command.hpp"
+#include "quadforce/cli/export_command.hpp"
 #include "quadforce/cli/plot_command.hpp"
 #include "quadforce/cli/sweep_command.hpp"
 #include "quadforce/cli/tune_command.hpp"
@@ -350,6 +351,8 @@ int quadforce::cli::run(int argc, char** argv) {
 
   quadforce::cli::AnalyzeOptions analyze_options;
   CLI::App* analyze = quadforce::cli::add_analyze_command(app, analyze_options);
+  quadforce::cli::ExportOptions export_options;
+  CLI::App* export_cmd = quadforce::cli::add_export_command(app, export_options);
   quadforce::cli::PlotOptions plot_options;
   CLI::App* plot = quadforce::cli::add_plot_command(app, plot_options);
   quadforce::cli::SweepOptions sweep_options;
@@ -372,6 +375,7 @@ int quadforce::cli::run(int argc, char** argv) {
     if (replay->parsed()) return cmd_replay(inputs, scenario_arg, sets, out, trajectory_format);
     if (bench->parsed()) return cmd_bench(scenario_arg, sets, episodes, lanes, json);
     if (analyze->parsed()) return quadforce::cli::run_analyze_command(analyze_options);
+    if (export_cmd->parsed()) return quadforce::cli::run_export_command(export_options);
     if (plot->parsed()) return quadforce::cli::run_plot_command(plot_options);
     if (sweep->parsed()) return quadforce::cli::run_sweep_command(sweep_options);
     if (sweep_merge->parsed()) return quadforce::cli::run_sweep_merge_command(merge_options);

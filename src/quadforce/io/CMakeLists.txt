@@ -1,4 +1,5 @@
-# quadforce_io: scenario YAML, trajectory CSV and NPY, summary JSON, rotor-input CSV, built-ins.
+# quadforce_io: scenario YAML, trajectory CSV and NPY, summary JSON, rotor-input CSV, built-ins,
+# the MCAP log of a run.
 file(GLOB builtin_scenario_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenarios/*.yaml)
 list(SORT builtin_scenario_files)
 set(builtin_cpp ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios_data.cpp)
@@ -15,7 +16,9 @@ add_library(quadforce_io
   builtin_scenarios.cpp
   files.cpp
   input_limits.cpp
+  mcap_writer.cpp
   rotor_inputs_csv.cpp
+  run_mcap.cpp
   scenario_schema.cpp
   scenario_yaml.cpp
   summary_json.cpp
@@ -26,6 +29,8 @@ add_library(quadforce_io
   yaml_bounded.cpp
   ${builtin_cpp})
 add_library(quadforce::io ALIAS quadforce_io)
+# zlib: the CRC-32 of MCAP's data and summary sections (mcap_writer.cpp).
+find_package(ZLIB REQUIRED)
 target_link_libraries(quadforce_io
   PUBLIC quadforce_core nlohmann_json::nlohmann_json
-  PRIVATE yaml-cpp fmt::fmt $<BUILD_INTERFACE:quadforce_warnings>)
+  PRIVATE yaml-cpp fmt::fmt ZLIB::ZLIB $<BUILD_INTERFACE:quadforce_warnings>)
