@@ -43,6 +43,14 @@ for group in "$@"; do
   esac
 done
 
+# The MCAP read-back test (tests/mcap): node runs npm's @mcap/core, an MCAP reader independent of
+# quadforce's writer, which npm installs from tests/mcap/package-lock.json. Debian's nodejs and
+# npm, unless a node and npm are already on PATH (NodeSource's nodejs carries its own npm and
+# conflicts with Debian's npm package).
+if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
+  packages+=(nodejs npm)
+fi
+
 missing=()
 for p in "${packages[@]}"; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then

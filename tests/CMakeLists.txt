@@ -38,6 +38,17 @@ foreach(suite quadforce_cli_tests quadforce_sweep_tests quadforce_tune_tests)
   endif()
 endforeach()
 
+# The MCAP export read back by an independent reader (tests/mcap/readback_test.sh): npm's
+# @mcap/core under node, `npm ci` from tests/mcap/package-lock.json into the build tree. Fails,
+# never skips, without node, npm or the npm registry.
+find_program(QUADFORCE_NODE node)
+find_program(QUADFORCE_NPM npm)
+add_test(NAME mcap_readback
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mcap/readback_test.sh ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/mcap-readback $<TARGET_FILE:quadforce>
+                 ${QUADFORCE_NODE} ${QUADFORCE_NPM})
+set_tests_properties(mcap_readback PROPERTIES LABELS mcap TIMEOUT 300)
+
 # The installed package built into a user's project (tests/install/install_test.sh): an install
 # into a temporary prefix, examples/feedforward_controller built against it with and without
 # -mavx2, the same trajectory from both. Off in the asan preset: the example would be built
