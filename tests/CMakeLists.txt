@@ -22,7 +22,9 @@ quadforce_test_suite(quadforce_core_tests core quadforce_core)
 # only between their inline functions (see src/quadforce/CMakeLists.txt).
 set_source_files_properties(core/lanes_rk4_test.cpp core/lanes_laws_test.cpp PROPERTIES
                             COMPILE_OPTIONS "-Wno-psabi;-ffp-contract=off")
-quadforce_test_suite(quadforce_io_tests io quadforce_io yaml-cpp fmt::fmt)
+# ZLIB: mcap_writer_test recomputes MCAP's CRCs with zlib itself.
+find_package(ZLIB REQUIRED)
+quadforce_test_suite(quadforce_io_tests io quadforce_io yaml-cpp fmt::fmt ZLIB::ZLIB)
 quadforce_test_suite(quadforce_cli_tests cli quadforce_io fmt::fmt)
 quadforce_test_suite(quadforce_scenario_tests scenarios quadforce_io)
 quadforce_test_suite(quadforce_sweep_tests sweep quadforce_sweep)
