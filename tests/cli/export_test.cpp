@@ -1,0 +1,80 @@
+// `quadforce export RUN_DIR --format mcap`, as a user runs it: the file written into the run
+// directory and listed in its manifest, --out elsewhere, and errors that leave nothing behind.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "support/command_fixture.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace {
+
+using quadforce::testing_support::CommandResult;
+using quadforce::testing_support::read_file;
+using quadforce::testing_support::TempDirTest;
+namespace fs = std::filesystem;
+
+std::vector<std::string> entries(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+class ExportCommand : public TempDirTest {
+ protected:
+  void make_run(const std::string& dir, const std::string& trajectory) {
+    const CommandResult r = command(QUADFORCE_CLI, {"run", "paper-force", "--set", "duration=0.5",
+                                                    "--trajectory", trajectory, "--out", dir});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+};
+
+TEST_F(ExportCommand, WritesRunMcapIntoTheRunDirectoryAndItsManifest) {
+  make_run("run", "csv");
+  const CommandResult r = command(QUADFORCE_CLI, {"export", "run", "--format", "mcap"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // 0.5 s at the 1 ms output step: 501 samples; scenes every 20 ms: 0.5 / 0.02 + 1 = 26.
+  EXPECT_NE(r.out.find("/tf 501, /signals 501, /vehicle 26, /scene 26 messages"), std::string::npos)
+      << r.out;
+  const std::string mcap = read_file(dir_ / "run" / "run.mcap");
+  ASSERT_GE(mcap.size(), 16u);
+  EXPECT_EQ(mcap.substr(0, 8), std::string("\x89MCAP0\r\n", 8));
+  const auto manifest = nlohmann::json::parse(read_file(dir_ / "run" / ".quadforce-manifest.json"));
+  std::vector<std::string> listed;
+  for (const auto& f : manifest.at("files")) listed.push_back(f.at("name").get<std::string>());
+  EXPECT_NE(std::find(listed.begin(), listed.end(), "run.mcap"), listed.end());
+  EXPECT_NE(std::find(listed.begin(), listed.end(), "trajectory.csv"), listed.end());
+}
+
+TEST_F(ExportCommand, OutElsewhereLeavesOnlyTheFile) {
+  make_run("run", "npy");
+  fs::create_directory(dir_ / "logs");
+  const CommandResult r =
+      command(QUADFORCE_CLI, {"export", "run", "--format", "mcap", "--out", "logs/pf.mcap"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(entries(dir_ / "logs"), std::vector<std::string>{"pf.mcap"});
+}
+
+TEST_F(ExportCommand, ErrorsNameTheCauseAndWriteNothing) {
+  make_run("run", "none");
+  const std::vector<std::string> before = entries(dir_ / "run");
+  CommandResult r = command(QUADFORCE_CLI, {"export", "run", "--format", "mcap"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("expected trajectory.npy or trajectory.csv in the run directory"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(entries(dir_ / "run"), before);
+  r = command(QUADFORCE_CLI, {"export", "run", "--format", "mcap", "--out", "x.mcap"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_FALSE(fs::exists(dir_ / "x.mcap"));
+  r = command(QUADFORCE_CLI, {"export", "run", "--format", "rosbag"});
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("--format: rosbag not in {mcap}"), std::string::npos) << r.err;
+}
+
+}  // namespace
