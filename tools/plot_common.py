@@ -35,15 +35,19 @@ class Parser(argparse.ArgumentParser):
         sys.exit(2)
 
 
-def import_plotting(advice):
+def import_plotting(advice, pyplot=True):
     """(numpy, matplotlib, matplotlib.pyplot) with the Agg backend; without them a PlotError
     naming the interpreter (the one chosen by quadforce, QUADFORCE_PLOT_PYTHON, and the one
-    running where a wrapper started another) and `advice`, what to install."""
+    running where a wrapper started another) and `advice`, what to install. With
+    pyplot=False, pyplot is not imported (None in its place): a script that makes its figures
+    with matplotlib.figure.Figure saves that import's time."""
     try:
         import numpy as np
         import matplotlib
         matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
+        plt = None
+        if pyplot:
+            import matplotlib.pyplot as plt
     except ImportError as e:
         interpreter = os.environ.get("QUADFORCE_PLOT_PYTHON") or sys.executable or "python3"
         running = "" if os.path.realpath(interpreter) == os.path.realpath(sys.executable or "") \

@@ -1,16 +1,25 @@
 #!/usr/bin/env python3
 """Figures of quadforce runs: the paper's Fig. 5 and Fig. 6 a-c.
 
-    plot_runs.py RUN_DIR [RUN_DIR...] [--out DIR] [--label NAME]...
+    plot_runs.py RUN_DIR [RUN_DIR...] [--out DIR] [--label NAME]... [--figures NAMES]
+                 [--format png,svg,pdf] [--no-title] [--width-in W] [--height-in H]
+                 [--font-size PT]
 
 Each RUN_DIR holds trajectory.csv (or trajectory.npy) and summary.json as written by
-`quadforce run` (docs/outputs.md). Writes, as PNG (150 dpi) and SVG, into DIR (default: the run directory when
-there is one run; required with several runs):
+`quadforce run` (docs/outputs.md). Writes, in each --format (default PNG at 150 dpi and SVG),
+into DIR (default: the run directory when there is one run; required with several runs):
 
-    fig5_altitude        z, z_ref and z_cmd against t, the ceiling as a horizontal line
-    fig6a_force          f_contact and f_desired against t
+    fig5_altitude        z, z_ref and z_cmd against t, the ceiling as a horizontal line; a
+                         zoom panel on the first step of z_ref
+    fig6a_force          f_contact and f_desired against t; a panel on the first second of
+                         contact
     fig6b_altitude_zoom  z - z_e, z_ref - z_e, z_cmd - z_e in mm, near the ceiling
-    fig6c_yaw            yaw and yaw_ref against t
+    fig6c_yaw            yaw and yaw_ref against t, the yaw error yaw - yaw_ref below
+
+A figure that carries nothing for the runs (fig6a: no run has a force reference, or none
+touches; fig6b: none comes near the ceiling; fig6c: no yaw motion) is skipped, with a line
+on stdout saying why, unless --figures names it. Long runs are drawn decimated: per pixel
+column the minimum and the maximum sample, so spikes stay.
 
 First contact (summary.json contact_time_s) is a dashed vertical line, each jump of z_ref a
 dotted one. Several runs are overlaid, one colour and marker per run, named by --label (in
@@ -54,11 +63,28 @@ COLUMNS = {
     "yaw_ref": "Fig. 6c",
 }
 FIGURES = ("fig5_altitude", "fig6a_force", "fig6b_altitude_zoom", "fig6c_yaw")
+FORMATS = ("png", "svg", "pdf")
+DEFAULT_FORMATS = ("png", "svg")
+# Whatever varies between invocations or machines, left out of each format's file.
+METADATA = {"png": {"Software": None}, "svg": {"Date": None, "Creator": None},
+            "pdf": {"CreationDate": None, "Creator": None, "Producer": None}}
+DPI = 150
+DEFAULT_SIZE_IN = {"single": 6.4, "multi": 7.8, "one_row": 3.8, "two_rows": 5.4}
+DEFAULT_FONT_PT = 10.0
 ZOOM_BAND_M = 0.05  # Fig. 6b starts when z and z_ref are both this close to the ceiling.
+CONTACT_ZOOM_S = 1.0  # Fig. 6a's second panel: the first second of contact,
+CONTACT_LEAD_S = 0.05  # from a little before it (the force is zero up to contact).
+# Yaw (and its reference) varying by less than this over a run is no yaw motion: nothing a
+# figure in rad could show (the solver's round-off is some 1e-15 rad).
+NO_YAW_MOTION_RAD = 1e-9
+# An axis range set by the data is widened only so far: when the full range is more than
+# this many times the range of the 1st..99th percentile (a run that diverges), the axis
+# shows the percentile range and the figure says that the data leaves it.
+ROBUST_RATIO = 20.0
 
 # Single run: one colour per quantity. Several runs: one colour and marker per run, and the
 # line style tells the quantity.
-MEASURED, REFERENCE, COMMAND = "#1f77b4", "#d62728", "#2ca02c"
+MEASURED, REFERENCE, COMMAND, ERROR = "#1f77b4", "#d62728", "#2ca02c", "#9467bd"
 RUN_COLOURS = ("#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2",
                "#17becf", "#bcbd22", "#7f7f7f")
 RUN_MARKERS = ("o", "s", "^", "D", "v", "P", "X", "*", "<", ">")
@@ -83,6 +109,20 @@ def parse_args(argv):
                    help="output directory (default: the run directory; required with several runs)")
     p.add_argument("--label", action="append", default=[], metavar="NAME",
                    help="legend name of the next run, in order (default: the directory's name)")
+    p.add_argument("--figures", metavar="NAMES",
+                   help="comma-separated figures to draw, by file stem (" + ", ".join(FIGURES) +
+                        "); default: every one that carries information for the runs")
+    p.add_argument("--format", metavar="FORMATS", default=",".join(DEFAULT_FORMATS),
+                   help="comma-separated file formats, of " + ", ".join(FORMATS) +
+                        " (default: %(default)s)")
+    p.add_argument("--no-title", action="store_true",
+                   help="no title on the figures (a paper's caption names them)")
+    p.add_argument("--width-in", type=float, metavar="W",
+                   help="figure width in inches (default: 6.4, 7.8 with several runs)")
+    p.add_argument("--height-in", type=float, metavar="H",
+                   help="figure height in inches (default: 3.8, 5.4 with two panels)")
+    p.add_argument("--font-size", type=float, metavar="PT",
+                   help="base font size in points, the others in proportion (default: 10)")
     # From `quadforce plot`: the staging directory it made inside the output directory; the
     # figures are written there and quadforce publishes them.
     p.add_argument("--stage", help=argparse.SUPPRESS)
@@ -92,7 +132,26 @@ def parse_args(argv):
                         "where to write the figures")
     if len(args.label) > len(args.run_dirs):
         raise PlotError(f"--label given {len(args.label)} times for {len(args.run_dirs)} run(s)")
+    args.figures = names_option("--figures", args.figures, FIGURES) if args.figures is not None \
+        else None
+    args.format = names_option("--format", args.format, FORMATS)
+    for option, value in (("--width-in", args.width_in), ("--height-in", args.height_in),
+                          ("--font-size", args.font_size)):
+        if value is not None and not (math.isfinite(value) and value > 0):
+            raise PlotError(f"{option}: expected a positive number, got {value:g}")
     return args
+
+
+def names_option(option, text, allowed):
+    """The comma-separated names of `text`, each one of `allowed`, in the order given."""
+    names = [n.strip() for n in text.split(",")]
+    if not text.strip() or any(not n for n in names):
+        raise PlotError(f"{option}: expected comma-separated names of {', '.join(allowed)}, "
+                        f"got '{text}'")
+    for n in names:
+        if n not in allowed:
+            raise PlotError(f"{option}: unknown name '{n}' (expected one of {', '.join(allowed)})")
+    return list(dict.fromkeys(names))
 
 
 RUN_FILES = ("a run directory holds trajectory.csv or trajectory.npy, and summary.json, "
@@ -153,6 +212,7 @@ class Run:
         self.contact = None
         self.scenario = None
         self.data = {}
+        self.steps = []  # times of the jumps of z_ref (reference_steps), once loaded
 
     def check(self):
         """Checks the files without numpy: the directory, the header, a first row, the summary."""
@@ -272,20 +332,30 @@ class Run:
 
 
 def import_plotting_runs():
-    """numpy and matplotlib (Agg), with the advice when this interpreter lacks them."""
-    np, matplotlib, plt = import_plotting(ADVICE)
+    """numpy and matplotlib (Agg), with the advice when this interpreter lacks them. Only what
+    the figures use: matplotlib.figure.Figure, not pyplot (its import costs time)."""
+    np, matplotlib, _ = import_plotting(ADVICE, pyplot=False)
+    from matplotlib.figure import Figure as MplFigure
     from matplotlib.legend import Legend
     from matplotlib.lines import Line2D
-    return np, matplotlib, plt, Line2D, Legend
+    return np, matplotlib, MplFigure, Line2D, Legend
 
 
-def style_runs(matplotlib):
+def style_runs(matplotlib, font_pt):
+    """The style of the run figures; font_pt (None: the default 10 pt) sets every font size
+    in the default's proportions."""
+    scale = (font_pt or DEFAULT_FONT_PT) / DEFAULT_FONT_PT
     style_matplotlib(matplotlib, "quadforce-plot", LABEL_STYLE, GRID_STYLE, {
-        "figure.figsize": (6.4, 3.8),
+        "figure.figsize": (DEFAULT_SIZE_IN["single"], DEFAULT_SIZE_IN["one_row"]),
         "axes.titlesize": 11,
         "axes.xmargin": 0.0,
         "lines.markersize": 4.5,
+        "pdf.fonttype": 42,  # TrueType in the PDF: text stays text, as in the SVG
     })
+    if font_pt is not None:
+        for key in ("font.size", "axes.labelsize", "xtick.labelsize", "ytick.labelsize",
+                    "legend.fontsize", "axes.titlesize"):
+            matplotlib.rcParams[key] = float(matplotlib.rcParams[key]) * scale
 
 
 def reference_steps(np, t, z_ref):
@@ -307,26 +377,78 @@ def reference_steps(np, t, z_ref):
     return [float(t[i + 1]) for i in jumps]
 
 
-class Figure:
-    """The shared furniture: time axis, contact and step markers, legends, title."""
+def envelope(np, t, y, columns):
+    """(t, y) reduced for drawing `columns` pixel columns wide: the samples split into that
+    many runs of consecutive samples, each kept as its minimum and its maximum (in time
+    order), with the first and last sample. A spike of one sample stays; lines look as drawn
+    from every sample. Short series are returned as they are."""
+    n = len(t)
+    per = n // max(int(columns), 1)
+    if per < 4:
+        return t, y
+    m = n // per  # full runs; the rest is kept whole
+    blocks = y[:m * per].reshape(m, per)
+    base = np.arange(m) * per
+    keep = np.concatenate((base + np.argmin(blocks, axis=1), base + np.argmax(blocks, axis=1),
+                           [0, n - 1], np.arange(m * per, n)))
+    keep = np.unique(keep)  # sorted: time order
+    return t[keep], y[keep]
 
-    def __init__(self, ctx, runs, title, ylabel, rows=1):
+
+def window(np, t, t0, t1):
+    """The slice of samples with t0 <= t <= t1."""
+    return slice(int(np.searchsorted(t, t0, side="left")),
+                 int(np.searchsorted(t, t1, side="right")))
+
+
+def padded(lo, hi, minimum_span):
+    """[lo, hi] widened by 5 % on each side, and to at least minimum_span."""
+    span = max(hi - lo, minimum_span)
+    middle = (lo + hi) / 2
+    return middle - 0.55 * span, middle + 0.55 * span
+
+
+def robust_limits(np, arrays, minimum_span):
+    """(lo, hi, clipped): the y range of the finite values of `arrays`, padded; when the full
+    range is more than ROBUST_RATIO times the 1st..99th percentile range (a diverging run),
+    that percentile range instead, and clipped True."""
+    values = np.concatenate([a[np.isfinite(a)] for a in arrays])
+    if values.size == 0:
+        return -minimum_span, minimum_span, False
+    lo, hi = float(values.min()), float(values.max())
+    p_lo, p_hi = (float(v) for v in np.percentile(values, [1.0, 99.0]))
+    if hi - lo > ROBUST_RATIO * max(p_hi - p_lo, minimum_span):
+        return (*padded(p_lo, p_hi, minimum_span), True)
+    return (*padded(lo, hi, minimum_span), False)
+
+
+class Figure:
+    """The shared furniture: time axis, contact and step markers, legends, title, and the
+    curves decimated for drawing. `panels`: how many axes, stacked; share_x: whether they
+    share the time axis (not for a zoom panel)."""
+
+    def __init__(self, ctx, runs, title, ylabel, panels=1, share_x=True):
         self.ctx = ctx
         self.runs = runs
         self.multi = len(runs) > 1
-        size = (7.8 if self.multi else 6.4, 5.4 if rows > 1 else 3.8)
-        self.fig, axes = ctx.plt.subplots(rows, 1, sharex=True, squeeze=False, figsize=size,
-                                          layout="constrained")
+        width = ctx.width_in or DEFAULT_SIZE_IN["multi" if self.multi else "single"]
+        height = ctx.height_in or DEFAULT_SIZE_IN["two_rows" if panels > 1 else "one_row"]
+        self.columns = width * DPI  # pixel columns of the whole figure: the decimation's
+        self.fig = ctx.MplFigure(figsize=(width, height), layout="constrained")
+        axes = self.fig.subplots(panels, 1, sharex=share_x, squeeze=False)
         self.axes = list(axes[:, 0])
         self.ax = self.axes[0]
         subject = "" if self.multi else f": {runs[0].label}"
-        if rows > 1:
-            self.fig.suptitle(title + subject, fontsize=11)
-        else:
-            self.ax.set_title(title + subject)
+        if not ctx.no_title:
+            if panels > 1:
+                self.fig.suptitle(title + subject, fontsize="large")
+            else:
+                self.ax.set_title(title + subject)
         self.ax.set_ylabel(ylabel)
-        self.axes[-1].set_xlabel("time t (s)")
+        for ax in self.axes if not share_x else self.axes[-1:]:
+            ax.set_xlabel("time t (s)")
         self.entries = []  # legend entries of the quantities: (label, style, colour)
+        self.event_axes = list(self.axes)  # the axes that get the contact and step lines
 
     def colour(self, k, single):
         return single if not self.multi else RUN_COLOURS[k % len(RUN_COLOURS)]
@@ -335,12 +457,16 @@ class Figure:
         if not any(e[0] == label for e in self.entries):
             self.entries.append((label, style, colour))
 
-    def plot(self, ax, k, t, y, kind, label, single_colour):
-        """One curve of run k. References and commands are drawn over the measured curve, so
-        that they stay visible where the tracking is tight. With several runs, the measured
-        curve carries the run's marker."""
+    def plot(self, ax, k, t, y, kind, label, single_colour, span=None):
+        """One curve of run k (over span = (t0, t1) only, if given), decimated. References and
+        commands are drawn over the measured curve, so that they stay visible where the
+        tracking is tight. With several runs, the measured curve carries the run's marker."""
+        if span is not None:
+            part = window(self.ctx.np, t, *span)
+            t, y = t[part], y[part]
+        t, y = envelope(self.ctx.np, t, y, self.columns)
         kw = dict(STYLE[kind])
-        if self.multi and kind == "measured":
+        if self.multi and kind == "measured" and len(t):
             kw.update(marker=RUN_MARKERS[k % len(RUN_MARKERS)], markevery=self.mark_every(k, t))
         ax.plot(t, y, color=self.colour(k, single_colour),
                 zorder=2 if kind == "measured" else 3, **kw)
@@ -367,14 +493,27 @@ class Figure:
                 ax.axhline(v, color=self.colour(k, CEILING_GREY), zorder=1, **CEILING_STYLE)
         self.entry(label, CEILING_STYLE, CEILING_GREY)
 
+    def limit(self, ax, arrays, minimum_span, what):
+        """The y range of `ax` from `arrays` (robust_limits); when the data leaves it, a note in
+        the panel says so and how far it goes."""
+        np = self.ctx.np
+        lo, hi, clipped = robust_limits(np, arrays, minimum_span)
+        ax.set_ylim(lo, hi)
+        if clipped:
+            values = np.concatenate([a[np.isfinite(a)] for a in arrays])
+            ax.text(0.01, 0.02, f"{what} leaves this range: {float(values.min()):.4g} to "
+                    f"{float(values.max()):.4g} (diverging run?)", transform=ax.transAxes,
+                    fontsize="small", color="#b00000", zorder=5,
+                    bbox={"facecolor": "white", "edgecolor": "#b00000", "alpha": 0.85})
+
     def events(self):
-        """The first contact (dashed) and the jumps of z_ref (dotted), on every panel."""
+        """The first contact (dashed) and the jumps of z_ref (dotted), on the event panels."""
         contacts = [r.contact for r in self.runs if r.contact is not None]
         stepped = False
         for k, run in enumerate(self.runs):
-            steps = reference_steps(self.ctx.np, run.data["t"], run.data["z_ref"])
+            steps = run.steps
             stepped |= bool(steps)
-            for ax in self.axes:
+            for ax in self.event_axes:
                 if run.contact is not None:
                     ax.axvline(run.contact, color=self.colour(k, CONTACT_GREY), zorder=1,
                                **CONTACT_STYLE)
@@ -393,7 +532,7 @@ class Figure:
             xlim = (min(float(r.data["t"][0]) for r in self.runs),
                     max(float(r.data["t"][-1]) for r in self.runs))
         if xlim[1] > xlim[0]:
-            self.axes[-1].set_xlim(*xlim)
+            self.ax.set_xlim(*xlim)
         if not self.multi:
             handles = [Line2D([], [], color=c, **s) for _, s, c in self.entries]
             self.ax.legend(handles, [e[0] for e in self.entries], loc=legend_loc)
@@ -411,33 +550,83 @@ class Figure:
         return self.fig
 
 
+def step_zoom(runs):
+    """(t0, t1) of Fig. 5's zoom panel: around the first step of z_ref of any run, from span/120
+    before it to span/24 after (0.5 s and 2.5 s in a 60 s run), or None without a step."""
+    steps = [r.steps[0] for r in runs if r.steps]
+    if not steps:
+        return None
+    span = max(float(r.data["t"][-1] - r.data["t"][0]) for r in runs)
+    return min(steps) - span / 120.0, max(steps) + span / 24.0
+
+
 def fig5_altitude(ctx, runs):
-    """The paper's Fig. 5: the altitude against its reference and command, and the ceiling."""
-    f = Figure(ctx, runs, "Altitude tracking", "altitude z (m)")
-    for k, run in enumerate(runs):
-        d = run.data
-        f.plot(f.ax, k, d["t"], d["z"], "measured", "altitude $z$", MEASURED)
-        if f.same_command(d):
-            f.plot(f.ax, k, d["t"], d["z_ref"], "reference",
-                   r"reference $z_{ref}$ = command $z_{cmd}$", REFERENCE)
-        else:
-            f.plot(f.ax, k, d["t"], d["z_ref"], "reference", r"reference $z_{ref}$", REFERENCE)
-            f.plot(f.ax, k, d["t"], d["z_cmd"], "command", r"command $z_{cmd}$", COMMAND)
-    ceilings = [r.ceiling for r in runs]
-    f.ceiling(f.ax, ceilings, f"ceiling $z_e$ = {ceilings[0]:g} m" if len(set(ceilings)) == 1
-              else "ceiling $z_e$")
+    """The paper's Fig. 5: the altitude against its reference and command, and the ceiling;
+    below, a zoom on the first step of the reference (a 2 cm step is invisible at 5 m)."""
+    np = ctx.np
+    zoom = step_zoom(runs)
+    f = Figure(ctx, runs, "Altitude tracking", "altitude z (m)", panels=2 if zoom else 1,
+               share_x=False)
+    panels = [(f.ax, None)] + ([(f.axes[1], zoom)] if zoom else [])
+    for ax, span in panels:
+        for k, run in enumerate(runs):
+            d = run.data
+            f.plot(ax, k, d["t"], d["z"], "measured", "altitude $z$", MEASURED, span)
+            if f.same_command(d):
+                f.plot(ax, k, d["t"], d["z_ref"], "reference",
+                       r"reference $z_{ref}$ = command $z_{cmd}$", REFERENCE, span)
+            else:
+                f.plot(ax, k, d["t"], d["z_ref"], "reference", r"reference $z_{ref}$",
+                       REFERENCE, span)
+                f.plot(ax, k, d["t"], d["z_cmd"], "command", r"command $z_{cmd}$", COMMAND,
+                       span)
+        ceilings = [r.ceiling for r in runs]
+        f.ceiling(ax, ceilings, f"ceiling $z_e$ = {ceilings[0]:g} m"
+                  if len(set(ceilings)) == 1 else "ceiling $z_e$")
+    f.limit(f.ax, [r.data[k] for r in runs for k in ("z", "z_ref")] +
+            [np.array([r.ceiling for r in runs])], 1e-3, "altitude z")
+    if zoom:
+        # The zoom's y range: the altitude and its reference there (the command may run off).
+        parts = [(r.data[k][window(np, r.data["t"], *zoom)]) for r in runs for k in ("z", "z_ref")]
+        step = max(abs(float(p.max() - p.min())) for p in parts)
+        f.limit(f.axes[1], parts, max(step, 1e-3), "altitude z")
+        f.axes[1].set_xlim(*zoom)
+        f.axes[1].set_ylabel("z (m), at the step")
     return f.finish(legend_loc="lower right")
 
 
+def has_force_reference(np, run):
+    return bool(np.any(run.data["f_desired"] != 0.0))
+
+
+def touches(np, run):
+    return run.contact is not None or bool(np.any(run.data["f_contact"] != 0.0))
+
+
 def fig6a_force(ctx, runs):
-    """The paper's Fig. 6a: the contact force against the desired force."""
-    f = Figure(ctx, runs, "Contact force", "contact force f (N)")
-    for k, run in enumerate(runs):
-        d = run.data
-        f.plot(f.ax, k, d["t"], d["f_contact"], "measured", "contact force $f_e$", MEASURED)
-        f.plot(f.ax, k, d["t"], d["f_desired"], "reference", "desired force $f_d$", REFERENCE)
-    lo, hi = f.ax.get_ylim()
-    f.ax.set_ylim(min(lo, 0.0), hi)
+    """The paper's Fig. 6a: the contact force against the desired force; below, the first
+    second of contact (the impact, a spike of tens of ms, is one pixel at full scale)."""
+    np = ctx.np
+    contacts = [r.contact for r in runs if r.contact is not None]
+    zoom = (min(contacts) - CONTACT_LEAD_S, max(contacts) + CONTACT_ZOOM_S) if contacts else None
+    f = Figure(ctx, runs, "Contact force", "contact force f (N)", panels=2 if zoom else 1,
+               share_x=False)
+    panels = [(f.ax, None)] + ([(f.axes[1], zoom)] if zoom else [])
+    for ax, span in panels:
+        for k, run in enumerate(runs):
+            d = run.data
+            f.plot(ax, k, d["t"], d["f_contact"], "measured", "contact force $f_e$", MEASURED,
+                   span)
+            f.plot(ax, k, d["t"], d["f_desired"], "reference", "desired force $f_d$", REFERENCE,
+                   span)
+    forces = [r.data[k] for r in runs for k in ("f_contact", "f_desired")]
+    f.limit(f.ax, forces + [np.zeros(1)], 0.1, "force f")
+    if zoom:
+        parts = [r.data[k][window(np, r.data["t"], *zoom)] for r in runs
+                 for k in ("f_contact", "f_desired")]
+        f.limit(f.axes[1], parts + [np.zeros(1)], 0.1, "force f")
+        f.axes[1].set_xlim(*zoom)
+        f.axes[1].set_ylabel(f"f (N), first {CONTACT_ZOOM_S:g} s of contact")
     return f.finish()
 
 
@@ -457,11 +646,10 @@ def zoom_window(np, run):
     return start, start + int(np.argmax(reached)) if reached.any() else start
 
 
-def padded(lo, hi, minimum_span):
-    """[lo, hi] widened by 5 % on each side, and to at least minimum_span."""
-    span = max(hi - lo, minimum_span)
-    middle = (lo + hi) / 2
-    return middle - 0.55 * span, middle + 0.55 * span
+def comes_near(np, run):
+    d = run.data
+    return bool(np.any((np.abs(d["z"] - run.ceiling) <= ZOOM_BAND_M) &
+                       (np.abs(d["z_ref"] - run.ceiling) <= ZOOM_BAND_M)))
 
 
 def fig6b_altitude_zoom(ctx, runs):
@@ -474,13 +662,15 @@ def fig6b_altitude_zoom(ctx, runs):
 
     def extent(keys):
         values = [m[k][w[1]:] for m, w in zip(mm, windows) for k in keys]
-        return (min(float(v.min()) for v in values), max(float(v.max()) for v in values))
+        lo, hi, _ = robust_limits(np, values, 0.0)
+        return lo, hi
 
     tracked = extent(("z", "z_ref"))
     command = extent(("z_cmd",))
     together = (min(tracked[0], command[0]), max(tracked[1], command[1]))
     apart = together[1] - together[0] > 2.0 * max(tracked[1] - tracked[0], 1.0)
-    f = Figure(ctx, runs, "Altitude near the ceiling", r"$z - z_e$ (mm)", rows=2 if apart else 1)
+    f = Figure(ctx, runs, "Altitude near the ceiling", r"$z - z_e$ (mm)",
+               panels=2 if apart else 1)
     top, bottom = f.axes[0], f.axes[-1]
     for k, m in enumerate(mm):
         t = runs[k].data["t"]
@@ -493,51 +683,97 @@ def fig6b_altitude_zoom(ctx, runs):
         f.plot(bottom, k, t, m["z_cmd"], "command", r"command $z_{cmd} - z_e$", COMMAND)
     for ax in f.axes:
         f.ceiling(ax, [0.0], "ceiling, $z = z_e$")
+    tracked_data = [m[k][w[1]:] for m, w in zip(mm, windows) for k in ("z", "z_ref")]
+    command_data = [m["z_cmd"][w[1]:] for m, w in zip(mm, windows)]
     if apart:
-        top.set_ylim(*padded(*tracked, 1.0))
+        f.limit(top, tracked_data, 1.0, "z - z_e (mm)")
         bottom.set_ylabel(r"command $z_{cmd} - z_e$ (mm)")
-        bottom.set_ylim(*padded(min(command[0], 0.0), max(command[1], 0.0), 1.0))
+        f.limit(bottom, command_data + [np.zeros(1)], 1.0, "z_cmd - z_e (mm)")
     else:
-        top.set_ylim(*padded(*together, 1.0))
+        f.limit(top, tracked_data + command_data, 1.0, "z - z_e (mm)")
     xlim = (min(float(r.data["t"][w[0]]) for r, w in zip(runs, windows)),
             max(float(r.data["t"][-1]) for r in runs))
     return f.finish(xlim=xlim)
 
 
+def wrapped(np, angle):
+    """The angle in [-pi, pi) rad."""
+    return (angle + np.pi) % (2.0 * np.pi) - np.pi
+
+
+def yaw_moves(np, run):
+    d = run.data
+    return any(float(np.ptp(d[k])) > NO_YAW_MOTION_RAD for k in ("yaw", "yaw_ref"))
+
+
 def fig6c_yaw(ctx, runs):
-    """The paper's Fig. 6c: yaw against its reference while the force is regulated."""
-    f = Figure(ctx, runs, "Yaw tracking", r"yaw $\psi$ (rad)")
+    """The paper's Fig. 6c: yaw against its reference while the force is regulated; below,
+    the yaw error in mrad (at full scale the two curves overlap)."""
+    np = ctx.np
+    f = Figure(ctx, runs, "Yaw tracking", r"yaw $\psi$ (rad)", panels=2)
     for k, run in enumerate(runs):
         d = run.data
         f.plot(f.ax, k, d["t"], d["yaw"], "measured", r"yaw $\psi$", MEASURED)
         f.plot(f.ax, k, d["t"], d["yaw_ref"], "reference", r"reference $\psi_{ref}$", REFERENCE)
+        f.plot(f.axes[1], k, d["t"], 1e3 * wrapped(np, d["yaw"] - d["yaw_ref"]), "measured",
+               r"yaw error $\psi - \psi_{ref}$", ERROR)
+    f.limit(f.ax, [r.data[k] for r in runs for k in ("yaw", "yaw_ref")], 1e-3, "yaw")
+    errors = [1e3 * wrapped(np, r.data["yaw"] - r.data["yaw_ref"]) for r in runs]
+    f.limit(f.axes[1], errors + [np.zeros(1)], 1e-6, "yaw error (mrad)")
+    f.axes[1].set_ylabel(r"$\psi - \psi_{ref}$ (mrad)")
     return f.finish()
 
 
-def render(ctx, runs):
-    """Every figure as (file name, bytes), in memory."""
+# name: (draw, whether the figure carries information for a run, why not)
+DRAW = {
+    "fig5_altitude": (fig5_altitude, None, None),
+    "fig6a_force": (fig6a_force, lambda np, r: has_force_reference(np, r) and touches(np, r),
+                    "no run has both a force reference (f_desired) and contact"),
+    "fig6b_altitude_zoom": (fig6b_altitude_zoom, comes_near,
+                            f"no run comes within {ZOOM_BAND_M * 1e3:g} mm of the ceiling"),
+    "fig6c_yaw": (fig6c_yaw, yaw_moves,
+                  f"no yaw motion (yaw and yaw_ref vary by at most {NO_YAW_MOTION_RAD:g} rad)"),
+}
+
+
+def chosen_figures(np, runs, named):
+    """([figure names to draw], [(skipped name, why)]): those named, or else every figure that
+    carries information for at least one run."""
+    if named is not None:
+        return [n for n in FIGURES if n in named], []
+    draw, skipped = [], []
+    for name in FIGURES:
+        _, informative, why = DRAW[name]
+        if informative is None or any(informative(np, r) for r in runs):
+            draw.append(name)
+        else:
+            skipped.append((name, why))
+    return draw, skipped
+
+
+def render(ctx, runs, names, formats):
+    """The figures `names`, each in `formats`, as (file name, bytes), in memory."""
     files = []
-    for name, draw in zip(FIGURES, (fig5_altitude, fig6a_force, fig6b_altitude_zoom, fig6c_yaw)):
-        fig = draw(ctx, runs)
-        for fmt, metadata in (("png", {"Software": None}),
-                              ("svg", {"Date": None, "Creator": None})):
+    for name in names:
+        fig = DRAW[name][0](ctx, runs)
+        # A tight box takes in the legends that sit outside the axes with several runs
+        # (named explicitly: a legend kept by add_artist is not always measured).
+        legends = [a for ax in fig.axes for a in ax.get_children() if isinstance(a, ctx.Legend)]
+        for fmt in formats:
             buffer = io.BytesIO()
-            # A tight box takes in the legends that sit outside the axes with several runs
-            # (named explicitly: a legend kept by add_artist is not always measured).
-            legends = [a for ax in fig.axes for a in ax.get_children()
-                       if isinstance(a, ctx.Legend)]
-            fig.savefig(buffer, format=fmt, dpi=150, metadata=metadata, bbox_inches="tight",
+            fig.savefig(buffer, format=fmt, dpi=DPI, metadata=METADATA[fmt], bbox_inches="tight",
                         pad_inches=0.05, bbox_extra_artists=legends)
             files.append((f"{name}.{fmt}", buffer.getvalue()))
-            fig.set_layout_engine("none")  # laid out once: the SVG keeps the PNG's layout
-        ctx.plt.close(fig)
+            fig.set_layout_engine("none")  # laid out once: every format keeps the first's layout
     return files
 
 
 class Context:
-    def __init__(self, np, matplotlib, plt, Line2D, Legend):
-        self.np, self.matplotlib, self.plt = np, matplotlib, plt
+    def __init__(self, args, np, matplotlib, MplFigure, Line2D, Legend):
+        self.np, self.matplotlib, self.MplFigure = np, matplotlib, MplFigure
         self.Line2D, self.Legend = Line2D, Legend
+        self.no_title = args.no_title
+        self.width_in, self.height_in = args.width_in, args.height_in
 
 
 def main(argv):
@@ -551,11 +787,16 @@ def main(argv):
         run.check()
     if len(runs) == 1 and not args.label and runs[0].scenario:
         runs[0].label = runs[0].scenario
-    ctx = Context(*import_plotting_runs())
-    style_runs(ctx.matplotlib)
+    ctx = Context(args, *import_plotting_runs())
+    style_runs(ctx.matplotlib, args.font_size)
     for run in runs:
         run.load(ctx.np)
-    files = render(ctx, runs)
+        run.steps = reference_steps(ctx.np, run.data["t"], run.data["z_ref"])
+    names, skipped = chosen_figures(ctx.np, runs, args.figures)
+    for name, why in skipped:
+        print(f"skipped {name}: {why} (name it in --figures to draw it)")
+    sys.stdout.flush()
+    files = render(ctx, runs, names, args.format)
     publish(files, args.stage, args.out or args.run_dirs[0])
     return 0
 
