@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cerrno>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -37,6 +38,13 @@ std::vector<std::string> script_arguments(const PlotOptions& o, const io::Output
   if (!o.out.empty()) args.push_back("--out=" + o.out);
   if (staging != nullptr) args.push_back("--stage=" + staging->staging_path());
   for (const std::string& label : o.labels) args.push_back("--label=" + label);
+  if (!o.figures.empty()) args.push_back("--figures=" + o.figures);
+  if (!o.formats.empty()) args.push_back("--format=" + o.formats);
+  if (o.no_title) args.emplace_back("--no-title");
+  // Shortest round-trip text of the double: the script reads the same value.
+  if (o.width_in) args.push_back(fmt::format("--width-in={}", *o.width_in));
+  if (o.height_in) args.push_back(fmt::format("--height-in={}", *o.height_in));
+  if (o.font_pt) args.push_back(fmt::format("--font-size={}", *o.font_pt));
   if (!o.x.empty()) args.push_back("--x=" + o.x);
   if (!o.y.empty()) args.push_back("--y=" + o.y);
   for (const std::string& metric : o.metrics) args.push_back("--metric=" + metric);
@@ -98,6 +106,18 @@ class SignalsIgnoredWhileWaiting {
   posix_spawnattr_t attr_{};
 };
 
+/// A check of a size option: a finite number above zero, said in `unit` otherwise.
+CLI::Validator positive(const std::string& unit) {
+  return CLI::Validator(
+      [unit](std::string& text) -> std::string {
+        double value = 0.0;
+        const bool number = CLI::detail::lexical_cast(text, value);
+        if (number && std::isfinite(value) && value > 0.0) return {};
+        return fmt::format("expected a positive number of {}, got '{}'", unit, text);
+      },
+      "POSITIVE");
+}
+
 }  // namespace
 
 CLI::App* add_plot_command(CLI::App& app, PlotOptions& options) {
@@ -119,6 +139,31 @@ CLI::App* add_plot_command(CLI::App& app, PlotOptions& options) {
       ->expected(1)
       ->allow_extra_args(false)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  plot->add_option("--figures", options.figures,
+                   "Run directories: the figures to draw, comma-separated file stems (fig5_altitude,"
+                   "fig6a_force,...); default: every figure that carries information for the runs "
+                   "(the others are skipped, and named on stdout)")
+      ->type_name("NAMES");
+  plot->add_option("--format", options.formats,
+                   "Run directories: file formats, comma-separated, of png, svg, pdf (default: "
+                   "png,svg)")
+      ->type_name("FORMATS");
+  plot->add_flag("--no-title", options.no_title,
+                 "Run directories: no title on the figures (a paper's caption names them)");
+  plot->add_option("--width-in", options.width_in,
+                   "Run directories: figure width in inches, e.g. 3.5 for a column (default: 6.4, "
+                   "7.8 with several runs)")
+      ->type_name("W")
+      ->check(positive("inches"));
+  plot->add_option("--height-in", options.height_in,
+                   "Run directories: figure height in inches (default: 3.8, 5.4 with two panels)")
+      ->type_name("H")
+      ->check(positive("inches"));
+  plot->add_option("--font-size", options.font_pt,
+                   "Run directories: base font size in points, the others in proportion (default: "
+                   "10)")
+      ->type_name("PT")
+      ->check(positive("points"));
   plot->add_option("--x", options.x, "Sweep directory: the swept param along x")
       ->type_name("KEY");
   plot->add_option("--y", options.y,
@@ -131,10 +176,11 @@ CLI::App* add_plot_command(CLI::App& app, PlotOptions& options) {
       ->allow_extra_args(false)
       ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   plot->footer(
-      "A run directory: writes fig5_altitude, fig6a_force, fig6b_altitude_zoom and fig6c_yaw. "
+      "A run directory: writes fig5_altitude, fig6a_force, fig6b_altitude_zoom and fig6c_yaw "
+      "(a figure with nothing to show is skipped unless named in --figures). "
       "A sweep directory: writes map_METRIC__X__Y (with --y: a heatmap, each run's status "
       "hatched, log axes where the sweep's range was :log) or line_METRIC__X (without --y). "
-      "Each as .png (150 dpi) and .svg. Python: $QUADFORCE_PYTHON, else /usr/bin/python3, else "
+      "Each as .png (150 dpi) and .svg (runs: --format). Python: $QUADFORCE_PYTHON, else /usr/bin/python3, else "
       "python3 from PATH.");
   return plot;
 }
@@ -178,6 +224,12 @@ bool check_plot_kind(const PlotOptions& o) {
     }
     if (!o.labels.empty()) {
       throw std::invalid_argument("--label names overlaid runs; a sweep's map has none");
+    }
+    if (!o.figures.empty() || !o.formats.empty() || o.no_title || o.width_in || o.height_in ||
+        o.font_pt) {
+      throw std::invalid_argument(
+          "--figures, --format, --no-title, --width-in, --height-in and --font-size shape the "
+          "figures of runs; a sweep's map (" + o.run_dirs[0] + ") takes none of them");
     }
     return true;
   }

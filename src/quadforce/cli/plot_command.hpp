@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -19,6 +20,13 @@ struct PlotOptions {
   std::vector<std::string> run_dirs;
   std::string out;                  ///< empty: the run directory (one run only)
   std::vector<std::string> labels;  ///< legend names of the runs, in order
+  // Run directories only (the figures of runs):
+  std::string figures;  ///< comma-separated figure stems to draw; empty: every informative one
+  std::string formats;  ///< comma-separated file formats (png, svg, pdf); empty: png,svg
+  bool no_title = false;           ///< no title on the figures
+  std::optional<double> width_in;  ///< figure width (inch); unset: the script's default
+  std::optional<double> height_in;  ///< figure height (inch); unset: the script's default
+  std::optional<double> font_pt;    ///< base font size (point); unset: the script's default
   // A sweep directory (sweep.yaml and results.csv) only:
   std::string x;                     ///< the swept param along x
   std::string y;                     ///< the swept param along y (a heatmap); empty: a line plot
