@@ -97,6 +97,7 @@ CONTACT_STYLE = {"linestyle": (0, (7, 3)), "linewidth": 0.9}
 CEILING_STYLE = {"linestyle": "-", "linewidth": 2.5, "alpha": 0.45}
 STEP_STYLE = {"linestyle": ":", "linewidth": 1.2}
 CONTACT_GREY, STEP_GREY, CEILING_GREY = "0.1", "0.45", "0.4"
+NOTE_STYLE, NOTE_RED = {"linestyle": "none", "marker": "$!$"}, "#b00000"  # a legend note
 
 
 def parse_args(argv):
@@ -499,12 +500,10 @@ class Figure:
         np = self.ctx.np
         lo, hi, clipped = robust_limits(np, arrays, minimum_span)
         ax.set_ylim(lo, hi)
-        if clipped:
+        if clipped:  # said in the legend, which is placed clear of the data
             values = np.concatenate([a[np.isfinite(a)] for a in arrays])
-            ax.text(0.01, 0.02, f"{what} leaves this range: {float(values.min()):.4g} to "
-                    f"{float(values.max()):.4g} (diverging run?)", transform=ax.transAxes,
-                    fontsize="small", color="#b00000", zorder=5,
-                    bbox={"facecolor": "white", "edgecolor": "#b00000", "alpha": 0.85})
+            self.entry(f"off scale: {what} spans {float(values.min()):.4g} to "
+                       f"{float(values.max()):.4g} (diverging run?)", NOTE_STYLE, NOTE_RED)
 
     def events(self):
         """The first contact (dashed) and the jumps of z_ref (dotted), on the event panels."""
