@@ -755,13 +755,12 @@ def render(ctx, runs, names, formats):
     files = []
     for name in names:
         fig = DRAW[name][0](ctx, runs)
-        # A tight box takes in the legends that sit outside the axes with several runs
-        # (named explicitly: a legend kept by add_artist is not always measured).
-        legends = [a for ax in fig.axes for a in ax.get_children() if isinstance(a, ctx.Legend)]
+        # The figure keeps its size (--width-in, --height-in): constrained layout fits the
+        # axes, labels and legends into it, including the legends outside the axes with
+        # several runs. (A tight bounding box would change the size and draw twice.)
         for fmt in formats:
             buffer = io.BytesIO()
-            fig.savefig(buffer, format=fmt, dpi=DPI, metadata=METADATA[fmt], bbox_inches="tight",
-                        pad_inches=0.05, bbox_extra_artists=legends)
+            fig.savefig(buffer, format=fmt, dpi=DPI, metadata=METADATA[fmt])
             files.append((f"{name}.{fmt}", buffer.getvalue()))
             fig.set_layout_engine("none")  # laid out once: every format keeps the first's layout
     return files

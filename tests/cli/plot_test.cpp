@@ -1,7 +1,8 @@
 // `quadforce plot`, run as a user would: the eight figure files, overlays with labels,
 // byte-identical output, and each error (with no figure file left behind). Every test runs in
-// a fresh temporary directory on short runs (11 s, one sample per 10 ms); the suite draws
-// figures only five times, as each takes about a second.
+// a fresh temporary directory on short runs (21 s, one sample per 10 ms: contact at ~10 s, the
+// yaw turn starting at 20 s, so that every figure has something to show); the suite draws
+// figures only a few times, as each call takes a second or two.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -48,11 +49,12 @@ class Plot : public quadforce::testing_support::TempDirTest {
     return command(QUADFORCE_CLI, args, env);
   }
 
-  /// A short paper-force run in directory `name`: contact at ~10 s, 1101 rows; its trajectory
-  /// in `format` (--trajectory).
+  /// A short run of `scenario` in directory `name`: for paper-force contact at ~10 s and the yaw
+  /// turn from 20 s, 2101 rows; its trajectory in `format` (--trajectory).
   void make_run(const std::string& name, const std::vector<std::string>& sets = {},
-                const std::string& format = "csv") const {
-    std::vector<std::string> args{"run", "paper-force", "--set", "duration=11",
+                const std::string& format = "csv",
+                const std::string& scenario = "paper-force") const {
+    std::vector<std::string> args{"run", scenario, "--set", "duration=21",
                                   "--set", "output.dt=0.01", "--trajectory", format};
     for (const std::string& s : sets) {
       args.push_back("--set");
@@ -211,7 +213,7 @@ TEST_F(Plot, ABadTrajectoryNpy) {
                  {"run"});
   // No rows.
   std::string empty = npy.substr(0, npy.find('\n') + 1);
-  const std::size_t shape = empty.find("'shape': (1101,), }");
+  const std::size_t shape = empty.find("'shape': (2101,), }");
   ASSERT_NE(shape, std::string::npos);
   empty.replace(shape, 19, "'shape': (0,), }   ");
   write_file(path("run/trajectory.npy"), empty);
@@ -290,6 +292,123 @@ TEST_F(Plot, PythonWithoutMatplotlib) {
   expect_failure(r, {wrapper.string() + " (running /usr/bin/python3) cannot import numpy and matplotlib",
                      kAdvice},
                  {"run", "python-without-site"});
+  EXPECT_EQ(names_in(path("run")), kRunFiles);
+}
+
+
+/// How many times `needle` occurs in `text`.
+std::size_t count(const std::string& text, const std::string& needle) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(needle); at != std::string::npos;
+       at = text.find(needle, at + needle.size())) {
+    ++n;
+  }
+  return n;
+}
+
+TEST_F(Plot, TheZoomPanelsAreExtraAxes) {
+  // Fig. 5: the step of z_ref; Fig. 6a: the first second of contact; Fig. 6c: the yaw error.
+  // Each is a second axes in the SVG (matplotlib names them axes_1, axes_2).
+  make_run("run");
+  const Result r = quadforce({"plot", "run", "--format", "svg"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* name : {"fig5_altitude.svg", "fig6a_force.svg", "fig6c_yaw.svg"}) {
+    SCOPED_TRACE(name);
+    const std::string svg = read_file(path("run") / name);
+    EXPECT_EQ(count(svg, "<g id=\"axes_"), 2u);
+  }
+  EXPECT_TRUE(contains(read_file(path("run/fig6a_force.svg")), "first 1 s of contact"));
+  EXPECT_TRUE(contains(read_file(path("run/fig6c_yaw.svg")), "(mrad)"));
+  // --format svg: no PNG.
+  EXPECT_FALSE(fs::exists(path("run/fig5_altitude.png")));
+}
+
+TEST_F(Plot, OptionsChooseTheFiguresFormatsSizeAndTitle) {
+  make_run("run");
+  const Result r = quadforce({"plot", "run", "--out", "paper", "--figures",
+                              "fig6a_force,fig5_altitude", "--format", "pdf,svg", "--no-title",
+                              "--width-in", "3.5", "--height-in", "2.6", "--font-size", "8"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(names_in(path("paper")),
+            (std::set<std::string>{"fig5_altitude.pdf", "fig5_altitude.svg", "fig6a_force.pdf",
+                                   "fig6a_force.svg"}));
+  EXPECT_TRUE(starts_with(read_file(path("paper/fig6a_force.pdf")), "%PDF-"));
+  const std::string svg = read_file(path("paper/fig6a_force.svg"));
+  // No title: neither the figure's name nor the scenario's appears as text.
+  EXPECT_FALSE(contains(svg, "Contact force")) << "a title is drawn";
+  EXPECT_FALSE(contains(svg, "paper-force"));
+  EXPECT_FALSE(contains(read_file(path("paper/fig5_altitude.svg")), "Altitude tracking"));
+  // 3.5 in x 2.6 in at the SVG's 72 pt per inch, exactly (the layout fits into the size).
+  EXPECT_TRUE(contains(svg, "width=\"252pt\" height=\"187.2pt\"")) << svg.substr(0, 400);
+  // 8 pt labels; the default's 10 pt is gone.
+  EXPECT_TRUE(contains(svg, "font: 8px 'DejaVu Sans'"));
+  EXPECT_FALSE(contains(svg, "font: 10px"));
+}
+
+TEST_F(Plot, FiguresWithNothingToShowAreSkippedUnlessNamed) {
+  // paper-altitude: no force reference (f_desired = 0) and no yaw motion.
+  make_run("run", {}, "csv", "paper-altitude");
+  const Result r = quadforce({"plot", "run", "--format", "svg"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(contains(r.out, "skipped fig6a_force: no run has both a force reference"));
+  EXPECT_TRUE(contains(r.out, "skipped fig6c_yaw: no yaw motion"));
+  EXPECT_TRUE(contains(r.out, "wrote run/fig5_altitude.svg\n"));
+  EXPECT_TRUE(contains(r.out, "wrote run/fig6b_altitude_zoom.svg\n"));
+  EXPECT_FALSE(fs::exists(path("run/fig6a_force.svg")));
+  EXPECT_FALSE(fs::exists(path("run/fig6c_yaw.svg")));
+  // Named, it is drawn.
+  const Result named = quadforce({"plot", "run", "--figures", "fig6c_yaw", "--format", "svg",
+                                  "--out", "yaw"});
+  ASSERT_EQ(named.exit_code, 0) << named.err;
+  EXPECT_EQ(named.out, "wrote yaw/fig6c_yaw.svg\n");
+}
+
+TEST_F(Plot, ADivergingRunIsDrawnOnARobustScaleAndSaysSo) {
+  // The last 0.5 % of the samples fly 30 m below the ceiling: the axis keeps the millimetres
+  // of the rest, and the legend says how far the data goes.
+  make_run("run");
+  std::istringstream in(read_file(path("run/trajectory.csv")));
+  std::string line;
+  std::vector<std::string> lines;
+  while (std::getline(in, line)) lines.push_back(line);
+  std::vector<std::string> header;
+  {
+    std::istringstream h(lines[0]);
+    for (std::string name; std::getline(h, name, ',');) header.push_back(name);
+  }
+  const auto z_column = static_cast<std::size_t>(
+      std::find(header.begin(), header.end(), "z") - header.begin());
+  ASSERT_LT(z_column, header.size());
+  const std::size_t rows = lines.size() - 1;
+  std::string csv = lines[0] + "\n";
+  for (std::size_t i = 1; i <= rows; ++i) {
+    std::vector<std::string> fields;
+    std::istringstream row(lines[i]);
+    for (std::string f; std::getline(row, f, ',');) fields.push_back(f);
+    if (i > rows - rows / 200) fields[z_column] = "-25";  // z - z_e = -30000 mm
+    for (std::size_t c = 0; c < fields.size(); ++c) csv += (c ? "," : "") + fields[c];
+    csv += "\n";
+  }
+  write_file(path("run/trajectory.csv"), csv);
+  const Result r = quadforce({"plot", "run", "--figures", "fig6b_altitude_zoom", "--format",
+                              "svg"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string svg = read_file(path("run/fig6b_altitude_zoom.svg"));
+  EXPECT_TRUE(contains(svg, "off scale: z - z_e (mm) spans -3e+04 to")) << svg.size();
+  EXPECT_FALSE(contains(svg, ">−30000<")) << "the axis runs to -30000 mm";
+}
+
+TEST_F(Plot, BadFigureOptions) {
+  make_run("run");
+  expect_failure(quadforce({"plot", "run", "--figures", "fig5_altitude,fig7"}),
+                 {"--figures: unknown name 'fig7'", "fig6c_yaw"}, {"run"});
+  expect_failure(quadforce({"plot", "run", "--format", "png,jpg"}),
+                 {"--format: unknown name 'jpg'", "png, svg, pdf"}, {"run"});
+  expect_failure(quadforce({"plot", "run", "--figures", ""}), {"--figures: expected"}, {"run"});
+  const Result size = quadforce({"plot", "run", "--width-in", "0"});
+  EXPECT_NE(size.exit_code, 0) << size.err;  // CLI11 refuses it, before Python starts
+  EXPECT_TRUE(contains(size.err, "--width-in: expected a positive number of inches, got '0'"))
+      << size.err;
   EXPECT_EQ(names_in(path("run")), kRunFiles);
 }
 

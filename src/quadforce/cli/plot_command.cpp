@@ -38,8 +38,9 @@ std::vector<std::string> script_arguments(const PlotOptions& o, const io::Output
   if (!o.out.empty()) args.push_back("--out=" + o.out);
   if (staging != nullptr) args.push_back("--stage=" + staging->staging_path());
   for (const std::string& label : o.labels) args.push_back("--label=" + label);
-  if (!o.figures.empty()) args.push_back("--figures=" + o.figures);
-  if (!o.formats.empty()) args.push_back("--format=" + o.formats);
+  // Given empty, still passed: the script says what it expected.
+  if (o.figures) args.push_back("--figures=" + *o.figures);
+  if (o.formats) args.push_back("--format=" + *o.formats);
   if (o.no_title) args.emplace_back("--no-title");
   // Shortest round-trip text of the double: the script reads the same value.
   if (o.width_in) args.push_back(fmt::format("--width-in={}", *o.width_in));
@@ -225,7 +226,7 @@ bool check_plot_kind(const PlotOptions& o) {
     if (!o.labels.empty()) {
       throw std::invalid_argument("--label names overlaid runs; a sweep's map has none");
     }
-    if (!o.figures.empty() || !o.formats.empty() || o.no_title || o.width_in || o.height_in ||
+    if (o.figures || o.formats || o.no_title || o.width_in || o.height_in ||
         o.font_pt) {
       throw std::invalid_argument(
           "--figures, --format, --no-title, --width-in, --height-in and --font-size shape the "

@@ -21,8 +21,9 @@ struct PlotOptions {
   std::string out;                  ///< empty: the run directory (one run only)
   std::vector<std::string> labels;  ///< legend names of the runs, in order
   // Run directories only (the figures of runs):
-  std::string figures;  ///< comma-separated figure stems to draw; empty: every informative one
-  std::string formats;  ///< comma-separated file formats (png, svg, pdf); empty: png,svg
+  /// Comma-separated figure stems to draw; unset: every figure that carries information.
+  std::optional<std::string> figures;
+  std::optional<std::string> formats;  ///< comma-separated file formats; unset: png,svg
   bool no_title = false;           ///< no title on the figures
   std::optional<double> width_in;  ///< figure width (inch); unset: the script's default
   std::optional<double> height_in;  ///< figure height (inch); unset: the script's default
