@@ -202,7 +202,8 @@ TEST_F(OutputDirCli, PlotIntoAFileFailsBeforePythonStarts) {
 TEST_F(OutputDirCli, PlotIntoAMountPoint) {
   const TmpfsMount mount(path("mnt"));
   if (!mount.mounted()) GTEST_SKIP() << mount.error();
-  const Result made = run({"run", "paper-force", "--set", "duration=11", "--set",
+  // 21 s: the yaw turn starts at 20 s, so all four figures are drawn (none is skipped).
+  const Result made = run({"run", "paper-force", "--set", "duration=21", "--set",
                            "output.dt=0.01", "--out", "run"});
   ASSERT_EQ(made.exit_code, 0) << made.err;
   const Result r = run({"plot", "run", "--out", "mnt"});
