@@ -71,6 +71,7 @@ METADATA = {"png": {"Software": None}, "svg": {"Date": None, "Creator": None},
 DPI = 150
 DEFAULT_SIZE_IN = {"single": 6.4, "multi": 7.8, "one_row": 3.8, "two_rows": 5.4}
 DEFAULT_FONT_PT = 10.0
+NARROW_IN = 5.0  # a figure narrower than this (a paper's column) has its legend above the axes
 ZOOM_BAND_M = 0.05  # Fig. 6b starts when z and z_ref are both this close to the ceiling.
 CONTACT_ZOOM_S = 1.0  # Fig. 6a's second panel: the first second of contact,
 CONTACT_LEAD_S = 0.05  # from a little before it (the force is zero up to contact).
@@ -451,6 +452,11 @@ class Figure:
         self.entries = []  # legend entries of the quantities: (label, style, colour)
         self.event_axes = list(self.axes)  # the axes that get the contact and step lines
 
+    def caption(self, ax, text):
+        """A panel's small title, left; none with --no-title (the paper's caption says it)."""
+        if not self.ctx.no_title:
+            ax.set_title(text, loc="left", fontsize="small")
+
     def colour(self, k, single):
         return single if not self.multi else RUN_COLOURS[k % len(RUN_COLOURS)]
 
@@ -534,7 +540,14 @@ class Figure:
             self.ax.set_xlim(*xlim)
         if not self.multi:
             handles = [Line2D([], [], color=c, **s) for _, s, c in self.entries]
-            self.ax.legend(handles, [e[0] for e in self.entries], loc=legend_loc)
+            if self.fig.get_figwidth() < NARROW_IN:
+                # A column-wide figure has no room for the legend over the data: above the
+                # top panel, in two columns (constrained layout makes room for it).
+                self.ax.legend(handles, [e[0] for e in self.entries], loc="lower left",
+                               bbox_to_anchor=(0.0, 1.02, 1.0, 0.1), mode="expand", ncol=2,
+                               borderaxespad=0.0, handlelength=1.8)
+            else:
+                self.ax.legend(handles, [e[0] for e in self.entries], loc=legend_loc)
             return self.fig
         # Several runs: which run (colour, marker) and which quantity (line style), outside.
         runs = [Line2D([], [], color=self.colour(k, None), marker=RUN_MARKERS[k % len(RUN_MARKERS)],
@@ -590,7 +603,8 @@ def fig5_altitude(ctx, runs):
         step = max(abs(float(p.max() - p.min())) for p in parts)
         f.limit(f.axes[1], parts, max(step, 1e-3), "altitude z")
         f.axes[1].set_xlim(*zoom)
-        f.axes[1].set_ylabel("z (m), at the step")
+        f.axes[1].set_ylabel("z (m)")
+        f.caption(f.axes[1], r"zoom: the step of $z_{ref}$")
     return f.finish(legend_loc="lower right")
 
 
@@ -625,7 +639,8 @@ def fig6a_force(ctx, runs):
                  for k in ("f_contact", "f_desired")]
         f.limit(f.axes[1], parts + [np.zeros(1)], 0.1, "force f")
         f.axes[1].set_xlim(*zoom)
-        f.axes[1].set_ylabel(f"f (N), first {CONTACT_ZOOM_S:g} s of contact")
+        f.axes[1].set_ylabel("f (N)")
+        f.caption(f.axes[1], f"zoom: the first {CONTACT_ZOOM_S:g} s of contact")
     return f.finish()
 
 

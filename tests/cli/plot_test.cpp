@@ -337,7 +337,9 @@ TEST_F(Plot, OptionsChooseTheFiguresFormatsSizeAndTitle) {
   // No title: neither the figure's name nor the scenario's appears as text.
   EXPECT_FALSE(contains(svg, "Contact force")) << "a title is drawn";
   EXPECT_FALSE(contains(svg, "paper-force"));
+  EXPECT_FALSE(contains(svg, "zoom:")) << "the zoom panel's caption is drawn";
   EXPECT_FALSE(contains(read_file(path("paper/fig5_altitude.svg")), "Altitude tracking"));
+  EXPECT_FALSE(contains(read_file(path("paper/fig5_altitude.svg")), "zoom:"));
   // 3.5 in x 2.6 in at the SVG's 72 pt per inch, exactly (the layout fits into the size).
   EXPECT_TRUE(contains(svg, "width=\"252pt\" height=\"187.2pt\"")) << svg.substr(0, 400);
   // 8 pt labels; the default's 10 pt is gone.
