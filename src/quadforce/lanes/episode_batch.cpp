@@ -151,22 +151,7 @@ struct EpisodeBatch::LaneEngine final : EpisodeBatch::Engine {
     set_lane(g.t_s, lane, t);
     ControllerInput& in = s.measured;
     in.t_s = t;
-    for (int k = 0; k < 3; ++k) {
-      in.p_W_m[k] = lane_value(m.state[k], lane);
-      in.v_W_m_s[k] = lane_value(m.state[3 + k], lane);
-      in.w_B_rad_s[k] = lane_value(m.state[10 + k], lane);
-      in.force_W_N[k] = lane_value(m.force_W_N[k], lane);
-      in.torque_B_Nm[k] = lane_value(m.torque_B_Nm[k], lane);
-    }
-    for (int k = 0; k < 4; ++k) in.q_WB[k] = lane_value(m.state[6 + k], lane);
-    in.roll_rad = lane_value(m.roll_rad, lane);
-    in.pitch_rad = lane_value(m.pitch_rad, lane);
-    in.yaw_rad = lane_value(m.yaw_rad, lane);
-    in.roll_rate_rad_s = lane_value(m.roll_rate_rad_s, lane);
-    in.pitch_rate_rad_s = lane_value(m.pitch_rate_rad_s, lane);
-    in.yaw_rate_rad_s = lane_value(m.yaw_rate_rad_s, lane);
-    in.cos_roll_cos_pitch = lane_value(m.cos_roll_cos_pitch, lane);
-    in.f_contact_N = lane_value(m.f_contact_N, lane);
+    pipeline::measured_input(m, lane, in);
     const ReferencesAt& r = references[i]->at(t);
     in.z_ref_m = r.flight.z_m;
     in.roll_ref_rad = r.flight.roll_rad;
@@ -387,22 +372,11 @@ struct EpisodeBatch::LaneEngine final : EpisodeBatch::Engine {
 EpisodeBatch::EpisodeBatch(std::span<const Scenario> scenarios, BatchAction action)
     : action_(action) {
   if (scenarios.empty()) throw std::invalid_argument("EpisodeBatch: needs at least one episode");
+  tool_engine_ = scenarios.size() == 1 && !Plant(scenarios[0].plant).tool_at_cg();
   episodes_.reserve(scenarios.size());
-  for (std::size_t i = 0; i < scenarios.size(); ++i) {
-    auto sim = std::make_unique<const Simulator>(scenarios[i]);
-    if (i == 0) tool_engine_ = scenarios.size() == 1 && !sim->plant_.tool_at_cg();
-    if (const std::string why = misfit(scenarios[i], *sim); !why.empty()) {
-      throw std::invalid_argument(text("episode ", i, " (scenario ", scenarios[i].name, "): ", why));
-    }
-    Episode e;
-    if (action_ == BatchAction::kForceSetpoint) {
-      e.controller = std::make_unique<const PaperController>(paper_controller_params(scenarios[i]));
-    }
-    e.simulator = std::move(sim);
-    if (i == 0) control_every_ = e.simulator->ticks_.control_every;
-    episodes_.push_back(std::move(e));
-  }
+  for (std::size_t i = 0; i < scenarios.size(); ++i) episodes_.push_back(make_episode(i, scenarios[i]));
   const Simulator& first = *episodes_[0].simulator;
+  control_every_ = first.ticks_.control_every;
   with_sensor_model(first.scenario_.sensors.model, [&]<class Sensors>() {
     const auto make = [&]<bool kLag>() -> std::unique_ptr<Engine> {
       if (tool_engine_) return std::make_unique<LaneEngine<Sensors, double, kLag, false, true>>(*this);
@@ -428,7 +402,7 @@ std::string EpisodeBatch::misfit(const Scenario& scenario, const Simulator& simu
     return text("controller.kind: force-setpoint actions drive the paper controller, got '",
                 scenario.controller_kind, "'");
   }
-  if (episodes_.empty() || episodes_[0].simulator.get() == &simulator) return {};
+  if (episodes_.empty()) return {};  // the first episode sets what the others must match
   const Simulator& first = *episodes_[0].simulator;
   const Scenario& a = first.scenario_;
   if (scenario.time.physics_dt_s != a.time.physics_dt_s) {
@@ -460,17 +434,20 @@ std::string EpisodeBatch::misfit(const Scenario& scenario, const Simulator& simu
 void EpisodeBatch::reset(std::size_t i) { engine_->restart(i); }
 
 void EpisodeBatch::reset(std::size_t i, const Scenario& scenario) {
-  auto sim = std::make_unique<const Simulator>(scenario);
-  if (const std::string why = misfit(scenario, *sim); !why.empty()) {
+  episodes_[i] = make_episode(i, scenario);
+  engine_->restart(i);
+}
+
+EpisodeBatch::Episode EpisodeBatch::make_episode(std::size_t i, const Scenario& scenario) const {
+  Episode e;
+  e.simulator = std::make_unique<const Simulator>(scenario);
+  if (const std::string why = misfit(scenario, *e.simulator); !why.empty()) {
     throw std::invalid_argument(text("episode ", i, " (scenario ", scenario.name, "): ", why));
   }
-  std::unique_ptr<const PaperController> controller;
   if (action_ == BatchAction::kForceSetpoint) {
-    controller = std::make_unique<const PaperController>(paper_controller_params(scenario));
+    e.controller = std::make_unique<const PaperController>(paper_controller_params(scenario));
   }
-  episodes_[i].simulator = std::move(sim);
-  episodes_[i].controller = std::move(controller);
-  engine_->restart(i);
+  return e;
 }
 
 void EpisodeBatch::step(std::span<const double> actions, std::span<const std::uint8_t> hold) {

@@ -110,8 +110,11 @@ class EpisodeBatch {
     EpisodeSignals signals;
     std::string cause;
   };
-  /// Why `scenario` cannot join this batch as episode i, or empty.
+  /// Why `scenario` cannot join this batch (its simulator given), or empty.
   std::string misfit(const Scenario& scenario, const Simulator& simulator) const;
+  /// Episode i of `scenario`: its simulator and (kForceSetpoint) controller; throws
+  /// std::invalid_argument naming the episode and misfit()'s reason.
+  Episode make_episode(std::size_t i, const Scenario& scenario) const;
 
   BatchAction action_;
   bool tool_engine_ = false;  ///< one episode with its tool away from the centre of gravity

@@ -74,6 +74,29 @@ template <class L, std::size_t n>
   return s;
 }
 
+/// Lane `lane` of the measurement m as the measured part of a ControllerInput (the plain form
+/// a Controller is given); its time and references are left as they are.
+template <class L>
+[[gnu::always_inline]] inline void measured_input(const SensedState<L>& m, std::size_t lane,
+                                                  ControllerInput& in) {
+  for (int i = 0; i < 3; ++i) {
+    in.p_W_m[i] = lane_value(m.state[i], lane);
+    in.v_W_m_s[i] = lane_value(m.state[3 + i], lane);
+    in.w_B_rad_s[i] = lane_value(m.state[10 + i], lane);
+    in.force_W_N[i] = lane_value(m.force_W_N[i], lane);
+    in.torque_B_Nm[i] = lane_value(m.torque_B_Nm[i], lane);
+  }
+  for (int i = 0; i < 4; ++i) in.q_WB[i] = lane_value(m.state[6 + i], lane);
+  in.roll_rad = lane_value(m.roll_rad, lane);
+  in.pitch_rad = lane_value(m.pitch_rad, lane);
+  in.yaw_rad = lane_value(m.yaw_rad, lane);
+  in.roll_rate_rad_s = lane_value(m.roll_rate_rad_s, lane);
+  in.pitch_rate_rad_s = lane_value(m.pitch_rate_rad_s, lane);
+  in.yaw_rate_rad_s = lane_value(m.yaw_rate_rad_s, lane);
+  in.cos_roll_cos_pitch = lane_value(m.cos_roll_cos_pitch, lane);
+  in.f_contact_N = lane_value(m.f_contact_N, lane);
+}
+
 /// The paper's controller with its law inline, one lane per controller: the law's memory lives
 /// here, from tick to tick in registers (the controllers' own memory is not advanced).
 template <class L>
@@ -128,22 +151,7 @@ class VirtualController {
               double dt_s, double (&rotor)[4], ControllerOutput* record) {
     ControllerInput in;
     in.t_s = t_s;
-    for (int i = 0; i < 3; ++i) {
-      in.p_W_m[i] = m.state[i];
-      in.v_W_m_s[i] = m.state[3 + i];
-      in.w_B_rad_s[i] = m.state[10 + i];
-      in.force_W_N[i] = m.force_W_N[i];
-      in.torque_B_Nm[i] = m.torque_B_Nm[i];
-    }
-    for (int i = 0; i < 4; ++i) in.q_WB[i] = m.state[6 + i];
-    in.roll_rad = m.roll_rad;
-    in.pitch_rad = m.pitch_rad;
-    in.yaw_rad = m.yaw_rad;
-    in.roll_rate_rad_s = m.roll_rate_rad_s;
-    in.pitch_rate_rad_s = m.pitch_rate_rad_s;
-    in.yaw_rate_rad_s = m.yaw_rate_rad_s;
-    in.cos_roll_cos_pitch = m.cos_roll_cos_pitch;
-    in.f_contact_N = m.f_contact_N;
+    measured_input(m, 0, in);
     in.z_ref_m = r.z_m;
     in.roll_ref_rad = r.roll_rad;
     in.pitch_ref_rad = r.pitch_rad;
