@@ -14,6 +14,7 @@
 
 #include "bindings.hpp"
 #include "quadforce/io/scenario_yaml.hpp"
+#include "quadforce/sim/envelope.hpp"
 #include "quadforce/sim/episode_batch.hpp"
 #include "quadforce/sweep/param_spec.hpp"
 
@@ -345,6 +346,10 @@ void bind_stepping(py::module_& m) {
       .def_property_readonly("control_every", [](const SimulatorCore& s) { return s.batch().control_every(); })
       .def_property_readonly("end", [](const SimulatorCore& s) { return end_name(s.signals().end); })
       .def_property_readonly("cause", [](const SimulatorCore& s) { return s.batch().divergence(0); })
+      .def_property_readonly("divergence_message", [](const SimulatorCore& s) {
+        // The Simulator's own text of a divergence (what run() and the CLI print).
+        return std::string(SimulationDiverged(s.signals().measured.t_s, s.batch().divergence(0)).what());
+      })
       .def_property_readonly("measurement", [](const SimulatorCore& s) { return s.signals().measured; })
       .def_property_readonly("references", [](const SimulatorCore& s) { return references_of(s.signals().measured); })
       .def_property_readonly("state", [](const SimulatorCore& s) { return state_of(s.signals()); })

@@ -56,9 +56,8 @@ class Simulator:
         if end == "diverged":
             from . import DivergenceError
 
-            t, cause = self._core.time_s, self._core.cause
-            message = "simulation diverged at t = {:.9g} s: {}".format(t, cause)
-            raise DivergenceError(message, t, cause, None, None, self.scenario)
+            raise DivergenceError(self._core.divergence_message, self._core.time_s,
+                                  self._core.cause, None, None, self.scenario)
         return end == "running"
 
     @property
@@ -187,10 +186,9 @@ class VectorEnv:
         self._core = _quadforce._VectorEnvCore(self.scenario, self.num_envs,
                                                _param_arguments(params), action, self.seed)
         self.observation_names = OBSERVATION_NAMES
-        plant_limits = self._thrust_limits()
         if action == "rotor_thrusts":
             self.action_names = ("F_F", "F_B", "F_R", "F_L")
-            low, high = plant_limits
+            low, high = self._core.thrust_limits  # -inf, inf for an ideal actuator
         else:
             self.action_names = ("f_desired",)
             low, high = 0.0, _np.inf
@@ -205,10 +203,6 @@ class VectorEnv:
                                 _np.broadcast_to(self.action_high, (self.num_envs, n_act)),
                                 (self.num_envs, n_act))
         self.control_dt_s = self.scenario.control_dt_s
-
-    def _thrust_limits(self):
-        """The scenario's rotor thrust limits (N): -inf and inf for an ideal actuator."""
-        return self._core.thrust_limits
 
     def reset(self, seed=None, options=None):
         """reset(seed=None) -> (obs, info): every episode from its initial state, random
