@@ -18,7 +18,9 @@ add_library(quadforce_io
   input_limits.cpp
   mcap_writer.cpp
   rotor_inputs_csv.cpp
+  run_files.cpp
   run_mcap.cpp
+  run_scene.cpp
   scenario_schema.cpp
   scenario_yaml.cpp
   summary_json.cpp

@@ -566,4 +566,30 @@ void write_output_file_views(const std::string& dir, const std::vector<OutputFil
   out.commit(files, stale);
 }
 
+RunDirFile::RunDirFile(const std::string& run_dir, std::string name, std::string out)
+    : name_(std::move(name)), out_(std::move(out)) {
+  if (out_.empty()) run_dir_.emplace(run_dir);
+}
+
+std::string RunDirFile::write(std::string_view bytes) {
+  if (run_dir_) {
+    run_dir_->commit({{name_, bytes}}, {}, OutputDir::Manifest::kAdd);
+    return run_dir_->path(name_);
+  }
+  const std::string tmp = fmt::format("{}.tmp-{}", out_, ::getpid());
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    throw OutputError(fmt::format("{}: cannot create the file: {}", tmp, std::strerror(errno)));
+  }
+  int err = write_all(fd, bytes);
+  if (err == 0 && ::fsync(fd) != 0) err = errno;
+  if (::close(fd) != 0 && err == 0) err = errno;
+  if (err == 0 && std::rename(tmp.c_str(), out_.c_str()) != 0) err = errno;
+  if (err != 0) {
+    ::unlink(tmp.c_str());
+    throw OutputError(fmt::format("{}: cannot write the file: {}", out_, std::strerror(err)));
+  }
+  return out_;
+}
+
 }  // namespace quadforce::io

@@ -122,6 +122,23 @@ struct ManifestEntry {
   std::uint64_t bytes = 0;
 };
 
+/// One file made from a finished run (`quadforce export`, `quadforce view`): into the run
+/// directory as `name` (an OutputDir claimed at construction, before the work, so that a busy
+/// directory fails at once; the file is added to the run's manifest), or to `out` when given,
+/// through a temporary file beside it and a rename (a reader sees the old file or the whole
+/// new one). Nothing is written unless write() is called.
+class RunDirFile {
+ public:
+  RunDirFile(const std::string& run_dir, std::string name, std::string out);
+  /// Writes the file and returns its path. Throws OutputError.
+  std::string write(std::string_view bytes);
+
+ private:
+  std::optional<OutputDir> run_dir_;
+  std::string name_;
+  std::string out_;
+};
+
 /// DIR/.quadforce-manifest.json: the files of the last commit into DIR, written after them.
 struct OutputManifest {
   std::string commit;  ///< unique to one commit: host, pid, time, random

@@ -5,105 +5,17 @@
 #include <nlohmann/json.hpp>
 
 #include <array>
-#include <bit>
-#include <charconv>
 #include <cmath>
-#include <cstring>
-#include <filesystem>
 #include <map>
-#include <stdexcept>
-#include <system_error>
+#include <optional>
 
-#include "quadforce/io/files.hpp"
 #include "quadforce/io/mcap_writer.hpp"
-#include "quadforce/io/scenario_yaml.hpp"
-#include "quadforce/io/trajectory_columns.hpp"
-#include "quadforce/io/trajectory_csv.hpp"
-#include "quadforce/io/trajectory_npy.hpp"
+#include "quadforce/io/run_scene.hpp"
 #include "quadforce/model/math.hpp"
 
 namespace quadforce::io {
 
 using nlohmann::json;
-
-std::size_t TrajectoryTable::column(std::string_view name) {
-  for (std::size_t i = 0; i < kTrajectoryColumnCount; ++i) {
-    if (kTrajectoryColumns[i].name == name) return i;
-  }
-  throw std::invalid_argument(fmt::format("no trajectory column named {}", name));
-}
-
-double TrajectoryTable::at(std::size_t row, std::size_t col) const {
-  return values[row * kTrajectoryColumnCount + col];
-}
-
-TrajectoryTable read_trajectory_npy(const std::string& path) {
-  const std::string bytes = read_text_file(path, kMaxTrajectoryFileBytes, "trajectory file");
-  const std::size_t header_bytes = trajectory_npy_header(0).size();  // the same for every shape
-  const auto fail = [&](const std::string& why) -> FileReadError {
-    return FileReadError(fmt::format("{}: {}", path, why));
-  };
-  if (bytes.size() < header_bytes) {
-    throw fail(fmt::format("expected a .npy header of {} bytes, the file has {}", header_bytes,
-                           bytes.size()));
-  }
-  const std::size_t data_bytes = bytes.size() - header_bytes;
-  if (data_bytes % TrajectoryNpy::kRowBytes != 0) {
-    throw fail(fmt::format("expected whole rows of {} bytes after the header, found {} bytes",
-                           TrajectoryNpy::kRowBytes, data_bytes));
-  }
-  TrajectoryTable t;
-  t.rows = data_bytes / TrajectoryNpy::kRowBytes;
-  if (std::string_view(bytes).substr(0, header_bytes) != trajectory_npy_header(t.rows)) {
-    throw fail(fmt::format("expected the header quadforce writes for {} rows of the {} columns "
-                           "of docs/outputs.md ('<f8' each, in order)",
-                           t.rows, kTrajectoryColumnCount));
-  }
-  t.values.resize(t.rows * kTrajectoryColumnCount);
-  // Little-endian float64 on disk; this program only builds for little-endian hosts (the
-  // writer, trajectory_npy.cpp, stores the doubles' bytes the same way).
-  static_assert(std::endian::native == std::endian::little);
-  if (data_bytes != 0) std::memcpy(t.values.data(), bytes.data() + header_bytes, data_bytes);
-  return t;
-}
-
-TrajectoryTable read_trajectory_csv(const std::string& path) {
-  const std::string text = read_text_file(path, kMaxTrajectoryFileBytes, "trajectory file");
-  std::string_view rest(text);
-  std::size_t line_no = 0;
-  const auto next_line = [&]() -> std::string_view {
-    const std::size_t nl = rest.find('\n');
-    const std::string_view line = rest.substr(0, nl);
-    rest = nl == std::string_view::npos ? std::string_view() : rest.substr(nl + 1);
-    ++line_no;
-    return line;
-  };
-  if (next_line() != trajectory_csv_header()) {
-    throw FileReadError(fmt::format("{}:1: expected the header row {}", path,
-                                    trajectory_csv_header()));
-  }
-  TrajectoryTable t;
-  while (!rest.empty()) {
-    const std::string_view line = next_line();
-    const char* p = line.data();
-    const char* end = line.data() + line.size();
-    for (std::size_t c = 0; c < kTrajectoryColumnCount; ++c) {
-      double v = 0.0;
-      const auto [ptr, ec] = std::from_chars(p, end, v);
-      const bool last = c + 1 == kTrajectoryColumnCount;
-      if (ec != std::errc() || (last ? ptr != end : (ptr == end || *ptr != ','))) {
-        throw FileReadError(fmt::format("{}:{}: expected {} comma-separated numbers (column {}, "
-                                        "{}, is not one)",
-                                        path, line_no, kTrajectoryColumnCount, c + 1,
-                                        kTrajectoryColumns[c].name));
-      }
-      t.values.push_back(v);
-      p = last ? ptr : ptr + 1;
-    }
-    ++t.rows;
-  }
-  return t;
-}
 
 namespace {
 
@@ -205,10 +117,9 @@ std::string signals_schema() {
 }  // namespace
 
 RunMcap run_to_mcap(const Scenario& s, const TrajectoryTable& tr, std::string_view library) {
-  if (tr.rows == 0) throw std::invalid_argument("the trajectory has no samples");
+  tr.check_times();
   const auto col = [](std::string_view n) { return TrajectoryTable::column(n); };
-  const std::size_t c_t = col("t"), c_x = col("x"), c_y = col("y"), c_z = col("z");
-  const std::size_t c_roll = col("roll"), c_pitch = col("pitch"), c_yaw = col("yaw");
+  const std::size_t c_t = col("t");
   const std::size_t c_fc = col("f_contact");
   const std::array<std::size_t, 4> c_rotor{col("F_F"), col("F_B"), col("F_R"), col("F_L")};
   std::array<std::size_t, kSignalColumns.size()> c_signal{};
@@ -227,35 +138,18 @@ RunMcap run_to_mcap(const Scenario& s, const TrajectoryTable& tr, std::string_vi
   const std::uint16_t scene_ch = w.add_channel(scene_schema, "/scene", "json", meta);
   const std::uint16_t signals_ch = w.add_channel(signals_schema_id, "/signals", "json", meta);
 
-  // Rotor positions in the body frame (vehicle.hpp): Front +x, Back -x, Right -y, Left +y.
+  const std::array<Vec3, 4> rotor_B = rotor_positions_B_m(s.plant.vehicle);
   const double l = s.plant.vehicle.arm_length_m;
-  const std::array<Vec3, 4> rotor_B{Vec3(l, 0, 0), Vec3(-l, 0, 0), Vec3(0, -l, 0),
-                                    Vec3(0, l, 0)};
-  const SurfaceParams& surface = s.plant.surface;
-  const bool has_surface = surface.stiffness_N_per_m > 0.0;
-  const Vec3 n_W = surface.normal_W;
-  // The surface drawn as a thin cube, 4 m square around the foot of the start position on the
-  // plane, 2 cm thick on its solid side (-normal).
-  const Vec3 p0(tr.at(0, c_x), tr.at(0, c_y), tr.at(0, c_z));
-  const Vec3 foot = p0 - n_W * n_W.dot(p0 - surface.point_W_m);
-  constexpr double kSurfaceThickness_m = 0.02;
-  const Quat surface_q(Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), n_W));
-  const Vec3 surface_centre = foot - n_W * (kSurfaceThickness_m / 2);
+  const Vec3& n_W = s.plant.surface.normal_W;
+  const std::optional<SurfaceDrawing> surface =
+      surface_drawing(s.plant.surface, row_pose(tr, 0).position_W_m);
 
   RunMcap out;
   double last_scene_t = -1.0;
-  double previous_t = -1.0;
   for (std::size_t r = 0; r < tr.rows; ++r) {
     const double t = tr.at(r, c_t);
-    if (!(t >= 0.0) || !(t > previous_t)) {
-      throw std::invalid_argument(fmt::format(
-          "trajectory row {}: expected t >= 0 s and increasing, found {} after {}", r + 1, t,
-          previous_t));
-    }
-    previous_t = t;
     const auto ns = static_cast<std::uint64_t>(std::llround(t * 1e9));
-    const Vec3 p_W(tr.at(r, c_x), tr.at(r, c_y), tr.at(r, c_z));
-    const Quat q_WB = quaternion_from_euler({tr.at(r, c_roll), tr.at(r, c_pitch), tr.at(r, c_yaw)});
+    const auto [p_W, q_WB] = row_pose(tr, r);
 
     const json tf{{"timestamp", time_json(ns)},
                   {"parent_frame_id", "world"},
@@ -305,10 +199,10 @@ RunMcap run_to_mcap(const Scenario& s, const TrajectoryTable& tr, std::string_vi
     ++out.vehicle_messages;
 
     json entities = json::array();
-    if (has_surface) {
+    if (surface) {
       json e = entity_json(ns, "world", "surface");
-      e["cubes"].push_back({{"pose", pose_json(surface_centre, surface_q)},
-                            {"size", vec3_json(Vec3(4.0, 4.0, kSurfaceThickness_m))},
+      e["cubes"].push_back({{"pose", pose_json(surface->centre_W_m, surface->orientation_W)},
+                            {"size", vec3_json(surface->size_m)},
                             {"color", color_json(0.7, 0.7, 0.6, 0.5)}});
       entities.push_back(e);
     }
@@ -330,26 +224,8 @@ RunMcap run_to_mcap(const Scenario& s, const TrajectoryTable& tr, std::string_vi
 }
 
 RunMcap run_dir_to_mcap(const std::string& run_dir, std::string_view library) {
-  const std::filesystem::path dir(run_dir);
-  const Scenario scenario = load_scenario(read_scenario_file((dir / "scenario.yaml").string()));
-  const std::filesystem::path npy = dir / "trajectory.npy";
-  const std::filesystem::path csv = dir / "trajectory.csv";
-  TrajectoryTable tr;
-  if (std::filesystem::exists(npy)) {
-    tr = read_trajectory_npy(npy.string());
-  } else if (std::filesystem::exists(csv)) {
-    tr = read_trajectory_csv(csv.string());
-  } else {
-    throw FileReadError(fmt::format("{}: expected trajectory.npy or trajectory.csv in the run "
-                                    "directory (a run with --trajectory none has neither)",
-                                    run_dir));
-  }
-  const std::string what = (std::filesystem::exists(npy) ? npy : csv).string();
-  try {
-    return run_to_mcap(scenario, tr, library);
-  } catch (const std::invalid_argument& e) {
-    throw FileReadError(fmt::format("{}: {}", what, e.what()));
-  }
+  const RunFiles run = read_run_dir(run_dir);
+  return run_to_mcap(run.scenario, run.trajectory, library);
 }
 
 }  // namespace quadforce::io
