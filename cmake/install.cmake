@@ -3,13 +3,15 @@
 #   find_package(quadforce CONFIG REQUIRED)
 #   target_link_libraries(app PRIVATE quadforce::quadforce)
 # Targets: quadforce::core (model, control, sim; Eigen only), quadforce::io, quadforce::sweep,
-# quadforce::tune (`quadforce tune`'s optimiser; NLopt and muParser, linked only),
+# quadforce::tune (`quadforce tune`'s optimiser; NLopt and muParser, linked only), quadforce::view
+# (a run as an HTML page, `quadforce view`),
 # quadforce::cli (quadforce::cli::run) and quadforce::quadforce (all of them).
 # examples/feedforward_controller/ is such a project; tests/install/ builds it against an install.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
-set(quadforce_libraries quadforce_core quadforce_io quadforce_sweep quadforce_tune quadforce_cli)
+set(quadforce_libraries quadforce_core quadforce_io quadforce_sweep quadforce_tune quadforce_view
+                        quadforce_cli)
 
 # Position-independent code, so that a shared object (a Python module) can link the static
 # libraries. -fno-semantic-interposition keeps what -fPIC alone would cost: without it the
@@ -23,6 +25,7 @@ set_target_properties(quadforce_core PROPERTIES EXPORT_NAME core)
 set_target_properties(quadforce_io PROPERTIES EXPORT_NAME io)
 set_target_properties(quadforce_sweep PROPERTIES EXPORT_NAME sweep)
 set_target_properties(quadforce_tune PROPERTIES EXPORT_NAME tune)
+set_target_properties(quadforce_view PROPERTIES EXPORT_NAME view)
 set_target_properties(quadforce_cli PROPERTIES EXPORT_NAME cli)
 
 # quadforce::quadforce: everything. (The target is named quadforce_all here because
@@ -36,7 +39,7 @@ set_target_properties(quadforce_all PROPERTIES EXPORT_NAME quadforce)
 # a whole: Lanes4 is a GCC vector type whose layout and calling convention depend on the -m
 # flags of the build that includes it (issue 15: public headers hold no compiler-specific
 # vector types and no Eigen fixed-size vectorisable members).
-set(quadforce_public_dirs model control sim io sweep tune cli)
+set(quadforce_public_dirs model control sim io sweep tune view cli)
 set(quadforce_private_headers
   # The tick pipeline, templated on the lane type and calling the lanes' RK4 kernel: compiled
   # only into lanes/dispatch.cpp, once per instruction set.
@@ -50,6 +53,9 @@ set(quadforce_private_headers
   cli/plot_command.hpp
   cli/sweep_command.hpp
   cli/tune_command.hpp
+  cli/view_command.hpp
+  # The accessor of the viewer page's bundled script, generated into quadforce_view's build.
+  view/viewer_bundle.hpp
   # The accessor of the plot script embedded in quadforce_cli; used by plot_command.cpp only.
   cli/plot_script.hpp)
 

@@ -26,6 +26,7 @@ packages=(
   clang-14                  # make test-sanitize / test-fuzz: clang's UBSan has float-cast-overflow
   libclang-rt-14-dev        #   and libFuzzer: the sanitizer and libFuzzer runtimes (not a dependency)
   llvm-14                   #   llvm-symbolizer, for file:line in sanitizer reports
+  chromium                  # tests/viewer: `quadforce view`'s page loaded in a real browser, headless
 )
 
 for group in "$@"; do
@@ -43,8 +44,10 @@ for group in "$@"; do
   esac
 done
 
-# The MCAP read-back test (tests/mcap): node runs npm's @mcap/core, an MCAP reader independent of
-# quadforce's writer, which npm installs from tests/mcap/package-lock.json. Debian's nodejs and
+# node and npm: the build bundles the viewer's JavaScript (viewer/: three.js and uPlot, installed by
+# npm from viewer/package-lock.json); the MCAP read-back test (tests/mcap) runs npm's @mcap/core,
+# an MCAP reader independent of quadforce's writer; the viewer test (tests/viewer) drives
+# Chromium with playwright-core. Debian's nodejs and
 # npm, unless a node and npm are already on PATH (NodeSource's nodejs carries its own npm and
 # conflicts with Debian's npm package).
 if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then

@@ -26,6 +26,7 @@ set_source_files_properties(core/lanes_rk4_test.cpp core/lanes_laws_test.cpp PRO
 find_package(ZLIB REQUIRED)
 quadforce_test_suite(quadforce_io_tests io quadforce_io yaml-cpp fmt::fmt ZLIB::ZLIB)
 quadforce_test_suite(quadforce_cli_tests cli quadforce_io fmt::fmt)
+quadforce_test_suite(quadforce_view_tests view quadforce_view nlohmann_json::nlohmann_json)
 quadforce_test_suite(quadforce_scenario_tests scenarios quadforce_io)
 quadforce_test_suite(quadforce_sweep_tests sweep quadforce_sweep)
 quadforce_test_suite(quadforce_tune_tests tune quadforce_tune)
@@ -42,14 +43,23 @@ endforeach()
 
 # The MCAP export read back by an independent reader (tests/mcap/readback_test.sh): npm's
 # @mcap/core under node, `npm ci` from tests/mcap/package-lock.json into the build tree. Fails,
-# never skips, without node, npm or the npm registry.
-find_program(QUADFORCE_NODE node)
-find_program(QUADFORCE_NPM npm)
+# never skips, without node, npm or the npm registry. (QUADFORCE_NODE and QUADFORCE_NPM: found by
+# src/quadforce/view, which bundles the viewer page with them.)
 add_test(NAME mcap_readback
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mcap/readback_test.sh ${PROJECT_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/mcap-readback $<TARGET_FILE:quadforce>
                  ${QUADFORCE_NODE} ${QUADFORCE_NPM})
 set_tests_properties(mcap_readback PROPERTIES LABELS mcap TIMEOUT 300)
+
+# `quadforce view`'s page in a real browser (tests/viewer/view_test.sh): Debian's Chromium,
+# headless, driven by npm's playwright-core (`npm ci` from tests/viewer/package-lock.json into
+# the build tree). Skipped (exit 77), with a message, only where /usr/bin/chromium is missing;
+# scripts/install-deps.sh installs it.
+add_test(NAME viewer_browser
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/viewer/view_test.sh ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/viewer-browser $<TARGET_FILE:quadforce>
+                 ${QUADFORCE_NODE} ${QUADFORCE_NPM} /usr/bin/chromium)
+set_tests_properties(viewer_browser PROPERTIES LABELS viewer TIMEOUT 300 SKIP_RETURN_CODE 77)
 
 # The installed package built into a user's project (tests/install/install_test.sh): an install
 # into a temporary prefix, examples/feedforward_controller built against it with and without

@@ -41,4 +41,5 @@ set_source_files_properties(lanes/dispatch.cpp lanes/episode_batch.cpp
 add_subdirectory(io)
 add_subdirectory(sweep)
 add_subdirectory(tune)
+add_subdirectory(view)
 add_subdirectory(cli)

@@ -41,14 +41,14 @@ quadforce_embed_script(embedded_scripts tools/plot_tune.py tune_plot_script
 # quadforce_cli: the command line as a library, quadforce::cli::run (cli.hpp), for programs that
 # register their own controllers and then are the quadforce command (examples/).
 add_library(quadforce_cli analyze_command.cpp cli.cpp export_command.cpp plot_command.cpp sweep_command.cpp
-            tune_command.cpp ${embedded_scripts})
+            tune_command.cpp view_command.cpp ${embedded_scripts})
 add_library(quadforce::cli ALIAS quadforce_cli)
 target_compile_definitions(quadforce_cli PRIVATE QUADFORCE_VERSION="${PROJECT_VERSION}")
 # CLI11 is header-only and appears in no installed header (plot_command.hpp and
 # sweep_command.hpp and tune_command.hpp, which name its types, are private): a consumer does not need it.
 target_link_libraries(quadforce_cli
   PUBLIC quadforce_core
-  PRIVATE quadforce_io quadforce_sweep quadforce_tune yaml-cpp fmt::fmt $<BUILD_INTERFACE:CLI11::CLI11>
+  PRIVATE quadforce_io quadforce_sweep quadforce_tune quadforce_view yaml-cpp fmt::fmt $<BUILD_INTERFACE:CLI11::CLI11>
           $<BUILD_INTERFACE:quadforce_warnings>)
 
 # The quadforce executable: main() calling quadforce::cli::run.

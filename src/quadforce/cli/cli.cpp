@@ -21,6 +21,7 @@
 #include "quadforce/cli/plot_command.hpp"
 #include "quadforce/cli/sweep_command.hpp"
 #include "quadforce/cli/tune_command.hpp"
+#include "quadforce/cli/view_command.hpp"
 #include "quadforce/control/rotor_replay.hpp"
 #include "quadforce/sim/controller_registry.hpp"
 #include "quadforce/sim/simulator.hpp"
@@ -361,6 +362,8 @@ int quadforce::cli::run(int argc, char** argv) {
   CLI::App* sweep_merge = quadforce::cli::add_sweep_merge_command(app, merge_options);
   quadforce::cli::TuneOptions tune_options;
   CLI::App* tune = quadforce::cli::add_tune_command(app, tune_options);
+  quadforce::cli::ViewOptions view_options;
+  CLI::App* view = quadforce::cli::add_view_command(app, view_options);
 
   CLI11_PARSE(app, argc, argv);
 
@@ -380,6 +383,7 @@ int quadforce::cli::run(int argc, char** argv) {
     if (sweep->parsed()) return quadforce::cli::run_sweep_command(sweep_options);
     if (sweep_merge->parsed()) return quadforce::cli::run_sweep_merge_command(merge_options);
     if (tune->parsed()) return quadforce::cli::run_tune_command(tune_options);
+    if (view->parsed()) return quadforce::cli::run_view_command(view_options);
   } catch (const std::exception& e) {
     std::cerr << "quadforce: error: " << e.what() << "\n";
     return 1;

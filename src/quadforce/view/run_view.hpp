@@ -1,0 +1,61 @@
+// `quadforce view RUN_DIR`: a run as one self-contained HTML page (docs/viewer.md): a 3D replay
+// of the vehicle (its rotors with their thrust, the tool point, the surface, the contact force,
+// the trace) beside the force and altitude plots, with play, pause, speed and a time slider.
+// The page holds its script and style (viewer/src with three.js and uPlot, bundled at build
+// time: viewer_bundle.hpp) and the run; it opens from disk in a browser and fetches nothing.
+//
+// The run is the JSON of <script id="quadforce-run" type="application/json">:
+//   format                  "quadforce-view/1"
+//   generator, scenario     the writing program, the scenario's name
+//   about                   one line: duration, samples, replay rate
+//   duration_s              the last sample's time t (s)
+//   vehicle                 arm_length_m; rotor_positions_B_m (F, B, R, L; body frame, m);
+//                           tool_offset_B_m (body frame, m)
+//   surface                 null without a surface, else normal_W, point_W_m, stiffness_N_per_m
+//                           and its drawing (run_scene.hpp): centre_W_m, quaternion_W_xyzw, size_m
+//   thrust_arrow_m_per_N, force_arrow_m_per_N   the arrows' lengths per newton
+//   replay                  rows, rate_hz, encoding "float64-le-base64" and channels: t, x, y, z,
+//                           qx, qy, qz, qw (q_WB), roll, pitch, yaw, z_ref, f_contact, f_desired,
+//                           F_F, F_B, F_R, F_L; the trajectory's samples at most rate_hz apart
+//                           (the first and the last always), each value the trajectory's double
+//   plots                   rows, encoding "float32-le-base64" and channels t, z, z_ref,
+//                           f_contact, f_desired: every sample (every k-th beyond kMaxPlotRows)
+// Units SI, world frame z up (docs/conventions.md). The same run gives the same bytes.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <string_view>
+
+#include "quadforce/io/run_files.hpp"
+#include "quadforce/sim/scenario.hpp"
+
+namespace quadforce::view {
+
+struct ViewOptions {
+  /// The replay's sample rate (Hz): the 3D scene steps through samples at least 1 / rate_hz
+  /// apart. The plots keep every sample.
+  double replay_rate_hz = 250.0;
+};
+
+/// The most samples a plot holds: longer runs are plotted every k-th sample.
+inline constexpr std::size_t kMaxPlotRows = 200'000;
+
+struct RunView {
+  std::string html;
+  std::size_t replay_rows = 0;
+  std::size_t plot_rows = 0;
+};
+
+/// The page of a run of `scenario` whose samples are `trajectory`; `generator` names the writing
+/// program. Throws std::invalid_argument for a trajectory without samples or with times that do
+/// not increase, or a replay rate that is not a positive finite number.
+RunView run_to_view(const Scenario& scenario, const io::TrajectoryTable& trajectory,
+                    const ViewOptions& options, std::string_view generator);
+
+/// The page of the run in RUN_DIR (io::read_run_dir). Throws (naming the file) when its scenario
+/// or trajectory is missing or bad.
+RunView run_dir_to_view(const std::string& run_dir, const ViewOptions& options,
+                        std::string_view generator);
+
+}  // namespace quadforce::view

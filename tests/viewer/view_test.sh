@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# The viewer test (CTest viewer_browser): `quadforce view`'s page loaded in a real browser,
+# Debian's Chromium, headless, driven by playwright-core under node (tests/viewer/view_test.cjs).
+# playwright-core and pngjs are installed with `npm ci` from tests/viewer/package-lock.json into
+# the build tree (never the source tree).
+#   view_test.sh SOURCE_DIR WORK_DIR QUADFORCE NODE NPM [CHROMIUM]
+# Exits 77 (CTest: skipped), saying so, only when Chromium is not installed and cannot be:
+# scripts/install-deps.sh installs it, so on a machine set up by it the test runs. A missing
+# node or npm, or an npm registry that cannot be reached, fails the test.
+set -euo pipefail
+src=$1 work=$2 quadforce=$3 node=$4 npm=$5 chromium=${6:-/usr/bin/chromium}
+
+die() { echo "viewer_browser: FAIL: $*" >&2; exit 1; }
+[ -x "$node" ] || die "node not found ($node): scripts/install-deps.sh installs nodejs and npm"
+[ -x "$npm" ] || die "npm not found ($npm): scripts/install-deps.sh installs nodejs and npm"
+if [ ! -x "$chromium" ]; then
+  echo "viewer_browser: SKIPPED: no Chromium at $chromium (Debian's package chromium:" \
+       "scripts/install-deps.sh installs it); the page was not tested in a browser" >&2
+  exit 77
+fi
+
+modules=$work/node
+mkdir -p "$modules"
+# npm ci again only when the lock file changed (it removes and reinstalls node_modules).
+if ! cmp -s "$src/tests/viewer/package-lock.json" "$modules/package-lock.json" \
+   || [ ! -d "$modules/node_modules/playwright-core" ]; then
+  cp "$src/tests/viewer/package.json" "$src/tests/viewer/package-lock.json" "$modules/"
+  (cd "$modules" && "$npm" ci --ignore-scripts --no-audit --no-fund) \
+    || die "npm ci of playwright-core and pngjs failed in $modules (is the npm registry reachable?)"
+fi
+
+runs=$work/runs
+rm -rf "$runs"
+# 26 s of paper-force with a tool 5 cm ahead of and 10 cm above the centre of gravity and a
+# tilted, turned start: roll, pitch and yaw move in the first second, the tool touches the
+# ceiling, the vehicle pitches under the off-centre contact and turns in yaw from 20 s on.
+"$quadforce" run paper-force --set duration=26 --set 'vehicle.tool_offset=[0.05,0,0.1]' \
+  --set 'initial.attitude=[0.05,-0.03,0.3]' --out "$runs/tilted" >/dev/null
+"$quadforce" view "$runs/tilted" --out "$runs/tilted.html"
+# paper-altitude: no force reference (f_d 0), the run's own ceiling.
+"$quadforce" run paper-altitude --trajectory npy --out "$runs/altitude" >/dev/null
+"$quadforce" view "$runs/altitude"
+
+NODE_PATH=$modules/node_modules "$node" "$src/tests/viewer/view_test.cjs" "$chromium" \
+  "$runs/tilted.html" "$runs/tilted/trajectory.csv" "$runs/altitude/view.html" \
+  "$work/screenshot.png"
