@@ -1,5 +1,6 @@
 # Entry points of the README. Each installs what is missing, configures and builds first.
-#   make demo  - run both paper studies; data and figures in runs/paper-altitude and runs/paper-force
+#   make demo  - run both paper studies; data, figures and the 3D replay page (view.html) in
+#                runs/paper-altitude and runs/paper-force
 #   make test  - run every test: the four below, one after the other (what CI runs)
 #     make test-unit     - the GoogleTest suites of the release build (the quick loop)
 #     make test-sanitize - every test built with clang, AddressSanitizer and UndefinedBehaviorSanitizer
@@ -32,6 +33,8 @@ demo: cli
 	$(QUADFORCE) run paper-force --out runs/paper-force
 	$(QUADFORCE) plot runs/paper-altitude
 	$(QUADFORCE) plot runs/paper-force
+	$(QUADFORCE) view runs/paper-altitude
+	$(QUADFORCE) view runs/paper-force
 
 # Every test: what CI runs. test-unit alone is the quick loop.
 test: test-unit test-sanitize test-fuzz test-slurm

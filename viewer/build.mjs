@@ -6,7 +6,7 @@
 // The output is deterministic: the same sources and packages give the same bytes.
 import { createRequire } from 'node:module';
 import { mkdirSync, readFileSync, renameSync, writeFileSync } from 'node:fs';
-import { dirname, join } from 'node:path';
+import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
 
 const [modules, outCpp] = process.argv.slice(2);
@@ -16,7 +16,7 @@ if (!modules || !outCpp) {
 }
 const here = dirname(fileURLToPath(import.meta.url));
 // esbuild from the build tree's node_modules, not from beside this file.
-const { build } = createRequire(join(modules, 'package.json'))('esbuild');
+const { build } = createRequire(join(resolve(modules), 'package.json'))('esbuild');
 
 // The bundled packages' license texts (MIT: the notice goes with every copy), first in the script.
 const BUNDLED = ['three', 'uplot'];
