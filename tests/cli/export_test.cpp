@@ -1,5 +1,6 @@
-// `quadforce export RUN_DIR --format mcap`, as a user runs it: the file written into the run
-// directory and listed in its manifest, --out elsewhere, and errors that leave nothing behind.
+// `quadforce export RUN_DIR --format mcap` and `quadforce view RUN_DIR`, the two commands that
+// make one file of a finished run, as a user runs them: the file written into the run directory
+// and listed in its manifest, --out elsewhere, and errors that leave nothing behind.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -75,6 +76,56 @@ TEST_F(ExportCommand, ErrorsNameTheCauseAndWriteNothing) {
   r = command(QUADFORCE_CLI, {"export", "run", "--format", "rosbag"});
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.err.find("--format: rosbag not in {mcap}"), std::string::npos) << r.err;
+}
+
+using ViewCommand = ExportCommand;
+
+TEST_F(ViewCommand, WritesViewHtmlIntoTheRunDirectoryAndItsManifest) {
+  make_run("run", "csv");
+  const CommandResult r = command(QUADFORCE_CLI, {"view", "run"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // 0.5 s at the 1 ms output step: 501 samples; the replay at 250 Hz: every 4 ms, 126.
+  EXPECT_NE(r.out.find("126 replay samples, 501 plot samples"), std::string::npos) << r.out;
+  const std::string html = read_file(dir_ / "run" / "view.html");
+  EXPECT_EQ(html.substr(0, 15), "<!DOCTYPE html>");
+  EXPECT_NE(html.find("<title>quadforce view: paper-force</title>"), std::string::npos);
+  const auto manifest = nlohmann::json::parse(read_file(dir_ / "run" / ".quadforce-manifest.json"));
+  std::vector<std::string> listed;
+  for (const auto& f : manifest.at("files")) listed.push_back(f.at("name").get<std::string>());
+  EXPECT_NE(std::find(listed.begin(), listed.end(), "view.html"), listed.end());
+  EXPECT_NE(std::find(listed.begin(), listed.end(), "trajectory.csv"), listed.end());
+}
+
+TEST_F(ViewCommand, TheSameFromTrajectoryNpyAndCsv) {
+  make_run("csv", "csv");
+  make_run("npy", "npy");
+  ASSERT_EQ(command(QUADFORCE_CLI, {"view", "csv", "--out", "a.html"}).exit_code, 0);
+  ASSERT_EQ(command(QUADFORCE_CLI, {"view", "npy", "--out", "b.html"}).exit_code, 0);
+  EXPECT_EQ(read_file(dir_ / "a.html"), read_file(dir_ / "b.html"));
+}
+
+TEST_F(ViewCommand, ErrorsNameTheCauseAndWriteNothing) {
+  make_run("run", "none");
+  const std::vector<std::string> before = entries(dir_ / "run");
+  CommandResult r = command(QUADFORCE_CLI, {"view", "run"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("expected trajectory.npy or trajectory.csv in the run directory"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(entries(dir_ / "run"), before);
+  r = command(QUADFORCE_CLI, {"view", "run", "--out", "x.html"});
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_FALSE(fs::exists(dir_ / "x.html"));
+  for (const char* rate : {"0", "-5", "nan", "inf", "fast"}) {
+    make_run("ok", "csv");
+    r = command(QUADFORCE_CLI, {"view", "ok", "--replay-rate-hz", rate});
+    EXPECT_NE(r.exit_code, 0) << rate;
+    EXPECT_NE(r.err.find(std::string("--replay-rate-hz: expected a positive number of Hz, found ") +
+                         rate),
+              std::string::npos)
+        << r.err;
+    EXPECT_FALSE(fs::exists(dir_ / "ok" / "view.html"));
+  }
 }
 
 }  // namespace

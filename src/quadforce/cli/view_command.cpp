@@ -3,6 +3,8 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+#include <cstdlib>
 #include <string>
 
 #include "quadforce/io/files.hpp"
@@ -21,7 +23,14 @@ CLI::App* add_view_command(CLI::App& app, ViewOptions& o) {
   sub->add_option("--replay-rate-hz", o.replay_rate_hz,
                   "Samples per second of the 3D replay (the plots keep every sample)")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Validator(
+          [](const std::string& text) {
+            const double hz = std::strtod(text.c_str(), nullptr);
+            return hz > 0.0 && std::isfinite(hz)
+                       ? std::string()
+                       : "expected a positive number of Hz, found " + text;
+          },
+          "HZ > 0", "positive"));
   return sub;
 }
 

@@ -579,7 +579,8 @@ std::string RunDirFile::write(std::string_view bytes) {
   const std::string tmp = fmt::format("{}.tmp-{}", out_, ::getpid());
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
   if (fd < 0) {
-    throw OutputError(fmt::format("{}: cannot create the file: {}", tmp, std::strerror(errno)));
+    throw OutputError(fmt::format("{}: cannot create the file ({} beside it first): {}", out_,
+                                  tmp, std::strerror(errno)));
   }
   int err = write_all(fd, bytes);
   if (err == 0 && ::fsync(fd) != 0) err = errno;
