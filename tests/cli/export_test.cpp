@@ -26,6 +26,14 @@ std::vector<std::string> entries(const fs::path& dir) {
   return names;
 }
 
+/// The files DIR's manifest lists.
+std::vector<std::string> manifest_names(const fs::path& dir) {
+  const auto manifest = nlohmann::json::parse(read_file(dir / ".quadforce-manifest.json"));
+  std::vector<std::string> names;
+  for (const auto& f : manifest.at("files")) names.push_back(f.at("name").get<std::string>());
+  return names;
+}
+
 class ExportCommand : public TempDirTest {
  protected:
   void make_run(const std::string& dir, const std::string& trajectory) {
@@ -45,9 +53,7 @@ TEST_F(ExportCommand, WritesRunMcapIntoTheRunDirectoryAndItsManifest) {
   const std::string mcap = read_file(dir_ / "run" / "run.mcap");
   ASSERT_GE(mcap.size(), 16u);
   EXPECT_EQ(mcap.substr(0, 8), std::string("\x89MCAP0\r\n", 8));
-  const auto manifest = nlohmann::json::parse(read_file(dir_ / "run" / ".quadforce-manifest.json"));
-  std::vector<std::string> listed;
-  for (const auto& f : manifest.at("files")) listed.push_back(f.at("name").get<std::string>());
+  const std::vector<std::string> listed = manifest_names(dir_ / "run");
   EXPECT_NE(std::find(listed.begin(), listed.end(), "run.mcap"), listed.end());
   EXPECT_NE(std::find(listed.begin(), listed.end(), "trajectory.csv"), listed.end());
 }
@@ -89,9 +95,7 @@ TEST_F(ViewCommand, WritesViewHtmlIntoTheRunDirectoryAndItsManifest) {
   const std::string html = read_file(dir_ / "run" / "view.html");
   EXPECT_EQ(html.substr(0, 15), "<!DOCTYPE html>");
   EXPECT_NE(html.find("<title>quadforce view: paper-force</title>"), std::string::npos);
-  const auto manifest = nlohmann::json::parse(read_file(dir_ / "run" / ".quadforce-manifest.json"));
-  std::vector<std::string> listed;
-  for (const auto& f : manifest.at("files")) listed.push_back(f.at("name").get<std::string>());
+  const std::vector<std::string> listed = manifest_names(dir_ / "run");
   EXPECT_NE(std::find(listed.begin(), listed.end(), "view.html"), listed.end());
   EXPECT_NE(std::find(listed.begin(), listed.end(), "trajectory.csv"), listed.end());
 }

@@ -9,18 +9,8 @@ set -euo pipefail
 src=$1 work=$2 quadforce=$3 node=$4 npm=$5
 
 die() { echo "mcap_readback: FAIL: $*" >&2; exit 1; }
-[ -x "$node" ] || die "node not found ($node): scripts/install-deps.sh installs nodejs and npm"
-[ -x "$npm" ] || die "npm not found ($npm): scripts/install-deps.sh installs nodejs and npm"
-
-modules=$work/node
-mkdir -p "$modules"
-# npm ci again only when the lock file changed (it removes and reinstalls node_modules).
-if ! cmp -s "$src/tests/mcap/package-lock.json" "$modules/package-lock.json" \
-   || [ ! -d "$modules/node_modules/@mcap/core" ]; then
-  cp "$src/tests/mcap/package.json" "$src/tests/mcap/package-lock.json" "$modules/"
-  (cd "$modules" && "$npm" ci --ignore-scripts --no-audit --no-fund) \
-    || die "npm ci of @mcap/core failed in $modules (is the npm registry reachable?)"
-fi
+. "$src/tests/support/npm_test_modules.sh"
+npm_test_modules "$src/tests/mcap" "$work" "$node" "$npm" @mcap/core
 
 runs=$work/runs
 rm -rf "$runs"

@@ -11,23 +11,14 @@ set -euo pipefail
 src=$1 work=$2 quadforce=$3 node=$4 npm=$5 chromium=${6:-/usr/bin/chromium}
 
 die() { echo "viewer_browser: FAIL: $*" >&2; exit 1; }
-[ -x "$node" ] || die "node not found ($node): scripts/install-deps.sh installs nodejs and npm"
-[ -x "$npm" ] || die "npm not found ($npm): scripts/install-deps.sh installs nodejs and npm"
 if [ ! -x "$chromium" ]; then
   echo "viewer_browser: SKIPPED: no Chromium at $chromium (Debian's package chromium:" \
        "scripts/install-deps.sh installs it); the page was not tested in a browser" >&2
   exit 77
 fi
 
-modules=$work/node
-mkdir -p "$modules"
-# npm ci again only when the lock file changed (it removes and reinstalls node_modules).
-if ! cmp -s "$src/tests/viewer/package-lock.json" "$modules/package-lock.json" \
-   || [ ! -d "$modules/node_modules/playwright-core" ]; then
-  cp "$src/tests/viewer/package.json" "$src/tests/viewer/package-lock.json" "$modules/"
-  (cd "$modules" && "$npm" ci --ignore-scripts --no-audit --no-fund) \
-    || die "npm ci of playwright-core and pngjs failed in $modules (is the npm registry reachable?)"
-fi
+. "$src/tests/support/npm_test_modules.sh"
+npm_test_modules "$src/tests/viewer" "$work" "$node" "$npm" playwright-core
 
 runs=$work/runs
 rm -rf "$runs"
