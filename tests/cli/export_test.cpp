@@ -1,6 +1,7 @@
 // `quadforce export RUN_DIR --format mcap` and `quadforce view RUN_DIR`, the two commands that
-// make one file of a finished run, as a user runs them: the file written into the run directory
-// and listed in its manifest, --out elsewhere, and errors that leave nothing behind.
+// make one file of a finished run, and `run --log mcap,view`, which writes the same files with
+// the run, as a user runs them: the file written into the run directory and listed in its
+// manifest, --out elsewhere, and errors that leave nothing behind.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -130,6 +131,48 @@ TEST_F(ViewCommand, ErrorsNameTheCauseAndWriteNothing) {
         << r.err;
     EXPECT_FALSE(fs::exists(dir_ / "ok" / "view.html"));
   }
+}
+
+using RunLog = ExportCommand;
+
+TEST_F(RunLog, WritesWhatExportAndViewWriteAndLeavesTheTrajectoryAlone) {
+  const CommandResult r = command(QUADFORCE_CLI, {"run", "paper-force", "--set", "duration=0.5",
+                                                  "--log", "mcap,view", "--out", "logged"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("trajectory.csv, summary.json, scenario.yaml, run.mcap, view.html"),
+            std::string::npos)
+      << r.out;
+  make_run("plain", "csv");
+  EXPECT_EQ(read_file(dir_ / "logged" / "trajectory.csv"), read_file(dir_ / "plain" / "trajectory.csv"));
+  ASSERT_EQ(command(QUADFORCE_CLI, {"export", "plain", "--format", "mcap"}).exit_code, 0);
+  ASSERT_EQ(command(QUADFORCE_CLI, {"view", "plain"}).exit_code, 0);
+  EXPECT_EQ(read_file(dir_ / "logged" / "run.mcap"), read_file(dir_ / "plain" / "run.mcap"));
+  EXPECT_EQ(read_file(dir_ / "logged" / "view.html"), read_file(dir_ / "plain" / "view.html"));
+  const std::vector<std::string> listed = manifest_names(dir_ / "logged");
+  EXPECT_NE(std::find(listed.begin(), listed.end(), "run.mcap"), listed.end());
+  EXPECT_NE(std::find(listed.begin(), listed.end(), "view.html"), listed.end());
+}
+
+TEST_F(RunLog, WorksWithoutATrajectoryFileAndARerunRemovesLogsItDoesNotWrite) {
+  CommandResult r = command(QUADFORCE_CLI, {"run", "paper-force", "--set", "duration=0.5",
+                                            "--trajectory", "none", "--log", "view", "--out", "run"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(entries(dir_ / "run"), (std::vector<std::string>{".quadforce-manifest.json",
+                                                             "scenario.yaml", "summary.json",
+                                                             "view.html"}));
+  // A rerun without --log: the old page would show the old run.
+  make_run("run", "csv");
+  EXPECT_EQ(entries(dir_ / "run"), (std::vector<std::string>{".quadforce-manifest.json",
+                                                             "scenario.yaml", "summary.json",
+                                                             "trajectory.csv"}));
+}
+
+TEST_F(RunLog, RefusesAnUnknownLogBeforeRunning) {
+  const CommandResult r = command(QUADFORCE_CLI, {"run", "paper-force", "--log", "mcap,rosbag",
+                                                  "--out", "run"});
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("--log: rosbag not in {mcap,view}"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "run"));
 }
 
 }  // namespace

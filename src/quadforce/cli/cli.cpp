@@ -14,6 +14,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "quadforce/cli/analyze_command.hpp"
@@ -35,6 +36,9 @@
 #include "quadforce/io/trajectory_columns.hpp"
 #include "quadforce/io/trajectory_csv.hpp"
 #include "quadforce/io/trajectory_npy.hpp"
+#include "quadforce/io/run_files.hpp"
+#include "quadforce/io/run_mcap.hpp"
+#include "quadforce/view/run_view.hpp"
 
 namespace {
 
@@ -71,11 +75,31 @@ Scenario load(const std::string& name_or_path, const std::vector<std::string>& s
 
 std::string default_out(const Scenario& s) { return "runs/" + s.name; }
 
+/// Feeds every sample to two sinks: the trajectory file's and the table the logs are made of.
+class BothSinks final : public SampleSink {
+ public:
+  BothSinks(SampleSink& a, SampleSink& b) : a_(a), b_(b) {}
+  void on_sample(const Sample& sample) override {
+    a_.on_sample(sample);
+    b_.on_sample(sample);
+  }
+
+ private:
+  SampleSink& a_;
+  SampleSink& b_;
+};
+
+/// The files `run --log` adds to a run (the logs made of its trajectory).
+constexpr const char* kMcapLog = "run.mcap";
+constexpr const char* kViewLog = "view.html";
+
 /// The trajectory of a run in the format chosen by --trajectory (csv, npy or none), collected in
-/// memory while it runs. Refused before the run when it cannot fit in memory.
+/// memory while it runs, and with --log the samples as doubles for the logs (the .npy buffer,
+/// kept for them when the trajectory file is not one). Refused before the run when it cannot
+/// fit in memory.
 class TrajectoryOutput {
  public:
-  TrajectoryOutput(const std::string& format, const Simulator& sim) {
+  TrajectoryOutput(const std::string& format, const Simulator& sim, bool keep_table = false) {
     const std::size_t samples = io::trajectory_samples(sim.ticks());
     if (format == "csv" || format == "npy") check_memory(format, samples);
     if (format == "csv") {
@@ -85,11 +109,22 @@ class TrajectoryOutput {
     } else if (format != "none") {
       throw std::invalid_argument("--trajectory: expected csv, npy or none, got '" + format + "'");
     }
+    if (keep_table && !npy_) {
+      check_memory("npy", samples);
+      table_.emplace(samples);
+      if (csv_) both_.emplace(*csv_, *table_);
+    }
   }
   SampleSink* sink() {
+    if (both_) return &*both_;
     if (csv_) return &*csv_;
     if (npy_) return &*npy_;
+    if (table_) return &*table_;
     return nullptr;
+  }
+  /// The samples as a table (with keep_table, or --trajectory npy).
+  io::TrajectoryTable table() const {
+    return io::trajectory_table(npy_ ? npy_->data() : table_->data());
   }
   /// The file to write (none with --trajectory none); valid while this object is.
   std::optional<io::OutputFileView> file() {
@@ -132,11 +167,16 @@ class TrajectoryOutput {
   static constexpr const char* kNpy = "trajectory.npy";
   std::optional<io::TrajectoryCsv> csv_;
   std::optional<io::TrajectoryNpy> npy_;
+  std::optional<io::TrajectoryNpy> table_;
+  std::optional<BothSinks> both_;
 };
 
-/// Publishes the run's files into `out`, which was claimed before the simulation.
+/// Publishes the run's files into `out`, which was claimed before the simulation: the
+/// trajectory, summary.json, scenario.yaml, and the logs `logs` names ("mcap": run.mcap,
+/// "view": view.html). A log of an earlier run into `out` that this one does not write is
+/// removed with the other superseded files: it would show that run, not this one.
 void write_run(io::OutputDir& out, const Scenario& s, TrajectoryOutput& trajectory,
-               const RunSummary& r, double wall_time_s) {
+               const RunSummary& r, double wall_time_s, const std::vector<std::string>& logs) {
   const std::string summary = io::summary_json(s, r, wall_time_s).dump(2) + "\n";
   const std::string scenario = io::scenario_to_yaml(s);
   std::vector<io::OutputFileView> files;
@@ -147,8 +187,29 @@ void write_run(io::OutputDir& out, const Scenario& s, TrajectoryOutput& trajecto
   }
   files.push_back({"summary.json", summary});
   files.push_back({"scenario.yaml", scenario});
-  out.commit(files, trajectory.superseded());
-  fmt::print("wrote {}{}summary.json, scenario.yaml\n", out.path(""), listed);
+  std::vector<std::string> superseded = trajectory.superseded();
+  const auto wants = [&](const char* log) {
+    return std::find(logs.begin(), logs.end(), log) != logs.end();
+  };
+  const std::string generator = std::string("quadforce ") + QUADFORCE_VERSION;
+  std::string mcap, page;
+  if (!logs.empty()) {
+    const io::TrajectoryTable table = trajectory.table();
+    if (wants("mcap")) mcap = io::run_to_mcap(s, table, generator).bytes;
+    if (wants("view")) page = view::run_to_view(s, table, {}, generator).html;
+  }
+  for (const auto& [log, name, bytes] :
+       {std::tuple{"mcap", kMcapLog, &mcap}, std::tuple{"view", kViewLog, &page}}) {
+    if (wants(log)) {
+      files.push_back({name, *bytes});
+    } else {
+      superseded.emplace_back(name);
+    }
+  }
+  out.commit(files, superseded);
+  std::string names;
+  for (const io::OutputFileView& f : files) names += (names.empty() ? "" : ", ") + f.name;
+  fmt::print("wrote {}{}\n", out.path(""), names);
 }
 
 /// Exit status of a run whose files are written but that diverged.
@@ -157,9 +218,9 @@ constexpr int kExitDiverged = 3;
 /// Prints the metrics and writes the files of a finished run, a diverged one included (its
 /// trajectory up to the divergence); a divergence is then reported as an error, exit 3.
 int finish_run(io::OutputDir& out_dir, const Scenario& s, TrajectoryOutput& trajectory,
-               const BatchRunResult& r, double wall_time_s) {
+               const BatchRunResult& r, double wall_time_s, const std::vector<std::string>& logs) {
   print_metrics(s, r.summary, wall_time_s);
-  write_run(out_dir, s, trajectory, r.summary, wall_time_s);
+  write_run(out_dir, s, trajectory, r.summary, wall_time_s, logs);
   if (r.diverged) {
     std::cerr << "quadforce: error: " << r.diverged->what() << " (the files above hold the run "
               << "up to then)\n";
@@ -169,31 +230,32 @@ int finish_run(io::OutputDir& out_dir, const Scenario& s, TrajectoryOutput& traj
 }
 
 int cmd_run(const std::string& scenario_arg, const std::vector<std::string>& sets,
-            std::string out, const std::string& trajectory_format) {
+            std::string out, const std::string& trajectory_format,
+            const std::vector<std::string>& logs) {
   const Scenario s = load(scenario_arg, sets);
   const Simulator sim(s);
   const std::unique_ptr<Controller> controller = controller_registry().make(s);
-  TrajectoryOutput trajectory(trajectory_format, sim);
+  TrajectoryOutput trajectory(trajectory_format, sim, !logs.empty());
   // Claimed before simulating: a bad or busy --out fails now, with nothing written; and a
   // Ctrl-C while it runs leaves nothing either.
   io::OutputDir out_dir(out.empty() ? default_out(s) : out, io::OutputDir::OnSignal::kRemove);
   const auto start = Clock::now();
   const BatchRunResult r = sim.simulate(*controller, trajectory.sink());
-  return finish_run(out_dir, s, trajectory, r, seconds_since(start));
+  return finish_run(out_dir, s, trajectory, r, seconds_since(start), logs);
 }
 
 int cmd_replay(const std::string& inputs, const std::string& scenario_arg,
                const std::vector<std::string>& sets, std::string out,
-               const std::string& trajectory_format) {
+               const std::string& trajectory_format, const std::vector<std::string>& logs) {
   const Scenario s = load(scenario_arg, sets);
   RotorReplayController replay(io::read_rotor_inputs(inputs));
   const Simulator sim(s);
-  TrajectoryOutput trajectory(trajectory_format, sim);
+  TrajectoryOutput trajectory(trajectory_format, sim, !logs.empty());
   io::OutputDir out_dir(out.empty() ? default_out(s) + "-replay" : out,
                        io::OutputDir::OnSignal::kRemove);
   const auto start = Clock::now();
   const BatchRunResult r = sim.simulate(replay, trajectory.sink());
-  return finish_run(out_dir, s, trajectory, r, seconds_since(start));
+  return finish_run(out_dir, s, trajectory, r, seconds_since(start), logs);
 }
 
 int cmd_bench(const std::string& scenario_arg, const std::vector<std::string>& sets,
@@ -291,6 +353,7 @@ int quadforce::cli::run(int argc, char** argv) {
   std::string out;
   std::string inputs;
   std::string trajectory_format = "csv";
+  std::vector<std::string> logs;
   int episodes = 10;
   int lanes = 1;
   bool json = false;
@@ -309,6 +372,13 @@ int quadforce::cli::run(int argc, char** argv) {
         ->type_name("FORMAT")
         ->default_str("csv")
         ->check(CLI::IsMember({"csv", "npy", "none"}));
+    sub->add_option("--log", logs,
+                    "Also write the run as logs: mcap (run.mcap, an MCAP file for Foxglove, as "
+                    "`export` writes it), view (view.html, the 3D replay page of `view`); "
+                    "e.g. --log mcap,view")
+        ->type_name("LOG[,LOG]")
+        ->delimiter(',')
+        ->check(CLI::IsMember({"mcap", "view"}));
   };
 
   CLI::App* run = app.add_subcommand("run", "Run a scenario; print metrics; write trajectory.csv "
@@ -368,14 +438,16 @@ int quadforce::cli::run(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   try {
-    if (run->parsed()) return cmd_run(scenario_arg, sets, out, trajectory_format);
+    if (run->parsed()) return cmd_run(scenario_arg, sets, out, trajectory_format, logs);
     if (list->parsed()) return cmd_list();
     if (validate->parsed()) return cmd_validate(scenario_arg, sets, print);
     if (schema->parsed()) {
       fmt::print("{}", markdown ? io::schema_markdown() : io::schema_text());
       return 0;
     }
-    if (replay->parsed()) return cmd_replay(inputs, scenario_arg, sets, out, trajectory_format);
+    if (replay->parsed()) {
+      return cmd_replay(inputs, scenario_arg, sets, out, trajectory_format, logs);
+    }
     if (bench->parsed()) return cmd_bench(scenario_arg, sets, episodes, lanes, json);
     if (analyze->parsed()) return quadforce::cli::run_analyze_command(analyze_options);
     if (export_cmd->parsed()) return quadforce::cli::run_export_command(export_options);

@@ -44,6 +44,21 @@ void TrajectoryTable::check_times() const {
   }
 }
 
+TrajectoryTable trajectory_table(std::string_view data) {
+  if (data.size() % TrajectoryNpy::kRowBytes != 0) {
+    throw std::invalid_argument(fmt::format("expected whole rows of {} bytes, found {} bytes",
+                                            TrajectoryNpy::kRowBytes, data.size()));
+  }
+  TrajectoryTable t;
+  t.rows = data.size() / TrajectoryNpy::kRowBytes;
+  t.values.resize(t.rows * kTrajectoryColumnCount);
+  // Little-endian float64 on disk; this program only builds for little-endian hosts (the
+  // writer, trajectory_npy.cpp, stores the doubles' bytes the same way).
+  static_assert(std::endian::native == std::endian::little);
+  if (!data.empty()) std::memcpy(t.values.data(), data.data(), data.size());
+  return t;
+}
+
 TrajectoryTable read_trajectory_npy(const std::string& path) {
   const std::string bytes = read_text_file(path, kMaxTrajectoryFileBytes, "trajectory file");
   const std::size_t header_bytes = trajectory_npy_header(0).size();  // the same for every shape
@@ -59,19 +74,13 @@ TrajectoryTable read_trajectory_npy(const std::string& path) {
     throw fail(fmt::format("expected whole rows of {} bytes after the header, found {} bytes",
                            TrajectoryNpy::kRowBytes, data_bytes));
   }
-  TrajectoryTable t;
-  t.rows = data_bytes / TrajectoryNpy::kRowBytes;
-  if (std::string_view(bytes).substr(0, header_bytes) != trajectory_npy_header(t.rows)) {
+  const std::size_t rows = data_bytes / TrajectoryNpy::kRowBytes;
+  if (std::string_view(bytes).substr(0, header_bytes) != trajectory_npy_header(rows)) {
     throw fail(fmt::format("expected the header quadforce writes for {} rows of the {} columns "
                            "of docs/outputs.md ('<f8' each, in order)",
-                           t.rows, kTrajectoryColumnCount));
+                           rows, kTrajectoryColumnCount));
   }
-  t.values.resize(t.rows * kTrajectoryColumnCount);
-  // Little-endian float64 on disk; this program only builds for little-endian hosts (the
-  // writer, trajectory_npy.cpp, stores the doubles' bytes the same way).
-  static_assert(std::endian::native == std::endian::little);
-  if (data_bytes != 0) std::memcpy(t.values.data(), bytes.data() + header_bytes, data_bytes);
-  return t;
+  return trajectory_table(std::string_view(bytes).substr(header_bytes));
 }
 
 TrajectoryTable read_trajectory_csv(const std::string& path) {

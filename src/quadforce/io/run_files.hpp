@@ -26,6 +26,10 @@ struct TrajectoryTable {
   void check_times() const;
 };
 
+/// The table of `data`, rows of kTrajectoryColumnCount little-endian doubles (the data of a
+/// trajectory.npy: TrajectoryNpy::data()); its size must be a whole number of rows.
+TrajectoryTable trajectory_table(std::string_view data);
+
 /// Reads `path`, a trajectory.npy this program wrote: its header must be exactly the one
 /// trajectory_npy_header writes (the same fields in the same order) and its data a whole number
 /// of rows. Throws FileReadError naming the file and what was expected.
