@@ -99,6 +99,10 @@ CEILING_STYLE = {"linestyle": "-", "linewidth": 2.5, "alpha": 0.45}
 STEP_STYLE = {"linestyle": ":", "linewidth": 1.2}
 CONTACT_GREY, STEP_GREY, CEILING_GREY = "0.1", "0.45", "0.4"
 NOTE_STYLE, NOTE_RED = {"linestyle": "none", "marker": "$!$"}, "#b00000"  # a legend note
+# Labels are plain text (z_ref, ψ − ψ_ref: the subscripts as in the trajectory's column
+# names), not mathtext: parsing $z_{ref}$ and the like cost about a quarter of the drawing
+# time (pyparsing, per label, font size and dpi). Only the note's marker above is mathtext,
+# and it is drawn only for a diverging run.
 
 
 def parse_args(argv):
@@ -528,7 +532,7 @@ class Figure:
             when = "" if self.multi else f" at {contacts[0]:.3f} s"
             self.entry(f"first contact{when}", CONTACT_STYLE, CONTACT_GREY)
         if stepped:
-            self.entry(r"step of $z_{ref}$", STEP_STYLE, STEP_GREY)
+            self.entry("step of z_ref", STEP_STYLE, STEP_GREY)
 
     def finish(self, legend_loc="best", xlim=None):
         Line2D = self.ctx.Line2D
@@ -583,18 +587,18 @@ def fig5_altitude(ctx, runs):
     for ax, span in panels:
         for k, run in enumerate(runs):
             d = run.data
-            f.plot(ax, k, d["t"], d["z"], "measured", "altitude $z$", MEASURED, span)
+            f.plot(ax, k, d["t"], d["z"], "measured", "altitude z", MEASURED, span)
             if f.same_command(d):
                 f.plot(ax, k, d["t"], d["z_ref"], "reference",
-                       r"reference $z_{ref}$ = command $z_{cmd}$", REFERENCE, span)
+                       "reference z_ref = command z_cmd", REFERENCE, span)
             else:
-                f.plot(ax, k, d["t"], d["z_ref"], "reference", r"reference $z_{ref}$",
+                f.plot(ax, k, d["t"], d["z_ref"], "reference", "reference z_ref",
                        REFERENCE, span)
-                f.plot(ax, k, d["t"], d["z_cmd"], "command", r"command $z_{cmd}$", COMMAND,
+                f.plot(ax, k, d["t"], d["z_cmd"], "command", "command z_cmd", COMMAND,
                        span)
         ceilings = [r.ceiling for r in runs]
-        f.ceiling(ax, ceilings, f"ceiling $z_e$ = {ceilings[0]:g} m"
-                  if len(set(ceilings)) == 1 else "ceiling $z_e$")
+        f.ceiling(ax, ceilings, f"ceiling z_e = {ceilings[0]:g} m"
+                  if len(set(ceilings)) == 1 else "ceiling z_e")
     f.limit(f.ax, [r.data[k] for r in runs for k in ("z", "z_ref")] +
             [np.array([r.ceiling for r in runs])], 1e-3, "altitude z")
     if zoom:
@@ -604,7 +608,7 @@ def fig5_altitude(ctx, runs):
         f.limit(f.axes[1], parts, max(step, 1e-3), "altitude z")
         f.axes[1].set_xlim(*zoom)
         f.axes[1].set_ylabel("z (m)")
-        f.caption(f.axes[1], r"zoom: the step of $z_{ref}$")
+        f.caption(f.axes[1], "zoom: the step of z_ref")
     return f.finish(legend_loc="lower right")
 
 
@@ -628,9 +632,9 @@ def fig6a_force(ctx, runs):
     for ax, span in panels:
         for k, run in enumerate(runs):
             d = run.data
-            f.plot(ax, k, d["t"], d["f_contact"], "measured", "contact force $f_e$", MEASURED,
+            f.plot(ax, k, d["t"], d["f_contact"], "measured", "contact force f_e", MEASURED,
                    span)
-            f.plot(ax, k, d["t"], d["f_desired"], "reference", "desired force $f_d$", REFERENCE,
+            f.plot(ax, k, d["t"], d["f_desired"], "reference", "desired force f_d", REFERENCE,
                    span)
     forces = [r.data[k] for r in runs for k in ("f_contact", "f_desired")]
     f.limit(f.ax, forces + [np.zeros(1)], 0.1, "force f")
@@ -683,25 +687,25 @@ def fig6b_altitude_zoom(ctx, runs):
     command = extent(("z_cmd",))
     together = (min(tracked[0], command[0]), max(tracked[1], command[1]))
     apart = together[1] - together[0] > 2.0 * max(tracked[1] - tracked[0], 1.0)
-    f = Figure(ctx, runs, "Altitude near the ceiling", r"$z - z_e$ (mm)",
+    f = Figure(ctx, runs, "Altitude near the ceiling", "z − z_e (mm)",
                panels=2 if apart else 1)
     top, bottom = f.axes[0], f.axes[-1]
     for k, m in enumerate(mm):
         t = runs[k].data["t"]
-        f.plot(top, k, t, m["z"], "measured", r"altitude $z - z_e$", MEASURED)
+        f.plot(top, k, t, m["z"], "measured", "altitude z − z_e", MEASURED)
         if f.same_command(runs[k].data):
             f.plot(top, k, t, m["z_ref"], "reference",
-                   r"reference $z_{ref} - z_e$ = command $z_{cmd} - z_e$", REFERENCE)
+                   "reference z_ref − z_e = command z_cmd − z_e", REFERENCE)
             continue
-        f.plot(top, k, t, m["z_ref"], "reference", r"reference $z_{ref} - z_e$", REFERENCE)
-        f.plot(bottom, k, t, m["z_cmd"], "command", r"command $z_{cmd} - z_e$", COMMAND)
+        f.plot(top, k, t, m["z_ref"], "reference", "reference z_ref − z_e", REFERENCE)
+        f.plot(bottom, k, t, m["z_cmd"], "command", "command z_cmd − z_e", COMMAND)
     for ax in f.axes:
-        f.ceiling(ax, [0.0], "ceiling, $z = z_e$")
+        f.ceiling(ax, [0.0], "ceiling, z = z_e")
     tracked_data = [m[k][w[1]:] for m, w in zip(mm, windows) for k in ("z", "z_ref")]
     command_data = [m["z_cmd"][w[1]:] for m, w in zip(mm, windows)]
     if apart:
         f.limit(top, tracked_data, 1.0, "z - z_e (mm)")
-        bottom.set_ylabel(r"command $z_{cmd} - z_e$ (mm)")
+        bottom.set_ylabel("command z_cmd − z_e (mm)")
         f.limit(bottom, command_data + [np.zeros(1)], 1.0, "z_cmd - z_e (mm)")
     else:
         f.limit(top, tracked_data + command_data, 1.0, "z - z_e (mm)")
@@ -724,17 +728,17 @@ def fig6c_yaw(ctx, runs):
     """The paper's Fig. 6c: yaw against its reference while the force is regulated; below,
     the yaw error in mrad (at full scale the two curves overlap)."""
     np = ctx.np
-    f = Figure(ctx, runs, "Yaw tracking", r"yaw $\psi$ (rad)", panels=2)
+    f = Figure(ctx, runs, "Yaw tracking", "yaw ψ (rad)", panels=2)
     for k, run in enumerate(runs):
         d = run.data
-        f.plot(f.ax, k, d["t"], d["yaw"], "measured", r"yaw $\psi$", MEASURED)
-        f.plot(f.ax, k, d["t"], d["yaw_ref"], "reference", r"reference $\psi_{ref}$", REFERENCE)
+        f.plot(f.ax, k, d["t"], d["yaw"], "measured", "yaw ψ", MEASURED)
+        f.plot(f.ax, k, d["t"], d["yaw_ref"], "reference", "reference ψ_ref", REFERENCE)
         f.plot(f.axes[1], k, d["t"], 1e3 * wrapped(np, d["yaw"] - d["yaw_ref"]), "measured",
-               r"yaw error $\psi - \psi_{ref}$", ERROR)
+               "yaw error ψ − ψ_ref", ERROR)
     f.limit(f.ax, [r.data[k] for r in runs for k in ("yaw", "yaw_ref")], 1e-3, "yaw")
     errors = [1e3 * wrapped(np, r.data["yaw"] - r.data["yaw_ref"]) for r in runs]
     f.limit(f.axes[1], errors + [np.zeros(1)], 1e-6, "yaw error (mrad)")
-    f.axes[1].set_ylabel(r"$\psi - \psi_{ref}$ (mrad)")
+    f.axes[1].set_ylabel("ψ − ψ_ref (mrad)")
     return f.finish()
 
 
