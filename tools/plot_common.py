@@ -18,12 +18,24 @@ if sys.argv and sys.argv[0] == "-c":
     sys.path = [p for p in sys.path if p not in ("", os.getcwd())]
 
 import argparse
+import gc
+import pickle
 import shutil
+import signal
 import tempfile
 
 
 class PlotError(Exception):
     """A user-facing error: printed as `quadforce: error: MESSAGE`."""
+
+
+class WorkerError(Exception):
+    """An exception raised in a process of map_forked, raised again in the parent: `kind` is
+    the name of its type there (run_main says it as it would have said the exception)."""
+
+    def __init__(self, kind, message):
+        super().__init__(message)
+        self.kind = kind
 
 
 class Parser(argparse.ArgumentParser):
@@ -150,6 +162,130 @@ def publish(files, stage, out_dir):
         print(f"wrote {os.path.join(out_dir, name)}")
 
 
+def cpu_count():
+    """The CPUs this process may run on."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):
+        return os.cpu_count() or 1
+
+
+def map_forked(function, items):
+    """[function(item) for item in items], computed by as many processes as there are CPUs:
+    this one and forked ones, each taking every n-th item (the figures of one call drawn side
+    by side, after this process has imported matplotlib and loaded the data, which the forked
+    ones share copy on write; each process pays matplotlib's first-drawing costs once, so
+    there are no more processes than CPUs). A forked process's results come back pickled
+    through a pipe; they are the same bytes as drawn in one process (the figures share no
+    state). The first item's exception in `items` order is raised, as in one process: a
+    PlotError as itself, Ctrl-C as KeyboardInterrupt, anything else from a forked process as a
+    WorkerError of the same name and message. One CPU, one item or no os.fork: all here."""
+    items = list(items)
+    workers = min(cpu_count(), len(items))
+    if workers < 2 or not hasattr(os, "fork"):
+        return [function(item) for item in items]
+    sys.stdout.flush()
+    sys.stderr.flush()
+    groups = [list(range(w, len(items), workers)) for w in range(workers)]
+    children = []  # (read end of the pipe, pid, the item indices)
+    results = [None] * len(items)
+    failures = []  # (index, outcome) of each process's first failure
+    try:
+        for group in groups[1:]:
+            read_fd, write_fd = os.pipe()
+            pid = os.fork()
+            if pid == 0:  # the child: never returns
+                os.close(read_fd)
+                _forked_child(function, [items[i] for i in group], write_fd)
+            os.close(write_fd)
+            children.append((read_fd, pid, group))
+        for i in groups[0]:
+            try:
+                results[i] = function(items[i])
+            except PlotError as e:
+                failures.append((i, ("plot", str(e))))
+                break
+            except Exception as e:
+                failures.append((i, ("raise", e)))
+                break
+        while children:
+            read_fd, pid, group = children[0]
+            with os.fdopen(read_fd, "rb") as pipe:
+                data = pipe.read()
+            children.pop(0)
+            _, status = os.waitpid(pid, 0)
+            outcome = _forked_outcome(data, status)
+            if outcome[0] == "ok":
+                for i, result in zip(group, outcome[1]):
+                    results[i] = result
+                if len(outcome[1]) < len(group):
+                    failures.append((group[len(outcome[1])], outcome[2]))
+            else:
+                failures.append((group[0], outcome))
+    finally:
+        # Ctrl-C here: the forked processes are stopped and reaped.
+        for read_fd, pid, _ in children:
+            try:
+                os.kill(pid, signal.SIGTERM)
+                os.waitpid(pid, 0)
+            except OSError:
+                pass
+            os.close(read_fd)
+    if failures:
+        failure = min(failures, key=lambda f: f[0])[1]
+        if failure[0] == "raise":
+            raise failure[1]
+        if failure[0] == "interrupted":
+            raise KeyboardInterrupt
+        if failure[0] == "plot":
+            raise PlotError(failure[1])
+        raise WorkerError(failure[1], failure[2])
+    return results
+
+
+def _forked_child(function, items, fd):
+    """A forked process of map_forked: ("ok", [function(item)...], failure) pickled into the
+    pipe fd, the results up to the first item that failed and how it failed (None if none);
+    then os._exit (no cleanup of the parent's: its buffers, atexit handlers, files)."""
+    status = 0
+    try:
+        results, failure = [], None
+        try:
+            for item in items:
+                results.append(function(item))
+        except KeyboardInterrupt:
+            os._exit(130)
+        except PlotError as e:
+            failure = ("plot", str(e))
+        except BaseException as e:  # noqa: BLE001 -- said by the parent as run_main would
+            failure = ("error", type(e).__name__, str(e))
+        data = pickle.dumps(("ok", results, failure), protocol=pickle.HIGHEST_PROTOCOL)
+        with os.fdopen(fd, "wb") as pipe:
+            pipe.write(data)
+    except KeyboardInterrupt:
+        status = 130
+    except BaseException:  # noqa: BLE001 -- the parent reports a process that gave nothing
+        status = 1
+    finally:
+        os._exit(status)
+
+
+def _forked_outcome(data, status):
+    """What a process of map_forked gave: ("ok", results, failure or None), or its failure as
+    ("interrupted",) or ("error", kind, message)."""
+    if os.WIFSIGNALED(status) and os.WTERMSIG(status) == signal.SIGINT or \
+            os.WIFEXITED(status) and os.WEXITSTATUS(status) == 130:
+        return ("interrupted",)
+    if data and os.WIFEXITED(status) and os.WEXITSTATUS(status) == 0:
+        try:
+            return pickle.loads(data)
+        except Exception as e:  # noqa: BLE001
+            return ("error", type(e).__name__, f"a drawing process's result: {e}")
+    how = f"signal {os.WTERMSIG(status)}" if os.WIFSIGNALED(status) \
+        else f"status {os.WEXITSTATUS(status)}"
+    return ("error", "ChildProcessError", f"a drawing process ended with {how} and no result")
+
+
 def run_main(main, failure="plotting failed"):
     """The scripts' `__main__`: exit with main(ARGS)'s status; a PlotError printed as
     `quadforce: error: ...`, status 1; Ctrl-C 130; any other exception (a bug, or data the
@@ -162,5 +298,6 @@ def run_main(main, failure="plotting failed"):
     except KeyboardInterrupt:
         sys.exit(130)
     except Exception as e:
-        sys.stderr.write(f"quadforce: error: {failure}: {type(e).__name__}: {e}\n")
+        kind = e.kind if isinstance(e, WorkerError) else type(e).__name__
+        sys.stderr.write(f"quadforce: error: {failure}: {kind}: {e}\n")
         sys.exit(1)

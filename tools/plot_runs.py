@@ -46,7 +46,7 @@ if "PlotError" not in globals():
     # comes first, cmake/embed_text.cmake -DPREFIX, and these names are already defined.)
     sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
     from plot_common import GRID_STYLE, LABEL_STYLE, Parser, PlotError, import_plotting, \
-        publish, run_main, style_matplotlib
+        map_forked, publish, run_main, style_matplotlib
 
 ADVICE = ("quadforce plot needs Python 3 with matplotlib: install Debian's python3-matplotlib "
           "(scripts/install-deps.sh does it), or set QUADFORCE_PYTHON")
@@ -770,18 +770,25 @@ def chosen_figures(np, runs, named):
 
 
 def render(ctx, runs, names, formats):
-    """The figures `names`, each in `formats`, as (file name, bytes), in memory."""
+    """The figures `names`, each in `formats`, as (file name, bytes), in memory: each figure
+    in its own process where there are several CPUs (map_forked)."""
+    def draw(name):
+        return render_figure(ctx, runs, name, formats)
+    return [f for files in map_forked(draw, names) for f in files]
+
+
+def render_figure(ctx, runs, name, formats):
+    """One figure in each of `formats`, as [(file name, bytes)]."""
     files = []
-    for name in names:
-        fig = DRAW[name][0](ctx, runs)
-        # The figure keeps its size (--width-in, --height-in): constrained layout fits the
-        # axes, labels and legends into it, including the legends outside the axes with
-        # several runs. (A tight bounding box would change the size and draw twice.)
-        for fmt in formats:
-            buffer = io.BytesIO()
-            fig.savefig(buffer, format=fmt, dpi=DPI, metadata=METADATA[fmt])
-            files.append((f"{name}.{fmt}", buffer.getvalue()))
-            fig.set_layout_engine("none")  # laid out once: every format keeps the first's layout
+    fig = DRAW[name][0](ctx, runs)
+    # The figure keeps its size (--width-in, --height-in): constrained layout fits the
+    # axes, labels and legends into it, including the legends outside the axes with
+    # several runs. (A tight bounding box would change the size and draw twice.)
+    for fmt in formats:
+        buffer = io.BytesIO()
+        fig.savefig(buffer, format=fmt, dpi=DPI, metadata=METADATA[fmt])
+        files.append((f"{name}.{fmt}", buffer.getvalue()))
+        fig.set_layout_engine("none")  # laid out once: every format keeps the first's layout
     return files
 
 
