@@ -47,25 +47,33 @@ class Parser(argparse.ArgumentParser):
         sys.exit(2)
 
 
-def import_plotting(advice, pyplot=True):
+def import_plotting(advice, pyplot=True, after_numpy=None):
     """(numpy, matplotlib, matplotlib.pyplot) with the Agg backend; without them a PlotError
     naming the interpreter (the one chosen by quadforce, QUADFORCE_PLOT_PYTHON, and the one
     running where a wrapper started another) and `advice`, what to install. With
     pyplot=False, pyplot is not imported (None in its place): a script that makes its figures
-    with matplotlib.figure.Figure saves that import's time."""
+    with matplotlib.figure.Figure saves that import's time. after_numpy(numpy), if given, is
+    called between the two imports (to start reading the data meanwhile: start_forked)."""
+    def missing(e):
+        interpreter = os.environ.get("QUADFORCE_PLOT_PYTHON") or sys.executable or "python3"
+        running = "" if os.path.realpath(interpreter) == os.path.realpath(sys.executable or "") \
+            else f" (running {sys.executable})"
+        return PlotError(f"{interpreter}{running} cannot import numpy and matplotlib: {e}. "
+                         f"{advice}")
     try:
         import numpy as np
+    except ImportError as e:
+        raise missing(e) from None
+    if after_numpy is not None:
+        after_numpy(np)
+    try:
         import matplotlib
         matplotlib.use("Agg")
         plt = None
         if pyplot:
             import matplotlib.pyplot as plt
     except ImportError as e:
-        interpreter = os.environ.get("QUADFORCE_PLOT_PYTHON") or sys.executable or "python3"
-        running = "" if os.path.realpath(interpreter) == os.path.realpath(sys.executable or "") \
-            else f" (running {sys.executable})"
-        raise PlotError(f"{interpreter}{running} cannot import numpy and matplotlib: {e}. "
-                        f"{advice}") from None
+        raise missing(e) from None
     return np, matplotlib, plt
 
 
@@ -184,21 +192,11 @@ def map_forked(function, items):
     workers = min(cpu_count(), len(items))
     if workers < 2 or not hasattr(os, "fork"):
         return [function(item) for item in items]
-    sys.stdout.flush()
-    sys.stderr.flush()
     groups = [list(range(w, len(items), workers)) for w in range(workers)]
-    children = []  # (read end of the pipe, pid, the item indices)
     results = [None] * len(items)
     failures = []  # (index, outcome) of each process's first failure
+    children = _fork_children(function, items, groups[1:])
     try:
-        for group in groups[1:]:
-            read_fd, write_fd = os.pipe()
-            pid = os.fork()
-            if pid == 0:  # the child: never returns
-                os.close(read_fd)
-                _forked_child(function, [items[i] for i in group], write_fd)
-            os.close(write_fd)
-            children.append((read_fd, pid, group))
         for i in groups[0]:
             try:
                 results[i] = function(items[i])
@@ -208,29 +206,99 @@ def map_forked(function, items):
             except Exception as e:
                 failures.append((i, ("raise", e)))
                 break
-        while children:
-            read_fd, pid, group = children[0]
-            with os.fdopen(read_fd, "rb") as pipe:
-                data = pipe.read()
-            children.pop(0)
-            _, status = os.waitpid(pid, 0)
-            outcome = _forked_outcome(data, status)
-            if outcome[0] == "ok":
-                for i, result in zip(group, outcome[1]):
-                    results[i] = result
-                if len(outcome[1]) < len(group):
-                    failures.append((group[len(outcome[1])], outcome[2]))
-            else:
-                failures.append((group[0], outcome))
+        _collect(children, results, failures)
     finally:
-        # Ctrl-C here: the forked processes are stopped and reaped.
-        for read_fd, pid, _ in children:
-            try:
-                os.kill(pid, signal.SIGTERM)
-                os.waitpid(pid, 0)
-            except OSError:
-                pass
-            os.close(read_fd)
+        _stop(children)
+    return _results_or_raise(results, failures)
+
+
+def start_forked(function, items):
+    """Starts [function(item) for item in items] in forked processes, at most one per CPU, each
+    taking every n-th item, and returns a function that waits for them and returns the
+    results, raising the first item's exception as map_forked does: this process meanwhile
+    does something else (imports matplotlib while the data is read). One CPU or no os.fork:
+    the items are computed when that function is called, in this process, so that what fails
+    first fails as it would in one process. The returned function must be called (in a
+    `try`), or the processes given to stop_forked."""
+    items = list(items)
+    workers = min(cpu_count(), len(items))
+    if workers < 1 or not hasattr(os, "fork") or cpu_count() < 2:
+        def here():
+            return [function(item) for item in items]
+        here.children = []
+        return here
+    groups = [list(range(w, len(items), workers)) for w in range(workers)]
+    children = _fork_children(function, items, groups)
+
+    def wait():
+        results = [None] * len(items)
+        failures = []
+        try:
+            _collect(children, results, failures)
+        finally:
+            _stop(children)
+        return _results_or_raise(results, failures)
+    wait.children = children
+    return wait
+
+
+def stop_forked(wait):
+    """Stops and reaps the processes of start_forked's `wait` that is not to be called."""
+    _stop(wait.children)
+
+
+def _fork_children(function, items, groups):
+    """One forked process per group of item indices: [(read end of its pipe, pid, group)]."""
+    sys.stdout.flush()
+    sys.stderr.flush()
+    children = []
+    try:
+        for group in groups:
+            read_fd, write_fd = os.pipe()
+            pid = os.fork()
+            if pid == 0:  # the child: never returns
+                os.close(read_fd)
+                _forked_child(function, [items[i] for i in group], write_fd)
+            os.close(write_fd)
+            children.append((read_fd, pid, group))
+    except BaseException:
+        _stop(children)
+        raise
+    return children
+
+
+def _collect(children, results, failures):
+    """Each child's results into `results`, its first failure into `failures`, in turn (a
+    child writes to its own pipe only, so reading them one after the other cannot block)."""
+    while children:
+        read_fd, pid, group = children[0]
+        with os.fdopen(read_fd, "rb") as pipe:
+            children.pop(0)
+            data = pipe.read()
+        _, status = os.waitpid(pid, 0)
+        outcome = _forked_outcome(data, status)
+        if outcome[0] == "ok":
+            for i, result in zip(group, outcome[1]):
+                results[i] = result
+            if len(outcome[1]) < len(group):
+                failures.append((group[len(outcome[1])], outcome[2]))
+        else:
+            failures.append((group[0], outcome))
+
+
+def _stop(children):
+    """The children left (Ctrl-C, a failure here) stopped and reaped."""
+    while children:
+        read_fd, pid, _ = children.pop()
+        try:
+            os.kill(pid, signal.SIGTERM)
+            os.waitpid(pid, 0)
+        except OSError:
+            pass
+        os.close(read_fd)
+
+
+def _results_or_raise(results, failures):
     if failures:
         failure = min(failures, key=lambda f: f[0])[1]
         if failure[0] == "raise":

@@ -46,7 +46,7 @@ if "PlotError" not in globals():
     # comes first, cmake/embed_text.cmake -DPREFIX, and these names are already defined.)
     sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
     from plot_common import GRID_STYLE, LABEL_STYLE, Parser, PlotError, import_plotting, \
-        map_forked, publish, run_main, style_matplotlib
+        map_forked, publish, run_main, start_forked, stop_forked, style_matplotlib
 
 ADVICE = ("quadforce plot needs Python 3 with matplotlib: install Debian's python3-matplotlib "
           "(scripts/install-deps.sh does it), or set QUADFORCE_PYTHON")
@@ -293,9 +293,10 @@ class Run:
         self.scenario = scenario if isinstance(scenario, str) else None
 
     def load(self, np):
+        """The columns of COLUMNS (self.data, also returned) from the trajectory."""
         if self.npy:
             self._load_npy(np)
-            return
+            return self.data
         columns = [self.header.index(c) for c in COLUMNS]
         try:
             table = np.loadtxt(self.trajectory, delimiter=",", skiprows=1, usecols=columns,
@@ -305,7 +306,8 @@ class Run:
                 from None
         if table.shape[0] == 0:
             raise PlotError(f"{self.trajectory}: no data rows, only the header")
-        self.data = {name: table[:, i] for i, name in enumerate(COLUMNS)}
+        self.data = {name: np.ascontiguousarray(table[:, i]) for i, name in enumerate(COLUMNS)}
+        return self.data
 
     def _load_npy(self, np):
         """The columns of trajectory.npy as float64 arrays, the same doubles as the CSV's."""
@@ -337,10 +339,11 @@ class Run:
         return None
 
 
-def import_plotting_runs():
+def import_plotting_runs(after_numpy=None):
     """numpy and matplotlib (Agg), with the advice when this interpreter lacks them. Only what
-    the figures use: matplotlib.figure.Figure, not pyplot (its import costs time)."""
-    np, matplotlib, _ = import_plotting(ADVICE, pyplot=False)
+    the figures use: matplotlib.figure.Figure, not pyplot (its import costs time).
+    after_numpy(numpy) is called between the two (import_plotting)."""
+    np, matplotlib, _ = import_plotting(ADVICE, pyplot=False, after_numpy=after_numpy)
     from matplotlib.figure import Figure as MplFigure
     from matplotlib.legend import Legend
     from matplotlib.lines import Line2D
@@ -811,10 +814,19 @@ def main(argv):
         run.check()
     if len(runs) == 1 and not args.label and runs[0].scenario:
         runs[0].label = runs[0].scenario
-    ctx = Context(args, *import_plotting_runs())
+    # The trajectories are read in forked processes (one per CPU) as soon as numpy is
+    # imported, while this one imports matplotlib; one CPU: here, after the imports.
+    reading = []
+    try:
+        ctx = Context(args, *import_plotting_runs(
+            lambda np: reading.append(start_forked(lambda run: run.load(np), runs))))
+    except BaseException:
+        for wait in reading:
+            stop_forked(wait)
+        raise
     style_runs(ctx.matplotlib, args.font_size)
-    for run in runs:
-        run.load(ctx.np)
+    for run, data in zip(runs, reading[0]()):
+        run.data = data
         run.steps = reference_steps(ctx.np, run.data["t"], run.data["z_ref"])
     names, skipped = chosen_figures(ctx.np, runs, args.figures)
     for name, why in skipped:
