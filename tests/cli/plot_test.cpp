@@ -139,8 +139,10 @@ TEST_F(Plot, OneRunWritesTheEightFilesIntoItsDirectory) {
   EXPECT_TRUE(contains(svg, "first contact at 10."));
 
   // The same input again (here into another directory) gives the same bytes. (One test for
-  // both, to plot only once more: each plot takes about a second.)
-  const Result again = quadforce({"plot", "run", "--out", "again"});
+  // both, to plot only once more.) Again on one CPU, where every figure is drawn in one
+  // process rather than one process per CPU (map_forked): the same bytes either way.
+  const Result again =
+      command("/usr/bin/taskset", {"-c", "0", QUADFORCE_CLI, "plot", "run", "--out", "again"});
   ASSERT_EQ(again.exit_code, 0) << again.err;
   for (const std::string& name : kFigures) {
     SCOPED_TRACE(name);
