@@ -178,18 +178,41 @@ def cpu_count():
         return os.cpu_count() or 1
 
 
+def idle_cpus():
+    """How many processes may draw side by side now: the CPUs this process may run on, less
+    the tasks that other programs keep running on them at this moment (/proc/stat's
+    procs_running counts this process too), at least 1. Forked processes cost more CPU in
+    all (each copies the memory it writes, and warms its caches), which pays off only on a
+    CPU that would otherwise idle: on a busy machine drawing in one process is faster. What
+    is drawn does not depend on it (the same bytes either way). QUADFORCE_PLOT_JOBS=N, a
+    positive integer, sets it (the tests draw with 1 and with 2)."""
+    jobs = os.environ.get("QUADFORCE_PLOT_JOBS")
+    if jobs:
+        if not jobs.isdigit() or int(jobs) < 1:
+            raise PlotError(f"QUADFORCE_PLOT_JOBS: expected a positive integer, got '{jobs}'")
+        return int(jobs)
+    cpus = cpu_count()
+    try:
+        with open("/proc/stat", encoding="ascii") as f:
+            running = next(int(line.split()[1]) for line in f if line.startswith("procs_running "))
+    except (OSError, ValueError, IndexError, StopIteration):
+        return cpus
+    return max(1, min(cpus, cpus - (running - 1)))
+
+
 def map_forked(function, items):
-    """[function(item) for item in items], computed by as many processes as there are CPUs:
-    this one and forked ones, each taking every n-th item (the figures of one call drawn side
-    by side, after this process has imported matplotlib and loaded the data, which the forked
-    ones share copy on write; each process pays matplotlib's first-drawing costs once, so
-    there are no more processes than CPUs). A forked process's results come back pickled
-    through a pipe; they are the same bytes as drawn in one process (the figures share no
-    state). The first item's exception in `items` order is raised, as in one process: a
-    PlotError as itself, Ctrl-C as KeyboardInterrupt, anything else from a forked process as a
-    WorkerError of the same name and message. One CPU, one item or no os.fork: all here."""
+    """[function(item) for item in items], computed by as many processes as there are idle
+    CPUs (idle_cpus): this one and forked ones, each taking every n-th item (the figures of
+    one call drawn side by side, after this process has imported matplotlib and loaded the
+    data, which the forked ones share copy on write; each process pays matplotlib's
+    first-drawing costs once, so there are no more processes than CPUs). A forked process's
+    results come back pickled through a pipe; they are the same bytes as drawn in one
+    process (the figures share no state). The first item's exception in `items` order is
+    raised, as in one process: a PlotError as itself, Ctrl-C as KeyboardInterrupt, anything
+    else from a forked process as a WorkerError of the same name and message. One idle CPU,
+    one item or no os.fork: all here."""
     items = list(items)
-    workers = min(cpu_count(), len(items))
+    workers = min(idle_cpus(), len(items))
     if workers < 2 or not hasattr(os, "fork"):
         return [function(item) for item in items]
     groups = [list(range(w, len(items), workers)) for w in range(workers)]
@@ -213,16 +236,17 @@ def map_forked(function, items):
 
 
 def start_forked(function, items):
-    """Starts [function(item) for item in items] in forked processes, at most one per CPU, each
-    taking every n-th item, and returns a function that waits for them and returns the
-    results, raising the first item's exception as map_forked does: this process meanwhile
-    does something else (imports matplotlib while the data is read). One CPU or no os.fork:
+    """Starts [function(item) for item in items] in forked processes, at most one per idle
+    CPU, each taking every n-th item, and returns a function that waits for them and returns
+    the results, raising the first item's exception as map_forked does: this process meanwhile
+    does something else (imports matplotlib while the data is read). One idle CPU or no fork:
     the items are computed when that function is called, in this process, so that what fails
     first fails as it would in one process. The returned function must be called (in a
     `try`), or the processes given to stop_forked."""
     items = list(items)
-    workers = min(cpu_count(), len(items))
-    if workers < 1 or not hasattr(os, "fork") or cpu_count() < 2:
+    idle = idle_cpus()
+    workers = min(idle, len(items))
+    if idle < 2 or not hasattr(os, "fork"):
         def here():
             return [function(item) for item in items]
         here.children = []
