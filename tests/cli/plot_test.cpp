@@ -138,15 +138,20 @@ TEST_F(Plot, OneRunWritesTheEightFilesIntoItsDirectory) {
   EXPECT_TRUE(contains(svg, "Contact force: paper-force"));
   EXPECT_TRUE(contains(svg, "first contact at 10."));
 
-  // The same input again (here into another directory) gives the same bytes. (One test for
-  // both, to plot only once more.) Again on one CPU, where every figure is drawn in one
-  // process rather than one process per CPU (map_forked): the same bytes either way.
-  const Result again =
-      command("/usr/bin/taskset", {"-c", "0", QUADFORCE_CLI, "plot", "run", "--out", "again"});
-  ASSERT_EQ(again.exit_code, 0) << again.err;
-  for (const std::string& name : kFigures) {
-    SCOPED_TRACE(name);
-    EXPECT_TRUE(read_file(path("run/" + name)) == read_file(path("again/" + name)));
+  // The same input again (here into other directories) gives the same bytes, whether the
+  // figures are drawn in one process or side by side in two (QUADFORCE_PLOT_JOBS; by default
+  // one per idle CPU). (One test for both, to plot only twice more.)
+  for (const char* jobs : {"1", "2"}) {
+    SCOPED_TRACE(jobs);
+    const std::string out = std::string("again-") + jobs;
+    const Result again = quadforce({"plot", "run", "--out", out},
+                                   {std::string("QUADFORCE_PLOT_JOBS=") + jobs});
+    ASSERT_EQ(again.exit_code, 0) << again.err;
+    EXPECT_TRUE(again.err.empty()) << again.err;
+    for (const std::string& name : kFigures) {
+      SCOPED_TRACE(name);
+      EXPECT_TRUE(read_file(path("run/" + name)) == read_file(path(out + "/" + name)));
+    }
   }
   // Nothing that varies between invocations or machines: no date, no software version.
   EXPECT_FALSE(contains(read_file(path("run/fig5_altitude.svg")), "<dc:date>"));
@@ -262,6 +267,28 @@ TEST_F(Plot, ATrajectoryWithoutRows) {
   write_file(path("run/trajectory.csv"), csv.substr(0, csv.find('\n') + 1));
   expect_failure(quadforce({"plot", "run"}), {"run/trajectory.csv: no data rows"}, {"run"});
   EXPECT_EQ(names_in(path("run")), kRunFiles);
+}
+
+TEST_F(Plot, ATrajectoryWithABadNumber) {
+  // Read in a forked process (QUADFORCE_PLOT_JOBS=2) or here (1): the same message, the file
+  // and line named, and no figure.
+  make_run("run");
+  std::string csv = read_file(path("run/trajectory.csv"));
+  std::size_t at = 0;
+  for (int line = 1; line < 300; ++line) at = csv.find('\n', at) + 1;
+  std::size_t z = at;  // the fourth column: t,x,y,z
+  for (int comma = 0; comma < 3; ++comma) z = csv.find(',', z) + 1;
+  ASSERT_EQ(csv.substr(0, 8), "t,x,y,z,");
+  csv.replace(z, csv.find(',', z) - z, "abc");
+  write_file(path("run/trajectory.csv"), csv);
+  for (const char* jobs : {"1", "2"}) {
+    SCOPED_TRACE(jobs);
+    expect_failure(quadforce({"plot", "run"}, {std::string("QUADFORCE_PLOT_JOBS=") + jobs}),
+                   {"run/trajectory.csv:300: column z: expected a number, got 'abc'"}, {"run"});
+    EXPECT_EQ(names_in(path("run")), kRunFiles);
+  }
+  expect_failure(quadforce({"plot", "run"}, {"QUADFORCE_PLOT_JOBS=two"}),
+                 {"QUADFORCE_PLOT_JOBS: expected a positive integer, got 'two'"}, {"run"});
 }
 
 TEST_F(Plot, SeveralRunsNeedAnOutputDirectory) {
