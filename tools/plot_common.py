@@ -381,9 +381,12 @@ def _forked_outcome(data, status):
 def run_main(main, failure="plotting failed"):
     """The scripts' `__main__`: exit with main(ARGS)'s status; a PlotError printed as
     `quadforce: error: ...`, status 1; Ctrl-C 130; any other exception (a bug, or data the
-    script did not foresee) said briefly after `failure`, status 1."""
+    script did not foresee) said briefly after `failure`, status 1. A main that returns leaves
+    by os._exit, once stdout and stderr are flushed: its files are written and closed, and the
+    interpreter's teardown (freeing matplotlib's and numpy's objects one by one) took about
+    0.1 s of every call."""
     try:
-        sys.exit(main(sys.argv[1:]))
+        status = main(sys.argv[1:])
     except PlotError as e:
         sys.stderr.write(f"quadforce: error: {e}\n")
         sys.exit(1)
@@ -393,3 +396,9 @@ def run_main(main, failure="plotting failed"):
         kind = e.kind if isinstance(e, WorkerError) else type(e).__name__
         sys.stderr.write(f"quadforce: error: {failure}: {kind}: {e}\n")
         sys.exit(1)
+    try:
+        sys.stdout.flush()
+        sys.stderr.flush()
+    except OSError:
+        os._exit(120)  # what the interpreter exits with when it cannot flush stdout
+    os._exit(status or 0)
