@@ -104,6 +104,9 @@ def plot(quadforce, dirs, out, labels):
     p = subprocess.run(cmd, capture_output=True, text=True)
     if p.returncode != 0:
         raise SystemExit(f"plot failed: {p.stderr.strip()}")
+    # The output manifest (docs/outputs.md) is for readers of a directory being written; in the
+    # committed report it would only change with every regeneration (its commit id).
+    (out / ".quadforce-manifest.json").unlink(missing_ok=True)
 
 
 def main():
