@@ -18,7 +18,6 @@ if sys.argv and sys.argv[0] == "-c":
     sys.path = [p for p in sys.path if p not in ("", os.getcwd())]
 
 import argparse
-import gc
 import pickle
 import shutil
 import signal
@@ -30,7 +29,7 @@ class PlotError(Exception):
 
 
 class WorkerError(Exception):
-    """An exception raised in a process of map_forked, raised again in the parent: `kind` is
+    """An exception raised in a copy of a Team, raised again in the parent: `kind` is
     the name of its type there (run_main says it as it would have said the exception)."""
 
     def __init__(self, kind, message):
@@ -47,33 +46,25 @@ class Parser(argparse.ArgumentParser):
         sys.exit(2)
 
 
-def import_plotting(advice, pyplot=True, after_numpy=None):
+def import_plotting(advice, pyplot=True):
     """(numpy, matplotlib, matplotlib.pyplot) with the Agg backend; without them a PlotError
     naming the interpreter (the one chosen by quadforce, QUADFORCE_PLOT_PYTHON, and the one
     running where a wrapper started another) and `advice`, what to install. With
     pyplot=False, pyplot is not imported (None in its place): a script that makes its figures
-    with matplotlib.figure.Figure saves that import's time. after_numpy(numpy), if given, is
-    called between the two imports (to start reading the data meanwhile: start_forked)."""
-    def missing(e):
-        interpreter = os.environ.get("QUADFORCE_PLOT_PYTHON") or sys.executable or "python3"
-        running = "" if os.path.realpath(interpreter) == os.path.realpath(sys.executable or "") \
-            else f" (running {sys.executable})"
-        return PlotError(f"{interpreter}{running} cannot import numpy and matplotlib: {e}. "
-                         f"{advice}")
+    with matplotlib.figure.Figure saves that import's time."""
     try:
         import numpy as np
-    except ImportError as e:
-        raise missing(e) from None
-    if after_numpy is not None:
-        after_numpy(np)
-    try:
         import matplotlib
         matplotlib.use("Agg")
         plt = None
         if pyplot:
             import matplotlib.pyplot as plt
     except ImportError as e:
-        raise missing(e) from None
+        interpreter = os.environ.get("QUADFORCE_PLOT_PYTHON") or sys.executable or "python3"
+        running = "" if os.path.realpath(interpreter) == os.path.realpath(sys.executable or "") \
+            else f" (running {sys.executable})"
+        raise PlotError(f"{interpreter}{running} cannot import numpy and matplotlib: {e}. "
+                        f"{advice}") from None
     return np, matplotlib, plt
 
 
@@ -200,114 +191,118 @@ def idle_cpus():
     return max(1, min(cpus, cpus - (running - 1)))
 
 
-def map_forked(function, items):
-    """[function(item) for item in items], computed by as many processes as there are idle
-    CPUs (idle_cpus): this one and forked ones, each taking every n-th item (the figures of
-    one call drawn side by side, after this process has imported matplotlib and loaded the
-    data, which the forked ones share copy on write; each process pays matplotlib's
-    first-drawing costs once, so there are no more processes than CPUs). A forked process's
-    results come back pickled through a pipe; they are the same bytes as drawn in one
-    process (the figures share no state). The first item's exception in `items` order is
-    raised, as in one process: a PlotError as itself, Ctrl-C as KeyboardInterrupt, anything
-    else from a forked process as a WorkerError of the same name and message. One idle CPU,
-    one item or no os.fork: all here."""
-    items = list(items)
-    workers = min(idle_cpus(), len(items))
-    if workers < 2 or not hasattr(os, "fork"):
-        return [function(item) for item in items]
-    groups = [list(range(w, len(items), workers)) for w in range(workers)]
-    results = [None] * len(items)
-    failures = []  # (index, outcome) of each process's first failure
-    children = _fork_children(function, items, groups[1:])
-    try:
-        for i in groups[0]:
+class Team:
+    """This process and forked copies of it, one per idle CPU (idle_cpus), forked at once,
+    before the imports: each process then imports numpy and matplotlib, reads the data and
+    works out the figures itself, side by side with the others, and draws every n-th figure
+    (gather). A copy forked after the imports would share their memory, copy on write, and
+    copy each page that it then writes: on this VM those faults cost more than importing
+    again on the other CPU. The copies print nothing and write no file; their results come
+    back pickled through a pipe, and are the same bytes as drawn in one process (the figures
+    share no state). Use: team = Team(); team.run(work), where work calls team.gather(...)
+    once; in a copy, run and gather never return (the copy leaves by os._exit)."""
+
+    def __init__(self):
+        self.size = idle_cpus() if hasattr(os, "fork") else 1
+        self.rank = 0
+        self.children = []  # (read end of the pipe, pid, rank)
+        self.write_fd = None
+        if self.size < 2:
+            return
+        sys.stdout.flush()
+        sys.stderr.flush()
+        try:
+            for rank in range(1, self.size):
+                read_fd, write_fd = os.pipe()
+                pid = os.fork()
+                if pid == 0:
+                    os.close(read_fd)
+                    for fd, _, _ in self.children:
+                        os.close(fd)
+                    self.rank, self.children, self.write_fd = rank, [], write_fd
+                    return
+                os.close(write_fd)
+                self.children.append((read_fd, pid, rank))
+        except BaseException:
+            _stop(self.children)
+            raise
+
+    def run(self, work):
+        """work()'s result here; in a copy, work() up to its gather, or its failure sent."""
+        if self.rank == 0:
             try:
-                results[i] = function(items[i])
+                return work()
+            finally:
+                _stop(self.children)
+        try:
+            work()
+            outcome = ("error", "RuntimeError", "a drawing process did not gather")
+        except KeyboardInterrupt:
+            os._exit(130)
+        except PlotError as e:
+            outcome = ("plot", str(e))
+        except BaseException as e:  # noqa: BLE001 -- said by the parent as run_main would
+            outcome = ("error", type(e).__name__, str(e))
+        self._send(("failed", outcome))
+
+    def gather(self, function, count):
+        """[function(i) for i in range(count)], each process computing every n-th i (its
+        rank's); here all of them, in order, with the first failure (by i) raised as in one
+        process: a PlotError as itself, Ctrl-C as KeyboardInterrupt, anything else from a copy
+        as a WorkerError of the same name and message."""
+        mine = range(self.rank, count, self.size)
+        results, failure = [None] * count, None
+        for i in mine:
+            try:
+                results[i] = function(i)
+            except KeyboardInterrupt:
+                if self.rank:
+                    os._exit(130)
+                raise
             except PlotError as e:
-                failures.append((i, ("plot", str(e))))
+                failure = (i, ("plot", str(e)))
                 break
             except Exception as e:
-                failures.append((i, ("raise", e)))
+                failure = (i, ("raise", e) if self.rank == 0 else
+                           ("error", type(e).__name__, str(e)))
                 break
-        _collect(children, results, failures)
-    finally:
-        _stop(children)
-    return _results_or_raise(results, failures)
-
-
-def start_forked(function, items):
-    """Starts [function(item) for item in items] in forked processes, at most one per idle
-    CPU, each taking every n-th item, and returns a function that waits for them and returns
-    the results, raising the first item's exception as map_forked does: this process meanwhile
-    does something else (imports matplotlib while the data is read). One idle CPU or no fork:
-    the items are computed when that function is called, in this process, so that what fails
-    first fails as it would in one process. The returned function must be called (in a
-    `try`), or the processes given to stop_forked."""
-    items = list(items)
-    idle = idle_cpus()
-    workers = min(idle, len(items))
-    if idle < 2 or not hasattr(os, "fork"):
-        def here():
-            return [function(item) for item in items]
-        here.children = []
-        return here
-    groups = [list(range(w, len(items), workers)) for w in range(workers)]
-    children = _fork_children(function, items, groups)
-
-    def wait():
-        results = [None] * len(items)
-        failures = []
-        try:
-            _collect(children, results, failures)
-        finally:
-            _stop(children)
+        if self.rank:
+            self._send(("ok", {i: results[i] for i in mine if failure is None or i < failure[0]},
+                        failure))
+        failures = [failure] if failure else []
+        while self.children:
+            read_fd, pid, rank = self.children[0]
+            with os.fdopen(read_fd, "rb") as pipe:
+                self.children.pop(0)
+                data = pipe.read()
+            _, status = os.waitpid(pid, 0)
+            outcome = _forked_outcome(data, status)
+            first = next(iter(range(rank, count, self.size)), count)
+            if outcome[0] == "ok":
+                for i, result in outcome[1].items():
+                    results[i] = result
+                if outcome[2] is not None:
+                    failures.append(outcome[2])
+            elif outcome[0] == "failed":
+                failures.append((first, outcome[1]))
+            else:
+                failures.append((first, outcome))
         return _results_or_raise(results, failures)
-    wait.children = children
-    return wait
 
-
-def stop_forked(wait):
-    """Stops and reaps the processes of start_forked's `wait` that is not to be called."""
-    _stop(wait.children)
-
-
-def _fork_children(function, items, groups):
-    """One forked process per group of item indices: [(read end of its pipe, pid, group)]."""
-    sys.stdout.flush()
-    sys.stderr.flush()
-    children = []
-    try:
-        for group in groups:
-            read_fd, write_fd = os.pipe()
-            pid = os.fork()
-            if pid == 0:  # the child: never returns
-                os.close(read_fd)
-                _forked_child(function, [items[i] for i in group], write_fd)
-            os.close(write_fd)
-            children.append((read_fd, pid, group))
-    except BaseException:
-        _stop(children)
-        raise
-    return children
-
-
-def _collect(children, results, failures):
-    """Each child's results into `results`, its first failure into `failures`, in turn (a
-    child writes to its own pipe only, so reading them one after the other cannot block)."""
-    while children:
-        read_fd, pid, group = children[0]
-        with os.fdopen(read_fd, "rb") as pipe:
-            children.pop(0)
-            data = pipe.read()
-        _, status = os.waitpid(pid, 0)
-        outcome = _forked_outcome(data, status)
-        if outcome[0] == "ok":
-            for i, result in zip(group, outcome[1]):
-                results[i] = result
-            if len(outcome[1]) < len(group):
-                failures.append((group[len(outcome[1])], outcome[2]))
-        else:
-            failures.append((group[0], outcome))
+    def _send(self, outcome):
+        """A copy's outcome pickled into its pipe; then os._exit (no cleanup of the parent's:
+        its buffers, atexit handlers, files)."""
+        status = 0
+        try:
+            data = pickle.dumps(outcome, protocol=pickle.HIGHEST_PROTOCOL)
+            with os.fdopen(self.write_fd, "wb") as pipe:
+                pipe.write(data)
+        except KeyboardInterrupt:
+            status = 130
+        except BaseException:  # noqa: BLE001 -- the parent reports a copy that gave nothing
+            status = 1
+        finally:
+            os._exit(status)
 
 
 def _stop(children):
@@ -335,36 +330,9 @@ def _results_or_raise(results, failures):
     return results
 
 
-def _forked_child(function, items, fd):
-    """A forked process of map_forked: ("ok", [function(item)...], failure) pickled into the
-    pipe fd, the results up to the first item that failed and how it failed (None if none);
-    then os._exit (no cleanup of the parent's: its buffers, atexit handlers, files)."""
-    status = 0
-    try:
-        results, failure = [], None
-        try:
-            for item in items:
-                results.append(function(item))
-        except KeyboardInterrupt:
-            os._exit(130)
-        except PlotError as e:
-            failure = ("plot", str(e))
-        except BaseException as e:  # noqa: BLE001 -- said by the parent as run_main would
-            failure = ("error", type(e).__name__, str(e))
-        data = pickle.dumps(("ok", results, failure), protocol=pickle.HIGHEST_PROTOCOL)
-        with os.fdopen(fd, "wb") as pipe:
-            pipe.write(data)
-    except KeyboardInterrupt:
-        status = 130
-    except BaseException:  # noqa: BLE001 -- the parent reports a process that gave nothing
-        status = 1
-    finally:
-        os._exit(status)
-
-
 def _forked_outcome(data, status):
-    """What a process of map_forked gave: ("ok", results, failure or None), or its failure as
-    ("interrupted",) or ("error", kind, message)."""
+    """What a copy of a Team sent: ("ok", {i: result}, (i, failure) or None), ("failed",
+    failure), or else how it ended, as ("interrupted",) or ("error", kind, message)."""
     if os.WIFSIGNALED(status) and os.WTERMSIG(status) == signal.SIGINT or \
             os.WIFEXITED(status) and os.WEXITSTATUS(status) == 130:
         return ("interrupted",)

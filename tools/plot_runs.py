@@ -46,7 +46,7 @@ if "PlotError" not in globals():
     # comes first, cmake/embed_text.cmake -DPREFIX, and these names are already defined.)
     sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
     from plot_common import GRID_STYLE, LABEL_STYLE, Parser, PlotError, import_plotting, \
-        map_forked, publish, run_main, start_forked, stop_forked, style_matplotlib
+        Team, publish, run_main, style_matplotlib
 
 ADVICE = ("quadforce plot needs Python 3 with matplotlib: install Debian's python3-matplotlib "
           "(scripts/install-deps.sh does it), or set QUADFORCE_PYTHON")
@@ -339,11 +339,10 @@ class Run:
         return None
 
 
-def import_plotting_runs(after_numpy=None):
+def import_plotting_runs():
     """numpy and matplotlib (Agg), with the advice when this interpreter lacks them. Only what
-    the figures use: matplotlib.figure.Figure, not pyplot (its import costs time).
-    after_numpy(numpy) is called between the two (import_plotting)."""
-    np, matplotlib, _ = import_plotting(ADVICE, pyplot=False, after_numpy=after_numpy)
+    the figures use: matplotlib.figure.Figure, not pyplot (its import costs time)."""
+    np, matplotlib, _ = import_plotting(ADVICE, pyplot=False)
     from matplotlib.figure import Figure as MplFigure
     from matplotlib.legend import Legend
     from matplotlib.lines import Line2D
@@ -772,12 +771,11 @@ def chosen_figures(np, runs, named):
     return draw, skipped
 
 
-def render(ctx, runs, names, formats):
-    """The figures `names`, each in `formats`, as (file name, bytes), in memory: each figure
-    in its own process where there are several CPUs (map_forked)."""
-    def draw(name):
-        return render_figure(ctx, runs, name, formats)
-    return [f for files in map_forked(draw, names) for f in files]
+def render(ctx, runs, names, formats, team):
+    """The figures `names`, each in `formats`, as (file name, bytes), in memory: every n-th
+    figure in each process of the team (Team.gather)."""
+    drawn = team.gather(lambda i: render_figure(ctx, runs, names[i], formats), len(names))
+    return [f for files in drawn for f in files]
 
 
 def render_figure(ctx, runs, name, formats):
@@ -814,25 +812,24 @@ def main(argv):
         run.check()
     if len(runs) == 1 and not args.label and runs[0].scenario:
         runs[0].label = runs[0].scenario
-    # The trajectories are read in forked processes (one per CPU) as soon as numpy is
-    # imported, while this one imports matplotlib; one CPU: here, after the imports.
-    reading = []
-    try:
-        ctx = Context(args, *import_plotting_runs(
-            lambda np: reading.append(start_forked(lambda run: run.load(np), runs))))
-    except BaseException:
-        for wait in reading:
-            stop_forked(wait)
-        raise
+    # One process per idle CPU from here, each importing, reading and choosing for itself and
+    # drawing its share of the figures; this one prints and writes (Team).
+    team = Team()
+    return team.run(lambda: plot(args, runs, team))
+
+
+def plot(args, runs, team):
+    ctx = Context(args, *import_plotting_runs())
     style_runs(ctx.matplotlib, args.font_size)
-    for run, data in zip(runs, reading[0]()):
-        run.data = data
+    for run in runs:
+        run.load(ctx.np)
         run.steps = reference_steps(ctx.np, run.data["t"], run.data["z_ref"])
     names, skipped = chosen_figures(ctx.np, runs, args.figures)
-    for name, why in skipped:
-        print(f"skipped {name}: {why} (name it in --figures to draw it)")
-    sys.stdout.flush()
-    files = render(ctx, runs, names, args.format)
+    if team.rank == 0:
+        for name, why in skipped:
+            print(f"skipped {name}: {why} (name it in --figures to draw it)")
+        sys.stdout.flush()
+    files = render(ctx, runs, names, args.format, team)
     publish(files, args.stage, args.out or args.run_dirs[0])
     return 0
 
