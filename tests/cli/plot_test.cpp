@@ -270,8 +270,8 @@ TEST_F(Plot, ATrajectoryWithoutRows) {
 }
 
 TEST_F(Plot, ATrajectoryWithABadNumber) {
-  // Read in a forked process (QUADFORCE_PLOT_JOBS=2) or here (1): the same message, the file
-  // and line named, and no figure.
+  // Drawn by two processes (QUADFORCE_PLOT_JOBS=2), each reading the file, or by one: the
+  // same message, the file and line named, once, and no figure.
   make_run("run");
   std::string csv = read_file(path("run/trajectory.csv"));
   std::size_t at = 0;
@@ -283,8 +283,10 @@ TEST_F(Plot, ATrajectoryWithABadNumber) {
   write_file(path("run/trajectory.csv"), csv);
   for (const char* jobs : {"1", "2"}) {
     SCOPED_TRACE(jobs);
-    expect_failure(quadforce({"plot", "run"}, {std::string("QUADFORCE_PLOT_JOBS=") + jobs}),
-                   {"run/trajectory.csv:300: column z: expected a number, got 'abc'"}, {"run"});
+    const Result r = quadforce({"plot", "run"}, {std::string("QUADFORCE_PLOT_JOBS=") + jobs});
+    expect_failure(r, {"run/trajectory.csv:300: column z: expected a number, got 'abc'"},
+                   {"run"});
+    EXPECT_EQ(r.err.find("quadforce: error:"), r.err.rfind("quadforce: error:")) << r.err;
     EXPECT_EQ(names_in(path("run")), kRunFiles);
   }
   expect_failure(quadforce({"plot", "run"}, {"QUADFORCE_PLOT_JOBS=two"}),
