@@ -88,6 +88,17 @@ function start() {
   const controls = new OrbitControls(camera, renderer.domElement);
   controls.target.copy(start_W);
   controls.update();
+  // Follow keeps the camera at the offset from the vehicle that the user last chose (orbiting,
+  // panning, zooming), but not lower than 4 arm lengths above the ground plane z = 0, where the
+  // runs start: near the ground it looks down on the vehicle.
+  const followOffset = camera.position.clone().sub(controls.target);
+  controls.addEventListener('end', () => followOffset.copy(camera.position).sub(controls.target));
+  function follow() {
+    controls.target.copy(world.vehicle.position);
+    camera.position.copy(controls.target).add(followOffset);
+    camera.position.z = Math.max(camera.position.z, Math.min(0, controls.target.z) + 4 * l);
+    controls.update();
+  }
 
   const readoutCells = READOUT.map(([, label]) => {
     const row = element('tr', {}, ui.readout);
@@ -108,14 +119,8 @@ function start() {
     time_s = Math.min(Math.max(Number(t) || 0, 0), run.duration_s);
     const i = sampleAt(v.t, time_s);
     if (i !== shown) {
-      const previous_W = shown >= 0 ? world.vehicle.position.clone() : start_W.clone();
       world.show(i);
-      if (ui.followBox.checked) {
-        const moved = world.vehicle.position.clone().sub(previous_W);
-        camera.position.add(moved);
-        controls.target.add(moved);
-        controls.update();
-      }
+      if (ui.followBox.checked) follow();
       shown = i;
       READOUT.forEach(([column, , digits], k) => {
         readoutCells[k].textContent = v[column] ? v[column][i].toFixed(digits) : '';
