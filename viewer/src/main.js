@@ -112,8 +112,7 @@ function start() {
   let lastFrame_ms = null;
   const plots = makePlots(ui.plots, run, (t) => setTime(t));
 
-  function render() { renderer.render(scene(), camera); }
-  function scene() { return world.scene; }
+  function render() { renderer.render(world.scene, camera); }
 
   function setTime(t) {
     time_s = Math.min(Math.max(Number(t) || 0, 0), run.duration_s);
