@@ -160,7 +160,9 @@ function start() {
     camera.aspect = w / h;
     camera.updateProjectionMatrix();
     const plotWidth = Math.max(ui.plots.clientWidth, 200);
-    const plotHeight = Math.max(Math.floor((ui.plots.clientHeight - 8) / plots.length) - 70, 120);
+    // Each plot's canvas gets its share of the column less its title's and legend's height.
+    const chrome_px = Math.max(...plots.map((p) => p.chromeHeight()));
+    const plotHeight = Math.max(Math.floor(ui.plots.clientHeight / plots.length) - chrome_px - 6, 100);
     for (const p of plots) p.resize(plotWidth, plotHeight);
     render();
   }
@@ -182,6 +184,9 @@ function start() {
     ui.speed.value = String(nearest);
   }
   resize();
+  // Once more after the first layout: the plots' titles and legends have their final height
+  // only once the plots have their width.
+  requestAnimationFrame(resize);
   setTime(options.t ?? 0);
   setPlaying(false);
   requestAnimationFrame(frame);

@@ -50,6 +50,12 @@ class Plot {
     this.time_s = 0;
   }
 
+  /// The height (CSS px) of what surrounds the canvas: the title and the legend.
+  chromeHeight() {
+    const height = (selector) => this.u.root.querySelector(selector).offsetHeight;
+    return height('.u-title') + height('.u-legend');
+  }
+
   resize(width, height) {
     this.u.setSize({ width, height });
   }
