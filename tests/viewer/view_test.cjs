@@ -69,7 +69,7 @@ async function checkSliderTime(page, tr, label) {
     return { slider: Number(document.getElementById('qf-time').value), time: v.time_s(),
              sample: v.sample(), vehicle: v.vehicle(), cursors: v.cursorTimes(),
              plotWidth_px: document.querySelector('.qf-plot .u-over').clientWidth,
-             duration: v.run.duration_s, rate: 250 };
+             duration: v.run.duration_s };
   });
   const t = shown.slider;
   const sampleT = shown.sample.t;

@@ -170,6 +170,18 @@ int write_all(int fd, std::string_view bytes) {
   return 0;
 }
 
+ReplaceError replace_file(const std::string& path, const std::string& tmp,
+                          std::string_view bytes) {
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) return {errno, true};
+  int err = write_all(fd, bytes);
+  if (err == 0 && ::fsync(fd) != 0) err = errno;
+  if (::close(fd) != 0 && err == 0) err = errno;
+  if (err == 0 && std::rename(tmp.c_str(), path.c_str()) != 0) err = errno;
+  if (err != 0) ::unlink(tmp.c_str());
+  return {err, false};
+}
+
 namespace {
 
 /// Writes the new file `name` in directory `dir_fd` with `bytes`, flushed to the disk (so that
@@ -577,18 +589,12 @@ std::string RunDirFile::write(std::string_view bytes) {
     return run_dir_->path(name_);
   }
   const std::string tmp = fmt::format("{}.tmp-{}", out_, ::getpid());
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
-  if (fd < 0) {
-    throw OutputError(fmt::format("{}: cannot create the file ({} beside it first): {}", out_,
-                                  tmp, std::strerror(errno)));
-  }
-  int err = write_all(fd, bytes);
-  if (err == 0 && ::fsync(fd) != 0) err = errno;
-  if (::close(fd) != 0 && err == 0) err = errno;
-  if (err == 0 && std::rename(tmp.c_str(), out_.c_str()) != 0) err = errno;
-  if (err != 0) {
-    ::unlink(tmp.c_str());
-    throw OutputError(fmt::format("{}: cannot write the file: {}", out_, std::strerror(err)));
+  if (const ReplaceError e = replace_file(out_, tmp, bytes); e.error != 0) {
+    const char* why = std::strerror(e.error);
+    throw OutputError(e.creating
+                          ? fmt::format("{}: cannot create the file ({} beside it first): {}",
+                                        out_, tmp, why)
+                          : fmt::format("{}: cannot write the file: {}", out_, why));
   }
   return out_;
 }

@@ -33,6 +33,16 @@ std::string read_text_file(const std::string& path, std::uint64_t max_bytes, std
 /// or the errno of the failure.
 int write_all(int fd, std::string_view bytes);
 
+/// How replace_file failed: the errno of the step, and whether `tmp` could not be created.
+struct ReplaceError {
+  int error = 0;  ///< 0: the file was replaced
+  bool creating = false;
+};
+/// Replaces the file `path` by one holding `bytes`, so that a reader sees the old file or the
+/// whole new one, never a part: writes `tmp` (created or truncated; on `path`'s file system),
+/// flushes it to the disk, renames it onto `path`. On failure `tmp` is removed.
+ReplaceError replace_file(const std::string& path, const std::string& tmp, std::string_view bytes);
+
 /// A file to write: its name and its bytes, which must stay valid during the call.
 struct OutputFileView {
   std::string name;

@@ -131,14 +131,10 @@ void Journal::checkpoint() {
   }
   const std::string record = sweep_yaml(*plan_, ResultsRecord{false, rows_, crc_});
   const std::string tmp = yaml_path() + ".new";
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw io::OutputError(fmt::format("{}: cannot create: {}", tmp, errno_text()));
-  const bool ok = io::write_all(fd, record) == 0 && ::fsync(fd) == 0;
-  const std::string why = errno_text();
-  ::close(fd);
-  if (!ok || ::rename(tmp.c_str(), yaml_path().c_str()) != 0) {
-    ::unlink(tmp.c_str());
-    throw io::OutputError(fmt::format("{}: cannot write: {}", yaml_path(), ok ? errno_text() : why));
+  if (const io::ReplaceError e = io::replace_file(yaml_path(), tmp, record); e.error != 0) {
+    const std::string why = errno_text(e.error);
+    throw io::OutputError(e.creating ? fmt::format("{}: cannot create: {}", tmp, why)
+                                     : fmt::format("{}: cannot write: {}", yaml_path(), why));
   }
   checkpointed_ = rows_;
   last_checkpoint_ = std::chrono::steady_clock::now();
