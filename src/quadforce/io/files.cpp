@@ -81,6 +81,8 @@ constexpr const char* kLockName = ".quadforce.lock";
 constexpr const char* kManifestName = ".quadforce-manifest.json";
 constexpr std::string_view kStagingPrefix = ".quadforce-staging-";
 constexpr std::string_view kReserved = ".quadforce";
+// The temporary files of replace_file: in the target's directory, so that the rename is atomic.
+constexpr std::string_view kTmpPrefix = ".quadforce-tmp-";
 constexpr const char* kManifestFormat = "quadforce output manifest 1";
 // Room kept under PATH_MAX for the names below DIR (staging directory and file name), so that
 // the path of every file written is a valid path too.
@@ -156,6 +158,76 @@ std::string host_name() {
   return host;
 }
 
+bool is_reserved(std::string_view name) { return name.substr(0, kReserved.size()) == kReserved; }
+
+bool starts_with(std::string_view text, std::string_view prefix) {
+  return text.substr(0, prefix.size()) == prefix;
+}
+
+/// Why `name` in the directory `dir_fd` cannot be replaced by a rename, or "" when it can: it
+/// is absent or a regular file. A symbolic link is not followed (the rename would replace the
+/// link, not its target: the user named a link, so it is said).
+std::string not_replaceable(int dir_fd, const std::string& name) {
+  struct stat st {};
+  if (::fstatat(dir_fd, name.c_str(), &st, AT_SYMLINK_NOFOLLOW) != 0) {
+    return errno == ENOENT ? std::string() : "cannot inspect it: " + errno_text(errno);
+  }
+  if (S_ISREG(st.st_mode)) return {};
+  std::string_view kind = "is not a regular file";
+  if (S_ISDIR(st.st_mode)) kind = "is a directory";
+  if (S_ISLNK(st.st_mode)) kind = "is a symbolic link (name the file it points to instead)";
+  if (S_ISCHR(st.st_mode) || S_ISBLK(st.st_mode)) kind = "is a device";
+  if (S_ISFIFO(st.st_mode)) kind = "is a FIFO (named pipe)";
+  if (S_ISSOCK(st.st_mode)) kind = "is a socket";
+  return fmt::format("{}; expected a regular file to replace, or a new name", kind);
+}
+
+/// A file path cut into its directory and its last name ("a/b" -> "a", "b"; "b" -> ".", "b").
+struct DirAndName {
+  std::string dir;
+  std::string name;
+};
+DirAndName split_file_path(const std::string& path) {
+  if (path.empty()) throw OutputError("output file: the path is empty");
+  const std::size_t slash = path.rfind('/');
+  DirAndName d{slash == std::string::npos ? "." : slash == 0 ? "/" : path.substr(0, slash),
+               slash == std::string::npos ? path : path.substr(slash + 1)};
+  if (d.name.empty() || d.name == "." || d.name == "..") {
+    throw OutputError(fmt::format("{}: is a directory; expected the path of a file",
+                                  shortened(path)));
+  }
+  if (d.name.size() > NAME_MAX) {
+    throw OutputError(fmt::format("{}: the name is {} bytes, over the limit of {} (NAME_MAX)",
+                                  shortened(path), d.name.size(), NAME_MAX));
+  }
+  if (is_reserved(d.name)) {
+    throw OutputError(fmt::format("{}: names that start with '{}' are quadforce's own (locks, "
+                                  "manifests, temporary files); choose another name",
+                                  shortened(path), kReserved));
+  }
+  return d;
+}
+
+/// An open directory, closed on every way out.
+class DirFd {
+ public:
+  /// Throws OutputError "SHOWN: cannot open its directory DIR: CAUSE".
+  DirFd(const std::string& dir, const std::string& shown)
+      : fd_(::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC)) {
+    if (fd_ < 0) {
+      throw OutputError(fmt::format("{}: cannot open its directory {}: {}", shortened(shown),
+                                    shortened(dir), errno_text(errno)));
+    }
+  }
+  DirFd(const DirFd&) = delete;
+  DirFd& operator=(const DirFd&) = delete;
+  ~DirFd() { ::close(fd_); }
+  int get() const { return fd_; }
+
+ private:
+  int fd_;
+};
+
 }  // namespace
 
 int write_all(int fd, std::string_view bytes) {
@@ -168,18 +240,6 @@ int write_all(int fd, std::string_view bytes) {
     }
   }
   return 0;
-}
-
-ReplaceError replace_file(const std::string& path, const std::string& tmp,
-                          std::string_view bytes) {
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) return {errno, true};
-  int err = write_all(fd, bytes);
-  if (err == 0 && ::fsync(fd) != 0) err = errno;
-  if (::close(fd) != 0 && err == 0) err = errno;
-  if (err == 0 && std::rename(tmp.c_str(), path.c_str()) != 0) err = errno;
-  if (err != 0) ::unlink(tmp.c_str());
-  return {err, false};
 }
 
 namespace {
@@ -226,6 +286,40 @@ constexpr int kEndingSignals[3] = {SIGINT, SIGTERM, SIGHUP};
 
 }  // namespace
 
+void replace_file(const std::string& path, std::string_view bytes) {
+  const DirAndName target = split_file_path(path);
+  const DirFd dir(target.dir, path);
+  const auto fail = [&](const std::string& why) {
+    throw OutputError(fmt::format("{}: {}", shortened(path), why));
+  };
+  if (const std::string why = not_replaceable(dir.get(), target.name); !why.empty()) fail(why);
+  const HeldSignals held;  // a Ctrl-C comes after the temporary is renamed or removed
+  std::string tmp;
+  int fd = -1;
+  for (int attempt = 0; fd < 0; ++attempt) {
+    tmp = std::string(kTmpPrefix) + random_letters(16);
+    fd = ::openat(dir.get(), tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC,
+                  0666);
+    if (fd < 0 && (errno != EEXIST || attempt == 100)) {
+      fail(fmt::format("cannot create a temporary file in {}: {}", shortened(target.dir),
+                       errno_text(errno)));
+    }
+  }
+  int error = write_all(fd, bytes);
+  if (error == 0 && ::fsync(fd) != 0) error = errno;
+  if (::close(fd) != 0 && error == 0) error = errno;
+  std::string why = error != 0 ? "cannot write the file: " + errno_text(error)
+                               : not_replaceable(dir.get(), target.name);
+  if (why.empty() && ::renameat(dir.get(), tmp.c_str(), dir.get(), target.name.c_str()) != 0) {
+    why = "cannot move the file into place: " + errno_text(errno);
+  }
+  if (!why.empty()) {
+    ::unlinkat(dir.get(), tmp.c_str(), 0);
+    fail(why);
+  }
+  ::fsync(dir.get());  // the rename on disk
+}
+
 void OutputDir::on_signal(int signal) noexcept {
   if (const OutputDir* out = g_removed_on_signal.load()) out->remove_in_signal_handler();
   // Then as if it had not been caught: the process ends by the signal (exit status 128 + n).
@@ -254,10 +348,12 @@ OutputDir::OutputDir(std::string dir, OnSignal on_signal) : dir_(std::move(dir))
     // Every live writer holds the lock while its staging directory exists: those left now
     // are of writers that were killed.
     for (const std::string& name : entries_of(dir_fd_)) {
-      if (std::string_view(name).substr(0, kStagingPrefix.size()) == kStagingPrefix) {
-        remove_tree(dir_fd_, name);
-      }
+      if (starts_with(name, kStagingPrefix)) remove_tree(dir_fd_, name);
+      // Temporary files of replace_file, written only under this lock in DIR (the journal's
+      // checkpoints): those left are of writers that were killed.
+      if (starts_with(name, kTmpPrefix)) ::unlinkat(dir_fd_, name.c_str(), 0);
     }
+    if (const std::optional<OutputManifest> m = read_output_manifest(dir_)) listed_ = m->files;
     make_staging();
     if (on_signal == OnSignal::kRemove) {
       const OutputDir* none = nullptr;
@@ -455,22 +551,20 @@ std::vector<std::string> OutputDir::commit_staged(const std::vector<std::string>
     }
     listed.push_back({{"name", n}, {"bytes", static_cast<std::uint64_t>(st.st_size)}});
   }
+  const auto in = [](const std::vector<std::string>& v, const std::string& name) {
+    return std::find(v.begin(), v.end(), name) != v.end();
+  };
   if (manifest == Manifest::kAdd) {
     // The files already listed stay listed if they are still there, unchanged in size, and
     // neither rewritten nor superseded now.
-    if (const std::optional<OutputManifest> before = read_output_manifest(dir_)) {
-      for (const ManifestEntry& e : before->files) {
-        const auto in = [&](const std::vector<std::string>& v) {
-          return std::find(v.begin(), v.end(), e.name) != v.end();
-        };
-        struct stat st {};
-        if (in(names) || in(stale) ||
-            ::fstatat(dir_fd_, e.name.c_str(), &st, AT_SYMLINK_NOFOLLOW) != 0 ||
-            !S_ISREG(st.st_mode) || static_cast<std::uint64_t>(st.st_size) != e.bytes) {
-          continue;
-        }
-        listed.push_back({{"name", e.name}, {"bytes", e.bytes}});
+    for (const ManifestEntry& e : listed_) {
+      struct stat st {};
+      if (in(names, e.name) || in(stale, e.name) ||
+          ::fstatat(dir_fd_, e.name.c_str(), &st, AT_SYMLINK_NOFOLLOW) != 0 ||
+          !S_ISREG(st.st_mode) || static_cast<std::uint64_t>(st.st_size) != e.bytes) {
+        continue;
       }
+      listed.push_back({{"name", e.name}, {"bytes", e.bytes}});
     }
   }
   nlohmann::ordered_json m;
@@ -486,22 +580,28 @@ std::vector<std::string> OutputDir::commit_staged(const std::vector<std::string>
     fail(fmt::format("cannot write {}: {}", kManifestName, errno_text(error)));
   }
 
-  // The manifest goes first and comes back last: while it is missing, readers know that the
-  // directory is not a complete set.
-  if (::unlinkat(dir_fd_, kManifestName, 0) != 0 && errno != ENOENT) {
+  // A new set of files (kReplace): the manifest goes first and comes back last, so that while
+  // it is missing readers know that the directory is not a complete set. Files added to the
+  // run in DIR (kAdd): the old manifest stays until the new one replaces it, so that a commit
+  // that fails leaves the run as it was listed.
+  if (manifest == Manifest::kReplace && ::unlinkat(dir_fd_, kManifestName, 0) != 0 &&
+      errno != ENOENT) {
     fail(fmt::format("cannot remove the old {}: {}", kManifestName, errno_text(errno)));
   }
   for (const std::string& n : names) {
     if (::renameat(staging_fd_, n.c_str(), dir_fd_, n.c_str()) != 0) {
-      fail(fmt::format("cannot move {} into place: {} (the directory has no manifest now: its "
-                       "files may be a mix of two runs)",
-                       n, errno_text(errno)));
+      fail(fmt::format("cannot move {} into place: {}{}", n, errno_text(errno),
+                       manifest == Manifest::kReplace
+                           ? " (the directory has no manifest now: its files may be a mix of "
+                             "two runs)"
+                           : ""));
     }
   }
-  for (const std::string& n : stale) {
-    if (std::find(names.begin(), names.end(), n) != names.end()) continue;
-    if (::unlinkat(dir_fd_, n.c_str(), 0) != 0 && errno != ENOENT) {
-      fail(fmt::format("cannot remove {} of an earlier run: {}", n, errno_text(errno)));
+  // Only files our earlier commit listed: a file of the user's is never removed.
+  for (const ManifestEntry& e : listed_) {
+    if (!in(stale, e.name) || in(names, e.name)) continue;
+    if (::unlinkat(dir_fd_, e.name.c_str(), 0) != 0 && errno != ENOENT) {
+      fail(fmt::format("cannot remove {} of an earlier run: {}", e.name, errno_text(errno)));
     }
   }
   if (::renameat(staging_fd_, kManifestName, dir_fd_, kManifestName) != 0) {
@@ -578,24 +678,66 @@ void write_output_file_views(const std::string& dir, const std::vector<OutputFil
   out.commit(files, stale);
 }
 
+void OutputDir::check_replaceable(std::string_view name) const {
+  if (const std::string why = not_replaceable(dir_fd_, std::string(name)); !why.empty()) {
+    throw OutputError(fmt::format("{}: {}", shortened(path(name)), why));
+  }
+}
+
+namespace {
+
+/// The name's suffix from its last dot ("view.html" -> ".html"), or "".
+std::string_view suffix_of(std::string_view name) {
+  const std::size_t dot = name.rfind('.');
+  return dot == std::string_view::npos ? std::string_view() : name.substr(dot);
+}
+
+}  // namespace
+
 RunDirFile::RunDirFile(const std::string& run_dir, std::string name, std::string out)
-    : name_(std::move(name)), out_(std::move(out)) {
-  if (out_.empty()) run_dir_.emplace(run_dir);
+    : name_(std::move(name)) {
+  std::string dir = run_dir;
+  std::string shown;  // the target as the user named it
+  const std::string default_suffix(suffix_of(name_));
+  if (!out.empty()) {
+    const DirAndName target = split_file_path(out);
+    const DirFd parent(target.dir, out);
+    if (const std::string why = not_replaceable(parent.get(), target.name); !why.empty()) {
+      throw OutputError(fmt::format("{}: {}", shortened(out), why));
+    }
+    // A directory of ours (a run's, a sweep's) is written through its lock and manifest, as
+    // the default file is: never behind the back of a writer or a reader of it.
+    struct stat st {};
+    const bool ours = ::fstatat(parent.get(), kManifestName, &st, AT_SYMLINK_NOFOLLOW) == 0 ||
+                      ::fstatat(parent.get(), kLockName, &st, AT_SYMLINK_NOFOLLOW) == 0;
+    if (!ours) {
+      out_ = std::move(out);
+      return;
+    }
+    dir = target.dir;
+    name_ = target.name;
+    shown = out;
+  }
+  dir_.emplace(dir);
+  if (shown.empty()) shown = dir_->path(name_);
+  dir_->check_replaceable(name_);
+  for (const ManifestEntry& e : dir_->listed()) {
+    if (e.name == name_ && suffix_of(e.name) != default_suffix) {
+      throw OutputError(fmt::format(
+          "{}: is a file of the output in {} (listed in its manifest), not a {} file: writing "
+          "there would replace it; choose another --out",
+          shortened(shown), shortened(dir), default_suffix));
+    }
+  }
 }
 
 std::string RunDirFile::write(std::string_view bytes) {
-  if (run_dir_) {
-    run_dir_->commit({{name_, bytes}}, {}, OutputDir::Manifest::kAdd);
-    return run_dir_->path(name_);
+  if (dir_) {
+    dir_->check_replaceable(name_);
+    dir_->commit({{name_, bytes}}, {}, OutputDir::Manifest::kAdd);
+    return dir_->path(name_);
   }
-  const std::string tmp = fmt::format("{}.tmp-{}", out_, ::getpid());
-  if (const ReplaceError e = replace_file(out_, tmp, bytes); e.error != 0) {
-    const char* why = std::strerror(e.error);
-    throw OutputError(e.creating
-                          ? fmt::format("{}: cannot create the file ({} beside it first): {}",
-                                        out_, tmp, why)
-                          : fmt::format("{}: cannot write the file: {}", out_, why));
-  }
+  replace_file(out_, bytes);
   return out_;
 }
 

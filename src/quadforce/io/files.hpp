@@ -33,20 +33,28 @@ std::string read_text_file(const std::string& path, std::uint64_t max_bytes, std
 /// or the errno of the failure.
 int write_all(int fd, std::string_view bytes);
 
-/// How replace_file failed: the errno of the step, and whether `tmp` could not be created.
-struct ReplaceError {
-  int error = 0;  ///< 0: the file was replaced
-  bool creating = false;
-};
-/// Replaces the file `path` by one holding `bytes`, so that a reader sees the old file or the
-/// whole new one, never a part: writes `tmp` (created or truncated; on `path`'s file system),
-/// flushes it to the disk, renames it onto `path`. On failure `tmp` is removed.
-ReplaceError replace_file(const std::string& path, const std::string& tmp, std::string_view bytes);
+/// Replaces the regular file `path`, or creates it, with one holding `bytes`, so that a reader
+/// sees the old file or the whole new one, never a part. The bytes go to a new temporary file
+/// in path's directory (".quadforce-tmp-" and 16 random letters, created with
+/// O_CREAT|O_EXCL|O_NOFOLLOW: never an existing file, never a symbolic link's target; another
+/// name on EEXIST), are flushed to the disk, and the temporary is renamed onto `path`. The
+/// ending signals (SIGINT, SIGTERM, SIGHUP) are held meanwhile, and the temporary is removed
+/// on every failure. Throws OutputError "PATH: ..." when `path` is (before the write, or just
+/// before the rename) anything but a regular file: a directory, a symbolic link, a device, a
+/// FIFO or a socket; when its name is one of this program's (".quadforce..."); or when a step
+/// fails, with the system's reason.
+void replace_file(const std::string& path, std::string_view bytes);
 
 /// A file to write: its name and its bytes, which must stay valid during the call.
 struct OutputFileView {
   std::string name;
   std::string_view content;
+};
+
+/// A file of a committed output, as listed in its manifest.
+struct ManifestEntry {
+  std::string name;
+  std::uint64_t bytes = 0;
 };
 
 /// An output directory, claimed before the work that fills it and published all at once.
@@ -59,9 +67,12 @@ struct OutputFileView {
 /// DIR (.quadforce-staging-PID-XXXXXX: on DIR's file system, so every final rename is
 /// atomic). A second writer into DIR fails at its constructor, naming the holder.
 ///
-/// commit() publishes the staged files: it removes DIR/.quadforce-manifest.json, renames each
-/// file into place, removes `stale` files of an earlier run, and writes a new manifest last
-/// (see read_output_manifest). Without commit, the destructor removes the staging directory,
+/// commit() publishes the staged files: with Manifest::kReplace (a run) it removes
+/// DIR/.quadforce-manifest.json, renames each file into place, removes the `stale` files of an
+/// earlier run that its manifest listed (never a file no manifest of ours lists), and writes
+/// a new manifest last (see read_output_manifest). With Manifest::kAdd (files made from the
+/// run in DIR) the old manifest stays until the new one is renamed over it, so that a failed
+/// commit leaves the run's manifest as it was. Without commit, the destructor removes the staging directory,
 /// the lock file and the directories this object created (if empty), nothing else. The lock
 /// is held until then, so a long job may write its own files (e.g. a checkpoint) at path().
 class OutputDir {
@@ -89,6 +100,12 @@ class OutputDir {
   std::string path(std::string_view name) const;
   /// The staging directory, where another process (the plot script) may write files to commit.
   std::string staging_path() const;
+  /// The files DIR's manifest listed when DIR was claimed (none without a manifest): the
+  /// files of our earlier commit, which a commit may supersede.
+  const std::vector<ManifestEntry>& listed() const { return listed_; }
+  /// Throws OutputError unless `name` in DIR is absent or a regular file (a commit replaces
+  /// it by a rename): a directory, a symbolic link, a device, a FIFO or a socket is refused.
+  void check_replaceable(std::string_view name) const;
 
   /// Writes one file into the staging directory.
   void stage(std::string_view name, std::string_view content);
@@ -122,21 +139,21 @@ class OutputDir {
   std::string staging_name_;
   std::vector<std::string> staged_;
   std::vector<Created> created_;  // outermost first
+  std::vector<ManifestEntry> listed_;
   bool done_ = false;
   bool removed_on_signal_ = false;
 };
 
-/// A file of a committed output, as listed in its manifest.
-struct ManifestEntry {
-  std::string name;
-  std::uint64_t bytes = 0;
-};
-
-/// One file made from a finished run (`quadforce export`, `quadforce view`): into the run
-/// directory as `name` (an OutputDir claimed at construction, before the work, so that a busy
-/// directory fails at once; the file is added to the run's manifest), or to `out` when given,
-/// through a temporary file beside it and a rename (a reader sees the old file or the whole
-/// new one). Nothing is written unless write() is called.
+/// One file made from a finished run (`quadforce export`, `quadforce view`), claimed at
+/// construction, before the work, so that a bad or busy target fails at once. Nothing is
+/// written unless write() is called.
+/// - Without `out`: RUN_DIR/`name`, through RUN_DIR's lock, added to its manifest.
+/// - `out` in an output directory of ours (it holds a manifest or a lock file: a run, a sweep):
+///   the same, through that directory's lock and manifest; a file its manifest lists is
+///   replaced only by one of the same kind (the same name suffix as `name`), so a run's
+///   trajectory, scenario, summary or figures are never replaced by a log.
+/// - Any other `out`: replace_file.
+/// Either way `out` must be absent or a regular file, and not one of this program's names.
 class RunDirFile {
  public:
   RunDirFile(const std::string& run_dir, std::string name, std::string out);
@@ -144,9 +161,9 @@ class RunDirFile {
   std::string write(std::string_view bytes);
 
  private:
-  std::optional<OutputDir> run_dir_;
-  std::string name_;
-  std::string out_;
+  std::optional<OutputDir> dir_;  ///< the output directory written through, if any
+  std::string name_;              ///< the file's name in dir_
+  std::string out_;               ///< the plain file otherwise
 };
 
 /// DIR/.quadforce-manifest.json: the files of the last commit into DIR, written after them.

@@ -130,12 +130,7 @@ void Journal::checkpoint() {
     throw io::OutputError(fmt::format("{}: cannot sync: {}", csv_path(), errno_text()));
   }
   const std::string record = sweep_yaml(*plan_, ResultsRecord{false, rows_, crc_});
-  const std::string tmp = yaml_path() + ".new";
-  if (const io::ReplaceError e = io::replace_file(yaml_path(), tmp, record); e.error != 0) {
-    const std::string why = errno_text(e.error);
-    throw io::OutputError(e.creating ? fmt::format("{}: cannot create: {}", tmp, why)
-                                     : fmt::format("{}: cannot write: {}", yaml_path(), why));
-  }
+  io::replace_file(yaml_path(), record);
   checkpointed_ = rows_;
   last_checkpoint_ = std::chrono::steady_clock::now();
 }
@@ -147,7 +142,6 @@ void Journal::remove() {
   if (ec) throw io::OutputError(fmt::format("{}: cannot remove: {}", yaml_path(), ec.message()));
   fs::remove(csv_path(), ec);
   if (ec) throw io::OutputError(fmt::format("{}: cannot remove: {}", csv_path(), ec.message()));
-  fs::remove(yaml_path() + ".new", ec);  // left by a process killed mid-checkpoint, if any
 }
 
 }  // namespace quadforce::sweep
