@@ -25,14 +25,16 @@ set_source_files_properties(core/lanes_rk4_test.cpp core/lanes_laws_test.cpp PRO
 # ZLIB: mcap_writer_test recomputes MCAP's CRCs with zlib itself.
 find_package(ZLIB REQUIRED)
 quadforce_test_suite(quadforce_io_tests io quadforce_io yaml-cpp fmt::fmt ZLIB::ZLIB)
-quadforce_test_suite(quadforce_cli_tests cli quadforce_io fmt::fmt)
+quadforce_test_suite(quadforce_cli_tests cli quadforce_io fmt::fmt ZLIB::ZLIB)
 quadforce_test_suite(quadforce_view_tests view quadforce_view nlohmann_json::nlohmann_json)
 quadforce_test_suite(quadforce_scenario_tests scenarios quadforce_io)
 quadforce_test_suite(quadforce_sweep_tests sweep quadforce_sweep)
 quadforce_test_suite(quadforce_tune_tests tune quadforce_tune)
 quadforce_test_suite(quadforce_alloc_tests alloc quadforce_core)
 # The committed fuzz inputs (fuzz/corpus, fuzz/regressions) through the fuzzed entry points.
-quadforce_test_suite(quadforce_fuzz_input_tests fuzz quadforce_sweep)
+quadforce_test_suite(quadforce_fuzz_input_tests fuzz quadforce_sweep quadforce_view)
+# The harnesses' shared bodies (fuzz/*_fuzz.hpp) run here too.
+target_include_directories(quadforce_fuzz_input_tests PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
 
 # Suites that run the binary must rebuild it first.
 foreach(suite quadforce_cli_tests quadforce_sweep_tests quadforce_tune_tests)

@@ -72,6 +72,9 @@ DPI = 150
 DEFAULT_SIZE_IN = {"single": 6.4, "multi": 7.8, "one_row": 3.8, "two_rows": 5.4}
 DEFAULT_FONT_PT = 10.0
 NARROW_IN = 5.0  # a figure narrower than this (a paper's column) has its legend above the axes
+# The largest magnitude of a trajectory value (any unit), as the C++ readers check it
+# (io/run_files.hpp kMaxTrajectoryMagnitude).
+MAX_MAGNITUDE = 1e15
 ZOOM_BAND_M = 0.05  # Fig. 6b starts when z and z_ref are both this close to the ceiling.
 CONTACT_ZOOM_S = 1.0  # Fig. 6a's second panel: the first second of contact,
 CONTACT_LEAD_S = 0.05  # from a little before it (the force is zero up to contact).
@@ -215,6 +218,8 @@ class Run:
         self.summary_path = os.path.join(directory, "summary.json")
         self.header = []
         self.ceiling = 0.0
+        self.duration = 0.0  # s, summary.json
+        self.physics_dt = 0.0  # s, summary.json
         self.contact = None
         self.scenario = None
         self.data = {}
@@ -288,6 +293,8 @@ class Run:
         # The plots draw the surface as the paper's ceiling, a horizontal line at z_e: its
         # distance from the origin (the height for the default normal [0, 0, -1]).
         self.ceiling = number("surface_distance_m")
+        self.duration = number("duration_s")
+        self.physics_dt = number("physics_dt_s")
         self.contact = number("contact_time_s", nullable=True)
         scenario = summary.get("scenario")
         self.scenario = scenario if isinstance(scenario, str) else None
@@ -296,6 +303,7 @@ class Run:
         """The columns of COLUMNS (self.data, also returned) from the trajectory."""
         if self.npy:
             self._load_npy(np)
+            self._check_values(np)
             return self.data
         columns = [self.header.index(c) for c in COLUMNS]
         try:
@@ -307,7 +315,31 @@ class Run:
         if table.shape[0] == 0:
             raise PlotError(f"{self.trajectory}: no data rows, only the header")
         self.data = {name: np.ascontiguousarray(table[:, i]) for i, name in enumerate(COLUMNS)}
+        self._check_values(np)
         return self.data
+
+    def _check_values(self, np):
+        """Refuses what no run writes, as the C++ readers do: a value that is not finite (nan,
+        inf in any spelling) or beyond MAX_MAGNITUDE, times that do not increase from 0 s, and
+        times after the run's end (its duration, plus half a physics step of rounding)."""
+        for name in COLUMNS:
+            bad = np.flatnonzero(~(np.abs(self.data[name]) <= MAX_MAGNITUDE))
+            if bad.size:
+                row = int(bad[0])
+                raise PlotError(f"{self.trajectory}: row {row + 1}, column {name} is "
+                                f"{self.data[name][row]!r}, expected a finite number of "
+                                f"magnitude at most {MAX_MAGNITUDE:g}")
+        t = self.data["t"]
+        if t.size == 0:
+            raise PlotError(f"{self.trajectory}: no data rows")
+        back = np.flatnonzero(np.diff(t) <= 0)
+        if t[0] < 0 or back.size:
+            row = 0 if t[0] < 0 else int(back[0]) + 1
+            raise PlotError(f"{self.trajectory}: row {row + 1}: expected t >= 0 s and "
+                            f"increasing, found {t[row]!r}")
+        if t[-1] > self.duration + 0.5 * self.physics_dt:
+            raise PlotError(f"{self.trajectory}: row {t.size}: t = {t[-1]!r} s is after the end "
+                            f"of the run (duration {self.duration!r} s, summary.json)")
 
     def _load_npy(self, np):
         """The columns of trajectory.npy as float64 arrays, the same doubles as the CSV's."""

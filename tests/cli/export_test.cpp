@@ -73,7 +73,7 @@ TEST_F(ExportCommand, ErrorsNameTheCauseAndWriteNothing) {
   const std::vector<std::string> before = entries(dir_ / "run");
   CommandResult r = command(QUADFORCE_CLI, {"export", "run", "--format", "mcap"});
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.err.find("expected trajectory.npy or trajectory.csv in the run directory"),
+  EXPECT_NE(r.err.find("run: its manifest lists neither trajectory.npy nor trajectory.csv"),
             std::string::npos)
       << r.err;
   EXPECT_EQ(entries(dir_ / "run"), before);
@@ -114,7 +114,7 @@ TEST_F(ViewCommand, ErrorsNameTheCauseAndWriteNothing) {
   const std::vector<std::string> before = entries(dir_ / "run");
   CommandResult r = command(QUADFORCE_CLI, {"view", "run"});
   EXPECT_EQ(r.exit_code, 1);
-  EXPECT_NE(r.err.find("expected trajectory.npy or trajectory.csv in the run directory"),
+  EXPECT_NE(r.err.find("run: its manifest lists neither trajectory.npy nor trajectory.csv"),
             std::string::npos)
       << r.err;
   EXPECT_EQ(entries(dir_ / "run"), before);

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "support/command_fixture.hpp"
+#include "support/forged_outputs.hpp"
 #include "support/text_assertions.hpp"
 
 #include <filesystem>
@@ -107,6 +108,7 @@ TEST_F(PlotSweep, EveryStatusHasItsHatchInTheLegend) {
     csv.replace(at, 4, status);
   }
   quadforce::testing_support::write_file(path("sw/results.csv"), csv);
+  quadforce::testing_support::reseal_sweep(path("sw"));
   const Result r = quadforce({"plot", "sw", "--x", kStiffness, "--y", "vehicle.mass", "--metric",
                               "max_penetration_m", "--out", "figs"});
   ASSERT_EQ(r.exit_code, 0) << r.err;

@@ -8,9 +8,12 @@
 #include <nlohmann/json.hpp>
 
 #include "support/command_fixture.hpp"
+#include "support/forged_outputs.hpp"
 #include "support/text_assertions.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstring>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -40,6 +43,7 @@ const std::string kPngSignature("\x89PNG\r\n\x1a\n", 8);
 using quadforce::testing_support::names_in;
 using quadforce::testing_support::read_file;
 using quadforce::testing_support::write_file;
+using quadforce::testing_support::relist;
 using Result = quadforce::testing_support::CommandResult;
 
 class Plot : public quadforce::testing_support::TempDirTest {
@@ -216,6 +220,7 @@ TEST_F(Plot, ABadTrajectoryNpy) {
   ASSERT_NE(at, std::string::npos);
   renamed.replace(at, 16, "('z_cmX', '<f8')");
   write_file(path("run/trajectory.npy"), renamed);
+  relist(path("run"));
   expect_failure(quadforce({"plot", "run"}), {"run/trajectory.npy: missing column 'z_cmd'"},
                  {"run"});
   // No rows.
@@ -224,12 +229,15 @@ TEST_F(Plot, ABadTrajectoryNpy) {
   ASSERT_NE(shape, std::string::npos);
   empty.replace(shape, 19, "'shape': (0,), }   ");
   write_file(path("run/trajectory.npy"), empty);
+  relist(path("run"));
   expect_failure(quadforce({"plot", "run"}), {"run/trajectory.npy: no data rows"}, {"run"});
   // Not a .npy file at all.
   write_file(path("run/trajectory.npy"), "t,x,y\n0,0,0\n");
+  relist(path("run"));
   expect_failure(quadforce({"plot", "run"}), {"run/trajectory.npy: not a .npy file"}, {"run"});
   // Rows cut off: numpy says so.
   write_file(path("run/trajectory.npy"), npy.substr(0, npy.size() - 100));
+  relist(path("run"));
   expect_failure(quadforce({"plot", "run"}), {"run/trajectory.npy: cannot read the numbers"},
                  {"run"});
   EXPECT_EQ(names_in(path("run")), files);
@@ -245,7 +253,7 @@ TEST_F(Plot, ARunDirectoryThatDoesNotExist) {
 TEST_F(Plot, ARunDirectoryWithoutTrajectory) {
   fs::create_directory(path("empty"));
   expect_failure(quadforce({"plot", "empty"}),
-                 {"empty/trajectory.csv: no such file", "quadforce run"}, {"empty"});
+                 {"empty: no .quadforce-manifest.json: not a complete output"}, {"empty"});
   EXPECT_TRUE(fs::is_empty(path("empty")));
 }
 
@@ -256,6 +264,7 @@ TEST_F(Plot, ATrajectoryMissingAColumn) {
   ASSERT_NE(at, std::string::npos);
   csv.replace(at, 7, ",z_command,");
   write_file(path("run/trajectory.csv"), csv);
+  relist(path("run"));
   expect_failure(quadforce({"plot", "run"}), {"run/trajectory.csv: missing column 'z_cmd'"},
                  {"run"});
   EXPECT_EQ(names_in(path("run")), kRunFiles);
@@ -265,6 +274,7 @@ TEST_F(Plot, ATrajectoryWithoutRows) {
   make_run("run");
   const std::string csv = read_file(path("run/trajectory.csv"));
   write_file(path("run/trajectory.csv"), csv.substr(0, csv.find('\n') + 1));
+  relist(path("run"));
   expect_failure(quadforce({"plot", "run"}), {"run/trajectory.csv: no data rows"}, {"run"});
   EXPECT_EQ(names_in(path("run")), kRunFiles);
 }
@@ -281,6 +291,7 @@ TEST_F(Plot, ATrajectoryWithABadNumber) {
   ASSERT_EQ(csv.substr(0, 8), "t,x,y,z,");
   csv.replace(z, csv.find(',', z) - z, "abc");
   write_file(path("run/trajectory.csv"), csv);
+  relist(path("run"));
   for (const char* jobs : {"1", "2"}) {
     SCOPED_TRACE(jobs);
     const Result r = quadforce({"plot", "run"}, {std::string("QUADFORCE_PLOT_JOBS=") + jobs});
@@ -291,6 +302,70 @@ TEST_F(Plot, ATrajectoryWithABadNumber) {
   }
   expect_failure(quadforce({"plot", "run"}, {"QUADFORCE_PLOT_JOBS=two"}),
                  {"QUADFORCE_PLOT_JOBS: expected a positive integer, got 'two'"}, {"run"});
+}
+
+TEST_F(Plot, ARunChangedAfterItWasWrittenIsRefused) {
+  // The manifest's sizes vouch for the files (docs/outputs.md): an edit that changes a size
+  // is caught before Python starts, and nothing is drawn.
+  make_run("run");
+  const std::string csv = read_file(path("run/trajectory.csv"));
+  write_file(path("run/trajectory.csv"), csv + csv.substr(csv.rfind('\n', csv.size() - 2) + 1));
+  expect_failure(quadforce({"plot", "run"}),
+                 {"run/trajectory.csv: ", "but the manifest lists", "changed after it was written"},
+                 {"run"});
+  EXPECT_EQ(names_in(path("run")), kRunFiles);
+  // Without its manifest (a write interrupted, or a directory made by hand) it is not read.
+  fs::remove(path("run/.quadforce-manifest.json"));
+  expect_failure(quadforce({"plot", "run"}), {"run: no .quadforce-manifest.json"}, {"run"});
+}
+
+TEST_F(Plot, NumbersNoRunWritesAreRefusedInEverySpelling) {
+  // Non-finite values (each spelling numpy and from_chars read), a magnitude beyond 1e15, and
+  // a time after the run's end, in a CSV whose manifest was made to match: the script's own
+  // check names the file, the row and the column, and nothing is drawn.
+  make_run("run");
+  const std::string good = read_file(path("run/trajectory.csv"));
+  const auto with_field = [&](int column, const std::string& text) {
+    std::string csv = good;
+    std::size_t at = 0;
+    for (int line = 1; line < 10; ++line) at = csv.find('\n', at) + 1;  // row 9 (line 10)
+    for (int comma = 0; comma < column; ++comma) at = csv.find(',', at) + 1;
+    csv.replace(at, csv.find_first_of(",\n", at) - at, text);
+    return csv;
+  };
+  for (const char* text : {"nan", "NaN", "-inf", "Infinity", "-Infinity", "1e300"}) {
+    SCOPED_TRACE(text);
+    write_file(path("run/trajectory.csv"), with_field(3, text));  // z
+    relist(path("run"));
+    expect_failure(quadforce({"plot", "run"}), {"run/trajectory.csv: row 9, column z is"},
+                   {"run"});
+  }
+  write_file(path("run/trajectory.csv"), with_field(0, "1e9"));  // t, after the 21 s run
+  relist(path("run"));
+  expect_failure(quadforce({"plot", "run"}), {"run/trajectory.csv: row 10: expected t >= 0 s and increasing, found 0.09"},
+                 {"run"});
+  std::string last = good;
+  const std::size_t row = last.rfind('\n', last.size() - 2) + 1;
+  last.replace(row, last.find(',', row) - row, "21.5");
+  write_file(path("run/trajectory.csv"), last);
+  relist(path("run"));
+  expect_failure(quadforce({"plot", "run"}),
+                 {"run/trajectory.csv: row 2101: t = 21.5 s is after the end of the run"}, {"run"});
+  EXPECT_EQ(names_in(path("run")), kRunFiles);
+}
+
+TEST_F(Plot, NonFiniteNumbersInATrajectoryNpyAreRefused) {
+  make_run("run", {}, "npy");
+  std::string npy = read_file(path("run/trajectory.npy"));
+  const std::size_t data = npy.size() - 2101 * 32 * 8;
+  for (const double v : {std::nan(""), -HUGE_VAL}) {
+    std::string bad = npy;
+    std::memcpy(bad.data() + data + (7 * 32 + 3) * 8, &v, 8);  // row 8, column z
+    write_file(path("run/trajectory.npy"), bad);
+    relist(path("run"));
+    expect_failure(quadforce({"plot", "run"}), {"run/trajectory.npy: row 8, column z is"},
+                   {"run"});
+  }
 }
 
 TEST_F(Plot, SeveralRunsNeedAnOutputDirectory) {
@@ -423,6 +498,7 @@ TEST_F(Plot, ADivergingRunIsDrawnOnARobustScaleAndSaysSo) {
     csv += "\n";
   }
   write_file(path("run/trajectory.csv"), csv);
+  relist(path("run"));
   const Result r = quadforce({"plot", "run", "--figures", "fig6b_altitude_zoom", "--format",
                               "svg"});
   ASSERT_EQ(r.exit_code, 0) << r.err;

@@ -4,6 +4,7 @@
 
 #include "support/command_fixture.hpp"
 
+#include <filesystem>
 #include <functional>
 #include <stdexcept>
 #include <string>
@@ -22,6 +23,7 @@ namespace {
 using namespace quadforce;
 using testing_support::TempDirTest;
 using testing_support::write_file;
+namespace fs = std::filesystem;
 
 /// `rows` samples 1 ms apart, every other column 0 (no contact, no thrust).
 io::TrajectoryTable synthetic(std::size_t rows) {
@@ -103,14 +105,22 @@ TEST_F(RunMcapFiles, NpyReaderRefusesAPartialRowAndAWrongShape) {
   EXPECT_EQ(io::read_trajectory_npy(path).rows, 1u);
 }
 
-TEST_F(RunMcapFiles, RunDirectoryWithoutATrajectoryIsNamed) {
+TEST_F(RunMcapFiles, RunDirectoryWithoutAManifestOrATrajectoryIsNamed) {
   const Scenario s = io::load_scenario(io::resolve_scenario_source("paper-force"));
+  // A directory of files that no manifest vouches for is not read: refused as such, before
+  // its files are looked at.
   write_file(dir_ / "scenario.yaml", io::scenario_to_yaml(s));
   EXPECT_NE(error_of([&] { io::run_dir_to_mcap(dir_.string(), "test"); })
-                .find("expected trajectory.npy or trajectory.csv in the run directory"),
+                .find(dir_.string() + ": no .quadforce-manifest.json: not a complete output"),
             std::string::npos);
   EXPECT_NE(error_of([&] { io::run_dir_to_mcap((dir_ / "nope").string(), "test"); })
-                .find("scenario.yaml"),
+                .find("nope: no .quadforce-manifest.json"),
+            std::string::npos);
+  // Listed, without a trajectory (a run with --trajectory none).
+  fs::remove(dir_ / "scenario.yaml");
+  io::write_output_files(dir_.string(), {{"scenario.yaml", io::scenario_to_yaml(s)}});
+  EXPECT_NE(error_of([&] { io::run_dir_to_mcap(dir_.string(), "test"); })
+                .find("its manifest lists neither trajectory.npy nor trajectory.csv"),
             std::string::npos);
 }
 

@@ -299,7 +299,7 @@ TEST(SweepShards, MergeErrors) {
   cut[1].results_csv[ok - 1] = cut[1].results_csv[ok - 1] == '0' ? '1' : '0';
   EXPECT_EQ(merge_error(cut),
             "shard-1/results.csv: does not match the CRC-32 recorded in shard-1/sweep.yaml (the "
-            "file was changed or damaged after the sweep wrote it); run the shard again");
+            "file was changed or damaged after the sweep wrote it); run the sweep (or the shard) again");
   // A shard whose files agree but hold too few rows, or rows out of order.
   SweepDefinition one = d;
   one.shard = Shard{1, 3};

@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <optional>
 #include <string_view>
@@ -19,6 +20,9 @@
 
 #include "quadforce/cli/plot_script.hpp"
 #include "quadforce/io/files.hpp"
+#include "quadforce/io/input_limits.hpp"
+#include "quadforce/io/run_files.hpp"
+#include "quadforce/sweep/sweep_file.hpp"
 
 extern char** environ;
 
@@ -249,19 +253,74 @@ bool check_plot_kind(const PlotOptions& o) {
   return false;
 }
 
+namespace {
+
+/// The commits of the directories to draw, each checked as docs/outputs.md tells a reader:
+/// its manifest present and true to its files, listing what the script reads; and a sweep's
+/// results.csv the one its sweep.yaml vouches for (CRC-32 and rows, as sweep-merge checks). A
+/// path that is not a directory is left to the script, which says what it expected.
+std::vector<std::string> checked_inputs(const PlotOptions& o, bool sweep) {
+  std::vector<std::string> commits;
+  for (const std::string& dir : o.run_dirs) {
+    std::error_code ec;
+    if (!std::filesystem::is_directory(dir, ec)) {
+      commits.emplace_back();
+      continue;
+    }
+    if (sweep) {
+      const io::OutputManifest m = io::read_checked_manifest(dir, {"sweep.yaml", "results.csv"});
+      const std::string yaml_path = dir + "/sweep.yaml";
+      const sweep::SweepFile file = sweep::read_sweep_file(
+          io::read_text_file(yaml_path, io::kMaxYamlFileBytes, "sweep file"), yaml_path);
+      const std::string csv = io::read_text_file(dir + "/results.csv",
+                                                 io::kMaxTrajectoryFileBytes, "results file");
+      sweep::check_results_record(file.results, csv, dir, /*rows=*/true);
+      commits.push_back(m.commit);
+      continue;
+    }
+    const io::OutputManifest m = io::read_checked_manifest(dir, {"summary.json"});
+    if (std::none_of(m.files.begin(), m.files.end(), [](const io::ManifestEntry& e) {
+          return e.name == "trajectory.csv" || e.name == "trajectory.npy";
+        })) {
+      throw io::FileReadError(fmt::format(
+          "{}: its manifest lists neither trajectory.npy nor trajectory.csv (a run with "
+          "--trajectory none has no trajectory to draw)",
+          dir));
+    }
+    commits.push_back(m.commit);
+  }
+  return commits;
+}
+
+}  // namespace
+
 int run_plot_command(const PlotOptions& options) {
   const bool sweep = check_plot_kind(options);
   // Claimed before Python starts, so that a bad or busy --out fails before the drawing; the
   // figures are staged inside it and published only if the script succeeds.
   std::optional<io::OutputDir> out;
   if (const std::optional<std::string> dir = figures_directory(options)) out.emplace(*dir);
+  const std::vector<std::string> commits = checked_inputs(options, sweep);
+  // After the script has read them: the same commits, or a writer replaced a run meanwhile
+  // (under the lock of `out` only when the figures go into the run's own directory).
+  const auto same_inputs = [&] {
+    for (std::size_t i = 0; i < commits.size(); ++i) {
+      if (commits[i].empty()) continue;
+      const std::optional<io::OutputManifest> now = io::read_output_manifest(options.run_dirs[i]);
+      if (!now || now->commit != commits[i]) {
+        throw PlotError(fmt::format("{}: was rewritten while it was drawn (another quadforce "
+                                    "process wrote into it); draw it again when that is done",
+                                    options.run_dirs[i]));
+      }
+    }
+  };
   return run_python_script(sweep ? sweep_plot_script() : plot_script(),
                            script_arguments(options, out ? &*out : nullptr),
-                           out ? &*out : nullptr);
+                           out ? &*out : nullptr, same_inputs);
 }
 
 int run_python_script(std::string_view script, std::vector<std::string> args,
-                      io::OutputDir* out) {
+                      io::OutputDir* out, const std::function<void()>& before_publish) {
   const std::string interpreter = plot_interpreter();
   std::vector<std::string> argv{interpreter, "-c", std::string(script)};
   for (std::string& a : args) argv.push_back(std::move(a));
@@ -297,7 +356,9 @@ int run_python_script(std::string_view script, std::vector<std::string> args,
     }
   }
   if (WIFEXITED(status)) {
-    if (WEXITSTATUS(status) != 0 || !out) return WEXITSTATUS(status);
+    if (WEXITSTATUS(status) != 0) return WEXITSTATUS(status);
+    if (before_publish) before_publish();
+    if (!out) return 0;
     // Added to the manifest: the figures belong with the run they were drawn from.
     for (const std::string& name : out->commit_staged({}, io::OutputDir::Manifest::kAdd)) {
       fmt::print("wrote {}\n", out->path(name));

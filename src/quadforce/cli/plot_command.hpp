@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <functional>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -53,10 +54,11 @@ std::string plot_interpreter();
 
 /// Runs `script` (the text of a Python program) as `PYTHON -c script args...` with SIGINT and
 /// SIGQUIT left to it; returns its exit status. With `out`, a successful script's staged files
-/// are published into it (added to its manifest) and named on stdout. Throws PlotError if
-/// Python cannot be started or is stopped by a signal.
+/// are published into it (added to its manifest) and named on stdout, after `before_publish`
+/// (which may throw to publish nothing). Throws PlotError if Python cannot be started or is
+/// stopped by a signal.
 int run_python_script(std::string_view script, std::vector<std::string> args,
-                      io::OutputDir* out);
+                      io::OutputDir* out, const std::function<void()>& before_publish = {});
 
 /// Runs the plot script (plot_sweep.py for a sweep directory); returns its exit status. Throws
 /// std::invalid_argument for options that do not fit the directory (--x on a run directory,

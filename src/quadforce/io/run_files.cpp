@@ -3,7 +3,10 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <bit>
+#include <cmath>
+#include <optional>
 #include <charconv>
 #include <cstring>
 #include <filesystem>
@@ -11,6 +14,7 @@
 #include <system_error>
 
 #include "quadforce/io/files.hpp"
+#include "quadforce/io/input_limits.hpp"
 #include "quadforce/io/scenario_yaml.hpp"
 #include "quadforce/io/trajectory_columns.hpp"
 #include "quadforce/io/trajectory_csv.hpp"
@@ -29,9 +33,20 @@ double TrajectoryTable::at(std::size_t row, std::size_t col) const {
   return values[row * kTrajectoryColumnCount + col];
 }
 
-void TrajectoryTable::check_times() const {
+void TrajectoryTable::check(const Scenario& s) const {
   if (rows == 0) throw std::invalid_argument("the trajectory has no samples");
   const std::size_t c_t = column("t");
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    const double v = values[i];
+    if (!std::isfinite(v) || std::abs(v) > kMaxTrajectoryMagnitude) {
+      const std::size_t c = i % kTrajectoryColumnCount;
+      throw std::invalid_argument(fmt::format(
+          "trajectory row {}: {} is {}, expected a finite number of magnitude at most {:g}",
+          i / kTrajectoryColumnCount + 1, kTrajectoryColumns[c].name, v,
+          kMaxTrajectoryMagnitude));
+    }
+  }
+  const double t_max = s.time.duration_s + 0.5 * s.time.physics_dt_s;
   double previous_t = -1.0;
   for (std::size_t r = 0; r < rows; ++r) {
     const double t = at(r, c_t);
@@ -39,6 +54,11 @@ void TrajectoryTable::check_times() const {
       throw std::invalid_argument(fmt::format(
           "trajectory row {}: expected t >= 0 s and increasing, found {} after {}", r + 1, t,
           previous_t));
+    }
+    if (t > t_max) {
+      throw std::invalid_argument(fmt::format(
+          "trajectory row {}: t = {} s is after the end of the run (duration {} s)", r + 1, t,
+          s.time.duration_s));
     }
     previous_t = t;
   }
@@ -59,11 +79,27 @@ TrajectoryTable trajectory_table(std::string_view data) {
   return t;
 }
 
-TrajectoryTable read_trajectory_npy(const std::string& path) {
-  const std::string bytes = read_text_file(path, kMaxTrajectoryFileBytes, "trajectory file");
+namespace {
+
+/// "ORIGIN: row R, column C (NAME) is V, expected a finite number" for the first value that is
+/// not, if any.
+void check_finite(const TrajectoryTable& t, const std::string& origin) {
+  for (std::size_t i = 0; i < t.values.size(); ++i) {
+    if (!std::isfinite(t.values[i])) {
+      const std::size_t c = i % kTrajectoryColumnCount;
+      throw FileReadError(fmt::format("{}: row {}, column {} ({}) is {}, expected a finite number",
+                                      origin, i / kTrajectoryColumnCount + 1, c + 1,
+                                      kTrajectoryColumns[c].name, t.values[i]));
+    }
+  }
+}
+
+}  // namespace
+
+TrajectoryTable parse_trajectory_npy(std::string_view bytes, const std::string& origin) {
   const std::size_t header_bytes = trajectory_npy_header(0).size();  // the same for every shape
   const auto fail = [&](const std::string& why) -> FileReadError {
-    return FileReadError(fmt::format("{}: {}", path, why));
+    return FileReadError(fmt::format("{}: {}", origin, why));
   };
   if (bytes.size() < header_bytes) {
     throw fail(fmt::format("expected a .npy header of {} bytes, the file has {}", header_bytes,
@@ -75,16 +111,22 @@ TrajectoryTable read_trajectory_npy(const std::string& path) {
                            TrajectoryNpy::kRowBytes, data_bytes));
   }
   const std::size_t rows = data_bytes / TrajectoryNpy::kRowBytes;
-  if (std::string_view(bytes).substr(0, header_bytes) != trajectory_npy_header(rows)) {
+  if (bytes.substr(0, header_bytes) != trajectory_npy_header(rows)) {
     throw fail(fmt::format("expected the header quadforce writes for {} rows of the {} columns "
                            "of docs/outputs.md ('<f8' each, in order)",
                            rows, kTrajectoryColumnCount));
   }
-  return trajectory_table(std::string_view(bytes).substr(header_bytes));
+  TrajectoryTable t = trajectory_table(bytes.substr(header_bytes));
+  check_finite(t, origin);
+  return t;
 }
 
-TrajectoryTable read_trajectory_csv(const std::string& path) {
-  const std::string text = read_text_file(path, kMaxTrajectoryFileBytes, "trajectory file");
+TrajectoryTable read_trajectory_npy(const std::string& path) {
+  return parse_trajectory_npy(read_text_file(path, kMaxTrajectoryFileBytes, "trajectory file"),
+                              path);
+}
+
+TrajectoryTable parse_trajectory_csv(std::string_view text, const std::string& origin) {
   std::string_view rest(text);
   std::size_t line_no = 0;
   const auto next_line = [&]() -> std::string_view {
@@ -95,7 +137,7 @@ TrajectoryTable read_trajectory_csv(const std::string& path) {
     return line;
   };
   if (next_line() != trajectory_csv_header()) {
-    throw FileReadError(fmt::format("{}:1: expected the header row {}", path,
+    throw FileReadError(fmt::format("{}:1: expected the header row {}", origin,
                                     trajectory_csv_header()));
   }
   TrajectoryTable t;
@@ -110,8 +152,14 @@ TrajectoryTable read_trajectory_csv(const std::string& path) {
       if (ec != std::errc() || (last ? ptr != end : (ptr == end || *ptr != ','))) {
         throw FileReadError(fmt::format("{}:{}: expected {} comma-separated numbers (column {}, "
                                         "{}, is not one)",
-                                        path, line_no, kTrajectoryColumnCount, c + 1,
+                                        origin, line_no, kTrajectoryColumnCount, c + 1,
                                         kTrajectoryColumns[c].name));
+      }
+      // from_chars reads nan, nan(...), inf and infinity in any case: numbers no run writes.
+      if (!std::isfinite(v)) {
+        throw FileReadError(fmt::format("{}:{}: column {} ({}) is {}, expected a finite number",
+                                        origin, line_no, c + 1, kTrajectoryColumns[c].name,
+                                        std::string_view(p, static_cast<std::size_t>(ptr - p))));
       }
       t.values.push_back(v);
       p = last ? ptr : ptr + 1;
@@ -121,24 +169,101 @@ TrajectoryTable read_trajectory_csv(const std::string& path) {
   return t;
 }
 
+TrajectoryTable read_trajectory_csv(const std::string& path) {
+  return parse_trajectory_csv(read_text_file(path, kMaxTrajectoryFileBytes, "trajectory file"),
+                              path);
+}
+
+namespace {
+
+constexpr const char* kNoManifest =
+    "no .quadforce-manifest.json: not a complete output (a quadforce process is writing it now, "
+    "a write into it was interrupted, or quadforce did not write it); wait, or write it again";
+
+std::optional<OutputManifest> manifest_of(const std::string& dir) {
+  try {
+    return read_output_manifest(dir);
+  } catch (const OutputError& e) {
+    throw FileReadError(e.what());
+  }
+}
+
+}  // namespace
+
+OutputManifest read_checked_manifest(const std::string& dir,
+                                     const std::vector<std::string>& required) {
+  std::optional<OutputManifest> m = manifest_of(dir);
+  if (!m) throw FileReadError(fmt::format("{}: {}", dir, kNoManifest));
+  for (const std::string& name : required) {
+    if (std::none_of(m->files.begin(), m->files.end(),
+                     [&](const ManifestEntry& e) { return e.name == name; })) {
+      throw FileReadError(fmt::format("{}: its manifest lists no {}", dir, name));
+    }
+  }
+  for (const ManifestEntry& e : m->files) {
+    const std::string path = (std::filesystem::path(dir) / e.name).string();
+    std::error_code ec;
+    const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
+    if (ec) throw FileReadError(fmt::format("{}: listed in the manifest, but {}", path, ec.message()));
+    if (bytes != e.bytes) {
+      throw FileReadError(fmt::format("{}: {} bytes, but the manifest lists {}: changed after "
+                                      "it was written",
+                                      path, bytes, e.bytes));
+    }
+  }
+  return std::move(*m);
+}
+
 RunFiles read_run_dir(const std::string& run_dir) {
-  const std::filesystem::path dir(run_dir);
-  RunFiles run{load_scenario(read_scenario_file((dir / "scenario.yaml").string())), {}, {}};
-  const std::filesystem::path npy = dir / "trajectory.npy";
-  const std::filesystem::path csv = dir / "trajectory.csv";
-  if (std::filesystem::exists(npy)) {
-    run.trajectory_path = npy.string();
-    run.trajectory = read_trajectory_npy(run.trajectory_path);
-  } else if (std::filesystem::exists(csv)) {
-    run.trajectory_path = csv.string();
-    run.trajectory = read_trajectory_csv(run.trajectory_path);
-  } else {
-    throw FileReadError(fmt::format("{}: expected trajectory.npy or trajectory.csv in the run "
-                                    "directory (a run with --trajectory none has neither)",
-                                    run_dir));
+  const auto fail = [&](const std::string& why) {
+    return FileReadError(fmt::format("{}: {}", run_dir, why));
+  };
+  const auto manifest = [&] { return manifest_of(run_dir); };
+  const std::optional<OutputManifest> before = manifest();
+  if (!before) throw fail(kNoManifest);
+  const auto listed = [&](std::string_view name) -> const ManifestEntry* {
+    for (const ManifestEntry& e : before->files) {
+      if (e.name == name) return &e;
+    }
+    return nullptr;
+  };
+  // Read whole, then compared with the size the manifest lists (a file replaced since has
+  // another size, or comes with another manifest, below).
+  const auto read_listed = [&](const ManifestEntry& e, std::uint64_t max_bytes,
+                               std::string_view what) {
+    const std::string path = (std::filesystem::path(run_dir) / e.name).string();
+    std::string bytes = read_text_file(path, max_bytes, what);
+    if (bytes.size() != e.bytes) {
+      throw FileReadError(fmt::format("{}: {} bytes, but the manifest lists {}: the run was "
+                                      "changed after it was written",
+                                      path, bytes.size(), e.bytes));
+    }
+    return std::pair{path, std::move(bytes)};
+  };
+  const ManifestEntry* scenario_entry = listed("scenario.yaml");
+  if (scenario_entry == nullptr) {
+    throw fail("its manifest lists no scenario.yaml: not the directory of a run");
+  }
+  const ManifestEntry* npy = listed("trajectory.npy");
+  const ManifestEntry* csv = listed("trajectory.csv");
+  if (npy == nullptr && csv == nullptr) {
+    throw fail("its manifest lists neither trajectory.npy nor trajectory.csv (a run with "
+               "--trajectory none has no trajectory to read)");
+  }
+  const auto [scenario_path, scenario_text] = read_listed(*scenario_entry, kMaxYamlFileBytes, "scenario file");
+  RunFiles run{load_scenario(ScenarioSource{scenario_path, scenario_text, "scenario"}), {}, {}};
+  const auto [trajectory_path, trajectory_bytes] =
+      read_listed(npy != nullptr ? *npy : *csv, kMaxTrajectoryFileBytes, "trajectory file");
+  run.trajectory_path = trajectory_path;
+  run.trajectory = npy != nullptr ? parse_trajectory_npy(trajectory_bytes, trajectory_path)
+                                  : parse_trajectory_csv(trajectory_bytes, trajectory_path);
+  const std::optional<OutputManifest> after = manifest();
+  if (!after || after->commit != before->commit) {
+    throw fail("was rewritten while it was read (another quadforce process wrote into it); "
+               "read it again when that is done");
   }
   try {
-    run.trajectory.check_times();
+    run.trajectory.check(run.scenario);
   } catch (const std::invalid_argument& e) {
     throw FileReadError(fmt::format("{}: {}", run.trajectory_path, e.what()));
   }

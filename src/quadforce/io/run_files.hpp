@@ -9,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "quadforce/io/files.hpp"
 #include "quadforce/sim/scenario.hpp"
 
 namespace quadforce::io {
@@ -21,10 +22,17 @@ struct TrajectoryTable {
   /// Column `name`'s index; throws std::invalid_argument for a name that is not a column.
   static std::size_t column(std::string_view name);
   double at(std::size_t row, std::size_t column) const;
-  /// Throws std::invalid_argument "trajectory row N: ..." unless there is at least one row and
-  /// the times t are >= 0 s and increasing.
-  void check_times() const;
+  /// Throws std::invalid_argument "trajectory row N: ..." unless the table can be a trajectory
+  /// of `s`: at least one row; every value finite and of magnitude at most
+  /// kMaxTrajectoryMagnitude; the times t >= 0 s, strictly increasing, and at most s's
+  /// duration (plus half a physics step for the rounding of t = k dt).
+  void check(const Scenario& s) const;
 };
+
+/// The largest magnitude of a trajectory value read back (any unit): far beyond a state a run
+/// can reach inside its envelope, and inside float32's range (the viewer's plots are float32,
+/// and a double beyond it does not convert).
+inline constexpr double kMaxTrajectoryMagnitude = 1e15;
 
 /// The table of `data`, rows of kTrajectoryColumnCount little-endian doubles (the data of a
 /// trajectory.npy: TrajectoryNpy::data()); its size must be a whole number of rows.
@@ -32,14 +40,26 @@ TrajectoryTable trajectory_table(std::string_view data);
 
 /// Reads `path`, a trajectory.npy this program wrote: its header must be exactly the one
 /// trajectory_npy_header writes (the same fields in the same order) and its data a whole number
-/// of rows. Throws FileReadError naming the file and what was expected.
+/// of rows of finite values. Throws FileReadError naming the file and what was expected.
 TrajectoryTable read_trajectory_npy(const std::string& path);
 /// Reads `path`, a trajectory.csv: its first line must be trajectory_csv_header() and every
-/// other line as many numbers. Throws FileReadError "PATH:LINE: ..." on the first bad line.
+/// other line as many finite numbers (nan, inf and their other spellings are refused). Throws
+/// FileReadError "PATH:LINE: ..." on the first bad line.
 TrajectoryTable read_trajectory_csv(const std::string& path);
+/// The same from the file's bytes; `origin` names it in messages (the fuzzers' entry points).
+TrajectoryTable parse_trajectory_npy(std::string_view bytes, const std::string& origin);
+TrajectoryTable parse_trajectory_csv(std::string_view text, const std::string& origin);
 
 /// The largest trajectory file read (bytes): 4 GiB, a 60 s run at 1 kHz is 15 MB of .npy.
 inline constexpr std::uint64_t kMaxTrajectoryFileBytes = std::uint64_t{4} << 30;
+
+/// The manifest of DIR, a finished output of ours, checked as docs/outputs.md tells a reader:
+/// present (else DIR is being written, was interrupted, or is not ours), each listed file
+/// present with the listed size, and every name of `required` listed. Read it again after the
+/// files and compare its commit: a different one means a writer replaced them meanwhile.
+/// Throws FileReadError naming DIR or the file.
+OutputManifest read_checked_manifest(const std::string& dir,
+                                     const std::vector<std::string>& required = {});
 
 /// A run directory's scenario and trajectory.
 struct RunFiles {
@@ -48,9 +68,12 @@ struct RunFiles {
   std::string trajectory_path;  ///< the file the trajectory came from
 };
 
-/// Reads RUN_DIR's scenario.yaml and its trajectory (trajectory.npy if present, else
-/// trajectory.csv), whose times must pass check_times. Throws FileReadError naming the file
-/// when either is missing or bad.
+/// Reads RUN_DIR as docs/outputs.md tells a reader to: its manifest must be present (else the
+/// directory is being written, was interrupted, or is not a run's) and list scenario.yaml and
+/// a trajectory (trajectory.npy if listed, else trajectory.csv), each read with the listed
+/// size; the manifest is read again after the files, and a different commit means that a
+/// writer replaced the run meanwhile. The trajectory must pass TrajectoryTable::check. Throws
+/// FileReadError naming the directory or the file, and what was expected.
 RunFiles read_run_dir(const std::string& run_dir);
 
 }  // namespace quadforce::io

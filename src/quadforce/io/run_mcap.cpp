@@ -2,12 +2,14 @@
 #include "quadforce/io/run_mcap.hpp"
 
 #include <fmt/format.h>
+
 #include <nlohmann/json.hpp>
 
 #include <array>
 #include <cmath>
 #include <map>
 #include <optional>
+#include <stdexcept>
 
 #include "quadforce/io/mcap_writer.hpp"
 #include "quadforce/io/run_scene.hpp"
@@ -117,7 +119,14 @@ std::string signals_schema() {
 }  // namespace
 
 RunMcap run_to_mcap(const Scenario& s, const TrajectoryTable& tr, std::string_view library) {
-  tr.check_times();
+  tr.check(s);
+  // Log times are nanoseconds from the start in a uint64: at most 584 years of run.
+  if (const double end_s = tr.at(tr.rows - 1, TrajectoryTable::column("t")); !(end_s < 1.8e10)) {
+    throw std::invalid_argument(fmt::format(
+        "the run ends at t = {} s, beyond the MCAP log's times (nanoseconds in 64 bits: "
+        "1.8e10 s at most)",
+        end_s));
+  }
   const auto col = [](std::string_view n) { return TrajectoryTable::column(n); };
   const std::size_t c_t = col("t");
   const std::size_t c_fc = col("f_contact");

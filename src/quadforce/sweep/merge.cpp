@@ -84,17 +84,7 @@ MergedSweep merge_shards(const std::vector<ShardOutput>& shards) {
                       s.dir));
     }
     // The rows are the shard's as it wrote them: every one, unchanged.
-    if (!f.results) {
-      throw SweepError(fmt::format("{}: no results: record (of an older quadforce), so its "
-                                   "results.csv cannot be checked; run the shard again",
-                                   yaml_name));
-    }
-    if (crc32_of(s.results_csv) != f.results->crc32) {
-      throw SweepError(fmt::format(
-          "{}/results.csv: does not match the CRC-32 recorded in {} (the file was changed or "
-          "damaged after the sweep wrote it); run the shard again",
-          s.dir, yaml_name));
-    }
+    check_results_record(f.results, s.results_csv, s.dir, /*rows=*/false);
     if (!f.results->complete) {
       throw SweepError(fmt::format("{}: results: complete: false (an interrupted shard); "
                                    "continue it with its command and --resume",

@@ -1,6 +1,8 @@
 #include "quadforce/sweep/sweep_file.hpp"
 
 #include <fmt/format.h>
+
+#include <algorithm>
 #include <yaml-cpp/yaml.h>
 
 #include <zlib.h>
@@ -183,6 +185,28 @@ class Reader {
 std::uint32_t crc32_of(std::string_view bytes, std::uint32_t crc) {
   return static_cast<std::uint32_t>(
       ::crc32_z(crc, reinterpret_cast<const Bytef*>(bytes.data()), bytes.size()));
+}
+
+void check_results_record(const std::optional<ResultsRecord>& record, std::string_view results_csv,
+                          const std::string& dir, bool rows) {
+  if (!record) {
+    throw SweepError(fmt::format("{}/sweep.yaml: no results: record (of an older quadforce), so "
+                                 "its results.csv cannot be checked; run the sweep (or the shard) again",
+                                 dir));
+  }
+  if (crc32_of(results_csv) != record->crc32) {
+    throw SweepError(fmt::format(
+        "{0}/results.csv: does not match the CRC-32 recorded in {0}/sweep.yaml (the file was "
+        "changed or damaged after the sweep wrote it); run the sweep (or the shard) again",
+        dir));
+  }
+  // Rows after the header: its lines, less one (every line ends with a newline).
+  const auto lines = static_cast<std::uint64_t>(
+      std::count(results_csv.begin(), results_csv.end(), '\n'));
+  if (rows && lines != record->rows + 1) {
+    throw SweepError(fmt::format("{0}/results.csv: {1} rows, but {0}/sweep.yaml records {2}",
+                                 dir, lines == 0 ? 0 : lines - 1, record->rows));
+  }
 }
 
 std::string sweep_yaml(const SweepPlan& plan, const ResultsRecord& results) {

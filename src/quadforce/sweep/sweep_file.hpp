@@ -25,6 +25,13 @@ struct ResultsRecord {
 /// zlib's CRC-32 of `bytes`, continuing from `crc` (0 to start).
 std::uint32_t crc32_of(std::string_view bytes, std::uint32_t crc = 0);
 
+/// Throws SweepError unless `results_csv`, the bytes of DIR/results.csv, is the file that the
+/// record of DIR/sweep.yaml vouches for: its CRC-32, and (with `rows`) its number of rows after
+/// the header. A file without a record (of an older quadforce) cannot be checked and is
+/// refused too.
+void check_results_record(const std::optional<ResultsRecord>& record, std::string_view results_csv,
+                          const std::string& dir, bool rows);
+
 /// The sweep.yaml text of a plan, with its results record (format in docs/sweeps.md).
 std::string sweep_yaml(const SweepPlan& plan, const ResultsRecord& results);
 /// The same for a definition whose base resolves to `base`.

@@ -151,7 +151,7 @@ std::string script_safe_json(const json& value) {
 
 RunView run_to_view(const Scenario& s, const TrajectoryTable& tr, const ViewOptions& options,
                     std::string_view generator) {
-  tr.check_times();
+  tr.check(s);
   if (!(options.replay_rate_hz > 0.0) || !std::isfinite(options.replay_rate_hz)) {
     throw std::invalid_argument(fmt::format(
         "the replay rate must be a positive number of Hz, found {}", options.replay_rate_hz));
