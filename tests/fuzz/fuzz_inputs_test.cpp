@@ -11,6 +11,7 @@
 #include <typeinfo>
 #include <vector>
 
+#include "trajectory_fuzz.hpp"
 #include "quadforce/io/builtin_scenarios.hpp"
 #include "quadforce/io/rotor_inputs_csv.hpp"
 #include "quadforce/io/scenario_yaml.hpp"
@@ -97,6 +98,19 @@ TEST(FuzzInputs, SweepFile) {
   each_input_gives_only<SweepError, ScenarioError>("sweep_file", [](const std::string& text) {
     quadforce::sweep::parse_sweep_yaml(text, "fuzz/sweep.yaml");
   });
+}
+
+TEST(FuzzInputs, TrajectoryCsvAndNpy) {
+  using quadforce::io::FileReadError;
+  for (const char* kind : {"csv", "npy"}) {
+    SCOPED_TRACE(kind);
+    const auto parse = std::string(kind) == "csv" ? &quadforce::io::parse_trajectory_csv
+                                                  : &quadforce::io::parse_trajectory_npy;
+    each_input_gives_only<FileReadError, std::invalid_argument>(
+        std::string("trajectory_") + kind, [&](const std::string& bytes) {
+          quadforce::fuzz::trajectory_reader_body(bytes, parse);
+        });
+  }
 }
 
 }  // namespace
