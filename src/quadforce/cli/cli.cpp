@@ -456,6 +456,13 @@ int quadforce::cli::run(int argc, char** argv) {
     if (sweep_merge->parsed()) return quadforce::cli::run_sweep_merge_command(merge_options);
     if (tune->parsed()) return quadforce::cli::run_tune_command(tune_options);
     if (view->parsed()) return quadforce::cli::run_view_command(view_options);
+  } catch (const std::bad_alloc&) {
+    // Work that can be sized beforehand is refused before it starts (the memory checks of
+    // run, sweep and the logs); what is left is a system out of memory for another reason.
+    std::cerr << "quadforce: error: out of memory: the system could not give this command the "
+                 "memory it asked for; make the work smaller (a coarser output.dt, "
+                 "--trajectory none, fewer runs at once) or free memory\n";
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << "quadforce: error: " << e.what() << "\n";
     return 1;
