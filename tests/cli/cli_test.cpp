@@ -489,11 +489,23 @@ TEST_F(Cli, RunRefusesATrajectoryLargerThanMemoryBeforeRunning) {
   for (const auto& [format, what_to_do] : advice) {
     const Result r = run({"run", "paper-force", "--set", "duration=1e7", "--trajectory", format,
                           "--out", "out"});
-    expect_failure(r, path("out"), {"--trajectory " + format + ": the trajectory of "
+    expect_failure(r, path("out"), {"--trajectory " + format + ": the run of "
                                         "10000000001 samples needs about",
                                     "of memory", what_to_do});
     EXPECT_EQ(r.out, "");
   }
+}
+
+TEST_F(Cli, RunRefusesLogsLargerThanMemoryBeforeRunning) {
+  // 10^8 samples: the NPY alone is 26 GB; the logs made of it at the end (about 1.8 kB per
+  // sample for run.mcap, 0.3 kB for view.html's plots) are counted before the run starts.
+  const Result r = run({"run", "paper-force", "--set", "duration=1e5", "--trajectory", "none",
+                        "--log", "mcap,view", "--out", "out"});
+  expect_failure(r, path("out"),
+                 {"--trajectory none --log mcap,view: the run of 100000001 samples needs about",
+                  "(the samples kept for the logs 25.6 GB, run.mcap ", ", view.html ",
+                  "use --trajectory none without --log, or an output.dt at least"});
+  EXPECT_EQ(r.out, "");
 }
 
 TEST_F(Cli, ReplayReadErrorsCarryTheCause) {

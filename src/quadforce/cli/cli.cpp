@@ -95,22 +95,23 @@ constexpr const char* kViewLog = "view.html";
 
 /// The trajectory of a run in the format chosen by --trajectory (csv, npy or none), collected in
 /// memory while it runs, and with --log the samples as doubles for the logs (the .npy buffer,
-/// kept for them when the trajectory file is not one). Refused before the run when it cannot
-/// fit in memory.
+/// kept for them when the trajectory file is not one). Refused before the run when it and the
+/// logs made of it at the end cannot fit in memory.
 class TrajectoryOutput {
  public:
-  TrajectoryOutput(const std::string& format, const Simulator& sim, bool keep_table = false) {
+  TrajectoryOutput(const std::string& format, const Scenario& s, const Simulator& sim,
+                   const std::vector<std::string>& logs) {
     const std::size_t samples = io::trajectory_samples(sim.ticks());
-    if (format == "csv" || format == "npy") check_memory(format, samples);
+    if (format != "csv" && format != "npy" && format != "none") {
+      throw std::invalid_argument("--trajectory: expected csv, npy or none, got '" + format + "'");
+    }
+    check_memory(format, s, samples, logs);
     if (format == "csv") {
       csv_.emplace(samples);
     } else if (format == "npy") {
       npy_.emplace(samples);
-    } else if (format != "none") {
-      throw std::invalid_argument("--trajectory: expected csv, npy or none, got '" + format + "'");
     }
-    if (keep_table && !npy_) {
-      check_memory("npy", samples);
+    if (!logs.empty() && !npy_) {
       table_.emplace(samples);
       if (csv_) both_.emplace(*csv_, *table_);
     }
@@ -122,7 +123,7 @@ class TrajectoryOutput {
     if (table_) return &*table_;
     return nullptr;
   }
-  /// The samples as a table (with keep_table, or --trajectory npy).
+  /// The samples as a table (with --log, or --trajectory npy).
   io::TrajectoryTable table() const {
     return io::trajectory_table(npy_ ? npy_->data() : table_->data());
   }
@@ -143,24 +144,52 @@ class TrajectoryOutput {
   }
 
  private:
-  /// Throws when the trajectory alone would need more memory than this process can have: it
-  /// would otherwise fail only after much of the run, or be killed by the system.
-  static void check_memory(const std::string& format, std::uint64_t samples) {
-    const std::uint64_t needed = format == "csv" ? io::TrajectoryCsv::memory_bytes(samples)
-                                                 : io::TrajectoryNpy::memory_bytes(samples);
+  /// Throws when the trajectory, the table kept for the logs and the logs themselves (built
+  /// at the end, while the trajectory is still held) would need more memory than this process
+  /// can have: the run would otherwise fail only after much of it, or be killed by the system.
+  static std::string joined_logs(const std::vector<std::string>& logs) {
+    std::string text;
+    for (const std::string& log : logs) text += (text.empty() ? " --log " : ",") + log;
+    return text;
+  }
+
+  static void check_memory(const std::string& format, const Scenario& s, std::uint64_t samples,
+                           const std::vector<std::string>& logs) {
+    const auto wants = [&](const char* log) {
+      return std::find(logs.begin(), logs.end(), log) != logs.end();
+    };
+    std::vector<std::pair<std::string, std::uint64_t>> parts;
+    if (format == "csv") parts.emplace_back("the CSV", io::TrajectoryCsv::memory_bytes(samples));
+    if (format == "npy" || !logs.empty()) {
+      parts.emplace_back(format == "npy" ? "the NPY" : "the samples kept for the logs",
+                         io::TrajectoryNpy::memory_bytes(samples));
+    }
+    if (wants("mcap")) {
+      parts.emplace_back("run.mcap", io::mcap_memory_bytes(samples, s.time.duration_s));
+    }
+    if (wants("view")) {
+      parts.emplace_back("view.html", view::view_memory_bytes(samples, s.time.duration_s, {}));
+    }
+    std::uint64_t needed = 0;
+    std::string listed;
+    for (const auto& [what, bytes] : parts) {
+      needed += bytes;
+      listed += fmt::format("{}{} {}", listed.empty() ? "" : ", ", what,
+                            io::describe_bytes(bytes));
+    }
     const std::uint64_t usable = io::usable_memory_bytes();
     if (usable == 0 || needed <= usable) return;
     const std::uint64_t coarser = (needed + usable - 1) / usable;  // >= 2
-    const std::string smaller =
+    throw std::runtime_error(fmt::format(
+        "--trajectory {}{}: the run of {} samples needs about {} of memory until it ends ({}), "
+        "more than the {} this process can use (physical memory, or its cgroup's limit); use "
+        "{}{}, or an output.dt at least {} times coarser",
+        format, joined_logs(logs), samples,
+        io::describe_bytes(needed), listed, io::describe_bytes(usable),
         format == "csv" ? fmt::format("--trajectory npy ({} bytes per sample) or none",
                                       io::TrajectoryNpy::kRowBytes)
-                        : std::string("--trajectory none");
-    throw std::runtime_error(fmt::format(
-        "--trajectory {}: the trajectory of {} samples needs about {} of memory until the run "
-        "ends ({} bytes per sample), more than the {} this process can use (physical memory, "
-        "or its cgroup's limit); use {}, or an output.dt at least {} times coarser",
-        format, samples, io::describe_bytes(needed), needed / samples,
-        io::describe_bytes(usable), smaller, coarser));
+                        : std::string("--trajectory none"),
+        logs.empty() ? "" : " without --log", coarser));
   }
 
   static constexpr const char* kCsv = "trajectory.csv";
@@ -235,7 +264,7 @@ int cmd_run(const std::string& scenario_arg, const std::vector<std::string>& set
   const Scenario s = load(scenario_arg, sets);
   const Simulator sim(s);
   const std::unique_ptr<Controller> controller = controller_registry().make(s);
-  TrajectoryOutput trajectory(trajectory_format, sim, !logs.empty());
+  TrajectoryOutput trajectory(trajectory_format, s, sim, logs);
   // Claimed before simulating: a bad or busy --out fails now, with nothing written; and a
   // Ctrl-C while it runs leaves nothing either.
   io::OutputDir out_dir(out.empty() ? default_out(s) : out, io::OutputDir::OnSignal::kRemove);
@@ -250,7 +279,7 @@ int cmd_replay(const std::string& inputs, const std::string& scenario_arg,
   const Scenario s = load(scenario_arg, sets);
   RotorReplayController replay(io::read_rotor_inputs(inputs));
   const Simulator sim(s);
-  TrajectoryOutput trajectory(trajectory_format, sim, !logs.empty());
+  TrajectoryOutput trajectory(trajectory_format, s, sim, logs);
   io::OutputDir out_dir(out.empty() ? default_out(s) + "-replay" : out,
                        io::OutputDir::OnSignal::kRemove);
   const auto start = Clock::now();

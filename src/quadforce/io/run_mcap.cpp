@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <map>
@@ -230,6 +231,12 @@ RunMcap run_to_mcap(const Scenario& s, const TrajectoryTable& tr, std::string_vi
   }
   out.bytes = w.finish();
   return out;
+}
+
+std::uint64_t mcap_memory_bytes(std::uint64_t samples, double duration_s) {
+  const double scenes = std::min(static_cast<double>(samples), duration_s / kSceneInterval_s + 2.0);
+  return static_cast<std::uint64_t>(1800.0 * static_cast<double>(samples) + 5700.0 * scenes) +
+         (std::uint64_t{1} << 20);
 }
 
 RunMcap run_dir_to_mcap(const std::string& run_dir, std::string_view library) {

@@ -39,6 +39,12 @@ struct RunMcap {
 RunMcap run_to_mcap(const Scenario& scenario, const TrajectoryTable& trajectory,
                     std::string_view library);
 
+/// An upper bound of the memory (bytes) that run_to_mcap takes for `samples` samples over
+/// `duration_s`: the file and the messages being built. Measured peak growth of the process
+/// (paper-force, /usr/bin/time's maximum resident size): about 1190 B per sample plus 3810 B per
+/// sample that carries the 50 Hz scene; the bound is 1.5 times that, plus 1 MiB.
+std::uint64_t mcap_memory_bytes(std::uint64_t samples, double duration_s);
+
 /// The MCAP of the run in RUN_DIR (read_run_dir). Throws (naming the file) when its scenario or
 /// trajectory is missing or bad.
 RunMcap run_dir_to_mcap(const std::string& run_dir, std::string_view library);

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <array>
 #include <bit>
 #include <cmath>
@@ -218,6 +219,14 @@ RunView run_to_view(const Scenario& s, const TrajectoryTable& tr, const ViewOpti
       html_escaped(generator), html_escaped(s.name), viewer_style(), script_safe_json(run),
       viewer_script());
   return out;
+}
+
+std::uint64_t view_memory_bytes(std::uint64_t samples, double duration_s,
+                                const ViewOptions& options) {
+  const double all = static_cast<double>(samples);
+  const double plots = std::min(all, static_cast<double>(kMaxPlotRows) + 1.0);
+  const double replay = std::min(all, duration_s * options.replay_rate_hz + 2.0);
+  return static_cast<std::uint64_t>(330.0 * plots + 2300.0 * replay) + (std::uint64_t{3} << 20);
 }
 
 RunView run_dir_to_view(const std::string& run_dir, const ViewOptions& options,

@@ -53,6 +53,13 @@ struct RunView {
 RunView run_to_view(const Scenario& scenario, const io::TrajectoryTable& trajectory,
                     const ViewOptions& options, std::string_view generator);
 
+/// An upper bound of the memory (bytes) that run_to_view takes for `samples` samples over
+/// `duration_s` at `options`' replay rate: the JSON being built, its text and the page. Measured
+/// peak growth of the process (paper-force at 1 kHz and 50 Hz output): about 220 B per plot
+/// sample and 1550 B per replay sample beyond 2 MB for the script; the bound is 1.5 times that.
+std::uint64_t view_memory_bytes(std::uint64_t samples, double duration_s,
+                                const ViewOptions& options);
+
 /// The page of the run in RUN_DIR (io::read_run_dir). Throws (naming the file) when its scenario
 /// or trajectory is missing or bad.
 RunView run_dir_to_view(const std::string& run_dir, const ViewOptions& options,
