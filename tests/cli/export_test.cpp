@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "support/command_fixture.hpp"
+#include "support/manifest_names.hpp"
 
 #include <algorithm>
 #include <filesystem>
@@ -16,6 +17,7 @@
 namespace {
 
 using quadforce::testing_support::CommandResult;
+using quadforce::testing_support::manifest_names;
 using quadforce::testing_support::read_file;
 using quadforce::testing_support::TempDirTest;
 namespace fs = std::filesystem;
@@ -27,13 +29,6 @@ std::vector<std::string> entries(const fs::path& dir) {
   return names;
 }
 
-/// The files DIR's manifest lists.
-std::vector<std::string> manifest_names(const fs::path& dir) {
-  const auto manifest = nlohmann::json::parse(read_file(dir / ".quadforce-manifest.json"));
-  std::vector<std::string> names;
-  for (const auto& f : manifest.at("files")) names.push_back(f.at("name").get<std::string>());
-  return names;
-}
 
 class ExportCommand : public TempDirTest {
  protected:

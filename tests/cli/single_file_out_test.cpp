@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "support/command_fixture.hpp"
+#include "support/manifest_names.hpp"
 
 #include <algorithm>
 #include <cstdlib>
@@ -27,6 +28,7 @@
 namespace {
 
 using quadforce::testing_support::CommandResult;
+using quadforce::testing_support::manifest_names;
 using quadforce::testing_support::read_file;
 using quadforce::testing_support::shell_quoted;
 using quadforce::testing_support::TempDirTest;
@@ -48,13 +50,6 @@ std::map<std::string, std::string> snapshot(const fs::path& dir) {
     }
   }
   return s;
-}
-
-std::vector<std::string> manifest_names(const fs::path& dir) {
-  const auto manifest = nlohmann::json::parse(read_file(dir / ".quadforce-manifest.json"));
-  std::vector<std::string> names;
-  for (const auto& f : manifest.at("files")) names.push_back(f.at("name").get<std::string>());
-  return names;
 }
 
 bool listed(const fs::path& dir, const std::string& name) {
