@@ -29,7 +29,6 @@ std::vector<std::string> entries(const fs::path& dir) {
   return names;
 }
 
-
 class ExportCommand : public TempDirTest {
  protected:
   void make_run(const std::string& dir, const std::string& trajectory) {
