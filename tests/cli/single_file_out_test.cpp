@@ -91,9 +91,11 @@ TEST_F(SingleFileOut, AFileOfTheInputRunOrOfAnotherRunIsNeverReplaced) {
     expect_refused({"export", "run", "--format", "mcap", "--out", target},
                    {"not a .mcap file"});
   }
-  // Their own names are no files to write either.
+  // Their own names are no files to write either, nor is a file in a writer's staging
+  // directory (it would be published with that writer's output).
+  fs::create_directory(path("run/.quadforce-staging-1-abcdef"));
   for (const char* target : {"run/.quadforce-manifest.json", "other/.quadforce.lock",
-                             ".quadforce-manifest.json"}) {
+                             ".quadforce-manifest.json", "run/.quadforce-staging-1-abcdef/x.html"}) {
     SCOPED_TRACE(target);
     expect_refused({"view", "run", "--out", target}, {"names that start with '.quadforce'"});
   }

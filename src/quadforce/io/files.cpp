@@ -200,10 +200,17 @@ DirAndName split_file_path(const std::string& path) {
     throw OutputError(fmt::format("{}: the name is {} bytes, over the limit of {} (NAME_MAX)",
                                   shortened(path), d.name.size(), NAME_MAX));
   }
-  if (is_reserved(d.name)) {
-    throw OutputError(fmt::format("{}: names that start with '{}' are quadforce's own (locks, "
-                                  "manifests, temporary files); choose another name",
-                                  shortened(path), kReserved));
+  // Every name of the path: a file put into another writer's staging directory would be
+  // published with its output.
+  for (std::size_t begin = 0; begin < path.size();) {
+    const std::size_t end = std::min(path.find('/', begin), path.size());
+    if (is_reserved(std::string_view(path).substr(begin, end - begin))) {
+      throw OutputError(fmt::format("{}: names that start with '{}' are quadforce's own (locks, "
+                                    "manifests, staging and temporary files); choose another "
+                                    "name",
+                                    shortened(path), kReserved));
+    }
+    begin = end + 1;
   }
   return d;
 }
