@@ -25,7 +25,7 @@ import numbers as _numbers
 import os as _os
 from collections.abc import Mapping as _Mapping
 
-from . import _quadforce
+from . import _checks, _quadforce
 from ._quadforce import (
     ControlOutput,
     Measurement,
@@ -130,7 +130,7 @@ def _yaml_text(value, key):
             return ".inf" if x > 0 else "-.inf"
         return repr(x)
     if isinstance(value, str):
-        return value
+        return _checks.text(value, "set[{!r}]".format(key))
     if isinstance(value, (list, tuple)):
         return "[" + ", ".join(_yaml_text(v, key) for v in value) + "]"
     if isinstance(value, _Mapping):
@@ -154,6 +154,7 @@ def _overrides(set):
         if not isinstance(key, str):
             raise TypeError("set: keys are scenario keys as str (e.g. 'vehicle.mass'), got {!r}"
                             .format(key))
+        _checks.key(key, "set")
         texts.append(key + "=" + _yaml_text(value, key))
     return texts
 
@@ -179,7 +180,7 @@ def load(name_or_path, set=None):
     if isinstance(name_or_path, Scenario):
         return _quadforce._reload(name_or_path, overrides) if overrides else name_or_path
     if isinstance(name_or_path, (str, _os.PathLike)):
-        return _quadforce._load(_os.fspath(name_or_path), overrides)
+        return _quadforce._load(_checks.text(_os.fsdecode(name_or_path), "load"), overrides)
     raise TypeError("load: expected a built-in scenario name, a path or a Scenario, got {}"
                     .format(type(name_or_path).__name__))
 

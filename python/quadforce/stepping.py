@@ -8,7 +8,11 @@ import random as _random
 
 import numpy as _np
 
-from . import _quadforce
+from . import _checks, _quadforce
+
+# The largest num_envs: each episode holds its own scenario and simulator (about 8 kB), so
+# 2**20 episodes already take some 8 GB; a larger count is a mistake, not a study.
+MAX_NUM_ENVS = 2 ** 20
 
 
 def _scenario(scenario, set):
@@ -128,12 +132,24 @@ OBSERVATION_NAMES = tuple(_quadforce._VectorEnvCore.observation_names)
 
 
 def _param_arguments(params):
-    """The sweep SPEC arguments "key=SPEC" of a params= dict or list."""
+    """The sweep SPEC arguments "key=SPEC" of a params= dict (key -> SPEC) or list of
+    "key=SPEC" strings."""
     if params is None:
         return []
     if isinstance(params, dict):
-        return ["{}={}".format(k, v) for k, v in params.items()]
-    return [str(p) for p in params]
+        return [_checks.key(k, "params") + "=" + _checks.text(v, "params[{!r}]".format(k))
+                for k, v in params.items()]
+    if isinstance(params, (str, bytes)) or not isinstance(params, (list, tuple)):
+        raise TypeError("params: expected a list of 'key=SPEC' strings or a dict key -> SPEC, "
+                        "got {}".format(type(params).__name__))
+    return [_checks.text(p, "params[{}]".format(i)) for i, p in enumerate(params)]
+
+
+def _seed(seed, name):
+    """A seed: None (drawn from the system's entropy) or an int in [0, 2**64 - 1]."""
+    if seed is None:
+        return _random.SystemRandom().getrandbits(64)
+    return _checks.integer(seed, name, 0, 2 ** 64 - 1)
 
 
 class VectorEnv:
@@ -147,14 +163,16 @@ class VectorEnv:
         (num_envs,)): the desired contact force f_d (N) given to the scenario's paper
         controller in place of its references.force schedule (its force loop then acts as the
         paper's). Either is held for one control period (control_dt_s) per step.
-    params: per-episode parameters, the sweep's SPEC strings ("key=SPEC", a list, or a dict key
-        -> SPEC; docs/sweeps.md): random forms (uniform:lo:hi, loguniform:lo:hi, normal:mean:sd)
-        are drawn anew at every reset of an episode from the episode's own random stream; a list
-        or range gives episode i its value i modulo the count.
+    params: per-episode parameters, the sweep's SPEC strings (a list of "key=SPEC" str, or a
+        dict key -> SPEC str; docs/sweeps.md): random forms (uniform:lo:hi, loguniform:lo:hi,
+        normal:mean:sd) are drawn anew at every reset of an episode from the episode's own
+        random stream; a list or range gives episode i its value i modulo the count.
             params=["vehicle.mass=uniform:0.9:1.1",
                     "environment.surface.stiffness=loguniform:100:100000"]
-    seed: the random streams' seed (int); None draws one. reset(seed=s) seeds them again;
-        VectorEnv(..., seed=s).reset() and reset(seed=s) draw the same parameters.
+    num_envs: an int in [1, 2**20] (TypeError for a float, bool or str, ValueError outside).
+    seed: the random streams' seed, an int in [0, 2**64 - 1]; None draws one. reset(seed=s)
+        seeds them again; VectorEnv(..., seed=s).reset() and reset(seed=s) draw the same
+        parameters. reset() takes no options (options must be None).
     The episodes run in SIMD lanes, four at a time: they must share the physics and control
     periods, motor-lag setting, kind of surface and (force_setpoint) controller structure, and
     with more than one environment their tools must sit at the centre of gravity
@@ -178,11 +196,18 @@ class VectorEnv:
 
     def __init__(self, scenario, num_envs, set=None, action="rotor_thrusts", seed=None,
                  params=None, reward=None):
-        self.scenario = _scenario(scenario, set)
-        self.num_envs = int(num_envs)
+        self.num_envs = _checks.integer(num_envs, "VectorEnv: num_envs", 1, MAX_NUM_ENVS)
+        if action not in ("rotor_thrusts", "force_setpoint"):
+            _checks.text(action, "VectorEnv: action")
+            raise ValueError("VectorEnv: action: expected 'rotor_thrusts' or 'force_setpoint', got {!r}"
+                             .format(action))
         self.action_type = action
-        self.seed = _random.SystemRandom().getrandbits(64) if seed is None else int(seed)
+        self.seed = _seed(seed, "VectorEnv: seed")
+        if reward is not None and not callable(reward):
+            raise TypeError("VectorEnv: reward: expected None or a function reward(obs, actions, "
+                            "info), got {}".format(type(reward).__name__))
         self.reward_function = reward
+        self.scenario = _scenario(scenario, set)
         self._core = _quadforce._VectorEnvCore(self.scenario, self.num_envs,
                                                _param_arguments(params), action, self.seed)
         self.observation_names = OBSERVATION_NAMES
@@ -207,8 +232,11 @@ class VectorEnv:
     def reset(self, seed=None, options=None):
         """reset(seed=None) -> (obs, info): every episode from its initial state, random
         parameters drawn anew (seed, if given, seeds the random streams again first)."""
+        if options is not None and options != {}:
+            raise ValueError("VectorEnv.reset: options: expected None (this VectorEnv takes no "
+                             "reset options; every episode restarts), got {!r}".format(options))
         if seed is not None:
-            self.seed = int(seed)
+            self.seed = _seed(seed, "VectorEnv.reset: seed")
             self._core.reseed(self.seed)
         obs = self._core.reset_all()
         return obs, self._info(_np.zeros(self.num_envs, dtype=bool))
