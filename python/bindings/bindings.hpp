@@ -6,6 +6,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -26,6 +27,45 @@ void bind_controllers(py::module_& m);
 void bind_runs(py::module_& m);
 /// The step-by-step simulator and the vector environment's core (stepping_bindings.cpp).
 void bind_stepping(py::module_& m);
+
+/// Numbers from Python (inputs.cpp). ---------------------------------------------------
+
+/// The dimensions of an array of numbers; empty for one number.
+using Shape = std::vector<std::size_t>;
+
+/// "(4,)", "(8, 4)", "()": a shape as numpy prints it.
+std::string shape_text(const Shape& shape);
+
+/// Real numbers read from Python, in row-major order, and the shape they came in.
+struct RealNumbers {
+  std::vector<double> values;
+  Shape shape;
+};
+
+/// The one reader of numbers that every entry point uses (actions, commands, a controller's
+/// return, the fields of Measurement, References and ControlOutput): `value` must hold real
+/// numbers in exactly one of `shapes`, as a numpy array of a float or integer dtype, a number,
+/// or nested sequences or other iterables of numbers. A number is a Python int or float, a
+/// numpy float or integer scalar or another numbers.Real; never a bool, complex, str, bytes,
+/// datetime or timedelta. A dict (whose iteration gives its keys) or a set (no order) is not
+/// a sequence. An iterable is read no further than the longest accepted length plus one,
+/// so an endless one is refused. Non-finite numbers pass: whether they mean something is the
+/// caller's to say. TypeError (a wrong kind) or ValueError (a wrong shape or length), each
+/// beginning with `what` (or `what`[i] for element i) and saying what was expected: `expected`,
+/// or else the shapes in words ("4 real numbers").
+RealNumbers real_numbers(py::handle value, const std::vector<Shape>& shapes,
+                         const std::string& what, const std::string& expected = {});
+
+/// real_numbers() of the one shape (out.size(),), into `out`; a list or tuple of floats is
+/// read without allocating.
+void real_numbers_into(py::handle value, std::span<double> out, const std::string& what,
+                       const std::string& expected = {});
+
+/// One real number, as real_numbers() reads it.
+double real_number(py::handle value, const std::string& what);
+
+/// _real_array: real_numbers() for the package's Python code (inputs.cpp).
+void bind_inputs(py::module_& m);
 
 /// Thrown by the bindings for a bad scenario or override; the module translates it into the
 /// Python exception quadforce.ScenarioError (a ValueError) with the same message.

@@ -30,35 +30,13 @@ py::array_t<double> read_only(const double (&v)[N]) {
   return a;
 }
 
-/// Sets v from N numbers; TypeError / ValueError naming `what` otherwise.
+/// Sets v from N real numbers (real_numbers()); TypeError / ValueError naming `what` otherwise.
 template <std::size_t N>
 void assign(double (&v)[N], py::handle value, const std::string& what) {
-  py::array_t<double, py::array::forcecast> a;
-  try {
-    a = py::array_t<double, py::array::forcecast>::ensure(value);
-  } catch (const py::error_already_set&) {
-    a = {};
-  }
-  if (!a) {
-    throw py::type_error(what + ": expected " + std::to_string(N) + " numbers, got " +
-                         std::string(py::str(py::type::of(value).attr("__name__"))));
-  }
-  if (a.ndim() != 1 || a.shape(0) != static_cast<py::ssize_t>(N)) {
-    throw py::value_error(what + ": expected " + std::to_string(N) + " numbers, got shape " +
-                          std::string(py::str(py::tuple(a.attr("shape")))));
-  }
-  for (std::size_t i = 0; i < N; ++i) v[i] = a.at(static_cast<py::ssize_t>(i));
+  real_numbers_into(value, v, what);
 }
 
-double number(py::handle value, const std::string& what) {
-  const double x = PyFloat_AsDouble(value.ptr());
-  if (x == -1.0 && PyErr_Occurred()) {
-    PyErr_Clear();
-    throw py::type_error(what + ": expected a number, got " +
-                         std::string(py::str(py::type::of(value).attr("__name__"))));
-  }
-  return x;
-}
+double number(py::handle value, const std::string& what) { return real_number(value, what); }
 
 /// One field of a class bound by field tables: its name, docstring, getter and setter.
 template <class T>
@@ -268,8 +246,9 @@ void bind_controllers(py::module_& m) {
            "it before a run when this object is the controller.")
       .def(
           "update",
-          [](PaperControllerObject& c, double t_s, const ControllerInput& measurement,
+          [](PaperControllerObject& c, py::handle t, const ControllerInput& measurement,
              const ReferencesValues& refs) {
+            const double t_s = real_number(t, "PaperController.update: t_s");
             ControllerInput in = with_references(measurement, refs);
             in.t_s = t_s;
             ControllerOutput o;

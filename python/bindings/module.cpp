@@ -7,6 +7,7 @@
 PYBIND11_MODULE(_quadforce, m) {
   namespace qp = quadforce::python;
   m.doc() = "The C++ core of the quadforce package (import quadforce, not this module).";
+  qp::bind_inputs(m);
   qp::bind_scenarios(m);
   qp::bind_controllers(m);
   qp::bind_runs(m);

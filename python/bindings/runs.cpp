@@ -57,10 +57,6 @@ void check_memory(std::size_t samples) {
   throw py::error_already_set();
 }
 
-std::string type_name(py::handle value) {
-  return py::str(py::type::of(value).attr("__name__"));
-}
-
 /// A Python callable as a Controller: fn(t_s, measurement, references) -> 4 rotor thrusts or a
 /// ControlOutput, called with the GIL held (the caller holds it for the whole run). update() is
 /// noexcept: an exception of fn, or a wrong return, is kept and the update returns NaN thrusts,
@@ -102,11 +98,15 @@ class PythonController final : public Controller {
   }
 
  private:
+  /// "controller at t = 0.005 s: ", the start of its messages.
+  static std::string at(double t_s) {
+    return "controller at t = " + std::string(py::repr(py::float_(t_s))) + " s: ";
+  }
+
   static void check_finite(const double (&f)[4], double t_s, const char* what) {
     for (double v : f) {
       if (!std::isfinite(v)) {
-        throw py::value_error(std::string("controller at t = ") + std::string(py::repr(py::float_(t_s))) +
-                              " s: " + what + " must be 4 finite rotor thrusts (N), got " +
+        throw py::value_error(at(t_s) + what + " must be 4 finite rotor thrusts (N), got " +
                               std::string(py::repr(py::make_tuple(f[0], f[1], f[2], f[3]))));
       }
     }
@@ -121,29 +121,19 @@ class PythonController final : public Controller {
       out.z_cmd_m = z_cmd_m;
       return;
     }
-    const char* expected =
-        "expected 4 rotor thrusts (F_F, F_B, F_R, F_L) in N, or a quadforce.ControlOutput";
-    if (!PySequence_Check(result.ptr()) || py::isinstance<py::str>(result) ||
-        py::isinstance<py::bytes>(result)) {
-      throw py::type_error("controller returned " + type_name(result) + ": " + expected);
+    static const std::string what = "return value";
+    static const std::string expected =
+        "4 rotor thrusts (F_F, F_B, F_R, F_L) in N, or a quadforce.ControlOutput";
+    double thrusts[4];
+    try {
+      real_numbers_into(result, thrusts, what, expected);
+    } catch (const py::type_error& e) {
+      throw py::type_error(at(t_s) + e.what());
+    } catch (const py::value_error& e) {
+      throw py::value_error(at(t_s) + e.what());
     }
-    const py::sequence seq = py::reinterpret_borrow<py::sequence>(result);
-    if (seq.size() != 4) {
-      throw py::value_error("controller returned " + std::to_string(seq.size()) + " values: " +
-                            expected);
-    }
-    double f[4];
-    for (std::size_t i = 0; i < 4; ++i) {
-      const py::object item = seq[i];
-      f[i] = PyFloat_AsDouble(item.ptr());
-      if (f[i] == -1.0 && PyErr_Occurred()) {
-        PyErr_Clear();
-        throw py::type_error("controller returned a " + type_name(item) + " as rotor thrust " +
-                             std::to_string(i) + ": " + expected);
-      }
-    }
-    check_finite(f, t_s, "its return");
-    for (int i = 0; i < 4; ++i) out.rotor_thrust_N[i] = f[i];
+    check_finite(thrusts, t_s, "its return");
+    for (int i = 0; i < 4; ++i) out.rotor_thrust_N[i] = thrusts[i];
   }
 
   py::object fn_;

@@ -5,6 +5,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <optional>
@@ -89,15 +90,22 @@ class SimulatorCore {
  public:
   explicit SimulatorCore(const Scenario& scenario)
       : batch_(make_batch({scenario}, BatchAction::kRotorThrusts)) {}
-  void reset() { batch_->reset(0); }
-  /// One control period with these commands; the episode's end afterwards.
-  std::string step(const std::array<double, 4>& thrusts_N) {
+  void reset() {
+    batch_->reset(0);
+  }
+  /// One control period with these commands (4 real numbers, read by real_numbers()); the
+  /// episode's end afterwards.
+  std::string step(py::handle thrusts) {
+    static const std::string what = "Simulator.step: rotor_thrusts_N";
+    static const std::string expected = "4 rotor thrusts (F_F, F_B, F_R, F_L) in N";
+    std::array<double, 4> f;
+    real_numbers_into(thrusts, f, what, expected);
     if (signals().end != EpisodeEnd::kRunning) {
       throw py::value_error("Simulator.step: the episode has ended (" +
                             std::string(end_name(signals().end)) + ") at t = " +
                             std::to_string(signals().measured.t_s) + " s; call reset()");
     }
-    batch_->step(thrusts_N);
+    batch_->step(f);
     return end_name(signals().end);
   }
   const EpisodeSignals& signals() const { return batch_->signals(0); }
@@ -191,27 +199,23 @@ class VectorEnvCore {
     return observations();
   }
 
-  /// One control period: (obs, reward, terminated, truncated, reset) as numpy arrays.
-  py::tuple step(const py::array_t<double, py::array::c_style | py::array::forcecast>& actions) {
+  /// One control period: (obs, reward, terminated, truncated, reset, actions) as numpy
+  /// arrays, actions as real_numbers() read them (float64, the shape given).
+  py::tuple step(py::handle given) {
+    const std::size_t n = size();
     const std::size_t width = action_size(action_);
-    const bool one_value = width == 1 && actions.ndim() == 1;
-    if (!(one_value && std::size_t(actions.shape(0)) == size()) &&
-        !(actions.ndim() == 2 && std::size_t(actions.shape(0)) == size() &&
-          std::size_t(actions.shape(1)) == width)) {
-      throw py::value_error("VectorEnv.step: actions of shape (" + std::to_string(size()) + ", " +
-                            std::to_string(width) + ") expected, got " +
-                            std::string(py::str(py::tuple(actions.attr("shape")))));
-    }
+    const std::vector<Shape> shapes =
+        width == 1 ? std::vector<Shape>{{n, 1}, {n}} : std::vector<Shape>{{n, width}};
+    RealNumbers actions = real_numbers(given, shapes, "VectorEnv.step: actions");
     // Next-step auto-reset: episodes that ended at the last step start again now, unstepped.
-    std::vector<std::uint8_t> reset = pending_reset_;
-    for (std::size_t i = 0; i < size(); ++i) {
+    const std::vector<std::uint8_t> reset = pending_reset_;
+    for (std::size_t i = 0; i < n; ++i) {
       if (reset[i] != 0) restart(i);
     }
     {
       py::gil_scoped_release unlocked;
-      batch_->step(std::span<const double>(actions.data(), size() * width), reset);
+      batch_->step(actions.values, reset);
     }
-    const std::size_t n = size();
     py::array_t<double> reward(static_cast<py::ssize_t>(n));
     py::array_t<bool> terminated(static_cast<py::ssize_t>(n));
     py::array_t<bool> truncated(static_cast<py::ssize_t>(n));
@@ -228,7 +232,10 @@ class VectorEnvCore {
       r[i] = res[i] ? 0.0 : default_reward(s);
       pending_reset_[i] = term[i] || trunc[i] ? 1 : 0;
     }
-    return py::make_tuple(observations(), reward, terminated, truncated, was_reset);
+    std::vector<py::ssize_t> shape(actions.shape.begin(), actions.shape.end());
+    py::array_t<double> read(shape);
+    std::copy(actions.values.begin(), actions.values.end(), read.mutable_data());
+    return py::make_tuple(observations(), reward, terminated, truncated, was_reset, read);
   }
 
   py::array_t<double> observations() const {
@@ -257,6 +264,14 @@ class VectorEnvCore {
     return causes;
   }
   const EpisodeBatch& batch() const { return *batch_; }
+  /// Episode i's scenario now (checked index).
+  Scenario scenario(std::size_t i) const {
+    if (i >= size()) {
+      throw py::index_error("VectorEnv.scenario: env " + std::to_string(i) + " of " +
+                            std::to_string(size()));
+    }
+    return batch_->scenario(i);
+  }
   BatchAction action() const { return action_; }
 
  private:
@@ -339,8 +354,8 @@ void bind_stepping(py::module_& m) {
 
   py::class_<SimulatorCore>(m, "_SimulatorCore")
       .def(py::init<const Scenario&>(), py::arg("scenario"))
-      .def("reset", &SimulatorCore::reset)
-      .def("step", &SimulatorCore::step, py::arg("thrusts_N"))
+      .def("reset", [](SimulatorCore& s) { s.reset(); })
+      .def("step", [](SimulatorCore& s, py::handle f) { return s.step(f); }, py::arg("thrusts_N"))
       .def_property_readonly("time_s", [](const SimulatorCore& s) { return s.signals().measured.t_s; })
       .def_property_readonly("tick", [](const SimulatorCore& s) { return s.signals().tick; })
       .def_property_readonly("control_every", [](const SimulatorCore& s) { return s.batch().control_every(); })
@@ -363,15 +378,15 @@ void bind_stepping(py::module_& m) {
                     std::uint64_t>(),
            py::arg("scenario"), py::arg("num_envs"), py::arg("params"), py::arg("action"),
            py::arg("seed"))
-      .def("reseed", &VectorEnvCore::reseed, py::arg("seed"))
-      .def("reset_all", &VectorEnvCore::reset_all)
-      .def("step", &VectorEnvCore::step, py::arg("actions"))
-      .def("observations", &VectorEnvCore::observations)
-      .def("parameter_values", &VectorEnvCore::parameter_values)
-      .def("parameter_names", &VectorEnvCore::parameter_names)
-      .def("divergences", &VectorEnvCore::divergences)
-      .def("scenario", [](const VectorEnvCore& e, std::size_t i) { return e.batch().scenario(i); })
-      .def_property_readonly("num_envs", &VectorEnvCore::size)
+      .def("reseed", [](VectorEnvCore& e, std::uint64_t seed) { e.reseed(seed); }, py::arg("seed"))
+      .def("reset_all", [](VectorEnvCore& e) { return e.reset_all(); })
+      .def("step", [](VectorEnvCore& e, py::handle a) { return e.step(a); }, py::arg("actions"))
+      .def("observations", [](const VectorEnvCore& e) { return e.observations(); })
+      .def("parameter_values", [](const VectorEnvCore& e) { return e.parameter_values(); })
+      .def("parameter_names", [](const VectorEnvCore& e) { return e.parameter_names(); })
+      .def("divergences", [](const VectorEnvCore& e) { return e.divergences(); })
+      .def("scenario", [](const VectorEnvCore& e, std::size_t i) { return e.scenario(i); })
+      .def_property_readonly("num_envs", [](const VectorEnvCore& e) { return e.size(); })
       .def_property_readonly("thrust_limits", [](const VectorEnvCore& e) {
         const RotorParams& r = e.batch().scenario(0).plant.vehicle.rotor;
         return py::make_tuple(r.thrust_min_N, r.thrust_max_N);

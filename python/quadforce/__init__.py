@@ -202,7 +202,8 @@ def run(scenario, set=None, controller=None):
     measurement, references). measurement is a Measurement (the measured state and contact
     wrench), references a References (the scenario's schedules at t_s). It returns either
     4 rotor thrust commands (F_F, F_B, F_R, F_L) in N, before the rotors' thrust limits (any
-    sequence of 4 finite numbers), or a ControlOutput: then its logged signals (U, z_c_m,
+    sequence of 4 finite real numbers: int, float or numpy numbers; no str, bool or complex),
+    or a ControlOutput: then its logged signals (U, z_c_m,
     z_cmd_m, force_control_engaged) go into the trajectory too. A controller with a reset()
     method is reset before the run. The command is held for one control period.
 

@@ -51,12 +51,13 @@ class Simulator:
         reached the scenario's duration (the last period may be shorter). Raises
         DivergenceError (with time_s and cause; no trajectory) when the vehicle leaves the
         envelope or a command is not finite, and ValueError when the episode has already ended
-        (call reset())."""
-        thrusts = [float(x) for x in rotor_thrusts_N]
-        if len(thrusts) != 4:
-            raise ValueError("Simulator.step: expected 4 rotor thrusts (F_F, F_B, F_R, F_L), got {}"
-                             .format(len(thrusts)))
-        end = self._core.step(thrusts)
+        (call reset()).
+
+        rotor_thrusts_N: exactly 4 real numbers (int, float, numpy integers or floats), as a
+        sequence, a numpy array of shape (4,) or an iterable (read no further than a fifth);
+        TypeError for a str, bool, complex, datetime, dict or set, ValueError for another
+        shape."""
+        end = self._core.step(rotor_thrusts_N)
         if end == "diverged":
             from . import DivergenceError
 
@@ -186,6 +187,9 @@ class VectorEnv:
     Default reward, per step: -|f_contact - f_desired| / max(|f_desired|, 1 N) - tilt (rad) -
     0.1 while the thrust limits clip the command.
 
+    Actions are real numbers of exactly the shape above (TypeError for str, bool, complex,
+    datetime or dict values, ValueError for another shape).
+
     Episodes end terminated (the vehicle left the envelope, or an action was not finite) or
     truncated (the scenario's duration). Auto-reset is Gymnasium's "next-step" mode (the
     default of gymnasium 1.x vector envs): the step that ends an episode returns its last
@@ -244,16 +248,13 @@ class VectorEnv:
     def step(self, actions):
         """step(actions) -> (obs, reward, terminated, truncated, info), all numpy arrays with
         num_envs rows; one control period for every episode (see the class's auto-reset)."""
-        actions = _np.ascontiguousarray(actions, dtype=_np.float64)
-        obs, reward, terminated, truncated, was_reset = self._core.step(actions)
+        obs, reward, terminated, truncated, was_reset, actions = self._core.step(actions)
         info = self._info(was_reset)
         if terminated.any():
             info["divergence"] = self._core.divergences()
         if self.reward_function is not None:
-            reward = _np.asarray(self.reward_function(obs, actions, info), dtype=_np.float64)
-            if reward.shape != (self.num_envs,):
-                raise ValueError("reward function: expected an array of shape ({},), got {}"
-                                 .format(self.num_envs, reward.shape))
+            reward = _quadforce._real_array(self.reward_function(obs, actions, info),
+                                            [(self.num_envs,)], "VectorEnv: the reward function's return")
             reward = _np.where(was_reset, 0.0, reward)
         return obs, reward, terminated, truncated, info
 

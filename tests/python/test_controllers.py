@@ -113,8 +113,8 @@ def test_exception_in_the_controller_propagates():
 @pytest.mark.parametrize("value, error, match", [
     ("abcd", TypeError, "expected 4 rotor thrusts"),
     (None, TypeError, "expected 4 rotor thrusts"),
-    ([1.0, 2.0, 3.0], ValueError, "returned 3 values"),
-    ([1.0, 2.0, "x", 4.0], TypeError, "rotor thrust 2"),
+    ([1.0, 2.0, 3.0], ValueError, r"expected 4 rotor thrusts .*got shape \(3,\)"),
+    ([1.0, 2.0, "x", 4.0], TypeError, r"return value\[2\]: expected a real number, got str"),
     ([1.0, math.nan, 1.0, 1.0], ValueError, "finite"),
     (quadforce.ControlOutput(rotor_thrust_N=[math.inf, 0, 0, 0]), ValueError, "finite"),
 ])
@@ -133,7 +133,7 @@ def test_measurement_and_output_objects():
         m.t_s = 1.0
     with pytest.raises(TypeError, match="no field 'z'"):
         quadforce.Measurement(z=1.0)
-    with pytest.raises(ValueError, match="expected 3 numbers"):
+    with pytest.raises(ValueError, match=r"expected 3 real numbers, got shape \(2,\)"):
         quadforce.Measurement(position_W_m=[1.0, 2.0])
     o = quadforce.ControlOutput(rotor_thrust_N=(1, 2, 3, 4))
     o.z_c_m = 0.5

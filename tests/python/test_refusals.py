@@ -25,6 +25,183 @@ def bits(a):
     return np.ascontiguousarray(a, dtype=np.float64).view(np.uint64)
 
 
+# -- numbers: one reader for every entry point ---------------------------------------------
+
+# Values that are not 4 real numbers, with the exception they must raise.
+NOT_FOUR_REAL_NUMBERS = [
+    ("a dict (its iteration gives its keys)", {0: 2.5, 1: 2.5, 2: 2.5, 3: 2.5}, TypeError),
+    ("a set (no order)", {2.5, 2.6, 2.7, 2.8}, TypeError),
+    ("strings of numbers", ["2.5", "2.5", "2.5", "2.5"], TypeError),
+    ("a str", "2.52.52.52.5", TypeError),
+    ("bytes", b"\x01\x02\x03\x04", TypeError),
+    ("datetimes", [datetime.datetime(2026, 1, 1)] * 4, TypeError),
+    ("timedeltas", [datetime.timedelta(seconds=2)] * 4, TypeError),
+    ("numpy datetime64", np.array(["2026-01-01"] * 4, dtype="datetime64[D]"), TypeError),
+    ("numpy timedelta64 (an 'integer' to numpy)", np.array([2] * 4, dtype="timedelta64[s]"),
+     TypeError),
+    ("numpy timedelta64 scalars", [np.timedelta64(2, "s")] * 4, TypeError),
+    ("complex numbers", [2.5 + 0j] * 4, TypeError),
+    ("a complex numpy array (numpy would drop the imaginary part)", np.full(4, 2.5 + 1j),
+     TypeError),
+    ("numpy complex scalars", [np.complex128(2.5)] * 4, TypeError),
+    ("bools", [True, True, True, True], TypeError),
+    ("a bool numpy array", np.ones(4, dtype=bool), TypeError),
+    ("Decimals (not numbers.Real)", [decimal.Decimal("2.5")] * 4, TypeError),
+    ("None", None, TypeError),
+    ("one number", 2.5, ValueError),
+    ("3 numbers", [2.5, 2.5, 2.5], ValueError),
+    ("5 numbers", [2.5] * 5, ValueError),
+    ("shape (4, 1)", np.full((4, 1), 2.5), ValueError),
+    ("shape (1, 4)", np.full((1, 4), 2.5), ValueError),
+    ("shape (2, 2)", [[2.5, 2.5], [2.5, 2.5]], ValueError),
+    ("a long iterator", itertools.repeat(2.5, 10 ** 5), ValueError),
+]
+
+
+def free_flight(duration=1.0):
+    return quadforce.load("paper-altitude", set={"duration": duration})
+
+
+@pytest.mark.parametrize("case", NOT_FOUR_REAL_NUMBERS, ids=[c[0] for c in NOT_FOUR_REAL_NUMBERS])
+def test_simulator_step_takes_exactly_4_real_numbers(case):
+    _, value, error = case
+    sim = quadforce.Simulator(free_flight())
+    with pytest.raises(error, match=r"^Simulator.step: rotor_thrusts_N.*expected"):
+        sim.step(value)
+    assert sim.time_s == 0.0 and not sim.done  # nothing happened
+
+
+@pytest.mark.parametrize("case", NOT_FOUR_REAL_NUMBERS, ids=[c[0] for c in NOT_FOUR_REAL_NUMBERS])
+def test_a_controllers_return_is_exactly_4_real_numbers(case):
+    _, value, error = case
+    with pytest.raises(error, match=r"^controller at t = 0.0 s: return value.*expected"):
+        quadforce.run(free_flight(0.01), controller=lambda t, m, r: value)
+
+
+@pytest.mark.parametrize("case", NOT_FOUR_REAL_NUMBERS, ids=[c[0] for c in NOT_FOUR_REAL_NUMBERS])
+def test_control_output_and_measurement_fields_take_exactly_their_real_numbers(case):
+    _, value, error = case
+    with pytest.raises(error, match=r"^ControlOutput.rotor_thrust_N.*expected"):
+        quadforce.ControlOutput(rotor_thrust_N=value)
+    o = quadforce.ControlOutput(rotor_thrust_N=[1, 2, 3, 4])
+    with pytest.raises(error, match=r"^ControlOutput.rotor_thrust_N.*expected"):
+        o.rotor_thrust_N = value
+    assert o.rotor_thrust_N.tolist() == [1.0, 2.0, 3.0, 4.0]
+    with pytest.raises(error, match=r"^Measurement.quaternion_WB.*expected"):
+        quadforce.Measurement(quaternion_WB=value)
+
+
+NOT_ONE_REAL_NUMBER = [
+    ("a str", "2.5"),
+    ("a complex", 2.5 + 0j),
+    ("a numpy complex", np.complex128(2.5)),
+    ("a bool", True),
+    ("a numpy bool", np.bool_(True)),
+    ("a datetime", datetime.datetime(2026, 1, 1)),
+    ("a numpy timedelta64", np.timedelta64(2, "s")),
+    ("a Decimal", decimal.Decimal("2.5")),
+]
+
+
+@pytest.mark.parametrize("case", NOT_ONE_REAL_NUMBER, ids=[c[0] for c in NOT_ONE_REAL_NUMBER])
+def test_scalar_fields_and_times_take_one_real_number(case):
+    _, value = case
+    with pytest.raises(TypeError, match=r"^Measurement.t_s: expected a real number"):
+        quadforce.Measurement(t_s=value)
+    with pytest.raises(TypeError, match=r"^References.force_N: expected a real number"):
+        quadforce.References(force_N=value)
+    with pytest.raises(TypeError, match=r"^ControlOutput.z_c_m: expected a real number"):
+        quadforce.ControlOutput(z_c_m=value)
+    paper = quadforce.PaperController(quadforce.load("paper-force"))
+    with pytest.raises(TypeError, match=r"^PaperController.update: t_s: expected a real number"):
+        paper.update(value, quadforce.Measurement(), quadforce.References())
+
+
+def test_a_sequence_is_not_one_number():
+    with pytest.raises(ValueError, match=r"^Measurement.t_s: expected a real number, got a list"):
+        quadforce.Measurement(t_s=[2.5])
+    with pytest.raises(ValueError, match=r"^References.z_m: expected a real number, got shape \(1,\)"):
+        quadforce.References(z_m=np.array([2.5]))
+
+
+@pytest.mark.parametrize("action", ["rotor_thrusts", "force_setpoint"])
+def test_vector_env_actions_are_real_numbers_of_exactly_its_shape(action):
+    env = quadforce.VectorEnv("paper-force", N, action=action, seed=0)
+    obs, _ = env.reset()
+    width = 4 if action == "rotor_thrusts" else 1
+    good = np.full((N, width), 2.45 if width == 4 else 5.0)
+    bad = [
+        (TypeError, good.astype(complex)),
+        (TypeError, good.astype("timedelta64[s]") if width == 1 else good.astype(bool)),
+        (TypeError, good.astype(str)),
+        (TypeError, [[str(v) for v in row] for row in good]),
+        (TypeError, {i: list(row) for i, row in enumerate(good)}),
+        (TypeError, [dict(enumerate(row)) for row in good]),
+        (ValueError, good[:-1]),                       # one env short
+        (ValueError, np.vstack([good, good[:1]])),     # one env too many
+        (ValueError, good.reshape(1, N, width)),       # an extra dimension
+        (ValueError, good.T if width > 1 else good.reshape(1, N)),
+        (ValueError, np.full((N, width + 1), 2.0)),
+        (ValueError, [list(row) for row in good[:-1]] + [[2.0] * (width + 1)]),  # ragged
+        (ValueError, good[0, 0]),                      # one number is not one per env
+        (ValueError, itertools.repeat(list(good[0]), 10 ** 4)),  # long
+    ]
+    if width == 4:
+        bad.append((ValueError, good[:, 0]))  # (num_envs,) is for one value per env
+    for error, value in bad:
+        with pytest.raises(error, match=r"^VectorEnv.step: actions"):
+            env.step(value)
+    assert np.array_equal(bits(env._core.observations()), bits(obs))  # no env was stepped
+
+
+def test_every_form_of_real_numbers_gives_the_same_bits():
+    values = [
+        [2, 3, 2, 3],
+        (2.0, 3.0, 2.0, 3.0),
+        np.array([2, 3, 2, 3], dtype=np.int64),
+        np.array([2, 3, 2, 3], dtype=np.float32),
+        [np.int32(2), np.float64(3), fractions.Fraction(2), np.uint8(3)],
+        (x for x in [2.0, 3.0, 2.0, 3.0]),
+        np.array([2.0, 3.0, 2.0, 3.0], dtype=object),
+        np.array([2.0, 9.0, 3.0, 9.0, 2.0, 9.0, 3.0, 9.0])[::2],  # not contiguous
+    ]
+    states = []
+    for v in values:
+        sim = quadforce.Simulator(free_flight())
+        sim.step(v)
+        states.append(bits(np.concatenate([sim.state.position_W_m, sim.state.velocity_W_m_s,
+                                           sim.state.quaternion_WB])))
+    for s in states[1:]:
+        assert np.array_equal(s, states[0])
+
+
+def test_an_iterable_is_read_no_further_than_the_expected_count_plus_one():
+    pulled = []
+
+    def long():  # endless would do as well, but that hangs the reader of a whole iterable
+        for k in range(10 ** 5):
+            pulled.append(k)
+            yield 2.5
+
+    sim = quadforce.Simulator(free_flight())
+    with pytest.raises(ValueError, match=r"expected 4 rotor thrusts .*got more than 4 values"):
+        sim.step(long())
+    assert len(pulled) == 5
+    env = quadforce.VectorEnv("paper-force", N, seed=0)
+    env.reset()
+    with pytest.raises(ValueError, match=r"^VectorEnv.step: actions: .*got more than 4 values at \[0\]$"):
+        env.step([itertools.repeat(2.45) for _ in range(N)])
+
+
+def test_a_reward_functions_return_is_real_numbers_of_shape_num_envs():
+    for value, error in [(np.zeros(N, dtype=complex), TypeError), (["0"] * N, TypeError),
+                         (np.zeros((N, 1)), ValueError), (np.zeros(N + 1), ValueError)]:
+        env = quadforce.VectorEnv("paper-force", N, seed=0, reward=lambda o, a, i, v=value: v)
+        env.reset()
+        with pytest.raises(error, match=r"^VectorEnv: the reward function's return"):
+            env.step(np.full((N, 4), 2.45))
+
+
 # -- integer arguments: exact ints in range, the argument named -------------------------------
 
 BAD_INTEGERS = [
