@@ -165,7 +165,8 @@ class VectorEnvCore {
         base_(base),
         rngs_(num_envs),
         values_(num_envs * params.size()),
-        pending_reset_(num_envs, 0) {
+        pending_reset_(num_envs, 0),
+        action_end_(num_envs) {
     if (num_envs == 0) throw py::value_error("num_envs: expected at least 1, got 0");
     for (const std::string& p : params) {
       try {
@@ -200,7 +201,10 @@ class VectorEnvCore {
   }
 
   /// One control period: (obs, reward, terminated, truncated, reset, actions) as numpy
-  /// arrays, actions as real_numbers() read them (float64, the shape given).
+  /// arrays, actions as real_numbers() read them (float64, the shape given). An episode whose
+  /// action is not finite ends there, terminated, unstepped, in every action mode (in
+  /// force_setpoint mode the paper controller could otherwise clip an infinite f_d into finite
+  /// thrusts, or carry a NaN in its filter).
   py::tuple step(py::handle given) {
     const std::size_t n = size();
     const std::size_t width = action_size(action_);
@@ -209,12 +213,24 @@ class VectorEnvCore {
     RealNumbers actions = real_numbers(given, shapes, "VectorEnv.step: actions");
     // Next-step auto-reset: episodes that ended at the last step start again now, unstepped.
     const std::vector<std::uint8_t> reset = pending_reset_;
+    std::vector<std::uint8_t> hold = reset;
     for (std::size_t i = 0; i < n; ++i) {
-      if (reset[i] != 0) restart(i);
+      if (reset[i] != 0) {
+        restart(i);
+        continue;
+      }
+      for (std::size_t j = 0; j < width; ++j) {
+        if (!std::isfinite(actions.values[i * width + j])) {
+          hold[i] = 1;
+          action_end_[i] = action_ == BatchAction::kRotorThrusts
+                               ? "the action holds a non-finite rotor thrust"
+                               : "the action holds a non-finite force setpoint f_d";
+        }
+      }
     }
     {
       py::gil_scoped_release unlocked;
-      batch_->step(actions.values, reset);
+      batch_->step(actions.values, hold);
     }
     py::array_t<double> reward(static_cast<py::ssize_t>(n));
     py::array_t<bool> terminated(static_cast<py::ssize_t>(n));
@@ -227,8 +243,8 @@ class VectorEnvCore {
     for (std::size_t i = 0; i < n; ++i) {
       const EpisodeSignals& s = batch_->signals(i);
       res[i] = reset[i] != 0;
-      term[i] = !res[i] && s.end == EpisodeEnd::kDiverged;
-      trunc[i] = !res[i] && s.end == EpisodeEnd::kDuration;
+      term[i] = !res[i] && (s.end == EpisodeEnd::kDiverged || !action_end_[i].empty());
+      trunc[i] = !res[i] && !term[i] && s.end == EpisodeEnd::kDuration;
       r[i] = res[i] ? 0.0 : default_reward(s);
       pending_reset_[i] = term[i] || trunc[i] ? 1 : 0;
     }
@@ -260,7 +276,9 @@ class VectorEnvCore {
   /// Why each episode diverged ("" where it did not), as the last step left them.
   std::vector<std::string> divergences() const {
     std::vector<std::string> causes;
-    for (std::size_t i = 0; i < size(); ++i) causes.push_back(batch_->divergence(i));
+    for (std::size_t i = 0; i < size(); ++i) {
+      causes.push_back(action_end_[i].empty() ? batch_->divergence(i) : action_end_[i]);
+    }
     return causes;
   }
   const EpisodeBatch& batch() const { return *batch_; }
@@ -303,6 +321,7 @@ class VectorEnvCore {
   }
 
   void restart(std::size_t i) {
+    action_end_[i].clear();
     if (params_.empty()) {
       batch_->reset(i);
     } else {
@@ -318,6 +337,8 @@ class VectorEnvCore {
   std::vector<std::mt19937_64> rngs_;
   std::vector<double> values_;
   std::vector<std::uint8_t> pending_reset_;
+  /// Why an episode ended at the last step for its action (not finite), or empty.
+  std::vector<std::string> action_end_;
   std::unique_ptr<EpisodeBatch> batch_;
 };
 

@@ -188,7 +188,10 @@ class VectorEnv:
     0.1 while the thrust limits clip the command.
 
     Actions are real numbers of exactly the shape above (TypeError for str, bool, complex,
-    datetime or dict values, ValueError for another shape).
+    datetime or dict values, ValueError for another shape). An env whose action is not finite
+    (NaN, +-inf) ends terminated at that step, in either action mode, without being stepped:
+    its observation is the one before, info["divergence"] says "the action holds a non-finite
+    rotor thrust" or "... force setpoint f_d".
 
     Episodes end terminated (the vehicle left the envelope, or an action was not finite) or
     truncated (the scenario's duration). Auto-reset is Gymnasium's "next-step" mode (the

@@ -202,6 +202,47 @@ def test_a_reward_functions_return_is_real_numbers_of_shape_num_envs():
             env.step(np.full((N, 4), 2.45))
 
 
+# -- a non-finite action ends that env's episode, in every action mode ------------------------
+
+@pytest.mark.parametrize("action", ["rotor_thrusts", "force_setpoint"])
+@pytest.mark.parametrize("bad", [math.nan, math.inf, -math.inf])
+@pytest.mark.parametrize("k", [1, 4])
+def test_a_non_finite_action_terminates_that_env_alone_unstepped(action, bad, k):
+    width = 4 if action == "rotor_thrusts" else 1
+    good = np.full((N, width), 2.45 if width == 4 else 5.0)
+    env = quadforce.VectorEnv("paper-force", N, action=action, seed=0)
+    ref = quadforce.VectorEnv("paper-force", N, action=action, seed=0)
+    env.reset()
+    ref.reset()
+    for _ in range(20):  # into the episode: every controller state warm
+        env.step(good)
+        ref.step(good)
+    before = env._core.observations()
+    actions = good.copy()
+    actions[k, width - 1] = bad
+    obs, reward, terminated, truncated, info = env.step(actions)
+    ref_obs, *_ = ref.step(good)
+    assert terminated[k] and terminated.sum() == 1 and not truncated.any()
+    word = "rotor thrust" if width == 4 else "force setpoint f_d"
+    assert info["divergence"][k] == "the action holds a non-finite " + word
+    assert all(info["divergence"][i] == "" for i in range(N) if i != k)
+    assert np.array_equal(bits(obs[k]), bits(before[k]))  # that env was not stepped
+    others = [i for i in range(N) if i != k]
+    assert np.array_equal(bits(obs[others]), bits(ref_obs[others]))  # the others were
+    obs, reward, terminated, truncated, info = env.step(actions)  # the next step resets it
+    assert info["reset"][k] and info["reset"].sum() == 1 and reward[k] == 0.0
+    assert obs[k, 0] == 0.0 and not terminated.any()
+
+
+@pytest.mark.parametrize("bad", [math.nan, math.inf, -math.inf])
+def test_a_non_finite_command_ends_a_simulator_episode(bad):
+    sim = quadforce.Simulator(free_flight())
+    sim.step([2.5] * 4)
+    with pytest.raises(quadforce.DivergenceError, match="non-finite rotor thrust"):
+        sim.step([2.5, 2.5, bad, 2.5])
+    assert sim.done and sim.time_s == pytest.approx(0.001)
+
+
 # -- integer arguments: exact ints in range, the argument named -------------------------------
 
 BAD_INTEGERS = [
