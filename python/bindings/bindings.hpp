@@ -7,6 +7,7 @@
 #include <pybind11/pybind11.h>
 
 #include <span>
+#include <typeinfo>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -126,3 +127,31 @@ inline py::object measurement_object(const ControllerInput& in) { return py::cas
 inline py::object references_object(const ControllerInput& in) { return py::cast(references_of(in)); }
 
 }  // namespace quadforce::python
+
+/// Makes every load of a bound class T from Python (self of its methods and properties, an
+/// argument, py::cast) raise TypeError when the object was made by T.__new__(T) without
+/// __init__: pybind11 would otherwise hand out fresh, unconstructed memory for it. Used once
+/// per bound class, before its first binding (bindings.hpp for the shared classes, each .cpp
+/// for its own).
+#define QUADFORCE_CHECKED_CLASS(T)                                                      \
+  namespace pybind11::detail {                                                          \
+  template <>                                                                           \
+  class type_caster<T> : public type_caster_base<T> {                                   \
+   public:                                                                              \
+    bool load(handle src, bool convert) {                                               \
+      ::quadforce::python::require_initialised(src, typeid(T));                         \
+      return type_caster_base<T>::load(src, convert);                                   \
+    }                                                                                   \
+  };                                                                                    \
+  }
+
+namespace quadforce::python {
+/// The check of QUADFORCE_CHECKED_CLASS: TypeError when `src` is an instance of the bound class
+/// `type` whose value was never constructed (inputs.cpp).
+void require_initialised(pybind11::handle src, const std::type_info& type);
+}  // namespace quadforce::python
+
+QUADFORCE_CHECKED_CLASS(quadforce::Scenario)
+QUADFORCE_CHECKED_CLASS(quadforce::ControllerInput)
+QUADFORCE_CHECKED_CLASS(quadforce::ControllerOutput)
+QUADFORCE_CHECKED_CLASS(quadforce::python::ReferencesValues)

@@ -173,6 +173,12 @@ struct PaperControllerObject {
 
 }  // namespace
 
+}  // namespace quadforce::python
+
+QUADFORCE_CHECKED_CLASS(quadforce::python::PaperControllerObject)
+
+namespace quadforce::python {
+
 void bind_controllers(py::module_& m) {
   static const std::vector<Field<ControllerInput>> measurement_table = measurement_fields();
   static const std::vector<Field<ReferencesValues>> references_table = references_fields();

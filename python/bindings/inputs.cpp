@@ -1,6 +1,6 @@
 // What every entry point of the module reads from Python goes through here: real numbers of an
 // exact shape (actions, commands, controller returns, the fields of Measurement, References
-// and ControlOutput).
+// and ControlOutput), and the TypeError of an object made without __init__.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -9,6 +9,7 @@
 #include <cmath>
 #include <optional>
 #include <string>
+#include <typeindex>
 #include <vector>
 
 #include "bindings.hpp"
@@ -300,6 +301,19 @@ void real_numbers_into(py::handle value, std::span<double> out, const std::strin
 double real_number(py::handle value, const std::string& what) {
   if (PyFloat_CheckExact(value.ptr())) return PyFloat_AS_DOUBLE(value.ptr());  // the usual case
   return real_numbers(value, {Shape{}}, what).values[0];
+}
+
+void require_initialised(py::handle src, const std::type_info& type) {
+  if (!src || src.is_none()) return;
+  const py::detail::type_info* info = py::detail::get_type_info(std::type_index(type));
+  if (info == nullptr || !PyObject_TypeCheck(src.ptr(), info->type)) return;  // not one: load() says
+  auto* inst = reinterpret_cast<py::detail::instance*>(src.ptr());
+  const py::detail::value_and_holder v_h = inst->get_value_and_holder(info, false);
+  if (v_h.inst != nullptr && v_h.holder_constructed()) return;
+  const std::string name = py::str(py::type::of(src).attr("__name__"));
+  throw py::type_error("quadforce." + name + ": this object was made without __init__ (as by " +
+                       name + ".__new__(" + name + ")) and holds no value; use one that " +
+                       "quadforce made, or call " + name + "(...)");
 }
 
 void bind_inputs(py::module_& m) {

@@ -344,6 +344,15 @@ class VectorEnvCore {
 
 }  // namespace
 
+}  // namespace quadforce::python
+
+QUADFORCE_CHECKED_CLASS(quadforce::python::StateValues)
+QUADFORCE_CHECKED_CLASS(quadforce::python::ContactValues)
+QUADFORCE_CHECKED_CLASS(quadforce::python::SimulatorCore)
+QUADFORCE_CHECKED_CLASS(quadforce::python::VectorEnvCore)
+
+namespace quadforce::python {
+
 void bind_stepping(py::module_& m) {
   py::class_<StateValues>(m, "State",
                           "The vehicle's true state at a tick (world frame W z up; body frame B "

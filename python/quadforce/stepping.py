@@ -15,13 +15,25 @@ from . import _checks, _quadforce
 MAX_NUM_ENVS = 2 ** 20
 
 
+class _Uninitialised:
+    """__getattr__ of the classes below: an object made by cls.__new__(cls), without
+    __init__, has no core; say so instead of "no attribute '_core'"."""
+
+    def __getattr__(self, name):
+        if name.startswith("__") or "_core" in self.__dict__:
+            raise AttributeError(name)
+        raise AttributeError("quadforce.{0}: this object was made without __init__ (as by "
+                             "{0}.__new__({0})) and holds no episode; call {0}(...)"
+                             .format(type(self).__name__))
+
+
 def _scenario(scenario, set):
     from . import load  # the package's loader (set= dicts, the CLI's messages)
 
     return load(scenario, set)
 
 
-class Simulator:
+class Simulator(_Uninitialised):
     """Simulator(scenario, set=None): one episode, stepped one control period at a time.
 
         sim = quadforce.Simulator("paper-force")
@@ -153,7 +165,7 @@ def _seed(seed, name):
     return _checks.integer(seed, name, 0, 2 ** 64 - 1)
 
 
-class VectorEnv:
+class VectorEnv(_Uninitialised):
     """VectorEnv(scenario, num_envs, set=None, action="rotor_thrusts", seed=None, params=None,
     reward=None): num_envs episodes of one scenario stepped together, with Gymnasium's
     vector-environment API (reset, step, spaces) and no dependency on gymnasium.

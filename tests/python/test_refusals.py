@@ -332,3 +332,79 @@ def test_a_nul_in_a_name_is_refused_with_the_whole_name(tmp_path):
             call()
         assert not isinstance(e.value, quadforce.ScenarioError)
 
+
+# -- objects made without __init__ raise, never read unconstructed memory ---------------------
+
+UNINITIALISED = textwrap.dedent(r"""
+    import sys
+    import quadforce
+    from quadforce import _quadforce
+
+    s = quadforce.load("paper-force")
+    m, r = quadforce.Measurement(), quadforce.References()
+    # Every class with an instance to make: (class, calls of it on an uninitialised instance).
+    calls = {
+        "Scenario": ["name", "description", "duration_s", "physics_dt_s", "control_dt_s",
+                     "output_dt_s", "controller_kind", "to_yaml()", "__repr__()", "__eq__(s)",
+                     "__getstate__()"],
+        "Measurement": ["t_s", "position_W_m", "quaternion_WB", "f_contact_N", "__repr__()"],
+        "References": ["z_m", "force_N", "__repr__()"],
+        "ControlOutput": ["rotor_thrust_N", "U", "z_c_m", "force_control_engaged", "__repr__()",
+                          "setattr:z_c_m", "setattr:rotor_thrust_N"],
+        "PaperController": ["control_dt_s", "reset()", "update(0.0, m, r)"],
+        "State": ["position_W_m", "roll_rad", "rotor_thrust_N"],
+        "Contact": ["penetration_m", "normal_force_N", "force_W_N"],
+        "_SimulatorCore": ["time_s", "tick", "end", "cause", "measurement", "state", "contact",
+                           "command_N", "saturated", "scenario", "reset()", "step([1, 1, 1, 1])"],
+        "_VectorEnvCore": ["num_envs", "thrust_limits", "control_every", "reset_all()",
+                           "observations()", "step([[1, 1, 1, 1]])", "reseed(1)",
+                           "parameter_values()", "divergences()", "scenario(0)"],
+        "Simulator": ["time_s", "done", "state", "measurement", "step([1, 1, 1, 1])", "reset()"],
+        "VectorEnv": ["reset()", "step([[1, 1, 1, 1]])"],
+    }
+    # An uninitialised object handed to a function that takes an initialised one.
+    arguments = {
+        "Scenario": ["quadforce.run(x)", "quadforce.load(x, set={'duration': 1})",
+                     "quadforce.PaperController(x)", "quadforce.Simulator(x)", "s == x"],
+        "Measurement": ["quadforce.PaperController(s).update(0.0, x, r)"],
+        "References": ["quadforce.PaperController(s).update(0.0, m, x)"],
+        "ControlOutput": ["quadforce.run(s, set={'duration': 0.01}, controller=lambda t, m, r: x)"],
+    }
+    failures = 0
+    for name, tried in calls.items():
+        cls = getattr(quadforce, name, None) or getattr(_quadforce, name)
+        for call in tried:
+            x = cls.__new__(cls)
+            try:
+                if call.startswith("setattr:"):
+                    setattr(x, call[8:], 1.0 if call == "setattr:z_c_m" else [1, 2, 3, 4])
+                else:
+                    value = eval("x." + call)
+                print("FAIL", name, call, "gave", repr(value)[:60])
+                failures += 1
+            except (TypeError, AttributeError) as e:
+                if "without __init__" not in str(e):
+                    print("FAIL", name, call, "raised", type(e).__name__, e)
+                    failures += 1
+    for name, tried in arguments.items():
+        cls = getattr(quadforce, name)
+        for call in tried:
+            x = cls.__new__(cls)
+            try:
+                value = eval(call)
+                print("FAIL", name, call, "gave", repr(value)[:60])
+                failures += 1
+            except TypeError as e:
+                if "without __init__" not in str(e):
+                    print("FAIL", name, call, "raised", type(e).__name__, e)
+                    failures += 1
+    print("failures:", failures)
+    sys.exit(1 if failures else 0)
+""")
+
+
+def test_objects_made_without_init_raise_instead_of_reading_unconstructed_memory():
+    # In a subprocess: reading unconstructed memory may crash the interpreter.
+    p = subprocess.run([sys.executable, "-c", UNINITIALISED], capture_output=True, text=True,
+                       timeout=60, env=dict(os.environ))
+    assert p.returncode == 0, "exit status {}\n{}{}".format(p.returncode, p.stdout, p.stderr)
