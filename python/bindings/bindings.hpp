@@ -6,6 +6,7 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <atomic>
 #include <span>
 #include <typeinfo>
 #include <stdexcept>
@@ -29,7 +30,7 @@ void bind_runs(py::module_& m);
 /// The step-by-step simulator and the vector environment's core (stepping_bindings.cpp).
 void bind_stepping(py::module_& m);
 
-/// Numbers from Python (inputs.cpp). ---------------------------------------------------
+/// Numbers from Python, and objects used from one thread at a time (inputs.cpp). ------------
 
 /// The dimensions of an array of numbers; empty for one number.
 using Shape = std::vector<std::size_t>;
@@ -64,6 +65,28 @@ void real_numbers_into(py::handle value, std::span<double> out, const std::strin
 
 /// One real number, as real_numbers() reads it.
 double real_number(py::handle value, const std::string& what);
+
+/// Who uses an object now: an object stepped from Python (Simulator, VectorEnv) has one, and
+/// each of its methods holds it through a BusyGuard. A VectorEnv steps without the GIL, so a
+/// second thread could otherwise step it, or reset it, in the middle of a step.
+struct BusyFlag {
+  explicit BusyFlag(const char* owner_name) : owner(owner_name) {}
+  const char* owner;                       ///< the class, for the message: "VectorEnv"
+  std::atomic<const char*> user{nullptr};  ///< the method running now, or null
+};
+
+/// Holds a BusyFlag for a method's duration; RuntimeError, naming both methods, when another
+/// holds it (another thread, or a call made from inside the method).
+class BusyGuard {
+ public:
+  BusyGuard(BusyFlag& flag, const char* what);
+  ~BusyGuard();
+  BusyGuard(const BusyGuard&) = delete;
+  BusyGuard& operator=(const BusyGuard&) = delete;
+
+ private:
+  BusyFlag& flag_;
+};
 
 /// _real_array: real_numbers() for the package's Python code (inputs.cpp).
 void bind_inputs(py::module_& m);

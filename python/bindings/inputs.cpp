@@ -1,6 +1,7 @@
 // What every entry point of the module reads from Python goes through here: real numbers of an
 // exact shape (actions, commands, controller returns, the fields of Measurement, References
-// and ControlOutput), and the TypeError of an object made without __init__.
+// and ControlOutput), the busy flag of an object stepped from one thread at a time, and the
+// TypeError of an object made without __init__.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -326,5 +327,17 @@ void bind_inputs(py::module_& m) {
      "value as a float64 array of one of shapes (tuples), read as every entry point reads "
      "numbers; TypeError / ValueError beginning with `what` otherwise.");
 }
+
+BusyGuard::BusyGuard(BusyFlag& flag, const char* what) : flag_(flag) {
+  const char* idle = nullptr;
+  if (!flag_.user.compare_exchange_strong(idle, what)) {
+    // A std::runtime_error: pybind11 raises it as RuntimeError.
+    throw std::runtime_error(std::string(what) + ": this object is in use by another thread (" +
+                             idle + " runs there); a " + flag_.owner +
+                             " is stepped from one thread at a time (give each thread its own)");
+  }
+}
+
+BusyGuard::~BusyGuard() { flag_.user.store(nullptr); }
 
 }  // namespace quadforce::python

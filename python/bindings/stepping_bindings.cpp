@@ -91,6 +91,7 @@ class SimulatorCore {
   explicit SimulatorCore(const Scenario& scenario)
       : batch_(make_batch({scenario}, BatchAction::kRotorThrusts)) {}
   void reset() {
+    const BusyGuard busy(busy_, "Simulator.reset");
     batch_->reset(0);
   }
   /// One control period with these commands (4 real numbers, read by real_numbers()); the
@@ -100,6 +101,7 @@ class SimulatorCore {
     static const std::string expected = "4 rotor thrusts (F_F, F_B, F_R, F_L) in N";
     std::array<double, 4> f;
     real_numbers_into(thrusts, f, what, expected);
+    const BusyGuard busy(busy_, "Simulator.step");
     if (signals().end != EpisodeEnd::kRunning) {
       throw py::value_error("Simulator.step: the episode has ended (" +
                             std::string(end_name(signals().end)) + ") at t = " +
@@ -113,6 +115,7 @@ class SimulatorCore {
 
  private:
   std::unique_ptr<EpisodeBatch> batch_;
+  BusyFlag busy_{"Simulator"};
 };
 
 /// The observation's names, in order: trajectory.csv's names for the same quantities.
@@ -175,16 +178,21 @@ class VectorEnvCore {
         throw ScenarioErrorForPython(e.what());
       }
     }
-    reseed(seed);
+    reseed_unguarded(seed);
     std::vector<Scenario> scenarios;
     scenarios.reserve(num_envs);
     for (std::size_t i = 0; i < num_envs; ++i) scenarios.push_back(draw(i));
     batch_ = make_batch(scenarios, action_);
     // The first reset() draws these again: VectorEnv(seed=s).reset() == reset(seed=s).
-    reseed(seed);
+    reseed_unguarded(seed);
   }
 
   void reseed(std::uint64_t seed) {
+    const BusyGuard busy(busy_, "VectorEnv.reset");
+    reseed_unguarded(seed);
+  }
+
+  void reseed_unguarded(std::uint64_t seed) {
     for (std::size_t i = 0; i < rngs_.size(); ++i) {
       std::seed_seq seq{std::uint32_t(seed), std::uint32_t(seed >> 32), std::uint32_t(i)};
       rngs_[i].seed(seq);
@@ -195,9 +203,10 @@ class VectorEnvCore {
 
   /// Every episode from its start, with new draws of the random parameters.
   py::array_t<double> reset_all() {
+    const BusyGuard busy(busy_, "VectorEnv.reset");
     for (std::size_t i = 0; i < size(); ++i) restart(i);
     std::fill(pending_reset_.begin(), pending_reset_.end(), 0);
-    return observations();
+    return observations_unguarded();
   }
 
   /// One control period: (obs, reward, terminated, truncated, reset, actions) as numpy
@@ -211,6 +220,7 @@ class VectorEnvCore {
     const std::vector<Shape> shapes =
         width == 1 ? std::vector<Shape>{{n, 1}, {n}} : std::vector<Shape>{{n, width}};
     RealNumbers actions = real_numbers(given, shapes, "VectorEnv.step: actions");
+    const BusyGuard busy(busy_, "VectorEnv.step");
     // Next-step auto-reset: episodes that ended at the last step start again now, unstepped.
     const std::vector<std::uint8_t> reset = pending_reset_;
     std::vector<std::uint8_t> hold = reset;
@@ -251,10 +261,15 @@ class VectorEnvCore {
     std::vector<py::ssize_t> shape(actions.shape.begin(), actions.shape.end());
     py::array_t<double> read(shape);
     std::copy(actions.values.begin(), actions.values.end(), read.mutable_data());
-    return py::make_tuple(observations(), reward, terminated, truncated, was_reset, read);
+    return py::make_tuple(observations_unguarded(), reward, terminated, truncated, was_reset, read);
   }
 
   py::array_t<double> observations() const {
+    const BusyGuard busy(busy_, "VectorEnv.observations");
+    return observations_unguarded();
+  }
+
+  py::array_t<double> observations_unguarded() const {
     const std::size_t k = observation_names().size();
     py::array_t<double> obs({static_cast<py::ssize_t>(size()), static_cast<py::ssize_t>(k)});
     double* o = obs.mutable_data();
@@ -264,6 +279,7 @@ class VectorEnvCore {
 
   /// The randomised parameters of each episode now: shape (num_envs, number of params).
   py::array_t<double> parameter_values() const {
+    const BusyGuard busy(busy_, "VectorEnv.parameter_values");
     py::array_t<double> a({static_cast<py::ssize_t>(size()), static_cast<py::ssize_t>(params_.size())});
     std::copy(values_.begin(), values_.end(), a.mutable_data());
     return a;
@@ -275,6 +291,7 @@ class VectorEnvCore {
   }
   /// Why each episode diverged ("" where it did not), as the last step left them.
   std::vector<std::string> divergences() const {
+    const BusyGuard busy(busy_, "VectorEnv.divergences");
     std::vector<std::string> causes;
     for (std::size_t i = 0; i < size(); ++i) {
       causes.push_back(action_end_[i].empty() ? batch_->divergence(i) : action_end_[i]);
@@ -284,6 +301,7 @@ class VectorEnvCore {
   const EpisodeBatch& batch() const { return *batch_; }
   /// Episode i's scenario now (checked index).
   Scenario scenario(std::size_t i) const {
+    const BusyGuard busy(busy_, "VectorEnv.scenario");
     if (i >= size()) {
       throw py::index_error("VectorEnv.scenario: env " + std::to_string(i) + " of " +
                             std::to_string(size()));
@@ -340,6 +358,7 @@ class VectorEnvCore {
   /// Why an episode ended at the last step for its action (not finite), or empty.
   std::vector<std::string> action_end_;
   std::unique_ptr<EpisodeBatch> batch_;
+  mutable BusyFlag busy_{"VectorEnv"};
 };
 
 }  // namespace

@@ -68,7 +68,8 @@ class Simulator(_Uninitialised):
         rotor_thrusts_N: exactly 4 real numbers (int, float, numpy integers or floats), as a
         sequence, a numpy array of shape (4,) or an iterable (read no further than a fifth);
         TypeError for a str, bool, complex, datetime, dict or set, ValueError for another
-        shape."""
+        shape. A Simulator is stepped from one thread at a time (the GIL serialises its
+        steps)."""
         end = self._core.step(rotor_thrusts_N)
         if end == "diverged":
             from . import DivergenceError
@@ -204,6 +205,10 @@ class VectorEnv(_Uninitialised):
     (NaN, +-inf) ends terminated at that step, in either action mode, without being stepped:
     its observation is the one before, info["divergence"] says "the action holds a non-finite
     rotor thrust" or "... force setpoint f_d".
+
+    One VectorEnv is stepped from one thread at a time: step() runs without the GIL, and a
+    call from another thread meanwhile (step, reset, ...) raises RuntimeError instead of
+    stepping the same episodes at once. Give each thread its own VectorEnv.
 
     Episodes end terminated (the vehicle left the envelope, or an action was not finite) or
     truncated (the scenario's duration). Auto-reset is Gymnasium's "next-step" mode (the

@@ -1,0 +1,66 @@
+"""One VectorEnv or Simulator used from two threads raises or is serialised, never corrupts
+(issue 25)."""
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import quadforce
+
+
+def test_a_vector_env_stepped_from_two_threads_raises_and_loses_no_step():
+    # A step runs without the GIL (about 0.5 ms for 4096 envs): a second thread's step then
+    # would run over the same episodes at once. It raises RuntimeError instead, and every
+    # step that returned advanced every episode exactly once.
+    n = 4096
+    env = quadforce.VectorEnv("paper-force", n, seed=0, set={"duration": 100.0})
+    env.reset()
+    actions = np.full((n, 4), 2.45)
+    done = [0, 0]
+    errors = []
+    barrier = threading.Barrier(2)
+    deadline = time.monotonic() + 10.0
+
+    def work(k):
+        barrier.wait()
+        while time.monotonic() < deadline and (not errors or sum(done) < 50):
+            try:
+                env.step(actions)
+                done[k] += 1
+            except RuntimeError as e:
+                errors.append(str(e))
+
+    threads = [threading.Thread(target=work, args=(k,)) for k in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert errors, "two threads stepped one VectorEnv at once for 10 s without a RuntimeError"
+    assert "VectorEnv.step: this object is in use by another thread (VectorEnv.step runs there)" in errors[0]
+    t = env._core.observations()[:, 0]
+    assert np.all(t == t[0]) and t[0] == pytest.approx(sum(done) * 0.001, abs=1e-9)
+
+
+def test_a_simulator_stepped_from_two_threads_is_serialised():
+    # Simulator.step holds the GIL: steps from two threads take turns, each whole.
+    sim = quadforce.Simulator("paper-altitude", set={"duration": 100.0})
+    per_thread = 2000
+    barrier = threading.Barrier(2)
+
+    def work():
+        barrier.wait()
+        for _ in range(per_thread):
+            sim.step([2.5, 2.5, 2.5, 2.5])
+
+    threads = [threading.Thread(target=work) for _ in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    alone = quadforce.Simulator("paper-altitude", set={"duration": 100.0})
+    for _ in range(2 * per_thread):
+        alone.step([2.5, 2.5, 2.5, 2.5])
+    assert sim.time_s == alone.time_s
+    assert np.array_equal(sim.state.position_W_m.view(np.uint64), alone.state.position_W_m.view(np.uint64))
+
