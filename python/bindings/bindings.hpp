@@ -76,7 +76,7 @@ struct BusyFlag {
 };
 
 /// Holds a BusyFlag for a method's duration; RuntimeError, naming both methods, when another
-/// holds it (another thread, or a call made from inside the method).
+/// holds it: another thread's call, while a VectorEnv steps without the GIL.
 class BusyGuard {
  public:
   BusyGuard(BusyFlag& flag, const char* what);
