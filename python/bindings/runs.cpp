@@ -25,21 +25,68 @@ namespace quadforce::python {
 
 namespace {
 
+/// Thrown out of a run by TrajectoryBuffer when a signal handler raised (KeyboardInterrupt):
+/// the Python exception is kept by the buffer, raised once the run has unwound.
+struct Interrupted {};
+
 /// The trajectory's rows, each io::trajectory_row() of a sample (trajectory.csv's values in its
-/// column order), one after the other in one vector.
+/// column order), one after the other in one vector. It is also where a run driven from Python
+/// sees Ctrl-C: at a sample at least kSignalCheckPeriod of wall time after the last check (the
+/// clock read every kTicksPerClockRead ticks, or every sample if they are further apart), it
+/// takes the GIL and runs Python's signal handlers (PyErr_CheckSignals); when one raises, the
+/// run stops by throwing Interrupted. Python runs handlers in the main thread only, so a run
+/// in another thread never checks.
 class TrajectoryBuffer final : public SampleSink {
  public:
-  explicit TrajectoryBuffer(std::size_t expected_samples) {
+  /// 10 ms: a Ctrl-C stops a run within about that much of its work, and the run takes the
+  /// GIL a hundred times a second at most (a thread holding it then makes the run wait up to
+  /// Python's switch interval, 5 ms).
+  static constexpr std::chrono::milliseconds kSignalCheckPeriod{10};
+
+  /// The clock is read once per 1024 physics ticks of samples (some 60 us of the core's
+  /// work), not at every sample: a read costs as much as a few ticks.
+  static constexpr long long kTicksPerClockRead = 1024;
+
+  TrajectoryBuffer(std::size_t expected_samples, long long output_every)
+      : output_every_(output_every), check_signals_(is_main_thread()) {
     values_.reserve(expected_samples * io::kTrajectoryColumnCount);
   }
   void on_sample(const Sample& sample) override {
     const io::TrajectoryRow row = io::trajectory_row(sample);
     values_.insert(values_.end(), row.begin(), row.end());
+    if (check_signals_ && (ticks_since_clock_ += output_every_) >= kTicksPerClockRead) {
+      ticks_since_clock_ = 0;
+      const auto now = std::chrono::steady_clock::now();
+      if (now - last_check_ >= kSignalCheckPeriod) {
+        last_check_ = now;
+        const py::gil_scoped_acquire gil;  // the run may hold it already (a Python controller)
+        if (PyErr_CheckSignals() != 0) {
+          raised_.emplace();  // fetches the handler's exception
+          throw Interrupted{};
+        }
+      }
+    }
   }
   std::vector<double> take() { return std::move(values_); }
+  /// Raises what a signal handler raised, after Interrupted (call with the GIL).
+  [[noreturn]] void raise_interrupt() {
+    py::error_already_set e = std::move(*raised_);
+    raised_.reset();
+    throw e;
+  }
 
  private:
+  static bool is_main_thread() {
+    const py::module_ threading = py::module_::import("threading");
+    return threading.attr("current_thread")().is(threading.attr("main_thread")());
+  }
+
   std::vector<double> values_;
+  long long output_every_;  // physics ticks per sample
+  long long ticks_since_clock_ = 0;
+  bool check_signals_;
+  std::chrono::steady_clock::time_point last_check_ = std::chrono::steady_clock::now();
+  std::optional<py::error_already_set> raised_;
 };
 
 /// Refuses, before the run, a trajectory that cannot fit in this process's memory.
@@ -145,21 +192,33 @@ py::tuple run(const Scenario& scenario, const py::object& controller) {
   const Simulator sim = scenario_errors([&] { return Simulator(scenario); });
   const std::size_t samples = io::trajectory_samples(sim.ticks());
   check_memory(samples);
-  TrajectoryBuffer trajectory(samples);
+  TrajectoryBuffer trajectory(samples, sim.ticks().output_every);
   BatchRunResult r;
   double wall_time_s = 0.0;
   using Clock = std::chrono::steady_clock;
   if (controller.is_none()) {
     const std::unique_ptr<Controller> built_in =
         scenario_errors([&] { return controller_registry().make(scenario); });
-    const py::gil_scoped_release no_gil;
-    const auto start = Clock::now();
-    r = sim.simulate(*built_in, &trajectory);
-    wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
+    bool interrupted = false;
+    {
+      const py::gil_scoped_release no_gil;
+      const auto start = Clock::now();
+      try {
+        r = sim.simulate(*built_in, &trajectory);
+      } catch (const Interrupted&) {
+        interrupted = true;
+      }
+      wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
+    }
+    if (interrupted) trajectory.raise_interrupt();
   } else {
     PythonController python(controller);
     const auto start = Clock::now();
-    r = sim.simulate(python, &trajectory);
+    try {
+      r = sim.simulate(python, &trajectory);
+    } catch (const Interrupted&) {
+      trajectory.raise_interrupt();
+    }
     wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
     python.raise_kept_error();
   }

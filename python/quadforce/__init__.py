@@ -195,7 +195,9 @@ def run(scenario, set=None, controller=None):
     scenario: a built-in name, a YAML path or a Scenario; set=: overrides as in load().
 
     controller: None runs the scenario's own controller (controller.kind), in C++ without
-    holding the GIL (other Python threads run meanwhile; Ctrl-C takes effect when it returns). Otherwise a Python controller, called once per control period (at
+    holding the GIL (other Python threads run meanwhile). Ctrl-C (or another signal whose
+    handler raises) stops any run within about 10 ms of its work, with KeyboardInterrupt.
+    Otherwise a Python controller, called once per control period (at
     t = 0, control_dt_s, 2 control_dt_s, ...) with the GIL held:
         controller(t_s, measurement, references)
     or, for an object with an update() method (a PaperController), controller.update(t_s,

@@ -1,5 +1,9 @@
-"""One VectorEnv or Simulator used from two threads raises or is serialised, never corrupts
-(issue 25)."""
+"""One VectorEnv or Simulator used from two threads raises or is serialised, never corrupts;
+Ctrl-C (SIGINT) stops a run() within 0.1 s of its work, whatever its controller (issue 25)."""
+import os
+import subprocess
+import sys
+import textwrap
 import threading
 import time
 
@@ -64,3 +68,42 @@ def test_a_simulator_stepped_from_two_threads_is_serialised():
     assert sim.time_s == alone.time_s
     assert np.array_equal(sim.state.position_W_m.view(np.uint64), alone.state.position_W_m.view(np.uint64))
 
+
+# A run of several seconds, interrupted by SIGINT from a timer thread after 0.3 s. It prints
+# the CPU time the main thread spent between the signal and the KeyboardInterrupt (the run's
+# work after Ctrl-C: unlike wall time, not stretched by a busy machine).
+INTERRUPTED_RUN = textwrap.dedent(r"""
+    import os, signal, sys, threading, time
+    import quadforce
+
+    kind = sys.argv[1]
+    if kind == "built-in":  # 20,000 s of paper-force: about 3 s of work
+        s, controller = quadforce.load("paper-force", set={"duration": 20000.0, "output.dt": 1.0}), None
+    else:  # 2,000 s, 2 million controller calls: several seconds
+        s = quadforce.load("paper-force", set={"duration": 2000.0, "output.dt": 1.0})
+        paper = quadforce.PaperController(s)
+        controller = paper if kind == "PaperController" else (lambda t, m, r: paper.update(t, m, r))
+    main = threading.main_thread().ident
+    sent = {}
+
+    def interrupt():
+        sent["cpu"] = time.clock_gettime(time.pthread_getcpuclockid(main))
+        os.kill(os.getpid(), signal.SIGINT)
+
+    threading.Timer(0.3, interrupt).start()
+    try:
+        quadforce.run(s, controller=controller)
+        print("finished")
+    except KeyboardInterrupt:
+        print("interrupted", time.thread_time() - sent["cpu"])
+""")
+
+
+@pytest.mark.parametrize("kind", ["built-in", "PaperController", "Python function"])
+def test_ctrl_c_stops_a_run_within_a_tenth_of_a_second_of_its_work(kind):
+    p = subprocess.run([sys.executable, "-c", INTERRUPTED_RUN, kind], capture_output=True,
+                       text=True, timeout=120, env=dict(os.environ))
+    assert p.returncode == 0, p.stderr
+    word, *cpu = p.stdout.split()
+    assert word == "interrupted", p.stdout
+    assert float(cpu[0]) < 0.1, "{} s of work after the SIGINT".format(cpu[0])
