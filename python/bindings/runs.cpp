@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -25,51 +26,39 @@ namespace quadforce::python {
 
 namespace {
 
-/// Thrown out of a run by TrajectoryBuffer when a signal handler raised (KeyboardInterrupt):
-/// the Python exception is kept by the buffer, raised once the run has unwound.
-struct Interrupted {};
-
-/// The trajectory's rows, each io::trajectory_row() of a sample (trajectory.csv's values in its
-/// column order), one after the other in one vector. It is also where a run driven from Python
-/// sees Ctrl-C: at a sample at least kSignalCheckPeriod of wall time after the last check (the
-/// clock read every kTicksPerClockRead ticks, or every sample if they are further apart), it
-/// takes the GIL and runs Python's signal handlers (PyErr_CheckSignals); when one raises, the
-/// run stops by throwing Interrupted. Python runs handlers in the main thread only, so a run
-/// in another thread never checks.
-class TrajectoryBuffer final : public SampleSink {
+/// Where a run driven from Python sees Ctrl-C. After every kTicksPerClockRead physics ticks
+/// of the run it reads the clock; at least kSignalCheckPeriod after its last look it takes the
+/// GIL and runs Python's signal handlers (PyErr_CheckSignals), keeping what one raises. Python
+/// runs handlers in the main thread only, so a run in another thread never looks.
+class SignalWatch {
  public:
   /// 10 ms: a Ctrl-C stops a run within about that much of its work, and the run takes the
   /// GIL a hundred times a second at most (a thread holding it then makes the run wait up to
   /// Python's switch interval, 5 ms).
   static constexpr std::chrono::milliseconds kSignalCheckPeriod{10};
-
-  /// The clock is read once per 1024 physics ticks of samples (some 60 us of the core's
-  /// work), not at every sample: a read costs as much as a few ticks.
+  /// The clock is read once per 1024 physics ticks (some 60 us of the core's work), not more
+  /// often: a read costs as much as a few ticks.
   static constexpr long long kTicksPerClockRead = 1024;
 
-  TrajectoryBuffer(std::size_t expected_samples, long long output_every)
-      : output_every_(output_every), check_signals_(is_main_thread()) {
-    values_.reserve(expected_samples * io::kTrajectoryColumnCount);
+  SignalWatch() : active_(is_main_thread()) {}
+
+  /// After `ticks` more physics ticks: whether a signal handler has raised (call without the
+  /// GIL, or with it).
+  bool raised_after(long long ticks) {
+    if (raised_) return true;
+    if (!active_ || (ticks_since_clock_ += ticks) < kTicksPerClockRead) return false;
+    ticks_since_clock_ = 0;
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_look_ < kSignalCheckPeriod) return false;
+    last_look_ = now;
+    const py::gil_scoped_acquire gil;  // the run may hold it already (a Python controller)
+    if (PyErr_CheckSignals() == 0) return false;
+    raised_.emplace();  // fetches the handler's exception
+    return true;
   }
-  void on_sample(const Sample& sample) override {
-    const io::TrajectoryRow row = io::trajectory_row(sample);
-    values_.insert(values_.end(), row.begin(), row.end());
-    if (check_signals_ && (ticks_since_clock_ += output_every_) >= kTicksPerClockRead) {
-      ticks_since_clock_ = 0;
-      const auto now = std::chrono::steady_clock::now();
-      if (now - last_check_ >= kSignalCheckPeriod) {
-        last_check_ = now;
-        const py::gil_scoped_acquire gil;  // the run may hold it already (a Python controller)
-        if (PyErr_CheckSignals() != 0) {
-          raised_.emplace();  // fetches the handler's exception
-          throw Interrupted{};
-        }
-      }
-    }
-  }
-  std::vector<double> take() { return std::move(values_); }
-  /// Raises what a signal handler raised, after Interrupted (call with the GIL).
-  [[noreturn]] void raise_interrupt() {
+  bool raised() const { return raised_.has_value(); }
+  /// Raises what the handler raised (call with the GIL).
+  [[noreturn]] void raise() {
     py::error_already_set e = std::move(*raised_);
     raised_.reset();
     throw e;
@@ -81,12 +70,70 @@ class TrajectoryBuffer final : public SampleSink {
     return threading.attr("current_thread")().is(threading.attr("main_thread")());
   }
 
+  bool active_;
+  long long ticks_since_clock_ = 0;
+  std::chrono::steady_clock::time_point last_look_ = std::chrono::steady_clock::now();
+  std::optional<py::error_already_set> raised_;
+};
+
+/// Thrown out of a run by TrajectoryBuffer when a signal handler raised (KeyboardInterrupt):
+/// the SignalWatch keeps the Python exception, raised once the run has unwound.
+struct Interrupted {};
+
+/// The trajectory's rows, each io::trajectory_row() of a sample (trajectory.csv's values in its
+/// column order), one after the other in one vector. At each sample it lets `watch` look for
+/// signals, and stops the run by throwing Interrupted when a handler raised.
+class TrajectoryBuffer final : public SampleSink {
+ public:
+  TrajectoryBuffer(std::size_t expected_samples, long long output_every, SignalWatch& watch)
+      : output_every_(output_every), watch_(watch) {
+    values_.reserve(expected_samples * io::kTrajectoryColumnCount);
+  }
+  void on_sample(const Sample& sample) override {
+    const io::TrajectoryRow row = io::trajectory_row(sample);
+    values_.insert(values_.end(), row.begin(), row.end());
+    if (watch_.raised_after(output_every_)) throw Interrupted{};
+  }
+  std::vector<double> take() { return std::move(values_); }
+
+ private:
   std::vector<double> values_;
   long long output_every_;  // physics ticks per sample
-  long long ticks_since_clock_ = 0;
-  bool check_signals_;
-  std::chrono::steady_clock::time_point last_check_ = std::chrono::steady_clock::now();
-  std::optional<py::error_already_set> raised_;
+  SignalWatch& watch_;
+};
+
+/// A built-in controller that lets `watch` look for signals at each control update, for runs
+/// whose samples are too far apart to look there (kWatchControlAbove). update() is noexcept:
+/// once a handler raised it returns NaN thrusts, which end the run. It hides the controller's
+/// type from the simulator, which then runs the paper's law through its virtual update
+/// instead of inline: the same arithmetic (tested: PaperController through a callback gives
+/// the built-in run's bits), a little slower.
+class WatchingController final : public Controller {
+ public:
+  /// Sample spacing (physics ticks) above which the control updates are watched too: 2^16
+  /// ticks, some 4 ms of the core's work.
+  static constexpr long long kWatchControlAbove = 1 << 16;
+
+  WatchingController(Controller& inner, SignalWatch& watch, long long control_every)
+      : inner_(inner), watch_(watch), control_every_(control_every) {}
+  void reset() noexcept override { inner_.reset(); }
+  void update(const ControllerInput& in, double dt_s, ControllerOutput& out) noexcept override {
+    bool raised = true;
+    try {
+      raised = watch_.raised_after(control_every_);
+    } catch (...) {  // no memory for the exception: stop the run all the same
+    }
+    if (!raised) {
+      inner_.update(in, dt_s, out);
+      return;
+    }
+    for (double& f : out.rotor_thrust_N) f = std::numeric_limits<double>::quiet_NaN();
+  }
+
+ private:
+  Controller& inner_;
+  SignalWatch& watch_;
+  long long control_every_;
 };
 
 /// Refuses, before the run, a trajectory that cannot fit in this process's memory.
@@ -192,32 +239,36 @@ py::tuple run(const Scenario& scenario, const py::object& controller) {
   const Simulator sim = scenario_errors([&] { return Simulator(scenario); });
   const std::size_t samples = io::trajectory_samples(sim.ticks());
   check_memory(samples);
-  TrajectoryBuffer trajectory(samples, sim.ticks().output_every);
+  SignalWatch watch;
+  TrajectoryBuffer trajectory(samples, sim.ticks().output_every, watch);
   BatchRunResult r;
   double wall_time_s = 0.0;
   using Clock = std::chrono::steady_clock;
   if (controller.is_none()) {
     const std::unique_ptr<Controller> built_in =
         scenario_errors([&] { return controller_registry().make(scenario); });
-    bool interrupted = false;
+    std::optional<WatchingController> watching;
+    if (sim.ticks().output_every > WatchingController::kWatchControlAbove) {
+      watching.emplace(*built_in, watch, sim.ticks().control_every);
+    }
+    Controller& control = watching ? static_cast<Controller&>(*watching) : *built_in;
     {
       const py::gil_scoped_release no_gil;
       const auto start = Clock::now();
       try {
-        r = sim.simulate(*built_in, &trajectory);
+        r = sim.simulate(control, &trajectory);
       } catch (const Interrupted&) {
-        interrupted = true;
       }
       wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
     }
-    if (interrupted) trajectory.raise_interrupt();
+    if (watch.raised()) watch.raise();
   } else {
     PythonController python(controller);
     const auto start = Clock::now();
     try {
       r = sim.simulate(python, &trajectory);
     } catch (const Interrupted&) {
-      trajectory.raise_interrupt();
+      watch.raise();
     }
     wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
     python.raise_kept_error();

@@ -9,6 +9,7 @@ import time
 
 import numpy as np
 import pytest
+from conftest import bits, without_wall_time
 
 import quadforce
 
@@ -79,6 +80,8 @@ INTERRUPTED_RUN = textwrap.dedent(r"""
     kind = sys.argv[1]
     if kind == "built-in":  # 20,000 s of paper-force: about 3 s of work
         s, controller = quadforce.load("paper-force", set={"duration": 20000.0, "output.dt": 1.0}), None
+    elif kind == "built-in, one sample at the end":  # no sample to look at signals in between
+        s, controller = quadforce.load("paper-force", set={"duration": 20000.0, "output.dt": 20000.0}), None
     else:  # 2,000 s, 2 million controller calls: several seconds
         s = quadforce.load("paper-force", set={"duration": 2000.0, "output.dt": 1.0})
         paper = quadforce.PaperController(s)
@@ -99,7 +102,8 @@ INTERRUPTED_RUN = textwrap.dedent(r"""
 """)
 
 
-@pytest.mark.parametrize("kind", ["built-in", "PaperController", "Python function"])
+@pytest.mark.parametrize("kind", ["built-in", "built-in, one sample at the end", "PaperController",
+                                  "Python function"])
 def test_ctrl_c_stops_a_run_within_a_tenth_of_a_second_of_its_work(kind):
     p = subprocess.run([sys.executable, "-c", INTERRUPTED_RUN, kind], capture_output=True,
                        text=True, timeout=120, env=dict(os.environ))
@@ -107,3 +111,15 @@ def test_ctrl_c_stops_a_run_within_a_tenth_of_a_second_of_its_work(kind):
     word, *cpu = p.stdout.split()
     assert word == "interrupted", p.stdout
     assert float(cpu[0]) < 0.1, "{} s of work after the SIGINT".format(cpu[0])
+
+
+def test_a_run_with_samples_far_apart_keeps_the_clis_bits(cli_run):
+    # Samples 100 s apart (10^5 ticks): the run looks for signals at the control updates as
+    # well, through a controller wrapper; the trajectory and summary are still the CLI's.
+    sets = {"duration": 300.0, "output.dt": 100.0}
+    cli = cli_run("paper-force", "--set", "duration=300.0", "--set", "output.dt=100.0")
+    assert cli.returncode == 0, cli.stderr
+    r = quadforce.run("paper-force", set=sets)
+    assert len(r.trajectory) == 4
+    assert np.array_equal(bits(r.trajectory), bits(cli.trajectory()))
+    assert without_wall_time(r.summary) == without_wall_time(cli.summary())
