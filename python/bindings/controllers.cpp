@@ -73,8 +73,9 @@ void set_fields(T& t, const py::kwargs& kwargs, const std::vector<Field<T>>& fie
     if (found == nullptr) {
       std::string names;
       for (const Field<T>& f : fields) names += (names.empty() ? "" : ", ") + std::string(f.name);
-      throw py::type_error(std::string(class_name) + ": no field '" + name + "'; the fields are " +
-                           names);
+      // repr(): the whole name, a NUL in it escaped (the message is a C string).
+      throw py::type_error(std::string(class_name) + ": no field " + std::string(py::repr(key)) +
+                           "; the fields are " + names);
     }
     found->set(t, value, std::string(class_name) + "." + name);
   }

@@ -331,6 +331,9 @@ def test_a_nul_in_a_name_is_refused_with_the_whole_name(tmp_path):
         with pytest.raises(ValueError, match=match) as e:
             call()
         assert not isinstance(e.value, quadforce.ScenarioError)
+    for cls in (quadforce.Measurement, quadforce.References, quadforce.ControlOutput):
+        with pytest.raises(TypeError, match=r"^{}: no field 't_s\\x00junk'; the fields are".format(cls.__name__)):
+            cls(**{"t_s\0junk": 1.0})
 
 
 # -- objects made without __init__ raise, never read unconstructed memory ---------------------
