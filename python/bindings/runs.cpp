@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -25,21 +26,114 @@ namespace quadforce::python {
 
 namespace {
 
+/// Where a run driven from Python sees Ctrl-C. After every kTicksPerClockRead physics ticks
+/// of the run it reads the clock; at least kSignalCheckPeriod after its last look it takes the
+/// GIL and runs Python's signal handlers (PyErr_CheckSignals), keeping what one raises. Python
+/// runs handlers in the main thread only, so a run in another thread never looks.
+class SignalWatch {
+ public:
+  /// 10 ms: a Ctrl-C stops a run within about that much of its work, and the run takes the
+  /// GIL a hundred times a second at most (a thread holding it then makes the run wait up to
+  /// Python's switch interval, 5 ms).
+  static constexpr std::chrono::milliseconds kSignalCheckPeriod{10};
+  /// The clock is read once per 1024 physics ticks (some 60 us of the core's work), not more
+  /// often: a read costs as much as a few ticks.
+  static constexpr long long kTicksPerClockRead = 1024;
+
+  SignalWatch() : active_(is_main_thread()) {}
+
+  /// After `ticks` more physics ticks: whether a signal handler has raised (call without the
+  /// GIL, or with it).
+  bool raised_after(long long ticks) {
+    if (raised_) return true;
+    if (!active_ || (ticks_since_clock_ += ticks) < kTicksPerClockRead) return false;
+    ticks_since_clock_ = 0;
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_look_ < kSignalCheckPeriod) return false;
+    last_look_ = now;
+    const py::gil_scoped_acquire gil;  // the run may hold it already (a Python controller)
+    if (PyErr_CheckSignals() == 0) return false;
+    raised_.emplace();  // fetches the handler's exception
+    return true;
+  }
+  bool raised() const { return raised_.has_value(); }
+  /// Raises what the handler raised (call with the GIL).
+  [[noreturn]] void raise() {
+    py::error_already_set e = std::move(*raised_);
+    raised_.reset();
+    throw e;
+  }
+
+ private:
+  static bool is_main_thread() {
+    const py::module_ threading = py::module_::import("threading");
+    return threading.attr("current_thread")().is(threading.attr("main_thread")());
+  }
+
+  bool active_;
+  long long ticks_since_clock_ = 0;
+  std::chrono::steady_clock::time_point last_look_ = std::chrono::steady_clock::now();
+  std::optional<py::error_already_set> raised_;
+};
+
+/// Thrown out of a run by TrajectoryBuffer when a signal handler raised (KeyboardInterrupt):
+/// the SignalWatch keeps the Python exception, raised once the run has unwound.
+struct Interrupted {};
+
 /// The trajectory's rows, each io::trajectory_row() of a sample (trajectory.csv's values in its
-/// column order), one after the other in one vector.
+/// column order), one after the other in one vector. At each sample it lets `watch` look for
+/// signals, and stops the run by throwing Interrupted when a handler raised.
 class TrajectoryBuffer final : public SampleSink {
  public:
-  explicit TrajectoryBuffer(std::size_t expected_samples) {
+  TrajectoryBuffer(std::size_t expected_samples, long long output_every, SignalWatch& watch)
+      : output_every_(output_every), watch_(watch) {
     values_.reserve(expected_samples * io::kTrajectoryColumnCount);
   }
   void on_sample(const Sample& sample) override {
     const io::TrajectoryRow row = io::trajectory_row(sample);
     values_.insert(values_.end(), row.begin(), row.end());
+    if (watch_.raised_after(output_every_)) throw Interrupted{};
   }
   std::vector<double> take() { return std::move(values_); }
 
  private:
   std::vector<double> values_;
+  long long output_every_;  // physics ticks per sample
+  SignalWatch& watch_;
+};
+
+/// A built-in controller that lets `watch` look for signals at each control update, for runs
+/// whose samples are too far apart to look there (kWatchControlAbove). update() is noexcept:
+/// once a handler raised it returns NaN thrusts, which end the run. It hides the controller's
+/// type from the simulator, which then runs the paper's law through its virtual update
+/// instead of inline: the same arithmetic (tested: PaperController through a callback gives
+/// the built-in run's bits), a little slower.
+class WatchingController final : public Controller {
+ public:
+  /// Sample spacing (physics ticks) above which the control updates are watched too: 2^16
+  /// ticks, some 4 ms of the core's work.
+  static constexpr long long kWatchControlAbove = 1 << 16;
+
+  WatchingController(Controller& inner, SignalWatch& watch, long long control_every)
+      : inner_(inner), watch_(watch), control_every_(control_every) {}
+  void reset() noexcept override { inner_.reset(); }
+  void update(const ControllerInput& in, double dt_s, ControllerOutput& out) noexcept override {
+    bool raised = true;
+    try {
+      raised = watch_.raised_after(control_every_);
+    } catch (...) {  // no memory for the exception: stop the run all the same
+    }
+    if (!raised) {
+      inner_.update(in, dt_s, out);
+      return;
+    }
+    for (double& f : out.rotor_thrust_N) f = std::numeric_limits<double>::quiet_NaN();
+  }
+
+ private:
+  Controller& inner_;
+  SignalWatch& watch_;
+  long long control_every_;
 };
 
 /// Refuses, before the run, a trajectory that cannot fit in this process's memory.
@@ -55,10 +149,6 @@ void check_memory(std::size_t samples) {
                    std::to_string(coarser) + " times coarser")
                       .c_str());
   throw py::error_already_set();
-}
-
-std::string type_name(py::handle value) {
-  return py::str(py::type::of(value).attr("__name__"));
 }
 
 /// A Python callable as a Controller: fn(t_s, measurement, references) -> 4 rotor thrusts or a
@@ -102,11 +192,15 @@ class PythonController final : public Controller {
   }
 
  private:
+  /// "controller at t = 0.005 s: ", the start of its messages.
+  static std::string at(double t_s) {
+    return "controller at t = " + std::string(py::repr(py::float_(t_s))) + " s: ";
+  }
+
   static void check_finite(const double (&f)[4], double t_s, const char* what) {
     for (double v : f) {
       if (!std::isfinite(v)) {
-        throw py::value_error(std::string("controller at t = ") + std::string(py::repr(py::float_(t_s))) +
-                              " s: " + what + " must be 4 finite rotor thrusts (N), got " +
+        throw py::value_error(at(t_s) + what + " must be 4 finite rotor thrusts (N), got " +
                               std::string(py::repr(py::make_tuple(f[0], f[1], f[2], f[3]))));
       }
     }
@@ -121,29 +215,19 @@ class PythonController final : public Controller {
       out.z_cmd_m = z_cmd_m;
       return;
     }
-    const char* expected =
-        "expected 4 rotor thrusts (F_F, F_B, F_R, F_L) in N, or a quadforce.ControlOutput";
-    if (!PySequence_Check(result.ptr()) || py::isinstance<py::str>(result) ||
-        py::isinstance<py::bytes>(result)) {
-      throw py::type_error("controller returned " + type_name(result) + ": " + expected);
+    static const std::string what = "return value";
+    static const std::string expected =
+        "4 rotor thrusts (F_F, F_B, F_R, F_L) in N, or a quadforce.ControlOutput";
+    double thrusts[4];
+    try {
+      real_numbers_into(result, thrusts, what, expected);
+    } catch (const py::type_error& e) {
+      throw py::type_error(at(t_s) + e.what());
+    } catch (const py::value_error& e) {
+      throw py::value_error(at(t_s) + e.what());
     }
-    const py::sequence seq = py::reinterpret_borrow<py::sequence>(result);
-    if (seq.size() != 4) {
-      throw py::value_error("controller returned " + std::to_string(seq.size()) + " values: " +
-                            expected);
-    }
-    double f[4];
-    for (std::size_t i = 0; i < 4; ++i) {
-      const py::object item = seq[i];
-      f[i] = PyFloat_AsDouble(item.ptr());
-      if (f[i] == -1.0 && PyErr_Occurred()) {
-        PyErr_Clear();
-        throw py::type_error("controller returned a " + type_name(item) + " as rotor thrust " +
-                             std::to_string(i) + ": " + expected);
-      }
-    }
-    check_finite(f, t_s, "its return");
-    for (int i = 0; i < 4; ++i) out.rotor_thrust_N[i] = f[i];
+    check_finite(thrusts, t_s, "its return");
+    for (int i = 0; i < 4; ++i) out.rotor_thrust_N[i] = thrusts[i];
   }
 
   py::object fn_;
@@ -155,21 +239,37 @@ py::tuple run(const Scenario& scenario, const py::object& controller) {
   const Simulator sim = scenario_errors([&] { return Simulator(scenario); });
   const std::size_t samples = io::trajectory_samples(sim.ticks());
   check_memory(samples);
-  TrajectoryBuffer trajectory(samples);
+  SignalWatch watch;
+  TrajectoryBuffer trajectory(samples, sim.ticks().output_every, watch);
   BatchRunResult r;
   double wall_time_s = 0.0;
   using Clock = std::chrono::steady_clock;
   if (controller.is_none()) {
     const std::unique_ptr<Controller> built_in =
         scenario_errors([&] { return controller_registry().make(scenario); });
-    const py::gil_scoped_release no_gil;
-    const auto start = Clock::now();
-    r = sim.simulate(*built_in, &trajectory);
-    wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
+    std::optional<WatchingController> watching;
+    if (sim.ticks().output_every > WatchingController::kWatchControlAbove) {
+      watching.emplace(*built_in, watch, sim.ticks().control_every);
+    }
+    Controller& control = watching ? static_cast<Controller&>(*watching) : *built_in;
+    {
+      const py::gil_scoped_release no_gil;
+      const auto start = Clock::now();
+      try {
+        r = sim.simulate(control, &trajectory);
+      } catch (const Interrupted&) {
+      }
+      wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
+    }
+    if (watch.raised()) watch.raise();
   } else {
     PythonController python(controller);
     const auto start = Clock::now();
-    r = sim.simulate(python, &trajectory);
+    try {
+      r = sim.simulate(python, &trajectory);
+    } catch (const Interrupted&) {
+      watch.raise();
+    }
     wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();
     python.raise_kept_error();
   }

@@ -5,6 +5,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <optional>
@@ -89,15 +90,24 @@ class SimulatorCore {
  public:
   explicit SimulatorCore(const Scenario& scenario)
       : batch_(make_batch({scenario}, BatchAction::kRotorThrusts)) {}
-  void reset() { batch_->reset(0); }
-  /// One control period with these commands; the episode's end afterwards.
-  std::string step(const std::array<double, 4>& thrusts_N) {
+  void reset() {
+    const BusyGuard busy(busy_, "Simulator.reset");
+    batch_->reset(0);
+  }
+  /// One control period with these commands (4 real numbers, read by real_numbers()); the
+  /// episode's end afterwards.
+  std::string step(py::handle thrusts) {
+    static const std::string what = "Simulator.step: rotor_thrusts_N";
+    static const std::string expected = "4 rotor thrusts (F_F, F_B, F_R, F_L) in N";
+    std::array<double, 4> f;
+    real_numbers_into(thrusts, f, what, expected);
+    const BusyGuard busy(busy_, "Simulator.step");
     if (signals().end != EpisodeEnd::kRunning) {
       throw py::value_error("Simulator.step: the episode has ended (" +
                             std::string(end_name(signals().end)) + ") at t = " +
                             std::to_string(signals().measured.t_s) + " s; call reset()");
     }
-    batch_->step(thrusts_N);
+    batch_->step(f);
     return end_name(signals().end);
   }
   const EpisodeSignals& signals() const { return batch_->signals(0); }
@@ -105,6 +115,7 @@ class SimulatorCore {
 
  private:
   std::unique_ptr<EpisodeBatch> batch_;
+  BusyFlag busy_{"Simulator"};
 };
 
 /// The observation's names, in order: trajectory.csv's names for the same quantities.
@@ -157,7 +168,8 @@ class VectorEnvCore {
         base_(base),
         rngs_(num_envs),
         values_(num_envs * params.size()),
-        pending_reset_(num_envs, 0) {
+        pending_reset_(num_envs, 0),
+        action_end_(num_envs) {
     if (num_envs == 0) throw py::value_error("num_envs: expected at least 1, got 0");
     for (const std::string& p : params) {
       try {
@@ -166,16 +178,21 @@ class VectorEnvCore {
         throw ScenarioErrorForPython(e.what());
       }
     }
-    reseed(seed);
+    reseed_unguarded(seed);
     std::vector<Scenario> scenarios;
     scenarios.reserve(num_envs);
     for (std::size_t i = 0; i < num_envs; ++i) scenarios.push_back(draw(i));
     batch_ = make_batch(scenarios, action_);
     // The first reset() draws these again: VectorEnv(seed=s).reset() == reset(seed=s).
-    reseed(seed);
+    reseed_unguarded(seed);
   }
 
   void reseed(std::uint64_t seed) {
+    const BusyGuard busy(busy_, "VectorEnv.reset");
+    reseed_unguarded(seed);
+  }
+
+  void reseed_unguarded(std::uint64_t seed) {
     for (std::size_t i = 0; i < rngs_.size(); ++i) {
       std::seed_seq seq{std::uint32_t(seed), std::uint32_t(seed >> 32), std::uint32_t(i)};
       rngs_[i].seed(seq);
@@ -186,32 +203,45 @@ class VectorEnvCore {
 
   /// Every episode from its start, with new draws of the random parameters.
   py::array_t<double> reset_all() {
+    const BusyGuard busy(busy_, "VectorEnv.reset");
     for (std::size_t i = 0; i < size(); ++i) restart(i);
     std::fill(pending_reset_.begin(), pending_reset_.end(), 0);
-    return observations();
+    return observations_unguarded();
   }
 
-  /// One control period: (obs, reward, terminated, truncated, reset) as numpy arrays.
-  py::tuple step(const py::array_t<double, py::array::c_style | py::array::forcecast>& actions) {
+  /// One control period: (obs, reward, terminated, truncated, reset, actions) as numpy
+  /// arrays, actions as real_numbers() read them (float64, the shape given). An episode whose
+  /// action is not finite ends there, terminated, unstepped, in every action mode (in
+  /// force_setpoint mode the paper controller could otherwise clip an infinite f_d into finite
+  /// thrusts, or carry a NaN in its filter).
+  py::tuple step(py::handle given) {
+    const std::size_t n = size();
     const std::size_t width = action_size(action_);
-    const bool one_value = width == 1 && actions.ndim() == 1;
-    if (!(one_value && std::size_t(actions.shape(0)) == size()) &&
-        !(actions.ndim() == 2 && std::size_t(actions.shape(0)) == size() &&
-          std::size_t(actions.shape(1)) == width)) {
-      throw py::value_error("VectorEnv.step: actions of shape (" + std::to_string(size()) + ", " +
-                            std::to_string(width) + ") expected, got " +
-                            std::string(py::str(py::tuple(actions.attr("shape")))));
-    }
+    const std::vector<Shape> shapes =
+        width == 1 ? std::vector<Shape>{{n, 1}, {n}} : std::vector<Shape>{{n, width}};
+    RealNumbers actions = real_numbers(given, shapes, "VectorEnv.step: actions");
+    const BusyGuard busy(busy_, "VectorEnv.step");
     // Next-step auto-reset: episodes that ended at the last step start again now, unstepped.
-    std::vector<std::uint8_t> reset = pending_reset_;
-    for (std::size_t i = 0; i < size(); ++i) {
-      if (reset[i] != 0) restart(i);
+    const std::vector<std::uint8_t> reset = pending_reset_;
+    std::vector<std::uint8_t> hold = reset;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (reset[i] != 0) {
+        restart(i);
+        continue;
+      }
+      for (std::size_t j = 0; j < width; ++j) {
+        if (!std::isfinite(actions.values[i * width + j])) {
+          hold[i] = 1;
+          action_end_[i] = action_ == BatchAction::kRotorThrusts
+                               ? "the action holds a non-finite rotor thrust"
+                               : "the action holds a non-finite force setpoint f_d";
+        }
+      }
     }
     {
       py::gil_scoped_release unlocked;
-      batch_->step(std::span<const double>(actions.data(), size() * width), reset);
+      batch_->step(actions.values, hold);
     }
-    const std::size_t n = size();
     py::array_t<double> reward(static_cast<py::ssize_t>(n));
     py::array_t<bool> terminated(static_cast<py::ssize_t>(n));
     py::array_t<bool> truncated(static_cast<py::ssize_t>(n));
@@ -223,15 +253,23 @@ class VectorEnvCore {
     for (std::size_t i = 0; i < n; ++i) {
       const EpisodeSignals& s = batch_->signals(i);
       res[i] = reset[i] != 0;
-      term[i] = !res[i] && s.end == EpisodeEnd::kDiverged;
-      trunc[i] = !res[i] && s.end == EpisodeEnd::kDuration;
+      term[i] = !res[i] && (s.end == EpisodeEnd::kDiverged || !action_end_[i].empty());
+      trunc[i] = !res[i] && !term[i] && s.end == EpisodeEnd::kDuration;
       r[i] = res[i] ? 0.0 : default_reward(s);
       pending_reset_[i] = term[i] || trunc[i] ? 1 : 0;
     }
-    return py::make_tuple(observations(), reward, terminated, truncated, was_reset);
+    std::vector<py::ssize_t> shape(actions.shape.begin(), actions.shape.end());
+    py::array_t<double> read(shape);
+    std::copy(actions.values.begin(), actions.values.end(), read.mutable_data());
+    return py::make_tuple(observations_unguarded(), reward, terminated, truncated, was_reset, read);
   }
 
   py::array_t<double> observations() const {
+    const BusyGuard busy(busy_, "VectorEnv.observations");
+    return observations_unguarded();
+  }
+
+  py::array_t<double> observations_unguarded() const {
     const std::size_t k = observation_names().size();
     py::array_t<double> obs({static_cast<py::ssize_t>(size()), static_cast<py::ssize_t>(k)});
     double* o = obs.mutable_data();
@@ -241,6 +279,7 @@ class VectorEnvCore {
 
   /// The randomised parameters of each episode now: shape (num_envs, number of params).
   py::array_t<double> parameter_values() const {
+    const BusyGuard busy(busy_, "VectorEnv.parameter_values");
     py::array_t<double> a({static_cast<py::ssize_t>(size()), static_cast<py::ssize_t>(params_.size())});
     std::copy(values_.begin(), values_.end(), a.mutable_data());
     return a;
@@ -252,11 +291,23 @@ class VectorEnvCore {
   }
   /// Why each episode diverged ("" where it did not), as the last step left them.
   std::vector<std::string> divergences() const {
+    const BusyGuard busy(busy_, "VectorEnv.divergences");
     std::vector<std::string> causes;
-    for (std::size_t i = 0; i < size(); ++i) causes.push_back(batch_->divergence(i));
+    for (std::size_t i = 0; i < size(); ++i) {
+      causes.push_back(action_end_[i].empty() ? batch_->divergence(i) : action_end_[i]);
+    }
     return causes;
   }
   const EpisodeBatch& batch() const { return *batch_; }
+  /// Episode i's scenario now (checked index).
+  Scenario scenario(std::size_t i) const {
+    const BusyGuard busy(busy_, "VectorEnv.scenario");
+    if (i >= size()) {
+      throw py::index_error("VectorEnv.scenario: env " + std::to_string(i) + " of " +
+                            std::to_string(size()));
+    }
+    return batch_->scenario(i);
+  }
   BatchAction action() const { return action_; }
 
  private:
@@ -288,6 +339,7 @@ class VectorEnvCore {
   }
 
   void restart(std::size_t i) {
+    action_end_[i].clear();
     if (params_.empty()) {
       batch_->reset(i);
     } else {
@@ -303,10 +355,22 @@ class VectorEnvCore {
   std::vector<std::mt19937_64> rngs_;
   std::vector<double> values_;
   std::vector<std::uint8_t> pending_reset_;
+  /// Why an episode ended at the last step for its action (not finite), or empty.
+  std::vector<std::string> action_end_;
   std::unique_ptr<EpisodeBatch> batch_;
+  mutable BusyFlag busy_{"VectorEnv"};
 };
 
 }  // namespace
+
+}  // namespace quadforce::python
+
+QUADFORCE_CHECKED_CLASS(quadforce::python::StateValues)
+QUADFORCE_CHECKED_CLASS(quadforce::python::ContactValues)
+QUADFORCE_CHECKED_CLASS(quadforce::python::SimulatorCore)
+QUADFORCE_CHECKED_CLASS(quadforce::python::VectorEnvCore)
+
+namespace quadforce::python {
 
 void bind_stepping(py::module_& m) {
   py::class_<StateValues>(m, "State",
@@ -339,8 +403,8 @@ void bind_stepping(py::module_& m) {
 
   py::class_<SimulatorCore>(m, "_SimulatorCore")
       .def(py::init<const Scenario&>(), py::arg("scenario"))
-      .def("reset", &SimulatorCore::reset)
-      .def("step", &SimulatorCore::step, py::arg("thrusts_N"))
+      .def("reset", [](SimulatorCore& s) { s.reset(); })
+      .def("step", [](SimulatorCore& s, py::handle f) { return s.step(f); }, py::arg("thrusts_N"))
       .def_property_readonly("time_s", [](const SimulatorCore& s) { return s.signals().measured.t_s; })
       .def_property_readonly("tick", [](const SimulatorCore& s) { return s.signals().tick; })
       .def_property_readonly("control_every", [](const SimulatorCore& s) { return s.batch().control_every(); })
@@ -363,15 +427,15 @@ void bind_stepping(py::module_& m) {
                     std::uint64_t>(),
            py::arg("scenario"), py::arg("num_envs"), py::arg("params"), py::arg("action"),
            py::arg("seed"))
-      .def("reseed", &VectorEnvCore::reseed, py::arg("seed"))
-      .def("reset_all", &VectorEnvCore::reset_all)
-      .def("step", &VectorEnvCore::step, py::arg("actions"))
-      .def("observations", &VectorEnvCore::observations)
-      .def("parameter_values", &VectorEnvCore::parameter_values)
-      .def("parameter_names", &VectorEnvCore::parameter_names)
-      .def("divergences", &VectorEnvCore::divergences)
-      .def("scenario", [](const VectorEnvCore& e, std::size_t i) { return e.batch().scenario(i); })
-      .def_property_readonly("num_envs", &VectorEnvCore::size)
+      .def("reseed", [](VectorEnvCore& e, std::uint64_t seed) { e.reseed(seed); }, py::arg("seed"))
+      .def("reset_all", [](VectorEnvCore& e) { return e.reset_all(); })
+      .def("step", [](VectorEnvCore& e, py::handle a) { return e.step(a); }, py::arg("actions"))
+      .def("observations", [](const VectorEnvCore& e) { return e.observations(); })
+      .def("parameter_values", [](const VectorEnvCore& e) { return e.parameter_values(); })
+      .def("parameter_names", [](const VectorEnvCore& e) { return e.parameter_names(); })
+      .def("divergences", [](const VectorEnvCore& e) { return e.divergences(); })
+      .def("scenario", [](const VectorEnvCore& e, std::size_t i) { return e.scenario(i); })
+      .def_property_readonly("num_envs", [](const VectorEnvCore& e) { return e.size(); })
       .def_property_readonly("thrust_limits", [](const VectorEnvCore& e) {
         const RotorParams& r = e.batch().scenario(0).plant.vehicle.rotor;
         return py::make_tuple(r.thrust_min_N, r.thrust_max_N);

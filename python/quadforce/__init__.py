@@ -25,7 +25,7 @@ import numbers as _numbers
 import os as _os
 from collections.abc import Mapping as _Mapping
 
-from . import _quadforce
+from . import _checks, _quadforce
 from ._quadforce import (
     ControlOutput,
     Measurement,
@@ -130,7 +130,7 @@ def _yaml_text(value, key):
             return ".inf" if x > 0 else "-.inf"
         return repr(x)
     if isinstance(value, str):
-        return value
+        return _checks.text(value, "set[{!r}]".format(key))
     if isinstance(value, (list, tuple)):
         return "[" + ", ".join(_yaml_text(v, key) for v in value) + "]"
     if isinstance(value, _Mapping):
@@ -154,6 +154,7 @@ def _overrides(set):
         if not isinstance(key, str):
             raise TypeError("set: keys are scenario keys as str (e.g. 'vehicle.mass'), got {!r}"
                             .format(key))
+        _checks.key(key, "set")
         texts.append(key + "=" + _yaml_text(value, key))
     return texts
 
@@ -179,7 +180,7 @@ def load(name_or_path, set=None):
     if isinstance(name_or_path, Scenario):
         return _quadforce._reload(name_or_path, overrides) if overrides else name_or_path
     if isinstance(name_or_path, (str, _os.PathLike)):
-        return _quadforce._load(_os.fspath(name_or_path), overrides)
+        return _quadforce._load(_checks.text(_os.fsdecode(name_or_path), "load"), overrides)
     raise TypeError("load: expected a built-in scenario name, a path or a Scenario, got {}"
                     .format(type(name_or_path).__name__))
 
@@ -194,14 +195,17 @@ def run(scenario, set=None, controller=None):
     scenario: a built-in name, a YAML path or a Scenario; set=: overrides as in load().
 
     controller: None runs the scenario's own controller (controller.kind), in C++ without
-    holding the GIL (other Python threads run meanwhile; Ctrl-C takes effect when it returns). Otherwise a Python controller, called once per control period (at
+    holding the GIL (other Python threads run meanwhile). Ctrl-C (or another signal whose
+    handler raises) stops any run within about 10 ms of its work, with KeyboardInterrupt.
+    Otherwise a Python controller, called once per control period (at
     t = 0, control_dt_s, 2 control_dt_s, ...) with the GIL held:
         controller(t_s, measurement, references)
     or, for an object with an update() method (a PaperController), controller.update(t_s,
     measurement, references). measurement is a Measurement (the measured state and contact
     wrench), references a References (the scenario's schedules at t_s). It returns either
     4 rotor thrust commands (F_F, F_B, F_R, F_L) in N, before the rotors' thrust limits (any
-    sequence of 4 finite numbers), or a ControlOutput: then its logged signals (U, z_c_m,
+    sequence of 4 finite real numbers: int, float or numpy numbers; no str, bool or complex),
+    or a ControlOutput: then its logged signals (U, z_c_m,
     z_cmd_m, force_control_engaged) go into the trajectory too. A controller with a reset()
     method is reset before the run. The command is held for one control period.
 

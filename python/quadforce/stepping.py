@@ -8,7 +8,23 @@ import random as _random
 
 import numpy as _np
 
-from . import _quadforce
+from . import _checks, _quadforce
+
+# The largest num_envs: each episode holds its own scenario and simulator (about 8 kB), so
+# 2**20 episodes already take some 8 GB; a larger count is a mistake, not a study.
+MAX_NUM_ENVS = 2 ** 20
+
+
+class _Uninitialised:
+    """__getattr__ of the classes below: an object made by cls.__new__(cls), without
+    __init__, has no core; say so instead of "no attribute '_core'"."""
+
+    def __getattr__(self, name):
+        if name.startswith("__") or "_core" in self.__dict__:
+            raise AttributeError(name)
+        raise AttributeError("quadforce.{0}: this object was made without __init__ (as by "
+                             "{0}.__new__({0})) and holds no episode; call {0}(...)"
+                             .format(type(self).__name__))
 
 
 def _scenario(scenario, set):
@@ -17,7 +33,7 @@ def _scenario(scenario, set):
     return load(scenario, set)
 
 
-class Simulator:
+class Simulator(_Uninitialised):
     """Simulator(scenario, set=None): one episode, stepped one control period at a time.
 
         sim = quadforce.Simulator("paper-force")
@@ -47,12 +63,14 @@ class Simulator:
         reached the scenario's duration (the last period may be shorter). Raises
         DivergenceError (with time_s and cause; no trajectory) when the vehicle leaves the
         envelope or a command is not finite, and ValueError when the episode has already ended
-        (call reset())."""
-        thrusts = [float(x) for x in rotor_thrusts_N]
-        if len(thrusts) != 4:
-            raise ValueError("Simulator.step: expected 4 rotor thrusts (F_F, F_B, F_R, F_L), got {}"
-                             .format(len(thrusts)))
-        end = self._core.step(thrusts)
+        (call reset()).
+
+        rotor_thrusts_N: exactly 4 real numbers (int, float, numpy integers or floats), as a
+        sequence, a numpy array of shape (4,) or an iterable (read no further than a fifth);
+        TypeError for a str, bool, complex, datetime, dict or set, ValueError for another
+        shape. A Simulator is stepped from one thread at a time (the GIL serialises its
+        steps)."""
+        end = self._core.step(rotor_thrusts_N)
         if end == "diverged":
             from . import DivergenceError
 
@@ -128,15 +146,27 @@ OBSERVATION_NAMES = tuple(_quadforce._VectorEnvCore.observation_names)
 
 
 def _param_arguments(params):
-    """The sweep SPEC arguments "key=SPEC" of a params= dict or list."""
+    """The sweep SPEC arguments "key=SPEC" of a params= dict (key -> SPEC) or list of
+    "key=SPEC" strings."""
     if params is None:
         return []
     if isinstance(params, dict):
-        return ["{}={}".format(k, v) for k, v in params.items()]
-    return [str(p) for p in params]
+        return [_checks.key(k, "params") + "=" + _checks.text(v, "params[{!r}]".format(k))
+                for k, v in params.items()]
+    if isinstance(params, (str, bytes)) or not isinstance(params, (list, tuple)):
+        raise TypeError("params: expected a list of 'key=SPEC' strings or a dict key -> SPEC, "
+                        "got {}".format(type(params).__name__))
+    return [_checks.text(p, "params[{}]".format(i)) for i, p in enumerate(params)]
 
 
-class VectorEnv:
+def _seed(seed, name):
+    """A seed: None (drawn from the system's entropy) or an int in [0, 2**64 - 1]."""
+    if seed is None:
+        return _random.SystemRandom().getrandbits(64)
+    return _checks.integer(seed, name, 0, 2 ** 64 - 1)
+
+
+class VectorEnv(_Uninitialised):
     """VectorEnv(scenario, num_envs, set=None, action="rotor_thrusts", seed=None, params=None,
     reward=None): num_envs episodes of one scenario stepped together, with Gymnasium's
     vector-environment API (reset, step, spaces) and no dependency on gymnasium.
@@ -147,14 +177,16 @@ class VectorEnv:
         (num_envs,)): the desired contact force f_d (N) given to the scenario's paper
         controller in place of its references.force schedule (its force loop then acts as the
         paper's). Either is held for one control period (control_dt_s) per step.
-    params: per-episode parameters, the sweep's SPEC strings ("key=SPEC", a list, or a dict key
-        -> SPEC; docs/sweeps.md): random forms (uniform:lo:hi, loguniform:lo:hi, normal:mean:sd)
-        are drawn anew at every reset of an episode from the episode's own random stream; a list
-        or range gives episode i its value i modulo the count.
+    params: per-episode parameters, the sweep's SPEC strings (a list of "key=SPEC" str, or a
+        dict key -> SPEC str; docs/sweeps.md): random forms (uniform:lo:hi, loguniform:lo:hi,
+        normal:mean:sd) are drawn anew at every reset of an episode from the episode's own
+        random stream; a list or range gives episode i its value i modulo the count.
             params=["vehicle.mass=uniform:0.9:1.1",
                     "environment.surface.stiffness=loguniform:100:100000"]
-    seed: the random streams' seed (int); None draws one. reset(seed=s) seeds them again;
-        VectorEnv(..., seed=s).reset() and reset(seed=s) draw the same parameters.
+    num_envs: an int in [1, 2**20] (TypeError for a float, bool or str, ValueError outside).
+    seed: the random streams' seed, an int in [0, 2**64 - 1]; None draws one. reset(seed=s)
+        seeds them again; VectorEnv(..., seed=s).reset() and reset(seed=s) draw the same
+        parameters. reset() takes no options (options must be None).
     The episodes run in SIMD lanes, four at a time: they must share the physics and control
     periods, motor-lag setting, kind of surface and (force_setpoint) controller structure, and
     with more than one environment their tools must sit at the centre of gravity
@@ -168,6 +200,16 @@ class VectorEnv:
     Default reward, per step: -|f_contact - f_desired| / max(|f_desired|, 1 N) - tilt (rad) -
     0.1 while the thrust limits clip the command.
 
+    Actions are real numbers of exactly the shape above (TypeError for str, bool, complex,
+    datetime or dict values, ValueError for another shape). An env whose action is not finite
+    (NaN, +-inf) ends terminated at that step, in either action mode, without being stepped:
+    its observation is the one before, info["divergence"] says "the action holds a non-finite
+    rotor thrust" or "... force setpoint f_d".
+
+    One VectorEnv is stepped from one thread at a time: step() runs without the GIL, and a
+    call from another thread meanwhile (step, reset, ...) raises RuntimeError instead of
+    stepping the same episodes at once. Give each thread its own VectorEnv.
+
     Episodes end terminated (the vehicle left the envelope, or an action was not finite) or
     truncated (the scenario's duration). Auto-reset is Gymnasium's "next-step" mode (the
     default of gymnasium 1.x vector envs): the step that ends an episode returns its last
@@ -178,11 +220,18 @@ class VectorEnv:
 
     def __init__(self, scenario, num_envs, set=None, action="rotor_thrusts", seed=None,
                  params=None, reward=None):
-        self.scenario = _scenario(scenario, set)
-        self.num_envs = int(num_envs)
+        self.num_envs = _checks.integer(num_envs, "VectorEnv: num_envs", 1, MAX_NUM_ENVS)
+        if action not in ("rotor_thrusts", "force_setpoint"):
+            _checks.text(action, "VectorEnv: action")
+            raise ValueError("VectorEnv: action: expected 'rotor_thrusts' or 'force_setpoint', got {!r}"
+                             .format(action))
         self.action_type = action
-        self.seed = _random.SystemRandom().getrandbits(64) if seed is None else int(seed)
+        self.seed = _seed(seed, "VectorEnv: seed")
+        if reward is not None and not callable(reward):
+            raise TypeError("VectorEnv: reward: expected None or a function reward(obs, actions, "
+                            "info), got {}".format(type(reward).__name__))
         self.reward_function = reward
+        self.scenario = _scenario(scenario, set)
         self._core = _quadforce._VectorEnvCore(self.scenario, self.num_envs,
                                                _param_arguments(params), action, self.seed)
         self.observation_names = OBSERVATION_NAMES
@@ -207,8 +256,11 @@ class VectorEnv:
     def reset(self, seed=None, options=None):
         """reset(seed=None) -> (obs, info): every episode from its initial state, random
         parameters drawn anew (seed, if given, seeds the random streams again first)."""
+        if options is not None and options != {}:
+            raise ValueError("VectorEnv.reset: options: expected None (this VectorEnv takes no "
+                             "reset options; every episode restarts), got {!r}".format(options))
         if seed is not None:
-            self.seed = int(seed)
+            self.seed = _seed(seed, "VectorEnv.reset: seed")
             self._core.reseed(self.seed)
         obs = self._core.reset_all()
         return obs, self._info(_np.zeros(self.num_envs, dtype=bool))
@@ -216,16 +268,13 @@ class VectorEnv:
     def step(self, actions):
         """step(actions) -> (obs, reward, terminated, truncated, info), all numpy arrays with
         num_envs rows; one control period for every episode (see the class's auto-reset)."""
-        actions = _np.ascontiguousarray(actions, dtype=_np.float64)
-        obs, reward, terminated, truncated, was_reset = self._core.step(actions)
+        obs, reward, terminated, truncated, was_reset, actions = self._core.step(actions)
         info = self._info(was_reset)
         if terminated.any():
             info["divergence"] = self._core.divergences()
         if self.reward_function is not None:
-            reward = _np.asarray(self.reward_function(obs, actions, info), dtype=_np.float64)
-            if reward.shape != (self.num_envs,):
-                raise ValueError("reward function: expected an array of shape ({},), got {}"
-                                 .format(self.num_envs, reward.shape))
+            reward = _quadforce._real_array(self.reward_function(obs, actions, info),
+                                            [(self.num_envs,)], "VectorEnv: the reward function's return")
             reward = _np.where(was_reset, 0.0, reward)
         return obs, reward, terminated, truncated, info
 
