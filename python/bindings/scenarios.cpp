@@ -15,7 +15,8 @@ namespace quadforce::python {
 
 namespace {
 
-/// What `quadforce validate` checks: the scenario (reader) and its time plan.
+/// What `quadforce validate` checks: the scenario (the reader, whose last check is
+/// check_scenario: every check `run` makes, the controller's included) and its time plan.
 Scenario load_checked(const io::ScenarioSource& source, const std::vector<std::string>& overrides) {
   return scenario_errors([&] {
     Scenario s = io::load_scenario(source, overrides);

@@ -173,7 +173,10 @@ def load(name_or_path, set=None):
 
     Raises ScenarioError (a ValueError) with the CLI's message for an unknown name, a file that
     cannot be read, a YAML error, an unknown key, a value of the wrong type or out of range,
-    or an unknown controller.kind; TypeError for a set= that is not such a dict.
+    an unknown controller.kind, or values that `quadforce run` would refuse at its start (the
+    controller's own checks, such as the hybrid mode's contact_speed <= approach_speed): the
+    same verdict and message as `quadforce validate`, file:line: key: what was expected.
+    TypeError for a set= that is not such a dict.
     """
     overrides = _overrides(set)
     if isinstance(name_or_path, Scenario):

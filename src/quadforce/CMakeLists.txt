@@ -17,6 +17,7 @@ add_library(quadforce_core
   sim/paper_controller_params.cpp
   sim/references.cpp
   sim/scenario.cpp
+  sim/scenario_check.cpp
   sim/schedule.cpp
   sim/simulator.cpp
   lanes/dispatch.cpp

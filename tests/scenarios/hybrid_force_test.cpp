@@ -116,23 +116,39 @@ TEST(HybridForce, FixedStiffnessFarFromTheTruthIsSlowerThanTheEstimate) {
 }
 
 TEST(HybridForce, ParametersTheLawCannotUseAreRefusedByName) {
+  // Refused by the loader (the controller's own checks, sim/scenario_check.hpp), at the key,
+  // as `validate` and `run` refuse them.
   const auto message = [](const std::vector<std::string>& sets) {
     try {
       (void)controller_registry().make(robust(sets));
-    } catch (const std::invalid_argument& e) {
+    } catch (const io::ScenarioError& e) {
       return std::string(e.what());
     }
     return std::string("accepted");
   };
-  EXPECT_NE(message({"force_control.hybrid.contact_speed=1"})
-                .find("contact_speed must be <= approach_speed"),
-            std::string::npos);
+  EXPECT_EQ(message({"force_control.hybrid.contact_speed=1"}),
+            "--set force_control.hybrid.contact_speed=1: force_control.hybrid.contact_speed: "
+            "expected at most force_control.hybrid.approach_speed (m/s): the climb slows down "
+            "to it; approach_speed = 0.5 m/s, got 1 m/s");
   EXPECT_NE(message({"force_control.hybrid.residual_time_constant=0.5"})
-                .find("residual_time_constant must exceed the lead kd/kp"),
+                .find("force_control.hybrid.residual_time_constant: expected more than the lead "
+                      "kd/kp"),
             std::string::npos);
-  EXPECT_NE(message({"force_control.engage.mode=always"}).find("hybrid engages on contact only"),
+  EXPECT_NE(message({"force_control.engage.mode=always"})
+                .find("force_control.engage.mode: expected on_contact with mode hybrid"),
             std::string::npos);
   EXPECT_EQ(message({}), "accepted");
+  // The controller itself still refuses them when built from parameters made in code.
+  Scenario s = robust({});
+  s.force_control.hybrid.contact_speed_m_s = 1.0;
+  try {
+    (void)controller_registry().make(s);
+    ADD_FAILURE() << "accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "PaperController: force_control.hybrid.contact_speed: expected at most "
+              "force_control.hybrid.approach_speed (m/s): the climb slows down to it");
+  }
 }
 
 }  // namespace

@@ -19,74 +19,111 @@ const PaperControllerParams& PaperController::checked_or_throw(const PaperContro
   return p;
 }
 
-const char* PaperController::check(const PaperControllerParams& p) noexcept {
+// One issue: its key, and "KEY: TEXT" made by the compiler (both static).
+#define QUADFORCE_ISSUE(key, text) \
+  PaperControllerIssue { key, key ": " text, text }
+
+PaperControllerIssue PaperController::diagnose(const PaperControllerParams& p) noexcept {
   if (!(p.control_dt_s > 0.0 && std::isfinite(p.control_dt_s))) {
-    return "control_dt_s must be a finite number > 0 (s)";
+    return QUADFORCE_ISSUE("control_dt", "expected a finite number > 0 (s)");
   }
   const FlightControllerModel& m = p.model;
-  if (!(m.mass_kg > 0.0 && std::isfinite(m.mass_kg))) return "model.mass_kg must be > 0 (kg)";
+  if (!(m.mass_kg > 0.0 && std::isfinite(m.mass_kg))) {
+    return QUADFORCE_ISSUE("vehicle.mass", "expected a finite number > 0 (kg)");
+  }
   if (!(m.gravity_m_s2 >= 0.0 && std::isfinite(m.gravity_m_s2))) {
-    return "model.gravity_m_s2 must be >= 0 (m/s^2)";
+    return QUADFORCE_ISSUE("gravity", "expected a finite number >= 0 (m/s^2)");
   }
   if (!(m.arm_length_m > 0.0 && std::isfinite(m.arm_length_m))) {
-    return "model.arm_length_m must be > 0 (m)";
+    return QUADFORCE_ISSUE("vehicle.arm_length", "expected a finite number > 0 (m)");
   }
   if (!(m.yaw_moment_coefficient_m > 0.0 && std::isfinite(m.yaw_moment_coefficient_m))) {
-    return "model.yaw_moment_coefficient_m must be > 0 (m)";
+    return QUADFORCE_ISSUE("vehicle.yaw_moment_coefficient", "expected a finite number > 0 (m)");
   }
   const FlightControllerGains& g = p.gains;
-  if (!finite_non_negative(g.altitude) || !finite_non_negative(g.roll) ||
-      !finite_non_negative(g.pitch) || !finite_non_negative(g.yaw)) {
-    return "gains: kp, ki, kd must be finite and >= 0, integral_limit > 0";
-  }
+#define QUADFORCE_GAINS_TEXT "expected kp, ki, kd finite and >= 0, integral_limit > 0"
+  if (!finite_non_negative(g.altitude)) return QUADFORCE_ISSUE("controller.altitude", QUADFORCE_GAINS_TEXT);
+  if (!finite_non_negative(g.roll)) return QUADFORCE_ISSUE("controller.roll", QUADFORCE_GAINS_TEXT);
+  if (!finite_non_negative(g.pitch)) return QUADFORCE_ISSUE("controller.pitch", QUADFORCE_GAINS_TEXT);
+  if (!finite_non_negative(g.yaw)) return QUADFORCE_ISSUE("controller.yaw", QUADFORCE_GAINS_TEXT);
+#undef QUADFORCE_GAINS_TEXT
   const ForceControlParams& f = p.force_control;
   if (!(f.filter.a > 0.0 && std::isfinite(f.filter.a))) {
-    return "force_control.filter.a must be a finite number > 0 (N s^2/m)";
+    return QUADFORCE_ISSUE("force_control.filter.a", "expected a finite number > 0 (N s^2/m)");
   }
-  if (!(f.filter.b >= 0.0 && std::isfinite(f.filter.b) && f.filter.k >= 0.0 &&
-        std::isfinite(f.filter.k))) {
-    return "force_control.filter.b and .k must be finite numbers >= 0";
+  if (!(f.filter.b >= 0.0 && std::isfinite(f.filter.b))) {
+    return QUADFORCE_ISSUE("force_control.filter.b", "expected a finite number >= 0 (N s/m)");
+  }
+  if (!(f.filter.k >= 0.0 && std::isfinite(f.filter.k))) {
+    return QUADFORCE_ISSUE("force_control.filter.k", "expected a finite number >= 0 (N/m)");
   }
   if (!(f.correction_min_m < f.correction_max_m)) {
-    return "force_control.correction_min_m must be < correction_max_m (m)";
+    return QUADFORCE_ISSUE("force_control.correction_limits.max", "expected max > min (m)");
   }
-  if (f.mode == ForceControlMode::kImpedanceReference &&
-      !(f.filter.k > 0.0 && f.assumed_stiffness_N_per_m > 0.0)) {
-    return "force_control: impedance_reference needs filter.k > 0 and an assumed stiffness > 0";
+  if (f.mode == ForceControlMode::kImpedanceReference && !(f.filter.k > 0.0)) {
+    return QUADFORCE_ISSUE("force_control.filter.k",
+                           "expected k > 0 with mode impedance_reference (eq. 8 divides by k_eff)");
+  }
+  if (f.mode == ForceControlMode::kImpedanceReference && !(f.assumed_stiffness_N_per_m > 0.0)) {
+    return QUADFORCE_ISSUE("force_control.assumed_ceiling.stiffness",
+                           "expected a stiffness > 0 with mode impedance_reference (eq. 8)");
   }
   if (f.mode == ForceControlMode::kHybrid) {
     const HybridForceParams& h = f.hybrid;
     if (f.engage != EngageMode::kOnContact) {
-      return "force_control: hybrid engages on contact only (engage.mode on_contact)";
+      return QUADFORCE_ISSUE("force_control.engage.mode",
+                             "expected on_contact with mode hybrid (it engages on contact only)");
     }
     if (!(f.assumed_stiffness_N_per_m > 0.0 && std::isfinite(f.assumed_stiffness_N_per_m))) {
-      return "force_control: hybrid needs an assumed stiffness > 0 (its estimator's prior, N/m)";
+      return QUADFORCE_ISSUE("force_control.assumed_ceiling.stiffness",
+                             "expected a stiffness > 0 with mode hybrid (its estimator's prior, "
+                             "N/m)");
     }
     if (!(g.altitude.kp > 0.0)) {
-      return "force_control: hybrid needs the altitude PID's kp > 0 (its residual loop's k_s)";
+      return QUADFORCE_ISSUE("controller.altitude.kp",
+                             "expected kp > 0 with force_control.mode hybrid (its residual "
+                             "loop's k_s)");
+    }
+    if (!(h.residual_time_constant_s > 0.0)) {
+      return QUADFORCE_ISSUE("force_control.hybrid.residual_time_constant", "expected > 0 (s)");
     }
     if (!(h.residual_time_constant_s > hybrid_derivative_lead_s(g.altitude, g.derivative))) {
-      return "force_control.hybrid.residual_time_constant must exceed the lead kd/kp that the "
-             "altitude PID's derivative on the error adds (s); or use controller.derivative "
-             "measurement";
+      return QUADFORCE_ISSUE("force_control.hybrid.residual_time_constant",
+                             "expected more than the lead kd/kp that the altitude PID's "
+                             "derivative on the error adds (controller.altitude.kd / .kp, s); "
+                             "or use controller.derivative measurement");
     }
-    if (!(h.search_range_m >= 0.0 && h.braking_distance_m >= 0.0 && h.force_ramp_s >= 0.0 &&
-          h.damping_ratio >= 0.0)) {
-      return "force_control.hybrid: search_range (m), braking_distance (m), force_ramp (s) and "
-             "damping_ratio must be >= 0";
+    if (!(h.search_range_m >= 0.0)) {
+      return QUADFORCE_ISSUE("force_control.hybrid.search_range", "expected >= 0 (m)");
+    }
+    if (!(h.braking_distance_m >= 0.0)) {
+      return QUADFORCE_ISSUE("force_control.hybrid.braking_distance", "expected >= 0 (m)");
+    }
+    if (!(h.force_ramp_s >= 0.0)) {
+      return QUADFORCE_ISSUE("force_control.hybrid.force_ramp", "expected >= 0 (s)");
+    }
+    if (!(h.damping_ratio >= 0.0)) {
+      return QUADFORCE_ISSUE("force_control.hybrid.damping_ratio", "expected >= 0");
     }
     if (!(h.contact_speed_m_s > 0.0)) {
-      return "force_control.hybrid.contact_speed must be > 0 (m/s)";
+      return QUADFORCE_ISSUE("force_control.hybrid.contact_speed", "expected > 0 (m/s)");
     }
     if (!(h.contact_speed_m_s <= h.approach_speed_m_s)) {
-      return "force_control.hybrid.contact_speed must be <= approach_speed (m/s): the climb "
-             "slows down to it";
+      return QUADFORCE_ISSUE("force_control.hybrid.contact_speed",
+                             "expected at most force_control.hybrid.approach_speed (m/s): the "
+                             "climb slows down to it");
     }
-    if (!(h.residual_time_constant_s > 0.0 && h.estimation_window_s > 0.0)) {
-      return "force_control.hybrid: residual_time_constant and estimation_window must be > 0 (s)";
+    if (!(h.estimation_window_s > 0.0)) {
+      return QUADFORCE_ISSUE("force_control.hybrid.estimation_window", "expected > 0 (s)");
     }
   }
-  return nullptr;
+  return {};
+}
+
+#undef QUADFORCE_ISSUE
+
+const char* PaperController::check(const PaperControllerParams& p) noexcept {
+  return diagnose(p).full;
 }
 
 PaperControllerOrError PaperController::create(const PaperControllerParams& params) noexcept {

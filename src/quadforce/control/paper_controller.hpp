@@ -86,11 +86,24 @@ template <class T, class Time = double>
 
 struct PaperControllerOrError;
 
+/// Why a PaperControllerParams cannot make a controller: the scenario key the failing value comes
+/// from (as docs/scenario-format.md names it, e.g. "force_control.hybrid.contact_speed") and
+/// what it must be. Static strings; `full` is "KEY: TEXT", `text` is what follows "KEY: ".
+struct PaperControllerIssue {
+  const char* key = nullptr;
+  const char* full = nullptr;
+  const char* text = nullptr;
+  explicit operator bool() const noexcept { return key != nullptr; }
+};
+
 /// The paper's controller: closed_loop_law on one lane.
 class PaperController final : public Controller {
  public:
-  /// Why `params` cannot make a controller (a static message naming the parameter and what it
-  /// must be), or nullptr when they can. Never throws, never allocates.
+  /// Why `params` cannot make a controller, with the scenario key it comes from; empty when
+  /// they can. Never throws, never allocates. The scenario checks (sim/scenario_check.hpp) call
+  /// it, so a loader refuses what this constructor would.
+  static PaperControllerIssue diagnose(const PaperControllerParams& params) noexcept;
+  /// diagnose()'s "KEY: TEXT" message, or nullptr when the parameters can make a controller.
   static const char* check(const PaperControllerParams& params) noexcept;
   /// The non-throwing factory: a controller, or check()'s message.
   static PaperControllerOrError create(const PaperControllerParams& params) noexcept;

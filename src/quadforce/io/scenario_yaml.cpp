@@ -4,6 +4,7 @@
 #include "quadforce/io/input_limits.hpp"
 #include "quadforce/io/scenario_schema.hpp"
 #include "quadforce/io/yaml_bounded.hpp"
+#include "quadforce/sim/scenario_check.hpp"
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
@@ -441,6 +442,10 @@ void check_relations(const Context& ctx, const YAML::Node& root, const Scenario&
     fail("initial.attitude", fmt::format("expected a tilt within envelope.max_tilt = {} rad, got "
                                          "{} rad", env.max_tilt_rad, tilt));
   }
+
+  // What running it would check besides (the controller's own checks, its registry's kind):
+  // the core's one verdict (sim/scenario_check.hpp), reported at the key's line or --set.
+  if (const std::optional<ScenarioIssue> issue = check_scenario(s)) fail(issue->key, issue->message);
 }
 
 /// Splits "a.b.c=value" and applies it to the tree.

@@ -1,0 +1,94 @@
+#include "quadforce/sim/scenario_check.hpp"
+
+#include <charconv>
+#include <stdexcept>
+
+#include "quadforce/sim/controller_registry.hpp"
+#include "quadforce/sim/paper_controller_params.hpp"
+
+namespace quadforce {
+namespace {
+
+/// x in the shortest form that reads back.
+std::string number_text(double x) {
+  char buffer[32];
+  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, x);
+  return ec == std::errc() ? std::string(buffer, end) : std::string("?");
+}
+
+/// The time plan's checks (tick_plan), each at the key it is about.
+std::optional<ScenarioIssue> check_time(const TimeSettings& t) {
+  if (!(t.physics_dt_s >= kMinPhysicsDt_s && t.physics_dt_s <= kMaxPhysicsDt_s)) {
+    return ScenarioIssue{"physics_dt", "expected a number in [1e-06, 1] s"};
+  }
+  const struct {
+    const char* key;
+    double value;
+  } periods[] = {{"duration", t.duration_s}, {"control_dt", t.control_dt_s}, {"output.dt", t.output_dt_s}};
+  for (const auto& p : periods) {
+    if (exceeds_step_limit(p.value, t.physics_dt_s)) {
+      return ScenarioIssue{p.key, "expected at most " + std::to_string(kMaxPhysicsSteps) +
+                                      " physics steps (" + p.key + " / physics_dt)"};
+    }
+    if (whole_ratio(p.value, t.physics_dt_s) == 0) {
+      return ScenarioIssue{p.key, "expected a positive integer multiple of physics_dt = " +
+                                      number_text(t.physics_dt_s) + " s"};
+    }
+  }
+  return std::nullopt;
+}
+
+/// A message's leading scenario key ("a.b_c.d: ..."), or empty.
+std::string leading_key(const std::string& message) {
+  const std::size_t colon = message.find(": ");
+  if (colon == std::string::npos || colon == 0) return {};
+  const std::string key = message.substr(0, colon);
+  if (key.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_.") != std::string::npos ||
+      key.front() == '.' || key.back() == '.' || key.find("..") != std::string::npos) {
+    return {};
+  }
+  return key;
+}
+
+}  // namespace
+
+std::optional<ScenarioIssue> check_scenario(const Scenario& s) {
+  if (std::optional<ScenarioIssue> issue = check_time(s.time)) return issue;
+  ControllerRegistry& registry = controller_registry();
+  if (!registry.contains(s.controller_kind)) {
+    std::string names;
+    for (const std::string& k : registry.kinds()) names += (names.empty() ? "" : ", ") + k;
+    return ScenarioIssue{"controller.kind", "expected a registered controller kind (" + names +
+                                                "), got '" + s.controller_kind + "'"};
+  }
+  if (s.controller_kind == kPaperControllerKind) {
+    // What the registry's "paper" factory checks, without building the controller.
+    if (const PaperControllerIssue issue = PaperController::diagnose(paper_controller_params(s))) {
+      ScenarioIssue out{issue.key, issue.text};
+      // The values a relation between keys compares, which the static text cannot hold.
+      const HybridForceParams& h = s.force_control.hybrid;
+      if (out.key == "force_control.hybrid.contact_speed" && h.contact_speed_m_s > 0.0) {
+        out.message += "; approach_speed = " + number_text(h.approach_speed_m_s) + " m/s, got " +
+                       number_text(h.contact_speed_m_s) + " m/s";
+      } else if (out.key == "force_control.hybrid.residual_time_constant") {
+        out.message += "; kd/kp = " +
+                       number_text(hybrid_derivative_lead_s(s.gains.altitude, s.gains.derivative)) +
+                       " s, got " + number_text(h.residual_time_constant_s) + " s";
+      }
+      return out;
+    }
+    return std::nullopt;
+  }
+  try {
+    (void)registry.make(s);
+  } catch (const std::invalid_argument& e) {
+    const std::string message = e.what();
+    const std::string key = leading_key(message);
+    if (!key.empty()) return ScenarioIssue{key, message.substr(key.size() + 2)};
+    return ScenarioIssue{"controller.kind", "the controller '" + s.controller_kind +
+                                                "' refuses this scenario: " + message};
+  }
+  return std::nullopt;
+}
+
+}  // namespace quadforce
