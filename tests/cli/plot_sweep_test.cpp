@@ -34,7 +34,8 @@ class PlotSweep : public quadforce::testing_support::TempDirTest {
   void make_sweep() const {
     const Result r = quadforce({"sweep", "paper-force", "--param", kStiffness + "=500:5000:2:log",
                                 "--param", "vehicle.mass=-1,1", "--set", "duration=11", "--set",
-                                "output.dt=0.1", "--threads", "1", "--out", "sw"});
+                                "output.dt=0.1", "--threads", "1", "--allow-rejected", "--out",
+                                "sw"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
   }
 

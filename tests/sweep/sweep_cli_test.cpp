@@ -106,13 +106,30 @@ TEST_F(SweepCli, DefaultOutputDirectory) {
   EXPECT_TRUE(fs::exists(path("runs/sweep-paper-altitude/sweep.yaml")));
 }
 
-TEST_F(SweepCli, DivergedAndRejectedRunsAreRowsNotErrors) {
+TEST_F(SweepCli, DivergedRunsAreRowsNotErrors) {
   const Result r =
       run({"sweep", "paper-force", "--set", "duration=0.5", "--set", "initial.attitude=[0.01,0,0]",
-           "--param", "control_dt=0.001,0.01", "--param", "vehicle.mass=-1,1", "--out", "out"});
+           "--param", "control_dt=0.001,0.01", "--out", "out"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   // The stable run is 0.5 s of the climb toward the ceiling at 5 m: a force task without contact.
+  EXPECT_TRUE(contains(r.out, ": 0 ok, 0 unstable, 1 no_contact, 1 diverged, 0 rejected\n"));
+  const std::vector<std::string> lines = lines_of(read_file(path("out/results.csv")));
+  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_TRUE(contains(lines[1], ",no_contact,"));
+  EXPECT_TRUE(contains(lines[2], ",diverged,\"simulation diverged at t = "));
+}
+
+TEST_F(SweepCli, AllowRejectedMakesRefusedRunsRows) {
+  const Result r =
+      run({"sweep", "paper-force", "--set", "duration=0.5", "--set", "initial.attitude=[0.01,0,0]",
+           "--param", "control_dt=0.001,0.01", "--param", "vehicle.mass=-1,1", "--out", "out",
+           "--allow-rejected"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(contains(r.out, ": 0 ok, 0 unstable, 1 no_contact, 1 diverged, 2 rejected\n"));
+  EXPECT_TRUE(contains(r.err, "quadforce: note: --set vehicle.mass=-1: vehicle.mass: expected a "
+                              "number in (0, "));
+  EXPECT_TRUE(contains(r.err, "2 of the 4 runs checked are refused): they are rejected rows "
+                              "(--allow-rejected)\n"));
   const std::vector<std::string> lines = lines_of(read_file(path("out/results.csv")));
   ASSERT_EQ(lines.size(), 5u);
   EXPECT_TRUE(contains(lines[1], ",rejected,\"--set vehicle.mass=-1: vehicle.mass: expected"));
@@ -121,24 +138,29 @@ TEST_F(SweepCli, DivergedAndRejectedRunsAreRowsNotErrors) {
   EXPECT_TRUE(contains(lines[4], ",diverged,\"simulation diverged at t = "));
 }
 
-TEST_F(SweepCli, RunsPastTheStepLimitAreRejectedRows) {
-  // A swept duration (or physics_dt) whose count overflowed made the sweep run without end; the
-  // loader's limits apply to every run's values, from lists, ranges and draws alike.
-  const Result r = run({"sweep", "paper-force", "--param", "duration=0.01,1e20", "--param",
-                        "physics_dt=0.001,1e-9", "--out", "out"});
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_TRUE(contains(r.out, ": 0 ok, 0 unstable, 1 no_contact, 0 diverged, 3 rejected\n"))
-      << r.out;  // 10 ms of paper-force touches nothing
-  const std::vector<std::string> lines = lines_of(read_file(path("out/results.csv")));
-  ASSERT_EQ(lines.size(), 5u);
-  EXPECT_TRUE(contains(lines[1], ",no_contact,"));
-  EXPECT_TRUE(contains(lines[2], ",rejected,\"--set physics_dt=1e-09: physics_dt: expected a number "
-                                 "in [1e-06, 1]"));
-  EXPECT_TRUE(contains(lines[3], ",rejected,\"--set duration=1e+20: duration: expected at most "
-                                 "10000000000 physics steps"));
-  EXPECT_TRUE(contains(lines[4], ",rejected,\""));
+TEST_F(SweepCli, EveryRunIsCheckedBeforeTheFirstRuns) {
+  // A value `run` would refuse stops the sweep before any run, with validate's message (the
+  // key, where its value came from, what was expected), the first such run and the count.
+  expect_failure({"sweep", "paper-force", "--set", "duration=0.5", "--param",
+                  "control_dt=0.001,0.01", "--param", "vehicle.mass=-1,1", "--out", "out"},
+                 {"quadforce: error: --set vehicle.mass=-1: vehicle.mass: expected a number in (0, ",
+                  "(run 0: control_dt=0.001, vehicle.mass=-1; 2 of the 4 runs checked are refused): "
+                  "nothing was run (--allow-rejected makes them rows)"});
+  // The loader's limits too, from lists, ranges and draws alike (a count that overflowed made
+  // such a sweep run without end).
+  expect_failure({"sweep", "paper-force", "--param", "duration=0.01,1e20", "--param",
+                  "physics_dt=0.001,1e-9", "--out", "out"},
+                 {"--set physics_dt=1e-09: physics_dt: expected a number in [1e-06, 1]",
+                  "(run 1: duration=0.01, physics_dt=1e-09; 3 of the 4 runs"});
+  // The controller's own checks (here the hybrid mode's relation between two keys), which on
+  // main only the run itself made.
+  expect_failure({"sweep", "force-robust", "--set", "duration=0.1", "--param",
+                  "force_control.hybrid.contact_speed=0.01,0.9", "--out", "out"},
+                 {"--set force_control.hybrid.contact_speed=0.9: "
+                  "force_control.hybrid.contact_speed: expected at most "
+                  "force_control.hybrid.approach_speed (m/s)",
+                  "approach_speed = 0.5 m/s, got 0.9 m/s", "(run 1: "});
   // The same limit on the base scenario stops the sweep before any run.
-  fs::remove_all(path("out"));
   expect_failure({"sweep", "paper-force", "--set", "duration=1e20", "--param", "vehicle.mass=1,2",
                   "--out", "out"},
                  {"--set duration=1e20: duration: expected at most 10000000000 physics steps"});
@@ -244,14 +266,16 @@ TEST_F(SweepCli, InterruptKeepsTheFinishedRowsInTheJournal) {
   // Many short runs; SIGINT once the journal has checkpointed rows (the handler is installed
   // before the journal is begun): the runs in progress finish, their rows are in the journal
   // (not in results.csv: the sweep is not complete), and the exit status is 128 + SIGINT.
+  // 10^5 runs: each is loaded and checked before the first starts (some 160 us of a core per
+  // run in the release build), so the wait below covers that check too.
   const pid_t pid = start({"sweep", "paper-force", "--set", "duration=0.02", "--param",
-                           "vehicle.mass=uniform:0.9:1.1", "--samples", "1000000", "--threads", "2",
+                           "vehicle.mass=uniform:0.9:1.1", "--samples", "100000", "--threads", "2",
                            "--out", "out"});
   const auto started = [&] {
     const std::string record = read_file(path("out/sweep.partial.yaml"));
     return !record.empty() && !contains(record, "\n  rows: 0\n");
   };
-  for (int i = 0; i < 6000 && !started(); ++i) {  // a minute at most: not a timing
+  for (int i = 0; i < 60000 && !started(); ++i) {  // ten minutes at most: not a timing
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   ASSERT_EQ(::kill(pid, SIGINT), 0);
@@ -259,14 +283,14 @@ TEST_F(SweepCli, InterruptKeepsTheFinishedRowsInTheJournal) {
   EXPECT_EQ(r.exit_code, 130) << r.err;
   std::smatch m;
   ASSERT_TRUE(std::regex_search(r.err, m,
-                                std::regex("quadforce: interrupted: ([0-9]+) of 1000000 "
+                                std::regex("quadforce: interrupted: ([0-9]+) of 100000 "
                                            "runs done \\(0 ok, 0 unstable, ([0-9]+) no_contact, 0 diverged, 0 "
                                            "rejected\\); their rows are in "
                                            "out/results.partial.csv; continue with the same "
                                            "command and --resume\n")))
       << r.err;
   const std::size_t done = std::stoul(m[1].str());
-  EXPECT_LT(done, 1000000u);
+  EXPECT_LT(done, 100000u);
   EXPECT_EQ(names_in(path("out")),
             (std::set<std::string>{"results.partial.csv", "sweep.partial.yaml"}));
   const std::vector<std::string> lines = lines_of(read_file(path("out/results.partial.csv")));
@@ -275,7 +299,7 @@ TEST_F(SweepCli, InterruptKeepsTheFinishedRowsInTheJournal) {
     ASSERT_TRUE(quadforce::testing_support::starts_with(lines[i], std::to_string(i - 1) + ","));
   }
   const std::string record = read_file(path("out/sweep.partial.yaml"));
-  EXPECT_TRUE(contains(record, "samples: 1000000\n"));
+  EXPECT_TRUE(contains(record, "samples: 100000\n"));
   EXPECT_TRUE(contains(record, "\n  complete: false\n  rows: " + std::to_string(done) + "\n"));
 }
 

@@ -203,6 +203,9 @@ CLI::App* add_sweep_command(CLI::App& app, SweepOptions& o) {
       sub->add_option("--shard", o.shard, "Run only the runs with index % N == i (see sweep-merge)")
           ->type_name("i/N");
   sub->add_option("--out", o.out, "Output directory (default runs/sweep-NAME)")->type_name("DIR");
+  sub->add_flag("--allow-rejected", o.allow_rejected,
+                "Make runs whose values the scenario refuses rejected rows (with the message) "
+                "instead of stopping the sweep before its first run");
   sub->add_flag("--resume", o.resume,
                 "Continue the interrupted sweep in the output directory from its finished rows "
                 "(the same command, checked against it); without one, run the sweep");
@@ -334,6 +337,21 @@ int run_sweep_command(const SweepOptions& o) {
           : sweep::default_threads();
   const sweep::SweepPlan command_plan(std::move(d));
   const std::string out = o.out.empty() ? "runs/sweep-" + command_plan.base_scenario().name : o.out;
+
+  // Every run of the shard is loaded and checked as `run` would check it, before DIR is claimed
+  // and the first run starts: a refused value fails the sweep now, with nothing written (and a
+  // Ctrl-C meanwhile leaves nothing either). A resumed sweep is the same plan (inspect() checks).
+  {
+    const std::vector<std::size_t> shard = command_plan.runs();
+    if (const std::optional<std::string> refused =
+            sweep::refused_runs(command_plan, shard, threads)) {
+      if (!o.allow_rejected) {
+        throw sweep::SweepError(*refused + ": nothing was run (--allow-rejected makes them rows)");
+      }
+      std::cerr << "quadforce: note: " << *refused
+                << ": they are rejected rows (--allow-rejected)\n";
+    }
+  }
 
   // DIR is claimed (checked, created, locked against every other writer: io::OutputDir) and the
   // journal opened before the directory is looked at or any run starts, so that a bad --out

@@ -20,6 +20,9 @@ struct SweepOptions {
   std::string out;
   /// Continue the unfinished sweep in `out` from its journal (see docs/sweeps.md).
   bool resume = false;
+  /// Runs whose values `run` would refuse become `rejected` rows instead of stopping the sweep
+  /// before its first run (the check is made all the same, and its finding printed).
+  bool allow_rejected = false;
   /// Set by add_sweep_command: which of the options above were given.
   const CLI::Option* samples_option = nullptr;
   const CLI::Option* seed_option = nullptr;

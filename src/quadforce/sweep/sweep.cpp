@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <atomic>
 #include <charconv>
 #include <condition_variable>
 #include <exception>
@@ -235,6 +237,59 @@ void run_alone(PreparedRun& p, RunOutcome& out) {
 }
 
 }  // namespace
+
+std::optional<std::string> refused_runs(const SweepPlan& plan, std::span<const std::size_t> runs,
+                                        unsigned threads) {
+  struct Refusals {
+    std::size_t count = 0;
+    std::size_t first = 0;  ///< index into `runs` of the first refused run
+    std::string message;
+  };
+  const std::size_t workers =
+      std::max<std::size_t>(1, std::min<std::size_t>(threads, runs.size()));
+  std::vector<Refusals> found(workers);
+  std::atomic<std::size_t> next{0};
+  const auto work = [&](Refusals& mine) {
+    for (std::size_t i; (i = next.fetch_add(1)) < runs.size();) {
+      std::string why;
+      try {
+        (void)plan.scenario(runs[i]);
+        continue;
+      } catch (const io::ScenarioError& e) {
+        why = e.what();
+      } catch (const std::invalid_argument& e) {
+        why = e.what();
+      }
+      if (mine.count++ == 0 || i < mine.first) {
+        mine.first = i;
+        mine.message = std::move(why);
+      }
+    }
+  };
+  {
+    std::vector<std::jthread> pool;
+    for (std::size_t w = 1; w < workers; ++w) pool.emplace_back(work, std::ref(found[w]));
+    work(found[0]);
+  }
+  Refusals all;
+  for (Refusals& r : found) {
+    if (r.count == 0) continue;
+    if (all.count == 0 || r.first < all.first) {
+      all.first = r.first;
+      all.message = std::move(r.message);
+    }
+    all.count += r.count;
+  }
+  if (all.count == 0) return std::nullopt;
+  const std::size_t run = runs[all.first];
+  std::string values;
+  const std::vector<std::string> v = plan.values(run);
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    values += fmt::format("{}{}={}", i == 0 ? "" : ", ", plan.definition().params[i].key, v[i]);
+  }
+  return fmt::format("{} (run {}: {}; {} of the {} runs checked are refused)", all.message, run,
+                     values, all.count, runs.size());
+}
 
 RunOutcome run_one(const SweepPlan& plan, std::size_t run) {
   RunOutcome out;

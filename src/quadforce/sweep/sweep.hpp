@@ -146,6 +146,14 @@ struct SweepResults {
 /// stopped, the finished runs are the next ones of the shard, in order.
 SweepResults execute(const SweepPlan& plan, const ExecuteOptions& options);
 
+/// The scenario of each of `runs` loaded, on `threads` workers, before any of them runs: every
+/// check that `quadforce run` makes (the loader's, the time plan's and the controller's:
+/// sim/scenario_check.hpp). When one is refused: the loader's message for the first such run
+/// (lowest index) as it is, then "(run R: KEY=VALUE, ...; N of the M runs checked are
+/// refused)"; nullopt when none is.
+std::optional<std::string> refused_runs(const SweepPlan& plan, std::span<const std::size_t> runs,
+                                        unsigned threads);
+
 /// summary.json's metrics in results.csv, in order: the names of metric_fields()
 /// (sim/metrics.hpp); status and message follow them.
 const std::vector<std::string>& metric_names();
