@@ -35,6 +35,15 @@ TuneDefinition altitude_problem(const std::string& param, const std::string& obj
   return d;
 }
 
+void expect_error(const TuneDefinition& d, const std::string& expected) {
+  try {
+    const Tuner t(d);
+    ADD_FAILURE() << "no error; expected " << expected;
+  } catch (const TuneError& e) {
+    EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+  }
+}
+
 // The optimiser stops when its step in the normalised space is below 1e-4 (set_xtol_abs), i.e.
 // 1e-4 of the 3 m range; the best point is within about two such steps of the optimum.
 constexpr double kRange_m = 3.0;
@@ -158,15 +167,32 @@ TEST(Tune, NullMetricPenalisesTheEvaluationWithFiniteValues) {
   EXPECT_NE(e.note.find("contact_time_s is null"), std::string::npos) << e.note;
 }
 
-TEST(Tune, RejectedRunOfTheRobustSetPenalises) {
-  // A robust value the scenario refuses (a negative mass) is a rejected run.
+TEST(Tune, ARobustRunTheScenarioRefusesIsAnErrorBeforeTheFirstEvaluation) {
+  // A robust value the scenario refuses (a negative mass) was a penalised evaluation, each
+  // time; it is refused before the first, with the loader's message.
   TuneDefinition d = altitude_problem("references.z=1:4", "final_z_m");
   d.robust.push_back(sweep::parse_param("vehicle.mass=1,-1"));
-  const tune::Evaluation e = Tuner(d).evaluate({2.0});
-  EXPECT_TRUE(e.penalised);
-  EXPECT_EQ(e.failed_runs, 1u);
-  EXPECT_EQ(e.objective, tune::kPenalty);
-  EXPECT_NE(e.note.find("rejected"), std::string::npos) << e.note;
+  expect_error(d, "--robust: the scenario refuses a run of the robust set at the start: "
+                  "--set vehicle.mass=-1: vehicle.mass: expected a number in (0, ");
+  expect_error(d, "(run 1: vehicle.mass=-1; 1 of the 2 runs checked are refused)");
+}
+
+TEST(Tune, TheControllersChecksAreMadeAtTheRangeEndsBeforeTheFirstEvaluation) {
+  // force-robust's hybrid mode needs contact_speed <= approach_speed (0.5 m/s): a check only
+  // its controller made, in the middle of the search. Now the range end 1 m/s is refused
+  // first, with validate's message; and with a robust set too, where the other keys vary.
+  TuneDefinition d = altitude_problem("references.z=1:4", "final_z_m");
+  d.base = sweep::BaseScenario::from(*io::builtin_source("force-robust"), {"duration=1"});
+  d.params = {tune::parse_tune_param("force_control.hybrid.contact_speed=0.01:1")};
+  expect_error(d, "--param force_control.hybrid.contact_speed=0.01:1: the scenario rejects "
+                  "force_control.hybrid.contact_speed = 1: --set "
+                  "force_control.hybrid.contact_speed=1: force_control.hybrid.contact_speed: "
+                  "expected at most force_control.hybrid.approach_speed (m/s)");
+  d.params = {tune::parse_tune_param("force_control.hybrid.contact_speed=0.01:0.3")};
+  d.robust = {sweep::parse_param("force_control.hybrid.approach_speed=0.5,0.2")};
+  expect_error(d, "--robust: the scenario refuses a run of the robust set at "
+                  "force_control.hybrid.contact_speed = 0.3: ");
+  expect_error(d, "approach_speed = 0.2 m/s, got 0.3 m/s");
 }
 
 TEST(Tune, BestScenarioHoldsTheBestValues) {
@@ -177,14 +203,6 @@ TEST(Tune, BestScenarioHoldsTheBestValues) {
   EXPECT_EQ(s.references.z_m.initial_value(), best_value(r));
 }
 
-void expect_error(const TuneDefinition& d, const std::string& expected) {
-  try {
-    const Tuner t(d);
-    ADD_FAILURE() << "no error; expected " << expected;
-  } catch (const TuneError& e) {
-    EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
-  }
-}
 
 TEST(TuneErrors, ExpressionsNameTheirOption) {
   expect_error(altitude_problem("references.z=1:4", "final_z_m +* 2"),
@@ -240,9 +258,19 @@ TEST(TuneErrors, KeysNameTheirOption) {
   expect_error(altitude_problem("vehicle.masss=1:2", "final_z_m"),
                "--param vehicle.masss=1:2: vehicle.masss is not a key of the scenario (vehicle "
                "has no key masss)");
+  // A list, a null and a section are each named for what they are (a null was called a
+  // mapping, and a list was told to tune vehicle.inertia.SOMETHING, which is no key).
   expect_error(altitude_problem("vehicle.inertia=1:2", "final_z_m"),
-               "--param vehicle.inertia=1:2: vehicle.inertia is not a number in the scenario "
-               "(it is a list)");
+               "--param vehicle.inertia=1:2: vehicle.inertia is a list in the scenario (3 items); "
+               "tune takes one number per key, and the items of a list cannot be tuned one by "
+               "one");
+  expect_error(altitude_problem("vehicle.rotor.thrust_max=1:10", "final_z_m"),
+               "--param vehicle.rotor.thrust_max=1:10: vehicle.rotor.thrust_max is null in the "
+               "scenario (no value: for a limit, none); tune takes a key that holds a number: "
+               "give it one first, e.g. --set vehicle.rotor.thrust_max=NUMBER");
+  expect_error(altitude_problem("vehicle.rotor=1:10", "final_z_m"),
+               "--param vehicle.rotor=1:10: vehicle.rotor is a section of keys in the scenario, "
+               "not a number; tune one of its keys: thrust_min, thrust_max, time_constant");
   TuneDefinition d = altitude_problem("references.z=1:4", "final_z_m");
   d.robust.push_back(sweep::parse_param("vehicle.mas=1,2"));
   expect_error(d, "--robust vehicle.mas=1,2: ");

@@ -11,7 +11,9 @@
 #include <limits>
 #include <sstream>
 
+#include "quadforce/io/input_limits.hpp"
 #include "quadforce/io/scenario_yaml.hpp"
+#include "quadforce/sweep/sweep.hpp"
 #include "quadforce/tune/metric_value.hpp"
 
 namespace quadforce::tune {
@@ -47,10 +49,24 @@ std::optional<double> number_at(const YAML::Node& root, const std::string& key, 
     walked += (walked.empty() ? "" : ".") + part;
     node.reset(node[part]);
   }
-  if (!node.IsScalar()) {
-    why = fmt::format("{} is not a number in the scenario (it is a {}); tune one of its numbers, "
-                      "e.g. {}.SOMETHING",
-                      key, node.IsSequence() ? "list" : "mapping", key);
+  if (node.IsNull()) {
+    why = fmt::format("{} is null in the scenario (no value: for a limit, none); tune takes a "
+                      "key that holds a number: give it one first, e.g. --set {}=NUMBER",
+                      key, key);
+    return std::nullopt;
+  }
+  if (node.IsSequence()) {
+    why = fmt::format("{} is a list in the scenario ({} items); tune takes one number per key, "
+                      "and the items of a list cannot be tuned one by one",
+                      key, node.size());
+    return std::nullopt;
+  }
+  if (node.IsMap()) {
+    std::string keys;
+    for (const auto& kv : node) keys += (keys.empty() ? "" : ", ") + kv.first.as<std::string>();
+    why = fmt::format("{} is a section of keys in the scenario, not a number; tune one of its "
+                      "keys: {}",
+                      key, keys);
     return std::nullopt;
   }
   const std::optional<double> v = io::yaml_number(node.Scalar());
@@ -240,6 +256,27 @@ Tuner::Tuner(TuneDefinition definition) : def_(std::move(definition)) {
     runs_per_evaluation_ = robust_plan(x0).run_count();
   } catch (const sweep::SweepError& e) {
     throw TuneError(as_robust(e.what()));
+  }
+  // Before the first evaluation, every run of the robust set is checked as `run` would check it
+  // (sim/scenario_check.hpp), at the start and at both ends of every range (the others at their
+  // start): a value the scenario refuses there is an error, not a penalised evaluation.
+  if (!def_.robust.empty()) {
+    std::vector<std::pair<std::string, std::vector<double>>> points{{"the start", x0}};
+    for (std::size_t i = 0; i < def_.params.size(); ++i) {
+      for (const double end : {def_.params[i].lo, def_.params[i].hi}) {
+        std::vector<double> x = x0;
+        x[i] = end;
+        points.emplace_back(fmt::format("{} = {}", def_.params[i].key, format_number(end)), x);
+      }
+    }
+    for (const auto& [where, x] : points) {
+      const sweep::SweepPlan plan = robust_plan(x);
+      if (const std::optional<std::string> refused =
+              sweep::refused_runs(plan, plan.runs(), def_.threads)) {
+        throw TuneError(fmt::format("--robust: the scenario refuses a run of the robust set at {}: "
+                                    "{}", where, *refused));
+      }
+    }
   }
 }
 
