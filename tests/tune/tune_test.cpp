@@ -214,6 +214,45 @@ TEST(TuneErrors, ExpressionsNameTheirOption) {
   expect_error(altitude_problem("references.z=1:4", ""), "--objective \"\": the expression is empty");
 }
 
+TEST(TuneErrors, ExpressionsHoldOnlyArithmeticOverTheMetrics) {
+  // muParser would take each of these: an assignment to a metric, the comma operator (the
+  // value of its last operand), so that the constraint below was a constant 5, always met.
+  const auto refused = [](const std::string& objective, const std::string& expected) {
+    expect_error(altitude_problem("references.z=1:4", objective), expected);
+  };
+  expect_error(altitude_problem("references.z=1:4", "final_z_m",
+                                {"impact_peak_force_N = 20, 5 <= 12"}),
+               "--constraint \"impact_peak_force_N = 20, 5 <= 12\": assignment '='; compare with "
+               "'=='");
+  expect_error(altitude_problem("references.z=1:4", "final_z_m",
+                                {"impact_peak_force_N = 20, 5 <= 12"}),
+               "(at character 21 of \"impact_peak_force_N = 20, 5\")");
+  refused("final_z_m += 1", "--objective \"final_z_m += 1\": assignment '+='");
+  refused("final_z_m, 3", "the comma operator ','; a comma only separates the arguments of min, "
+                          "max, sum and avg (at character 10 of \"final_z_m, 3\")");
+  refused("(final_z_m, 3)", "the comma operator ','; a comma only");
+  refused("min((final_z_m, 1), 2)", "the comma operator ','");
+  refused("final_z_m > 1 ? 2 : 3", "the character '?'");
+  refused("final_z_m\n+ 1", "control character 0x0a");
+  refused("final_z_m\n+ 1", "(at character 10 of \"final_z_m\\n+ 1\")");  // echoed, not raw
+  refused("final_z_m + x", "unknown name 'x'; the metrics are: contact_time_s");
+  refused("abs + 1", "the function 'abs' without '(' after it");
+  refused("final_z_m(1)", "'(' after 'final_z_m', which is not a function");
+  refused("1)", "')' without a '(' before it (at character 2");
+  refused(std::string(1001, '1'), "the expression is longer than 1000 characters");
+  // What passes: arithmetic, comparisons, logic, the functions (commas between min's arguments).
+  for (const char* ok : {"min(final_z_m, 3, steps) + max(1, 2) - abs(-1) * sqrt(4) / 2 ^ 2",
+                         "(final_z_m >= 1) && (final_z_m != 2) || final_z_m == 3",
+                         "-.5e-3 + _pi * log10(steps) + ln(2) + sum(1, 2) + avg(3, 4)",
+                         " final_z_m\t< 4 "}) {
+    SCOPED_TRACE(ok);
+    EXPECT_NO_THROW(tune::Expression(ok, "--objective", tune::metric_names()));
+  }
+  const tune::Expression e("min(final_z_m, 3) + (final_z_m < 2)", "--objective",
+                           tune::metric_names());
+  EXPECT_EQ(e.evaluate(std::vector<double>{1.5}), 2.5);
+}
+
 TEST(TuneErrors, ConstraintsNeedOneComparisonWithANumber) {
   EXPECT_THROW(tune::parse_constraint("final_z_m < 3"), TuneError);
   try {

@@ -133,7 +133,7 @@ TuneParam parse_tune_param(const std::string& argument) {
 }
 
 ConstraintText parse_constraint(const std::string& text) {
-  const std::string option = fmt::format("--constraint \"{}\"", text);
+  const std::string option = fmt::format("--constraint \"{}\"", io::echoed_option(text));
   const std::size_t le = text.find("<=");
   const std::size_t ge = text.find(">=");
   const std::size_t at = std::min(le, ge);
@@ -206,11 +206,13 @@ Tuner::Tuner(TuneDefinition definition) : def_(std::move(definition)) {
   }
   // Expressions, before any scenario is read.
   const std::span<const std::string_view> names = metric_names();
-  expressions_.emplace_back(def_.objective, fmt::format("--objective \"{}\"", def_.objective),
+  expressions_.emplace_back(def_.objective,
+                            fmt::format("--objective \"{}\"", io::echoed_option(def_.objective)),
                             names);
   for (const std::string& text : def_.constraints) {
     ConstraintText c = parse_constraint(text);
-    expressions_.emplace_back(c.expression, fmt::format("--constraint \"{}\"", text), names);
+    expressions_.emplace_back(c.expression,
+                              fmt::format("--constraint \"{}\"", io::echoed_option(text)), names);
     constraints_.push_back(std::move(c));
   }
   for (std::string_view n : names) {
