@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <complex>
+#include <iostream>
+#include <stdexcept>
 #include <string>
 
 #include "quadforce/io/builtin_scenarios.hpp"
@@ -84,6 +86,9 @@ nlohmann::ordered_json to_json(const std::string& name, const ContactAnalysis& a
   j["force_pole"] = a.force_dominant;
   j["force_time_constant_s"] = finite_or_null(a.force_time_constant_s);
   j["stable"] = a.stable;
+  j["stability"] = stability_name(a.stability);
+  j["stability_tolerance_per_s"] = finite_or_null(a.stability_tolerance_per_s);
+  j["eigenvector_condition"] = finite_or_null(a.eigenvector_condition);
   nlohmann::ordered_json sampled = nlohmann::ordered_json::array();
   for (const std::complex<double>& z : a.sampled_poles) {
     sampled.push_back({{"re", z.real()}, {"im", z.imag()}, {"abs", std::abs(z)}});
@@ -91,7 +96,10 @@ nlohmann::ordered_json to_json(const std::string& name, const ContactAnalysis& a
   j["sampled"] = {{"period_s", p.control_dt_s},
                   {"poles", sampled},
                   {"spectral_radius", a.sampled_spectral_radius},
-                  {"stable", a.sampled_stable}};
+                  {"stable", a.sampled_stable},
+                  {"stability", stability_name(a.sampled_stability)},
+                  {"tolerance", finite_or_null(a.sampled_tolerance)}};
+  j["warnings"] = a.warnings;
   return j;
 }
 
@@ -139,9 +147,25 @@ void print_text(const std::string& name, const ContactAnalysis& a) {
              complex_text(force.s));
   fmt::print("slowest pole: {} ({:.4g} s)\n", complex_text(a.poles[a.slowest].s),
              a.poles[a.slowest].time_constant_s);
-  fmt::print("stable: {}\n", a.stable ? "yes (every Re < 0)" : "NO (a pole with Re >= 0)");
-  fmt::print("sampled at control_dt = {:g} s: spectral radius {:.9g}, stable: {}\n",
-             p.control_dt_s, a.sampled_spectral_radius, a.sampled_stable ? "yes" : "NO");
+  const std::string tol = fmt::format("{:.3g} 1/s", a.stability_tolerance_per_s);
+  switch (a.stability) {
+    case Stability::kStable:
+      fmt::print("stable: yes (every Re < -{}, the tolerance of the computed poles)\n", tol);
+      break;
+    case Stability::kMarginal:
+      fmt::print("stable: MARGINAL (a pole with |Re| <= {}, the tolerance of the computed poles: "
+                 "its sign is rounding)\n", tol);
+      break;
+    case Stability::kUnstable:
+      fmt::print("stable: NO (a pole with Re > {})\n", tol);
+      break;
+  }
+  const char* sampled_verdict = a.sampled_stability == Stability::kStable     ? "yes"
+                                : a.sampled_stability == Stability::kMarginal ? "MARGINAL"
+                                                                              : "NO";
+  fmt::print("sampled at control_dt = {:g} s: spectral radius {:.9g} (tolerance {:.3g}), "
+             "stable: {}\n",
+             p.control_dt_s, a.sampled_spectral_radius, a.sampled_tolerance, sampled_verdict);
 }
 
 }  // namespace
@@ -165,10 +189,29 @@ CLI::App* add_analyze_command(CLI::App& app, AnalyzeOptions& options) {
   return analyze;
 }
 
+/// analyze_contact(s), its refusals ("KEY: why", std::invalid_argument) located as the loader
+/// locates its own: "FILE:LINE: KEY: why" or "--set ...: KEY: why".
+ContactAnalysis analyzed(const Scenario& s, const io::ScenarioSource& source,
+                         const std::vector<std::string>& sets) {
+  try {
+    return analyze_contact(s);
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    const std::size_t colon = what.find(": ");
+    const std::string key = colon == std::string::npos ? std::string() : what.substr(0, colon);
+    if (key.empty() || key.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_.") !=
+                           std::string::npos) {
+      throw;
+    }
+    throw io::ScenarioError(io::scenario_key_location(source, sets, key) + ": " + what);
+  }
+}
+
 int run_analyze_command(const AnalyzeOptions& options) {
-  const Scenario s =
-      io::load_scenario(io::resolve_scenario_source(options.scenario), options.sets);
-  const ContactAnalysis a = analyze_contact(s);
+  const io::ScenarioSource source = io::resolve_scenario_source(options.scenario);
+  const Scenario s = io::load_scenario(source, options.sets);
+  const ContactAnalysis a = analyzed(s, source, options.sets);
+  for (const std::string& w : a.warnings) std::cerr << "quadforce: warning: " << w << "\n";
   if (options.json) {
     fmt::print("{}\n", to_json(s.name, a).dump(2));
   } else {

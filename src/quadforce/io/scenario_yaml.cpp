@@ -660,6 +660,16 @@ Scenario load_scenario(const ScenarioSource& source, const std::vector<std::stri
   return read_with(root, overrides, ctx, source);
 }
 
+std::string scenario_key_location(const ScenarioSource& source,
+                                  const std::vector<std::string>& overrides,
+                                  const std::string& key) {
+  Context ctx;
+  ctx.origin = source.origin;
+  YAML::Node root = parse_root(source);
+  for (const std::string& o : overrides) apply_override(root, o, ctx);
+  return ctx.where(key, node_at(root, key));
+}
+
 struct ScenarioVariants::Parsed {
   YAML::Node root;  ///< the text's tree with the base overrides applied; only copied
   std::map<std::string, std::string> overrides;  ///< Context::overrides after them

@@ -36,6 +36,14 @@ ScenarioSource read_scenario_file(const std::string& path);
 /// Parses, applies `key.path=value` overrides (values parsed as YAML) and validates.
 Scenario load_scenario(const ScenarioSource& source, const std::vector<std::string>& overrides = {});
 
+/// Where load_scenario(source, overrides) would say `key` (dotted) came from: "ORIGIN:LINE" of
+/// the key (or of the deepest section on the way to it that the text has), "--set TEXT" when an
+/// override gave it, else ORIGIN. For messages about a loaded scenario that another layer
+/// refuses (`analyze`'s model), so that they read like the loader's.
+std::string scenario_key_location(const ScenarioSource& source,
+                                  const std::vector<std::string>& overrides,
+                                  const std::string& key);
+
 /// One scenario text parsed once, for loading many variants of it (a sweep's runs). load(o)
 /// gives what load_scenario(source, overrides + o) gives, its error messages included, but
 /// copies the parsed tree instead of parsing the text again, which costs several times less.

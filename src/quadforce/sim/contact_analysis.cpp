@@ -9,6 +9,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
+#include <Eigen/SVD>
 #include <unsupported/Eigen/MatrixFunctions>
 
 namespace quadforce {
@@ -204,7 +205,55 @@ std::string shortest(double x) {
   return ec == std::errc() ? std::string(buffer, end) : std::string("?");
 }
 
+/// cond_2 of the columns of V (each of unit norm, as Eigen's eigenvectors are): infinite when V
+/// is singular to working precision (a defective matrix).
+double condition_number(const Eigen::MatrixXcd& V) {
+  const Eigen::JacobiSVD<Eigen::MatrixXcd> svd(V);
+  const Eigen::VectorXd sigma = svd.singularValues();
+  if (sigma.size() == 0) return 1.0;
+  const double smallest = sigma(sigma.size() - 1);
+  if (!(smallest > std::numeric_limits<double>::epsilon() * sigma(0))) {
+    return std::numeric_limits<double>::infinity();
+  }
+  return sigma(0) / smallest;
+}
+
+Stability worst(Stability a, Stability b) { return static_cast<int>(a) > static_cast<int>(b) ? a : b; }
+
+/// The verdict on a signed distance from the stability boundary (< 0 inside) with `tolerance`.
+Stability verdict(double distance, double tolerance) {
+  if (distance < -tolerance) return Stability::kStable;
+  if (distance > tolerance) return Stability::kUnstable;
+  return Stability::kMarginal;
+}
+
+std::string scientific(double x) {
+  char buffer[32];
+  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, x, std::chars_format::scientific, 3);
+  return ec == std::errc() ? std::string(buffer, end) : std::string("?");
+}
+
+/// Eigenvalues so sensitive that a pole may move by more than this share of ||M|| are not
+/// trusted (a warning).
+constexpr double kTrustedRelativeError = 1e-6;
+
 }  // namespace
+
+const char* stability_name(Stability stability) {
+  switch (stability) {
+    case Stability::kStable: return "stable";
+    case Stability::kMarginal: return "marginal";
+    case Stability::kUnstable: return "unstable";
+  }
+  return "?";
+}
+
+double eigenvalue_tolerance(double eigenvector_condition, Eigen::Index n, double norm_F,
+                            double extra) {
+  const double backward =
+      static_cast<double>(n) * std::numeric_limits<double>::epsilon() * norm_F + extra;
+  return eigenvector_condition * backward;
+}
 
 const char* mode_name(ForceControlMode mode) {
   switch (mode) {
@@ -333,10 +382,48 @@ ContactAnalysis analyze_contact(const ContactLoopParams& params) {
     }
   }
   out.force_time_constant_s = out.poles[out.force_dominant].time_constant_s;
-  out.stable = std::all_of(out.poles.begin(), out.poles.end(),
-                           [](const ContactPole& p) { return p.s.real() < 0.0; });
 
-  const Eigen::EigenSolver<Eigen::MatrixXd> sampled(loop.sampled(params.control_dt_s), false);
+  // Stability with the tolerance the numerics give (docs/analysis.md#numerics): a pole whose
+  // real part is within it of 0 is marginal, neither stable nor unstable.
+  const double norm_A = out.A.norm();
+  out.eigenvector_condition = condition_number(V);
+  const bool defective = !std::isfinite(out.eigenvector_condition);
+  // A defective A (a Jordan block) moves its poles by about sqrt(eps ||A||) per rounding of
+  // ||A||: the tolerance then is that, and the analysis warns.
+  out.stability_tolerance_per_s =
+      defective ? std::sqrt(std::numeric_limits<double>::epsilon()) * std::max(norm_A, 1.0)
+                : eigenvalue_tolerance(out.eigenvector_condition, out.A.rows(), norm_A);
+  if (defective) {
+    out.warnings.push_back(
+        "the state matrix A is defective (repeated poles without independent eigenvectors): "
+        "its poles are known only to about sqrt(eps) ||A|| = " +
+        scientific(out.stability_tolerance_per_s) + " 1/s, and the force weights are not computed");
+  } else if (out.eigenvector_condition * static_cast<double>(out.A.rows()) *
+                 std::numeric_limits<double>::epsilon() > kTrustedRelativeError) {
+    out.warnings.push_back("the eigenvectors of A are ill-conditioned (cond = " +
+                           scientific(out.eigenvector_condition) +
+                           "): a pole may be off by up to " +
+                           scientific(out.stability_tolerance_per_s) + " 1/s (||A||_F = " +
+                           scientific(norm_A) + ")");
+  }
+  out.stability = Stability::kStable;
+  for (const ContactPole& pole : out.poles) {
+    const Stability v = verdict(pole.s.real(), out.stability_tolerance_per_s);
+    if (v == Stability::kMarginal) {
+      out.warnings.push_back("the pole " + scientific(pole.s.real()) +
+                             (pole.s.imag() != 0.0 ? (pole.s.imag() < 0.0 ? " - " : " + ") +
+                                                          scientific(std::abs(pole.s.imag())) + "i"
+                                                    : std::string()) +
+                             " 1/s is within the tolerance " +
+                             scientific(out.stability_tolerance_per_s) +
+                             " 1/s of the imaginary axis: marginal, its sign is rounding");
+    }
+    out.stability = worst(out.stability, v);
+  }
+  out.stable = out.stability == Stability::kStable;
+
+  const Eigen::MatrixXd Phi = loop.sampled(params.control_dt_s);
+  const Eigen::EigenSolver<Eigen::MatrixXd> sampled(Phi, false);
   if (sampled.info() != Eigen::Success) {
     throw std::runtime_error("contact analysis: the eigenvalues of the sampled loop did not "
                              "converge");
@@ -346,12 +433,41 @@ ContactAnalysis analyze_contact(const ContactLoopParams& params) {
     out.sampled_spectral_radius =
         std::max(out.sampled_spectral_radius, std::abs(sampled.eigenvalues()(i)));
   }
+  {
+    // The exponential's own error, about eps ||A T|| relative (scaling and squaring), is added
+    // to the eigenvalue solver's backward error.
+    // The eigenvectors from a solver of their own: computing them changes the Schur steps and
+    // so the last digits of the eigenvalues, which stay those of the eigenvalues-only solver.
+    const Eigen::EigenSolver<Eigen::MatrixXd> vectors(Phi, true);
+    const double condition = vectors.info() == Eigen::Success
+                                 ? condition_number(vectors.eigenvectors())
+                                 : std::numeric_limits<double>::infinity();
+    const double exp_error = std::numeric_limits<double>::epsilon() * norm_A *
+                             params.control_dt_s * Phi.norm();
+    out.sampled_tolerance =
+        std::isfinite(condition)
+            ? eigenvalue_tolerance(condition, Phi.rows(), Phi.norm(), exp_error)
+            : std::sqrt(std::numeric_limits<double>::epsilon()) * std::max(Phi.norm(), 1.0);
+    if (!std::isfinite(condition) ||
+        condition * static_cast<double>(Phi.rows()) * std::numeric_limits<double>::epsilon() >
+            kTrustedRelativeError) {
+      out.warnings.push_back("the sampled loop's eigenvectors are ill-conditioned (cond = " +
+                             scientific(condition) + "): its spectral radius may be off by up "
+                             "to " + scientific(out.sampled_tolerance));
+    }
+  }
   std::sort(out.sampled_poles.begin(), out.sampled_poles.end(),
             [](const std::complex<double>& a, const std::complex<double>& b) {
               if (std::abs(a) != std::abs(b)) return std::abs(a) > std::abs(b);
               return a.imag() > b.imag();
             });
-  out.sampled_stable = out.sampled_spectral_radius < 1.0;
+  out.sampled_stability = verdict(out.sampled_spectral_radius - 1.0, out.sampled_tolerance);
+  if (out.sampled_stability == Stability::kMarginal) {
+    out.warnings.push_back("the sampled loop's spectral radius " +
+                           scientific(out.sampled_spectral_radius) + " is within the tolerance " +
+                           scientific(out.sampled_tolerance) + " of 1: marginal");
+  }
+  out.sampled_stable = out.sampled_stability == Stability::kStable;
   return out;
 }
 

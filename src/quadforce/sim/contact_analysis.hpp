@@ -48,6 +48,17 @@ ContactLoopParams contact_loop_params(const Scenario& scenario);
 /// force's settling (the default metrics.force_band).
 inline constexpr double kSettlingBand = 0.05;
 
+/// The verdict on a pole, or on the loop (its worst pole): within the tolerance of the
+/// stability boundary (Re s = 0, or |z| = 1 sampled) it is marginal, whatever its sign.
+enum class Stability { kStable, kMarginal, kUnstable };
+const char* stability_name(Stability stability);
+
+/// The error bound a computed eigenvalue of `M` carries: cond(V) n eps ||M||_F (Bauer-Fike with
+/// the QR algorithm's backward error n eps ||M||_F; V the unit eigenvectors, cond its 2-norm
+/// condition number), and `extra` added to the backward error. Infinite when V is singular.
+double eigenvalue_tolerance(double eigenvector_condition, Eigen::Index n, double norm_F,
+                            double extra = 0.0);
+
 /// One closed-loop pole.
 struct ContactPole {
   std::complex<double> s;           ///< the eigenvalue of A (1/s)
@@ -73,12 +84,26 @@ struct ContactAnalysis {
   /// The slowest pole whose force_amplitude is at least kSettlingBand of the largest.
   std::size_t force_dominant = 0;
   double force_time_constant_s = 0.0;    ///< 1 / |Re| of the force-dominant pole
-  bool stable = false;                   ///< every Re s < 0
+  /// The loop's verdict: every Re s < -stability_tolerance_per_s (stable), one above
+  /// +tolerance (unstable), else marginal: a pole the numerics cannot place on either side.
+  Stability stability = Stability::kUnstable;
+  bool stable = false;                   ///< stability == kStable
+  /// eigenvalue_tolerance of A (1/s): how far a computed pole may be from the exact one.
+  double stability_tolerance_per_s = 0.0;
+  double eigenvector_condition = 0.0;    ///< cond_2 of A's unit eigenvectors (infinite: defective)
+  /// Why the poles (or the sampled poles) cannot be trusted, if so: eigenvectors so badly
+  /// conditioned that a pole may move by more than 1e-6 of ||A|| (or A is defective), or a
+  /// pole the tolerance calls marginal. Empty when the numbers are sound.
+  std::vector<std::string> warnings;
   /// The loop sampled at control_dt (the control law's inputs and output held over each
   /// period, the plant continuous): the eigenvalues of the one-period map.
   std::vector<std::complex<double>> sampled_poles;
   double sampled_spectral_radius = 0.0;  ///< max |z|
-  bool sampled_stable = false;           ///< every |z| < 1
+  /// max |z| < 1 - sampled_tolerance (stable), > 1 + it (unstable), else marginal.
+  Stability sampled_stability = Stability::kUnstable;
+  bool sampled_stable = false;           ///< sampled_stability == kStable
+  /// eigenvalue_tolerance of the one-period map, its matrix exponential's error included.
+  double sampled_tolerance = 0.0;
 };
 
 /// The linearised loop of `params` (docs/analysis.md): A, its poles and what they say.
