@@ -13,7 +13,7 @@ build=${1:-$root/build/asan}
 shift || true
 harnesses=("$@")
 if [ ${#harnesses[@]} -eq 0 ]; then
-  harnesses=(scenario set_override sweep_spec rotor_csv sweep_file)
+  harnesses=(scenario set_override sweep_spec rotor_csv sweep_file expression)
 fi
 seconds=${FUZZ_SECONDS:-45}
 artifacts=${ARTIFACTS:-$build/artifacts}

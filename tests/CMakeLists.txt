@@ -32,7 +32,7 @@ quadforce_test_suite(quadforce_sweep_tests sweep quadforce_sweep)
 quadforce_test_suite(quadforce_tune_tests tune quadforce_tune)
 quadforce_test_suite(quadforce_alloc_tests alloc quadforce_core)
 # The committed fuzz inputs (fuzz/corpus, fuzz/regressions) through the fuzzed entry points.
-quadforce_test_suite(quadforce_fuzz_input_tests fuzz quadforce_sweep)
+quadforce_test_suite(quadforce_fuzz_input_tests fuzz quadforce_sweep quadforce_tune)
 
 # Suites that run the binary must rebuild it first.
 foreach(suite quadforce_cli_tests quadforce_sweep_tests quadforce_tune_tests)

@@ -16,6 +16,9 @@
 #include "quadforce/io/scenario_yaml.hpp"
 #include "quadforce/sweep/param_spec.hpp"
 #include "quadforce/sweep/sweep_file.hpp"
+#include "quadforce/tune/expression.hpp"
+#include "quadforce/tune/metric_value.hpp"
+#include "quadforce/tune/tune.hpp"
 #include "support/command_fixture.hpp"
 
 namespace {
@@ -96,6 +99,17 @@ TEST(FuzzInputs, SweepFile) {
                           [](const std::string& text) { quadforce::sweep::is_sweep_file(text); });
   each_input_gives_only<SweepError, ScenarioError>("sweep_file", [](const std::string& text) {
     quadforce::sweep::parse_sweep_yaml(text, "fuzz/sweep.yaml");
+  });
+}
+
+TEST(FuzzInputs, TuneExpression) {
+  using quadforce::tune::TuneError;
+  each_input_gives_only<TuneError>("expression", [](const std::string& text) {
+    const quadforce::tune::Expression e(text, "--objective", quadforce::tune::metric_names());
+    (void)e.evaluate(std::vector<double>(e.used().size(), 1.0));
+  });
+  each_input_gives_only<TuneError>("expression", [](const std::string& text) {
+    quadforce::tune::parse_constraint(text);
   });
 }
 
