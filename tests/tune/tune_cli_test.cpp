@@ -100,6 +100,18 @@ TEST_F(TuneCli, ErrorsNameTheOptionAndWriteNothing) {
   a = altitude_tune("out");
   a[10] = "max_tilt <= 0.01";
   expect_error(a, "--constraint \"max_tilt <= 0.01\": unknown name 'max_tilt'");
+  // muParser would assign the metric and give the comma's last operand: always met.
+  a = altitude_tune("out");
+  a[10] = "max_tilt_rad = 1, 0 <= 0.01";
+  expect_error(a, "quadforce: error: --constraint \"max_tilt_rad = 1, 0 <= 0.01\": assignment "
+                  "'='; compare with '=='");
+  a = altitude_tune("out");
+  a[8] = "final_z_m\x1b[2J";
+  expect_error(a, "--objective \"final_z_m\\x1b[2J\": control character 0x1b");
+  a = altitude_tune("out");
+  a[6] = "vehicle.rotor.thrust_max=1:10";
+  expect_error(a, "--param vehicle.rotor.thrust_max=1:10: vehicle.rotor.thrust_max is null in "
+                  "the scenario");
   a = altitude_tune("out");
   a[6] = "references.z=4:1";
   expect_error(a, "--param references.z=4:1: expected LO < HI");

@@ -50,8 +50,6 @@ bool digit(char c) { return c >= '0' && c <= '9'; }
 
 }  // namespace
 
-using io::echoed;
-
 void check_tokens(std::string_view text, std::span<const std::string_view> names,
                   const std::function<void(std::size_t, const std::string&)>& refuse_with) {
   const auto refuse = [&](std::size_t at, const std::string& why) {
@@ -152,7 +150,8 @@ Expression::Expression(std::string text, std::string option,
   // Only the tokens of an arithmetic expression over the metrics reach muParser: its
   // assignment and comma operator would make an expression (a constraint) a constant.
   check_tokens(text_, names, [&](std::size_t at, const std::string& why) {
-    throw fail(fmt::format("{} (at character {} of \"{}\")", why, at + 1, echoed(text_)));
+    throw fail(
+        fmt::format("{} (at character {} of \"{}\")", why, at + 1, io::echoed_option(text_)));
   });
   mu::Parser& p = parser_->parser;
   try {
@@ -172,7 +171,8 @@ Expression::Expression(std::string text, std::string option,
     for (std::size_t i = 0; i < used_.size(); ++i) p.DefineVar(used_[i], &parser_->slots[i]);
     p.Eval();  // the whole syntax is checked by the first evaluation
   } catch (const mu::ParserError& e) {
-    throw fail(fmt::format("{} (at character {} of \"{}\")", e.GetMsg(), e.GetPos() + 1, echoed(text_)));
+    throw fail(fmt::format("{} (at character {} of \"{}\")", e.GetMsg(), e.GetPos() + 1,
+                           io::echoed_option(text_)));
   }
 }
 

@@ -262,9 +262,10 @@ Tuner::Tuner(TuneDefinition definition) : def_(std::move(definition)) {
   // Before the first evaluation, every run of the robust set is checked as `run` would check it
   // (sim/scenario_check.hpp), at the start and at both ends of every range (the others at their
   // start): a value the scenario refuses there is an error, not a penalised evaluation.
-  if (!def_.robust.empty()) {
+  // Without --robust the ends are loaded above; the start (clamped into the ranges) here.
+  {
     std::vector<std::pair<std::string, std::vector<double>>> points{{"the start", x0}};
-    for (std::size_t i = 0; i < def_.params.size(); ++i) {
+    for (std::size_t i = 0; i < def_.params.size() && !def_.robust.empty(); ++i) {
       for (const double end : {def_.params[i].lo, def_.params[i].hi}) {
         std::vector<double> x = x0;
         x[i] = end;
@@ -275,8 +276,12 @@ Tuner::Tuner(TuneDefinition definition) : def_(std::move(definition)) {
       const sweep::SweepPlan plan = robust_plan(x);
       if (const std::optional<std::string> refused =
               sweep::refused_runs(plan, plan.runs(), def_.threads)) {
-        throw TuneError(fmt::format("--robust: the scenario refuses a run of the robust set at {}: "
-                                    "{}", where, *refused));
+        throw TuneError(def_.robust.empty()
+                            ? fmt::format("the scenario refuses the start of the search: {}",
+                                          *refused)
+                            : fmt::format("--robust: the scenario refuses a run of the robust set "
+                                          "at {}: {}",
+                                          where, *refused));
       }
     }
   }
