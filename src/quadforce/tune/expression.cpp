@@ -114,9 +114,12 @@ void check_tokens(std::string_view text, std::span<const std::string_view> names
       }
     } else if (two("<=") || two(">=") || two("==") || two("!=") || two("&&") || two("||")) {
       i += 2;
-    } else if ((c == '+' || c == '-' || c == '*' || c == '/' || c == '^') && two(std::string{c, '='}.c_str())) {
-      refuse(i, fmt::format("assignment '{}='; {}", c, allowed));
-    } else if (c == '+' || c == '-' || c == '*' || c == '/' || c == '^' || c == '<' || c == '>') {
+    } else if (c == '+' || c == '-' || c == '*' || c == '/' || c == '^') {
+      if (i + 1 < text.size() && text[i + 1] == '=') {
+        refuse(i, fmt::format("assignment '{}='; {}", c, allowed));
+      }
+      ++i;
+    } else if (c == '<' || c == '>') {
       ++i;
     } else if (c == '(') {
       open.push_back(false);
