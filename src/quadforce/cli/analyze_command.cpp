@@ -185,7 +185,10 @@ CLI::App* add_analyze_command(CLI::App& app, AnalyzeOptions& options) {
   analyze->add_flag("--json", options.json, "Print one JSON object");
   analyze->footer(
       "Assumes contact is kept, small tilt and no saturation (thrust limits, correction limits); "
-      "the filter is engaged. The sampled check holds the control law over control_dt.");
+      "the filter is engaged. The sampled check holds the control law over control_dt. A pole "
+      "within tol = cond(V) n eps ||A||_F of the imaginary axis (a radius within its tolerance "
+      "of 1, sampled) is marginal; untrustworthy numerics are warned about on stderr "
+      "(docs/analysis.md, Numerics).");
   return analyze;
 }
 
