@@ -131,6 +131,25 @@ TEST_F(Analyze, APoleWithinTheNumericalToleranceOfTheAxisIsMarginal) {
   EXPECT_FALSE(j.at("warnings").empty());
 }
 
+TEST_F(Analyze, ADefectiveMatrixIsWarnedAboutAndWidensTheTolerance) {
+  // k_e = 900 N/m, k_p = 0, k_d = 60: z'' = -900 z - 60 z', a double pole at -30 1/s with one
+  // eigenvector. Its computed poles are known only to about sqrt(eps) ||A||.
+  const Result r = quadforce({"analyze", "paper-force", "--json", "--set",
+                              "force_control.mode=none", "--set", "controller.altitude.ki=0",
+                              "--set", "controller.altitude.kp=0", "--set",
+                              "controller.altitude.kd=60", "--set",
+                              "environment.surface.stiffness=900"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(contains(r.err, "quadforce: warning: the state matrix A is defective")) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j.at("eigenvector_condition").is_null());
+  const double tol = j.at("stability_tolerance_per_s").get<double>();
+  EXPECT_GT(tol, 1e-6);  // sqrt(eps) * 900.something
+  EXPECT_LT(tol, 1e-4);
+  EXPECT_EQ(j.at("stability"), "stable");  // -30 is far outside even that
+  EXPECT_EQ(j.at("warnings").size(), 1u);
+}
+
 TEST_F(Analyze, ASoundLoopIsStableWithoutWarnings) {
   const Result r = quadforce({"analyze", "paper-force", "--json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
