@@ -32,7 +32,7 @@ quadforce_test_suite(quadforce_sweep_tests sweep quadforce_sweep)
 quadforce_test_suite(quadforce_tune_tests tune quadforce_tune)
 quadforce_test_suite(quadforce_alloc_tests alloc quadforce_core)
 # The committed fuzz inputs (fuzz/corpus, fuzz/regressions) through the fuzzed entry points.
-quadforce_test_suite(quadforce_fuzz_input_tests fuzz quadforce_sweep quadforce_view)
+quadforce_test_suite(quadforce_fuzz_input_tests fuzz quadforce_sweep quadforce_view quadforce_tune)
 # The harnesses' shared bodies (fuzz/*_fuzz.hpp) run here too.
 target_include_directories(quadforce_fuzz_input_tests PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
 

@@ -35,6 +35,15 @@ TuneDefinition altitude_problem(const std::string& param, const std::string& obj
   return d;
 }
 
+void expect_error(const TuneDefinition& d, const std::string& expected) {
+  try {
+    const Tuner t(d);
+    ADD_FAILURE() << "no error; expected " << expected;
+  } catch (const TuneError& e) {
+    EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+  }
+}
+
 // The optimiser stops when its step in the normalised space is below 1e-4 (set_xtol_abs), i.e.
 // 1e-4 of the 3 m range; the best point is within about two such steps of the optimum.
 constexpr double kRange_m = 3.0;
@@ -158,15 +167,32 @@ TEST(Tune, NullMetricPenalisesTheEvaluationWithFiniteValues) {
   EXPECT_NE(e.note.find("contact_time_s is null"), std::string::npos) << e.note;
 }
 
-TEST(Tune, RejectedRunOfTheRobustSetPenalises) {
-  // A robust value the scenario refuses (a negative mass) is a rejected run.
+TEST(Tune, ARobustRunTheScenarioRefusesIsAnErrorBeforeTheFirstEvaluation) {
+  // A robust value the scenario refuses (a negative mass) was a penalised evaluation, each
+  // time; it is refused before the first, with the loader's message.
   TuneDefinition d = altitude_problem("references.z=1:4", "final_z_m");
   d.robust.push_back(sweep::parse_param("vehicle.mass=1,-1"));
-  const tune::Evaluation e = Tuner(d).evaluate({2.0});
-  EXPECT_TRUE(e.penalised);
-  EXPECT_EQ(e.failed_runs, 1u);
-  EXPECT_EQ(e.objective, tune::kPenalty);
-  EXPECT_NE(e.note.find("rejected"), std::string::npos) << e.note;
+  expect_error(d, "--robust: the scenario refuses a run of the robust set at the start: "
+                  "--set vehicle.mass=-1: vehicle.mass: expected a number in (0, ");
+  expect_error(d, "(run 1: vehicle.mass=-1; 1 of the 2 runs checked are refused)");
+}
+
+TEST(Tune, TheControllersChecksAreMadeAtTheRangeEndsBeforeTheFirstEvaluation) {
+  // force-robust's hybrid mode needs contact_speed <= approach_speed (0.5 m/s): a check only
+  // its controller made, in the middle of the search. Now the range end 1 m/s is refused
+  // first, with validate's message; and with a robust set too, where the other keys vary.
+  TuneDefinition d = altitude_problem("references.z=1:4", "final_z_m");
+  d.base = sweep::BaseScenario::from(*io::builtin_source("force-robust"), {"duration=1"});
+  d.params = {tune::parse_tune_param("force_control.hybrid.contact_speed=0.01:1")};
+  expect_error(d, "--param force_control.hybrid.contact_speed=0.01:1: the scenario rejects "
+                  "force_control.hybrid.contact_speed = 1: --set "
+                  "force_control.hybrid.contact_speed=1: force_control.hybrid.contact_speed: "
+                  "expected at most force_control.hybrid.approach_speed (m/s)");
+  d.params = {tune::parse_tune_param("force_control.hybrid.contact_speed=0.01:0.3")};
+  d.robust = {sweep::parse_param("force_control.hybrid.approach_speed=0.5,0.2")};
+  expect_error(d, "--robust: the scenario refuses a run of the robust set at "
+                  "force_control.hybrid.contact_speed = 0.3: ");
+  expect_error(d, "approach_speed = 0.2 m/s, got 0.3 m/s");
 }
 
 TEST(Tune, BestScenarioHoldsTheBestValues) {
@@ -177,14 +203,6 @@ TEST(Tune, BestScenarioHoldsTheBestValues) {
   EXPECT_EQ(s.references.z_m.initial_value(), best_value(r));
 }
 
-void expect_error(const TuneDefinition& d, const std::string& expected) {
-  try {
-    const Tuner t(d);
-    ADD_FAILURE() << "no error; expected " << expected;
-  } catch (const TuneError& e) {
-    EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
-  }
-}
 
 TEST(TuneErrors, ExpressionsNameTheirOption) {
   expect_error(altitude_problem("references.z=1:4", "final_z_m +* 2"),
@@ -194,6 +212,45 @@ TEST(TuneErrors, ExpressionsNameTheirOption) {
   expect_error(altitude_problem("references.z=1:4", "final_z_m", {"final_z <= 3"}),
                "--constraint \"final_z <= 3\": unknown name 'final_z'");
   expect_error(altitude_problem("references.z=1:4", ""), "--objective \"\": the expression is empty");
+}
+
+TEST(TuneErrors, ExpressionsHoldOnlyArithmeticOverTheMetrics) {
+  // muParser would take each of these: an assignment to a metric, the comma operator (the
+  // value of its last operand), so that the constraint below was a constant 5, always met.
+  const auto refused = [](const std::string& objective, const std::string& expected) {
+    expect_error(altitude_problem("references.z=1:4", objective), expected);
+  };
+  expect_error(altitude_problem("references.z=1:4", "final_z_m",
+                                {"impact_peak_force_N = 20, 5 <= 12"}),
+               "--constraint \"impact_peak_force_N = 20, 5 <= 12\": assignment '='; compare with "
+               "'=='");
+  expect_error(altitude_problem("references.z=1:4", "final_z_m",
+                                {"impact_peak_force_N = 20, 5 <= 12"}),
+               "(at character 21 of \"impact_peak_force_N = 20, 5\")");
+  refused("final_z_m += 1", "--objective \"final_z_m += 1\": assignment '+='");
+  refused("final_z_m, 3", "the comma operator ','; a comma only separates the arguments of min, "
+                          "max, sum and avg (at character 10 of \"final_z_m, 3\")");
+  refused("(final_z_m, 3)", "the comma operator ','; a comma only");
+  refused("min((final_z_m, 1), 2)", "the comma operator ','");
+  refused("final_z_m > 1 ? 2 : 3", "the character '?'");
+  refused("final_z_m\n+ 1", "control character 0x0a");
+  refused("final_z_m\n+ 1", "(at character 10 of \"final_z_m\\n+ 1\")");  // echoed, not raw
+  refused("final_z_m + x", "unknown name 'x'; the metrics are: contact_time_s");
+  refused("abs + 1", "the function 'abs' without '(' after it");
+  refused("final_z_m(1)", "'(' after 'final_z_m', which is not a function");
+  refused("1)", "')' without a '(' before it (at character 2");
+  refused(std::string(1001, '1'), "the expression is longer than 1000 characters");
+  // What passes: arithmetic, comparisons, logic, the functions (commas between min's arguments).
+  for (const char* ok : {"min(final_z_m, 3, steps) + max(1, 2) - abs(-1) * sqrt(4) / 2 ^ 2",
+                         "(final_z_m >= 1) && (final_z_m != 2) || final_z_m == 3",
+                         "-.5e-3 + _pi * log10(steps) + ln(2) + sum(1, 2) + avg(3, 4)",
+                         " final_z_m\t< 4 "}) {
+    SCOPED_TRACE(ok);
+    EXPECT_NO_THROW(tune::Expression(ok, "--objective", tune::metric_names()));
+  }
+  const tune::Expression e("min(final_z_m, 3) + (final_z_m < 2)", "--objective",
+                           tune::metric_names());
+  EXPECT_EQ(e.evaluate(std::vector<double>{1.5}), 2.5);
 }
 
 TEST(TuneErrors, ConstraintsNeedOneComparisonWithANumber) {
@@ -240,9 +297,19 @@ TEST(TuneErrors, KeysNameTheirOption) {
   expect_error(altitude_problem("vehicle.masss=1:2", "final_z_m"),
                "--param vehicle.masss=1:2: vehicle.masss is not a key of the scenario (vehicle "
                "has no key masss)");
+  // A list, a null and a section are each named for what they are (a null was called a
+  // mapping, and a list was told to tune vehicle.inertia.SOMETHING, which is no key).
   expect_error(altitude_problem("vehicle.inertia=1:2", "final_z_m"),
-               "--param vehicle.inertia=1:2: vehicle.inertia is not a number in the scenario "
-               "(it is a list)");
+               "--param vehicle.inertia=1:2: vehicle.inertia is a list in the scenario (3 items); "
+               "tune takes one number per key, and the items of a list cannot be tuned one by "
+               "one");
+  expect_error(altitude_problem("vehicle.rotor.thrust_max=1:10", "final_z_m"),
+               "--param vehicle.rotor.thrust_max=1:10: vehicle.rotor.thrust_max is null in the "
+               "scenario (no value: for a limit, none); tune takes a key that holds a number: "
+               "give it one first, e.g. --set vehicle.rotor.thrust_max=NUMBER");
+  expect_error(altitude_problem("vehicle.rotor=1:10", "final_z_m"),
+               "--param vehicle.rotor=1:10: vehicle.rotor is a section of keys in the scenario, "
+               "not a number; tune one of its keys: thrust_min, thrust_max, time_constant");
   TuneDefinition d = altitude_problem("references.z=1:4", "final_z_m");
   d.robust.push_back(sweep::parse_param("vehicle.mas=1,2"));
   expect_error(d, "--robust vehicle.mas=1,2: ");

@@ -4,6 +4,7 @@
 #include "quadforce/io/input_limits.hpp"
 #include "quadforce/io/scenario_schema.hpp"
 #include "quadforce/io/yaml_bounded.hpp"
+#include "quadforce/sim/scenario_check.hpp"
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
@@ -441,6 +442,10 @@ void check_relations(const Context& ctx, const YAML::Node& root, const Scenario&
     fail("initial.attitude", fmt::format("expected a tilt within envelope.max_tilt = {} rad, got "
                                          "{} rad", env.max_tilt_rad, tilt));
   }
+
+  // What running it would check besides (the controller's own checks, its registry's kind):
+  // the core's one verdict (sim/scenario_check.hpp), reported at the key's line or --set.
+  if (const std::optional<ScenarioIssue> issue = check_scenario(s)) fail(issue->key, issue->message);
 }
 
 /// Splits "a.b.c=value" and applies it to the tree.
@@ -653,6 +658,16 @@ Scenario load_scenario(const ScenarioSource& source, const std::vector<std::stri
   ctx.origin = source.origin;
   YAML::Node root = parse_root(source);
   return read_with(root, overrides, ctx, source);
+}
+
+std::string scenario_key_location(const ScenarioSource& source,
+                                  const std::vector<std::string>& overrides,
+                                  const std::string& key) {
+  Context ctx;
+  ctx.origin = source.origin;
+  YAML::Node root = parse_root(source);
+  for (const std::string& o : overrides) apply_override(root, o, ctx);
+  return ctx.where(key, node_at(root, key));
 }
 
 struct ScenarioVariants::Parsed {
