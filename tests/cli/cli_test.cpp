@@ -508,6 +508,33 @@ TEST_F(Cli, RunRefusesLogsLargerThanMemoryBeforeRunning) {
   EXPECT_EQ(r.out, "");
 }
 
+// GCC says __SANITIZE_ADDRESS__, clang __has_feature(address_sanitizer).
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define QUADFORCE_TEST_UNDER_ASAN 1
+#endif
+#endif
+#if !defined(__SANITIZE_ADDRESS__) && !defined(QUADFORCE_TEST_UNDER_ASAN)
+TEST_F(Cli, OutOfMemoryIsSaidAsSuch) {
+  // An address-space limit (ulimit -v) that the up-front check does not see: the allocation
+  // fails inside, and the message says what happened and what to make smaller. (Not under
+  // ASan, which reserves terabytes of address space at start.)
+  const std::string line = "cd " + quadforce::testing_support::shell_quoted(dir_.string()) +
+                           " && ulimit -v 400000 && " +
+                           quadforce::testing_support::shell_quoted(QUADFORCE_CLI) +
+                           " run paper-force --set duration=2000 --out out >out.txt 2>err.txt";
+  const int status = std::system(line.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+  const std::string err = read_file(path("err.txt"));
+  EXPECT_TRUE(contains(err, "quadforce: error: out of memory: the system could not give this "
+                            "command the memory it asked for; make the work smaller"))
+      << err;
+  EXPECT_FALSE(contains(err, "std::bad_alloc")) << err;
+  EXPECT_FALSE(fs::exists(path("out")));
+}
+#endif
+
 TEST_F(Cli, ReplayReadErrorsCarryTheCause) {
   const Result r = run({"replay", "--inputs", "none.csv", "--out", "out"});
   expect_failure(r, path("out"), {"none.csv: cannot read the rotor input file: No such file or "

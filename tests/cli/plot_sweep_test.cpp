@@ -120,6 +120,29 @@ TEST_F(PlotSweep, EveryStatusHasItsHatchInTheLegend) {
   }
 }
 
+TEST_F(PlotSweep, AResultsCsvThatItsSweepYamlDoesNotVouchForIsRefused) {
+  // As sweep-merge checks a shard: the CRC-32 and the row count of sweep.yaml's record. An
+  // edit that keeps the size (so the manifest's sizes still match) changes the CRC.
+  make_sweep();
+  const std::string good = read_file(path("sw/results.csv"));
+  std::string csv = good;
+  const std::size_t at = csv.find(",ok,");
+  ASSERT_NE(at, std::string::npos);
+  csv.replace(at, 4, ",OK,");
+  quadforce::testing_support::write_file(path("sw/results.csv"), csv);
+  expect_failure(quadforce({"plot", "sw", "--x", kStiffness, "--metric", "peak_force_N", "--out",
+                            "figs"}),
+                 {"sw/results.csv: does not match the CRC-32 recorded in sw/sweep.yaml"});
+  EXPECT_FALSE(fs::exists(path("figs")));
+  // A row dropped, with the CRC made to match: the row count still tells.
+  csv = good.substr(0, good.rfind('\n', good.size() - 2) + 1);
+  quadforce::testing_support::write_file(path("sw/results.csv"), csv);
+  quadforce::testing_support::reseal_sweep(path("sw"));
+  expect_failure(quadforce({"plot", "sw", "--x", kStiffness, "--metric", "peak_force_N", "--out",
+                            "figs"}),
+                 {"sw/results.csv: 3 rows, but sw/sweep.yaml records 4"});
+}
+
 TEST_F(PlotSweep, WithOnlyXALinePerValueOfTheOtherParam) {
   make_sweep();
   const Result r =

@@ -4,6 +4,8 @@
 
 #include "support/command_fixture.hpp"
 
+#include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <functional>
 #include <stdexcept>
@@ -103,6 +105,53 @@ TEST_F(RunMcapFiles, NpyReaderRefusesAPartialRowAndAWrongShape) {
             std::string::npos);
   write_file(path, io::trajectory_npy_header(1) + row);
   EXPECT_EQ(io::read_trajectory_npy(path).rows, 1u);
+}
+
+TEST_F(RunMcapFiles, ReadersRefuseNumbersNoRunWritesInEverySpelling) {
+  // from_chars reads each of these as a double; none is a number a run writes.
+  std::string row;
+  for (std::size_t c = 0; c < io::kTrajectoryColumnCount; ++c) row += c == 0 ? "0" : ",0";
+  for (const char* text : {"nan", "NaN", "nan(123)", "inf", "-inf", "Infinity", "-Infinity"}) {
+    SCOPED_TRACE(text);
+    std::string bad = row;
+    bad.replace(6, 1, text);  // column 4, z
+    EXPECT_NE(error_of([&] {
+                io::parse_trajectory_csv(io::trajectory_csv_header() + "\n" + bad + "\n", "f.csv");
+              }).find(std::string("f.csv:2: column 4 (z) is ") + text + ", expected a finite number"),
+              std::string::npos);
+  }
+  std::string npy = io::trajectory_npy_header(2) + std::string(2 * io::TrajectoryNpy::kRowBytes, '\0');
+  const double nan = std::nan("1");
+  std::memcpy(npy.data() + io::trajectory_npy_header(2).size() + io::TrajectoryNpy::kRowBytes + 3 * 8,
+              &nan, 8);
+  EXPECT_NE(error_of([&] { io::parse_trajectory_npy(npy, "f.npy"); })
+                .find("f.npy: row 2, column 4 (z) is nan, expected a finite number"),
+            std::string::npos);
+}
+
+TEST_F(RunMcapFiles, ATableIsCheckedAgainstItsScenario) {
+  // Times after the run's end (its duration plus half a physics step), and magnitudes beyond
+  // 1e15, which no run inside its envelope writes and float32 or the log's nanoseconds would
+  // not hold: refused before any conversion.
+  const Scenario s = io::load_scenario(io::resolve_scenario_source("paper-force"), {"duration=1"});
+  io::TrajectoryTable t;
+  t.rows = 2;
+  t.values.assign(2 * io::kTrajectoryColumnCount, 0.0);
+  const std::size_t c_t = io::TrajectoryTable::column("t");
+  t.values[io::kTrajectoryColumnCount + c_t] = 1.0 + 0.0004;  // within half of the 1 ms step
+  EXPECT_NO_THROW(t.check(s));
+  t.values[io::kTrajectoryColumnCount + c_t] = 1.0006;
+  EXPECT_NE(error_of([&] { t.check(s); })
+                .find("trajectory row 2: t = 1.0006 s is after the end of the run (duration 1 s)"),
+            std::string::npos);
+  t.values[io::kTrajectoryColumnCount + c_t] = 1e300;  // its nanoseconds overflow 64 bits
+  EXPECT_THROW(io::run_to_mcap(s, t, "test"), std::invalid_argument);
+  t.values[io::kTrajectoryColumnCount + c_t] = 0.5;
+  t.values[io::TrajectoryTable::column("f_contact")] = 2e15;
+  EXPECT_NE(error_of([&] { t.check(s); })
+                .find("trajectory row 1: f_contact is 2000000000000000, expected a finite number "
+                      "of magnitude at most 1e+15"),
+            std::string::npos);
 }
 
 TEST_F(RunMcapFiles, RunDirectoryWithoutAManifestOrATrajectoryIsNamed) {
