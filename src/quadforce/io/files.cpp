@@ -158,12 +158,6 @@ std::string host_name() {
   return host;
 }
 
-bool is_reserved(std::string_view name) { return name.substr(0, kReserved.size()) == kReserved; }
-
-bool starts_with(std::string_view text, std::string_view prefix) {
-  return text.substr(0, prefix.size()) == prefix;
-}
-
 /// Why `name` in the directory `dir_fd` cannot be replaced by a rename, or "" when it can: it
 /// is absent or a regular file. A symbolic link is not followed (the rename would replace the
 /// link, not its target: the user named a link, so it is said).
@@ -204,7 +198,7 @@ DirAndName split_file_path(const std::string& path) {
   // published with its output.
   for (std::size_t begin = 0; begin < path.size();) {
     const std::size_t end = std::min(path.find('/', begin), path.size());
-    if (is_reserved(std::string_view(path).substr(begin, end - begin))) {
+    if (std::string_view(path).substr(begin, end - begin).starts_with(kReserved)) {
       throw OutputError(fmt::format("{}: names that start with '{}' are quadforce's own (locks, "
                                     "manifests, staging and temporary files); choose another "
                                     "name",
@@ -355,10 +349,10 @@ OutputDir::OutputDir(std::string dir, OnSignal on_signal) : dir_(std::move(dir))
     // Every live writer holds the lock while its staging directory exists: those left now
     // are of writers that were killed.
     for (const std::string& name : entries_of(dir_fd_)) {
-      if (starts_with(name, kStagingPrefix)) remove_tree(dir_fd_, name);
+      if (name.starts_with(kStagingPrefix)) remove_tree(dir_fd_, name);
       // Temporary files of replace_file, written only under this lock in DIR (the journal's
       // checkpoints): those left are of writers that were killed.
-      if (starts_with(name, kTmpPrefix)) ::unlinkat(dir_fd_, name.c_str(), 0);
+      if (name.starts_with(kTmpPrefix)) ::unlinkat(dir_fd_, name.c_str(), 0);
     }
     if (const std::optional<OutputManifest> m = read_output_manifest(dir_)) listed_ = m->files;
     make_staging();
@@ -517,7 +511,7 @@ std::string OutputDir::staging_path() const { return path(staging_name_); }
 void OutputDir::stage(std::string_view name, std::string_view content) {
   if (done_) fail("stage() after commit()");
   if (name.empty() || name == "." || name == ".." || name.find('/') != std::string_view::npos ||
-      name.substr(0, kReserved.size()) == kReserved) {
+      name.starts_with(kReserved)) {
     fail(fmt::format("'{}' is not a valid output file name", shortened(name)));
   }
   std::string n(name);
@@ -553,7 +547,7 @@ std::vector<std::string> OutputDir::commit_staged(const std::vector<std::string>
   for (const std::string& n : names) {
     struct stat st {};
     if (::fstatat(staging_fd_, n.c_str(), &st, AT_SYMLINK_NOFOLLOW) != 0 || !S_ISREG(st.st_mode) ||
-        std::string_view(n).substr(0, kReserved.size()) == kReserved) {
+        n.starts_with(kReserved)) {
       fail(fmt::format("the staged '{}' is not a file to publish", shortened(n)));
     }
     listed.push_back({{"name", n}, {"bytes", static_cast<std::uint64_t>(st.st_size)}});
