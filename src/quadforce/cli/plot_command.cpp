@@ -279,14 +279,7 @@ std::vector<std::string> checked_inputs(const PlotOptions& o, bool sweep) {
       continue;
     }
     const io::OutputManifest m = io::read_checked_manifest(dir, {"summary.json"});
-    if (std::none_of(m.files.begin(), m.files.end(), [](const io::ManifestEntry& e) {
-          return e.name == "trajectory.csv" || e.name == "trajectory.npy";
-        })) {
-      throw io::FileReadError(fmt::format(
-          "{}: its manifest lists neither trajectory.npy nor trajectory.csv (a run with "
-          "--trajectory none has no trajectory to draw)",
-          dir));
-    }
+    io::listed_trajectory(m, dir);
     commits.push_back(m.commit);
   }
   return commits;

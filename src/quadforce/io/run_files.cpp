@@ -5,11 +5,12 @@
 
 #include <algorithm>
 #include <bit>
-#include <cmath>
-#include <optional>
 #include <charconv>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <limits>
+#include <optional>
 #include <stdexcept>
 #include <system_error>
 
@@ -33,18 +34,27 @@ double TrajectoryTable::at(std::size_t row, std::size_t col) const {
   return values[row * kTrajectoryColumnCount + col];
 }
 
+namespace {
+
+/// The index of the first of `values` that is not finite or of magnitude above `limit`, or
+/// values.size() if there is none.
+std::size_t first_value_beyond(const std::vector<double>& values, double limit) {
+  const auto bad = std::find_if(values.begin(), values.end(),
+                                [&](double v) { return !(std::abs(v) <= limit); });
+  return static_cast<std::size_t>(bad - values.begin());
+}
+
+}  // namespace
+
 void TrajectoryTable::check(const Scenario& s) const {
   if (rows == 0) throw std::invalid_argument("the trajectory has no samples");
   const std::size_t c_t = column("t");
-  for (std::size_t i = 0; i < values.size(); ++i) {
-    const double v = values[i];
-    if (!std::isfinite(v) || std::abs(v) > kMaxTrajectoryMagnitude) {
-      const std::size_t c = i % kTrajectoryColumnCount;
-      throw std::invalid_argument(fmt::format(
-          "trajectory row {}: {} is {}, expected a finite number of magnitude at most {:g}",
-          i / kTrajectoryColumnCount + 1, kTrajectoryColumns[c].name, v,
-          kMaxTrajectoryMagnitude));
-    }
+  if (const std::size_t i = first_value_beyond(values, kMaxTrajectoryMagnitude);
+      i < values.size()) {
+    throw std::invalid_argument(fmt::format(
+        "trajectory row {}: {} is {}, expected a finite number of magnitude at most {:g}",
+        i / kTrajectoryColumnCount + 1, kTrajectoryColumns[i % kTrajectoryColumnCount].name,
+        values[i], kMaxTrajectoryMagnitude));
   }
   const double t_max = s.time.duration_s + 0.5 * s.time.physics_dt_s;
   double previous_t = -1.0;
@@ -79,23 +89,6 @@ TrajectoryTable trajectory_table(std::string_view data) {
   return t;
 }
 
-namespace {
-
-/// "ORIGIN: row R, column C (NAME) is V, expected a finite number" for the first value that is
-/// not, if any.
-void check_finite(const TrajectoryTable& t, const std::string& origin) {
-  for (std::size_t i = 0; i < t.values.size(); ++i) {
-    if (!std::isfinite(t.values[i])) {
-      const std::size_t c = i % kTrajectoryColumnCount;
-      throw FileReadError(fmt::format("{}: row {}, column {} ({}) is {}, expected a finite number",
-                                      origin, i / kTrajectoryColumnCount + 1, c + 1,
-                                      kTrajectoryColumns[c].name, t.values[i]));
-    }
-  }
-}
-
-}  // namespace
-
 TrajectoryTable parse_trajectory_npy(std::string_view bytes, const std::string& origin) {
   const std::size_t header_bytes = trajectory_npy_header(0).size();  // the same for every shape
   const auto fail = [&](const std::string& why) -> FileReadError {
@@ -117,7 +110,14 @@ TrajectoryTable parse_trajectory_npy(std::string_view bytes, const std::string& 
                            rows, kTrajectoryColumnCount));
   }
   TrajectoryTable t = trajectory_table(bytes.substr(header_bytes));
-  check_finite(t, origin);
+  const std::vector<double>& v = t.values;
+  if (const std::size_t i = first_value_beyond(v, std::numeric_limits<double>::max());
+      i < v.size()) {
+    const std::size_t c = i % kTrajectoryColumnCount;
+    throw fail(fmt::format("row {}, column {} ({}) is {}, expected a finite number",
+                           i / kTrajectoryColumnCount + 1, c + 1, kTrajectoryColumns[c].name,
+                           v[i]));
+  }
   return t;
 }
 
@@ -214,6 +214,18 @@ OutputManifest read_checked_manifest(const std::string& dir,
   return std::move(*m);
 }
 
+const ManifestEntry& listed_trajectory(const OutputManifest& m, const std::string& dir) {
+  for (const char* name : {"trajectory.npy", "trajectory.csv"}) {
+    for (const ManifestEntry& e : m.files) {
+      if (e.name == name) return e;
+    }
+  }
+  throw FileReadError(fmt::format("{}: its manifest lists neither trajectory.npy nor "
+                                  "trajectory.csv (a run with --trajectory none has no "
+                                  "trajectory to read)",
+                                  dir));
+}
+
 RunFiles read_run_dir(const std::string& run_dir) {
   const auto fail = [&](const std::string& why) {
     return FileReadError(fmt::format("{}: {}", run_dir, why));
@@ -244,19 +256,16 @@ RunFiles read_run_dir(const std::string& run_dir) {
   if (scenario_entry == nullptr) {
     throw fail("its manifest lists no scenario.yaml: not the directory of a run");
   }
-  const ManifestEntry* npy = listed("trajectory.npy");
-  const ManifestEntry* csv = listed("trajectory.csv");
-  if (npy == nullptr && csv == nullptr) {
-    throw fail("its manifest lists neither trajectory.npy nor trajectory.csv (a run with "
-               "--trajectory none has no trajectory to read)");
-  }
-  const auto [scenario_path, scenario_text] = read_listed(*scenario_entry, kMaxYamlFileBytes, "scenario file");
+  const ManifestEntry& trajectory_entry = listed_trajectory(*before, run_dir);
+  const auto [scenario_path, scenario_text] =
+      read_listed(*scenario_entry, kMaxYamlFileBytes, "scenario file");
   RunFiles run{load_scenario(ScenarioSource{scenario_path, scenario_text, "scenario"}), {}, {}};
   const auto [trajectory_path, trajectory_bytes] =
-      read_listed(npy != nullptr ? *npy : *csv, kMaxTrajectoryFileBytes, "trajectory file");
+      read_listed(trajectory_entry, kMaxTrajectoryFileBytes, "trajectory file");
   run.trajectory_path = trajectory_path;
-  run.trajectory = npy != nullptr ? parse_trajectory_npy(trajectory_bytes, trajectory_path)
-                                  : parse_trajectory_csv(trajectory_bytes, trajectory_path);
+  run.trajectory = trajectory_entry.name == "trajectory.npy"
+                       ? parse_trajectory_npy(trajectory_bytes, trajectory_path)
+                       : parse_trajectory_csv(trajectory_bytes, trajectory_path);
   const std::optional<OutputManifest> after = manifest();
   if (!after || after->commit != before->commit) {
     throw fail("was rewritten while it was read (another quadforce process wrote into it); "

@@ -61,6 +61,11 @@ inline constexpr std::uint64_t kMaxTrajectoryFileBytes = std::uint64_t{4} << 30;
 OutputManifest read_checked_manifest(const std::string& dir,
                                      const std::vector<std::string>& required = {});
 
+/// The trajectory file that `m`, the manifest of the run in DIR, lists: trajectory.npy if it
+/// lists it, else trajectory.csv. Throws FileReadError "DIR: its manifest lists neither ..."
+/// when it lists none (a run with --trajectory none).
+const ManifestEntry& listed_trajectory(const OutputManifest& m, const std::string& dir);
+
 /// A run directory's scenario and trajectory.
 struct RunFiles {
   Scenario scenario;
