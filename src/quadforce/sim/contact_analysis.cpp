@@ -237,6 +237,18 @@ std::string scientific(double x) {
 /// trusted (a warning).
 constexpr double kTrustedRelativeError = 1e-6;
 
+/// The tolerance of the eigenvalues of a matrix (its order `n`, Frobenius norm `norm_F`,
+/// eigenvector condition `condition`, `extra` backward error), and whether to warn: a
+/// defective matrix (a Jordan block, condition infinite) moves its eigenvalues by about
+/// sqrt(eps ||M||) per rounding of ||M||, which is then the tolerance; an ill-conditioned one
+/// by more than kTrustedRelativeError of ||M||.
+struct PoleTolerance {
+  double tolerance = 0.0;
+  bool defective = false;
+  bool untrusted = false;  ///< defective, or ill-conditioned
+};
+PoleTolerance pole_tolerance(double condition, Eigen::Index n, double norm_F, double extra = 0.0);
+
 }  // namespace
 
 const char* stability_name(Stability stability) {
@@ -254,6 +266,20 @@ double eigenvalue_tolerance(double eigenvector_condition, Eigen::Index n, double
       static_cast<double>(n) * std::numeric_limits<double>::epsilon() * norm_F + extra;
   return eigenvector_condition * backward;
 }
+
+namespace {
+
+PoleTolerance pole_tolerance(double condition, Eigen::Index n, double norm_F, double extra) {
+  constexpr double eps = std::numeric_limits<double>::epsilon();
+  PoleTolerance t;
+  t.defective = !std::isfinite(condition);
+  t.tolerance = t.defective ? std::sqrt(eps) * std::max(norm_F, 1.0)
+                            : eigenvalue_tolerance(condition, n, norm_F, extra);
+  t.untrusted = t.defective || condition * static_cast<double>(n) * eps > kTrustedRelativeError;
+  return t;
+}
+
+}  // namespace
 
 const char* mode_name(ForceControlMode mode) {
   switch (mode) {
@@ -387,19 +413,14 @@ ContactAnalysis analyze_contact(const ContactLoopParams& params) {
   // real part is within it of 0 is marginal, neither stable nor unstable.
   const double norm_A = out.A.norm();
   out.eigenvector_condition = condition_number(V);
-  const bool defective = !std::isfinite(out.eigenvector_condition);
-  // A defective A (a Jordan block) moves its poles by about sqrt(eps ||A||) per rounding of
-  // ||A||: the tolerance then is that, and the analysis warns.
-  out.stability_tolerance_per_s =
-      defective ? std::sqrt(std::numeric_limits<double>::epsilon()) * std::max(norm_A, 1.0)
-                : eigenvalue_tolerance(out.eigenvector_condition, out.A.rows(), norm_A);
-  if (defective) {
+  const PoleTolerance tol = pole_tolerance(out.eigenvector_condition, out.A.rows(), norm_A);
+  out.stability_tolerance_per_s = tol.tolerance;
+  if (tol.defective) {
     out.warnings.push_back(
         "the state matrix A is defective (repeated poles without independent eigenvectors): "
         "its poles are known only to about sqrt(eps) ||A|| = " +
         scientific(out.stability_tolerance_per_s) + " 1/s, and the force weights are not computed");
-  } else if (out.eigenvector_condition * static_cast<double>(out.A.rows()) *
-                 std::numeric_limits<double>::epsilon() > kTrustedRelativeError) {
+  } else if (tol.untrusted) {
     out.warnings.push_back("the eigenvectors of A are ill-conditioned (cond = " +
                            scientific(out.eigenvector_condition) +
                            "): a pole may be off by up to " +
@@ -444,13 +465,9 @@ ContactAnalysis analyze_contact(const ContactLoopParams& params) {
                                  : std::numeric_limits<double>::infinity();
     const double exp_error = std::numeric_limits<double>::epsilon() * norm_A *
                              params.control_dt_s * Phi.norm();
-    out.sampled_tolerance =
-        std::isfinite(condition)
-            ? eigenvalue_tolerance(condition, Phi.rows(), Phi.norm(), exp_error)
-            : std::sqrt(std::numeric_limits<double>::epsilon()) * std::max(Phi.norm(), 1.0);
-    if (!std::isfinite(condition) ||
-        condition * static_cast<double>(Phi.rows()) * std::numeric_limits<double>::epsilon() >
-            kTrustedRelativeError) {
+    const PoleTolerance sampled_tol = pole_tolerance(condition, Phi.rows(), Phi.norm(), exp_error);
+    out.sampled_tolerance = sampled_tol.tolerance;
+    if (sampled_tol.untrusted) {
       out.warnings.push_back("the sampled loop's eigenvectors are ill-conditioned (cond = " +
                              scientific(condition) + "): its spectral radius may be off by up "
                              "to " + scientific(out.sampled_tolerance));
