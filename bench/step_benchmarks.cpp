@@ -6,7 +6,7 @@
 #include "quadforce/control/admittance_filter.hpp"
 #include "quadforce/lanes/rk4_kernel.hpp"
 #include "quadforce/sim/paper_controller_params.hpp"
-#include "quadforce/sim/simulator.hpp"
+#include "quadforce/engine/simulator.hpp"
 #include "quadforce/io/builtin_scenarios.hpp"
 #include "quadforce/io/scenario_yaml.hpp"
 #include "quadforce/io/trajectory_columns.hpp"

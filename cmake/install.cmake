@@ -42,8 +42,8 @@ set_target_properties(quadforce_all PROPERTIES EXPORT_NAME quadforce)
 set(quadforce_public_dirs model control sim io sweep tune view cli)
 set(quadforce_private_headers
   # The tick pipeline, templated on the lane type and calling the lanes' RK4 kernel: compiled
-  # only into lanes/dispatch.cpp, once per instruction set.
-  sim/tick_pipeline.hpp
+  # only into engine/run_loops.cpp, once per instruction set.
+  engine/advance.hpp
   # Names yaml-cpp types (YAML::Node), a private dependency of io and sweep: installing it
   # would make yaml-cpp's headers part of the package's interface.
   io/yaml_bounded.hpp

@@ -20,7 +20,7 @@
 #include "quadforce/io/system_memory.hpp"
 #include "quadforce/io/trajectory_columns.hpp"
 #include "quadforce/sim/controller_registry.hpp"
-#include "quadforce/sim/simulator.hpp"
+#include "quadforce/engine/simulator.hpp"
 
 namespace quadforce::python {
 

@@ -1,5 +1,5 @@
 // The cores of quadforce.Simulator (one episode, stepped from Python) and quadforce.VectorEnv
-// (many, stepped together): both are an EpisodeBatch (sim/episode_batch.hpp), which runs the
+// (many, stepped together): both are an EpisodeBatch (engine/episode_batch.hpp), which runs the
 // episodes in SIMD lanes. python/quadforce/stepping.py builds the public classes on them.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -16,7 +16,7 @@
 #include "bindings.hpp"
 #include "quadforce/io/scenario_yaml.hpp"
 #include "quadforce/sim/envelope.hpp"
-#include "quadforce/sim/episode_batch.hpp"
+#include "quadforce/engine/episode_batch.hpp"
 #include "quadforce/sweep/param_spec.hpp"
 
 namespace quadforce::python {

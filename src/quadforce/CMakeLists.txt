@@ -19,9 +19,9 @@ add_library(quadforce_core
   sim/scenario.cpp
   sim/scenario_check.cpp
   sim/schedule.cpp
-  sim/simulator.cpp
-  lanes/dispatch.cpp
-  lanes/episode_batch.cpp)
+  engine/simulator.cpp
+  engine/run_loops.cpp
+  engine/episode_batch.cpp)
 add_library(quadforce::core ALIAS quadforce_core)
 # Headers are included as "quadforce/<folder>/<file>.hpp", from the source tree or an install.
 target_include_directories(quadforce_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
@@ -36,7 +36,7 @@ target_link_libraries(quadforce_core PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERF
 target_compile_options(quadforce_core PRIVATE -fno-math-errno -ffp-contract=off)
 # Lanes4 values pass between inline functions of this file only; GCC's note that their ABI
 # differs with and without AVX does not concern them.
-set_source_files_properties(lanes/dispatch.cpp lanes/episode_batch.cpp
+set_source_files_properties(engine/run_loops.cpp engine/episode_batch.cpp
                             PROPERTIES COMPILE_OPTIONS "-Wno-psabi")
 
 add_subdirectory(io)

@@ -8,9 +8,9 @@
 #include <vector>
 
 #include "quadforce/control/admittance_filter.hpp"
-#include "quadforce/sim/episode_batch.hpp"
+#include "quadforce/engine/episode_batch.hpp"
 #include "quadforce/sim/paper_controller_params.hpp"
-#include "quadforce/sim/simulator.hpp"
+#include "quadforce/engine/simulator.hpp"
 
 namespace {
 std::atomic<long long> g_allocations{0};

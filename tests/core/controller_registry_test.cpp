@@ -12,7 +12,7 @@
 
 #include "quadforce/sim/controller_registry.hpp"
 #include "quadforce/sim/paper_controller_params.hpp"
-#include "quadforce/sim/simulator.hpp"
+#include "quadforce/engine/simulator.hpp"
 
 namespace quadforce {
 namespace {

@@ -7,7 +7,7 @@
 
 #include "quadforce/control/rotor_replay.hpp"
 #include "quadforce/sim/paper_controller_params.hpp"
-#include "quadforce/sim/simulator.hpp"
+#include "quadforce/engine/simulator.hpp"
 
 namespace quadforce {
 namespace {

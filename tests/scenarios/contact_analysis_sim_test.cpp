@@ -10,7 +10,7 @@
 #include "quadforce/io/scenario_yaml.hpp"
 #include "quadforce/sim/contact_analysis.hpp"
 #include "quadforce/sim/paper_controller_params.hpp"
-#include "quadforce/sim/simulator.hpp"
+#include "quadforce/engine/simulator.hpp"
 
 namespace quadforce {
 namespace {

@@ -16,8 +16,8 @@
 #include "quadforce/io/builtin_scenarios.hpp"
 #include "quadforce/io/scenario_yaml.hpp"
 #include "quadforce/sim/controller_registry.hpp"
-#include "quadforce/sim/episode_batch.hpp"
-#include "quadforce/sim/simulator.hpp"
+#include "quadforce/engine/episode_batch.hpp"
+#include "quadforce/engine/simulator.hpp"
 
 namespace quadforce {
 namespace {

@@ -25,7 +25,7 @@
 #include "quadforce/cli/view_command.hpp"
 #include "quadforce/control/rotor_replay.hpp"
 #include "quadforce/sim/controller_registry.hpp"
-#include "quadforce/sim/simulator.hpp"
+#include "quadforce/engine/simulator.hpp"
 #include "quadforce/io/builtin_scenarios.hpp"
 #include "quadforce/io/files.hpp"
 #include "quadforce/io/rotor_inputs_csv.hpp"

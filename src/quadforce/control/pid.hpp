@@ -46,7 +46,7 @@ template <class T>
 struct PidMemory {
   T integral{};
   T previous_reference{};
-  /// Per lane: the lanes of a batch of episodes may restart one by one (sim/episode_batch.hpp).
+  /// Per lane: the lanes of a batch of episodes may restart one by one (engine/episode_batch.hpp).
   Mask<T> has_previous_reference{};
 };
 

@@ -4,7 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "quadforce/sim/scenario.hpp"
-#include "quadforce/sim/simulator.hpp"
+#include "quadforce/engine/simulator.hpp"
 
 namespace quadforce::io {
 

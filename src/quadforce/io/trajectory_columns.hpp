@@ -10,7 +10,7 @@
 #include <utility>
 
 #include "quadforce/sim/scenario.hpp"
-#include "quadforce/sim/simulator.hpp"
+#include "quadforce/engine/simulator.hpp"
 
 namespace quadforce::io {
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <string_view>
 
-#include "quadforce/sim/simulator.hpp"
+#include "quadforce/engine/simulator.hpp"
 #include "quadforce/io/byte_buffer.hpp"
 
 namespace quadforce::io {

@@ -10,7 +10,7 @@
 #include <string>
 #include <string_view>
 
-#include "quadforce/sim/simulator.hpp"
+#include "quadforce/engine/simulator.hpp"
 #include "quadforce/io/byte_buffer.hpp"
 #include "quadforce/io/trajectory_columns.hpp"
 

@@ -1,5 +1,5 @@
 // The lanes' RK4: Simulator::run_loop's physics step (in lanes, or for one episode with
-// T = double), for the files that compile it once per instruction set (lanes/dispatch.cpp, the
+// T = double), for the files that compile it once per instruction set (engine/run_loops.cpp, the
 // benchmark) and for the test that runs it compiled for the baseline instruction set. Private:
 // its Lanes4 values must stay inside functions compiled for one instruction set.
 #pragma once

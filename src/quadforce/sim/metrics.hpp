@@ -144,11 +144,10 @@ struct LaneMetrics {
     }
   }
 
-  /// One tick at t_s; returns where the tick is outside the force band.
-  [[gnu::always_inline]] M add(double t_s, const L& f, const L& f_d, const L& penetration_m,
+  /// One tick at each lane's time t (s); returns where the tick is outside the force band.
+  [[gnu::always_inline]] M add(const L& t, const L& f, const L& f_d, const L& penetration_m,
                                const L& cos_tilt, const L& yaw_ref_rad, const L& yaw_rad,
                                const L& z, const M& saturated) {
-    const L t = broadcast<L>(t_s);
     const L zero = broadcast<L>(0.0);
     const L e = f - f_d;
     force_task |= f_d > zero;

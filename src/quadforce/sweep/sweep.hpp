@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "quadforce/sim/scenario.hpp"
-#include "quadforce/sim/simulator.hpp"
+#include "quadforce/engine/simulator.hpp"
 #include "quadforce/io/scenario_yaml.hpp"
 #include "quadforce/sweep/param_spec.hpp"
 

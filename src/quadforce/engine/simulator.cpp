@@ -1,4 +1,4 @@
-#include "quadforce/sim/simulator.hpp"
+#include "quadforce/engine/simulator.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,7 +1,7 @@
 // Episodes advanced one control period at a time, from outside: the engine of a step-by-step
 // simulator and of a vectorised environment (the Python module's Simulator and VectorEnv).
 // Each step takes an action per episode (rotor thrusts, or the desired force of the scenario's
-// paper controller) and runs the tick pipeline of sim/tick_pipeline.hpp for one control period:
+// paper controller) and runs the tick pipeline of engine/advance.hpp for one control period:
 // actuate, then per physics tick integrate, test the envelope and sense. The episodes run four
 // at a time in SIMD lanes; each lane gives the bits of its episode run alone by the Simulator
 // with the same commands (tested). An episode that ends (diverged, or at its duration) keeps

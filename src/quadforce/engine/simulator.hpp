@@ -1,4 +1,4 @@
-// The simulator: runs a scenario's tick pipeline (sim/tick_pipeline.hpp) for its whole duration,
+// The simulator: runs a scenario's tick pipeline (engine/advance.hpp) for its whole duration,
 // RK4 physics every tick, a control update every control_every ticks (the command held in
 // between), a trajectory sample every output_every ticks; one episode, or up to four in SIMD
 // lanes.
@@ -77,29 +77,36 @@ class Simulator {
   const Plant& plant() const { return plant_; }
   const Scenario& scenario() const { return scenario_; }
   const TickPlan& ticks() const { return ticks_; }
+  const EnvelopeLimits<double>& envelope() const { return envelope_; }
+  /// 1 / physics_dt if that is a whole number, else 0 (time_of's two rules).
+  double ticks_per_second() const { return ticks_per_second_; }
+  /// t_k (s) of tick k: k / rate when 1 / physics_dt is a whole number of ticks per second
+  /// (so that t = 10.008 prints as 10.008), else k * physics_dt. Inline: every tick asks.
+  double time_of(long long k) const {
+    return ticks_per_second_ > 0.0 ? double(k) / ticks_per_second_
+                                   : double(k) * scenario_.time.physics_dt_s;
+  }
+  /// The scenario's initial state.
+  VehicleState initial_state() const;
+  /// Throws SimulationDiverged at t_s when x is outside the envelope.
+  void check_envelope(const VehicleState& x, double t_s) const;
+  /// Names the first envelope bound that x breaks (out of line: the rare path).
+  [[noreturn]] void throw_diverged(const VehicleState& x, double t_s) const;
 
  private:
   friend class EpisodeBatch;  // steps episodes of simulators one control period at a time
 
-  /// The tick pipeline of every run (sim/tick_pipeline.hpp) on the number type L: double for
-  /// one episode (any controller, any tool offset, `sink` optional), lanes for up to four runs of
-  /// the paper's controller without output (sink null); all with or without motor lag.
-  /// `control` runs the control updates. kPlain: no sink and the tool at the centre of gravity
-  /// (every batch), a loop without the calls those need. kCeiling (plain loops only): every
-  /// lane's surface is a ceiling, and the loop compiles that branch of the contact law alone.
-  /// Fills `results` (one per simulation).
-  template <class Sensors, class L, bool kLag, bool kPlain, bool kCeiling, class Control>
-  static void run_loop(std::span<const Simulator* const> simulations, Control& control,
-                       SampleSink* sink, std::span<BatchRunResult> results);
-  /// run_batch's loop: run_loop in lanes, compiled once per instruction set (lanes/dispatch.cpp).
+  /// run_batch's loop: the engine's tick (engine/advance.hpp) in lanes, compiled once per
+  /// instruction set (engine/run_loops.cpp).
   template <class Sensors, bool kLag, bool kCeiling>
   static void run_lanes(std::span<const Simulator* const> simulations,
                         std::span<const PaperController* const> controllers,
                         std::span<BatchRunResult> results);
-  /// run's loop: run_loop on one episode, the paper's law inline (kInlineLaw: the controller
-  /// is a PaperController), another controller through its virtual update. One function per
-  /// case, compiled once per instruction set: a function holding all four loops took one
-  /// episode 5 % more instructions per step.
+  /// run's loop: the engine's tick on one episode, the paper's law inline (kInlineLaw: the
+  /// controller is a PaperController), another controller through its virtual update. kPlain:
+  /// no sink and the tool at the centre of gravity, the contact branch fixed (kCeiling). One
+  /// function per case, compiled once per instruction set: a function holding all four loops
+  /// took one episode 5 % more instructions per step.
   template <class Sensors, bool kLag, bool kPlain, bool kCeiling, bool kInlineLaw>
   static void run_alone(const Simulator& simulation, Controller& controller, SampleSink* sink,
                         BatchRunResult& result);
@@ -110,17 +117,6 @@ class Simulator {
   static void run_batch_lanes(std::span<const Simulator* const> simulations,
                               std::span<const PaperController* const> controllers,
                               std::span<BatchRunResult> results);
-
-  VehicleState initial_state() const;
-  /// t_k (s) of tick k: k / rate when 1 / physics_dt is a whole number of ticks per second
-  /// (so that t = 10.008 prints as 10.008), else k * physics_dt. Inline: every tick asks.
-  double time_of(long long k) const {
-    return ticks_per_second_ > 0.0 ? double(k) / ticks_per_second_
-                                   : double(k) * scenario_.time.physics_dt_s;
-  }
-  void check_envelope(const VehicleState& x, double t_s) const;
-  /// Names the first envelope bound that x breaks (out of line: the rare path).
-  [[noreturn]] void throw_diverged(const VehicleState& x, double t_s) const;
 
   Scenario scenario_;
   Plant plant_;

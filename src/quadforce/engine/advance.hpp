@@ -1,0 +1,442 @@
+// The engine's tick, written once: the stages every run does at every physics tick k, and the
+// one loop (advance) that runs them over a range of ticks, for one episode (L = double) or up to
+// four in SIMD lanes (L = Lanes4), driven by a whole run (engine/run_loops.cpp: the CLI, sweeps,
+// tune) or one control period at a time from outside (engine/episode_batch.cpp: Python's
+// Simulator and VectorEnv).
+//
+//   sense     the true attitude and contact at t_k (rotation, Euler angles, contact wrench)
+//   control   at a control tick: the sensors measure (sim/sensors.hpp), the references are
+//             evaluated, the control policy computes rotor thrust commands
+//   actuate   the commands pass the thrust limits and are held until the next control tick
+//   observe   what the driver attached (engine/observers.hpp): metrics, trajectory samples
+//   integrate one RK4 step to t_k+1 with the held command, then the envelope test
+//
+// (observe comes before integrate: the sample of t_k shows the state at t_k and the command that
+// acts from t_k on.) The data split follows MuJoCo's mjModel/mjData: EpisodeModel holds what no
+// tick changes, EpisodeState everything a tick changes, lane i of each the episode of lane i.
+// Per lane, in scalars, runs only what has no lane form: the reference schedules, atan2 and
+// asin, the metrics' end windows, and the naming of a divergence. So each lane gives exactly the
+// bits of its episode run alone: the same templates, in the same order.
+//
+// Where a feature goes (each tried on a branch; the counts are files touched):
+//   a control policy (a kind's inline law): a class with update() and kNonFiniteCause, in the
+//     kind's own file; nothing here changes.
+//   an observer (a metric, a logged signal): a member of engine/observers.hpp's observer and,
+//     for a metric, its row in sim/metrics (2 sites).
+//   a stage's physics (a contact law, a rotor effect): the plant's rates (model/), which the
+//     RK4 here and the lone plant share.
+//
+// Private to the library (it names the lanes' kernel): engine/run_loops.cpp and
+// engine/episode_batch.cpp include it and compile each loop once per instruction set.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <optional>
+
+#include "quadforce/engine/simulator.hpp"
+#include "quadforce/lanes/rk4_kernel.hpp"
+#include "quadforce/sim/envelope.hpp"
+#include "quadforce/sim/metrics.hpp"
+#include "quadforce/sim/references.hpp"
+#include "quadforce/sim/sensors.hpp"
+
+// A stage is a lambda of the loop, inlined into it: the loop's state stays in registers.
+#define QUADFORCE_STAGE __attribute__((always_inline))
+
+namespace quadforce::engine {
+
+using batch_detail::ContactBranch;
+
+/// The references of one control update, per lane.
+template <class L>
+struct ReferenceSignals {
+  L z_m, roll_rad, pitch_rad, yaw_rad;
+  L force_N;  ///< desired contact force f_d (N)
+};
+
+/// The sense stage's truth at one tick, per lane: what every tick needs (the rest of the state
+/// is read from the flat state itself).
+template <class L>
+struct TickTruth {
+  RotationEntries<L> R;  ///< entries of R_WB
+  EulerAngles<L> euler;  ///< yaw unwrapped
+  ContactWrench<L> contact;  ///< penetration, normal force, world force, body torque
+};
+
+/// What no tick changes, lane i episode i's (mjModel).
+template <class L>
+struct EpisodeModel {
+  PlantCoefficients<L> plant;
+  EnvelopeLimits<L> envelope;
+  L last_tick;  ///< each lane's tick of its duration (physics_steps), a whole number
+};
+
+/// What a tick changes, lane i episode i's (mjData): one type for every driver. Only numbers
+/// of the lane type, so that a lane of it can be copied or zeroed (lanes/lanes4.hpp).
+template <class L, bool kLagV>
+struct EpisodeState {
+  static constexpr bool kLag = kLagV;
+  FlatState<L, kLag> x{};
+  L command[4] = {};      ///< saturated rotor command (N), held between control updates
+  L held_U[4] = {};       ///< its rotor wrench, for RK4 without lag
+  Mask<L> saturated{};    ///< lanes whose held command the thrust limits clip
+  YawUnwrapper<L> yaw{L{}};
+  TickTruth<L> truth{};   ///< the sense stage's at the current tick
+  ReferenceSignals<L> reference{};  ///< of the last control update
+  L tick{};               ///< physics ticks since the episode's start (whole numbers)
+  L t_s{};                ///< the time of `tick` (s)
+};
+
+/// Who the lanes are: what is per episode but not numbers of the lane type.
+template <std::size_t kLanes>
+struct LaneSet {
+  std::size_t n = 0;  ///< lanes that hold an episode (the rest repeat lane 0; nothing reads them)
+  std::array<const Simulator*, kLanes> simulator{};   ///< names a divergence
+  std::array<ReferenceTracker*, kLanes> references{};  ///< each lane's schedules
+  std::array<bool, kLanes> running{};  ///< the lanes that advance; a lane that ends is cleared
+};
+
+/// The loop's fixed choices: sensor model, lane type, motor lag, contact branch. kBranch
+/// kCeiling or kGeneral: a plain loop (the tool at the centre of gravity, its contact branch
+/// compiled alone: every lane a ceiling, or none); kPerCall: one episode (double) with the
+/// plant's tool and a sink possible, the branch chosen at each call.
+template <class SensorsT, class LT, bool kLagV, ContactBranch kBranchV>
+struct Loop {
+  using Sensors = SensorsT;
+  using L = LT;
+  static constexpr bool kLag = kLagV;
+  static constexpr ContactBranch kBranch = kBranchV;
+  static constexpr bool kPlain = kBranchV != ContactBranch::kPerCall;
+  static constexpr std::size_t kLanes = kLanesOf<LT>;
+  static_assert(kPlain || !kIsLanes<LT>, "lanes run the plain loop only");
+  using State = EpisodeState<LT, kLagV>;
+  using Lanes = LaneSet<kLanes>;
+};
+
+/// The control stage's true state, as the sensors see it (they measure it at the call site).
+template <class L, std::size_t n>
+[[gnu::always_inline]] inline SensedState<L> true_state(const std::array<L, n>& x,
+                                                        const TickTruth<L>& truth) {
+  const EulerRates<L> rates = euler_rates_from_row(truth.R.r20, truth.R.r21, truth.R.r22, x[10],
+                                                   x[11], x[12]);
+  SensedState<L> s;
+  s.state = x.data();
+  s.roll_rad = truth.euler.roll_rad;
+  s.pitch_rad = truth.euler.pitch_rad;
+  s.yaw_rad = truth.euler.yaw_rad;
+  s.roll_rate_rad_s = rates.roll_rad_s;
+  s.pitch_rate_rad_s = rates.pitch_rad_s;
+  s.yaw_rate_rad_s = rates.yaw_rad_s;
+  s.cos_roll_cos_pitch = truth.R.r22;
+  s.f_contact_N = truth.contact.normal_force_N;
+  for (int i = 0; i < 3; ++i) {
+    s.force_W_N[i] = truth.contact.force_normal_W_N[i] + truth.contact.force_tangential_W_N[i];
+    s.torque_B_Nm[i] = truth.contact.torque_B_Nm[i];
+  }
+  return s;
+}
+
+/// Lane `lane` of the measurement m as the measured part of a ControllerInput (the plain form
+/// a Controller is given); its time and references are left as they are.
+template <class L>
+[[gnu::always_inline]] inline void measured_input(const SensedState<L>& m, std::size_t lane,
+                                                  ControllerInput& in) {
+  for (int i = 0; i < 3; ++i) {
+    in.p_W_m[i] = lane_value(m.state[i], lane);
+    in.v_W_m_s[i] = lane_value(m.state[3 + i], lane);
+    in.w_B_rad_s[i] = lane_value(m.state[10 + i], lane);
+    in.force_W_N[i] = lane_value(m.force_W_N[i], lane);
+    in.torque_B_Nm[i] = lane_value(m.torque_B_Nm[i], lane);
+  }
+  for (int i = 0; i < 4; ++i) in.q_WB[i] = lane_value(m.state[6 + i], lane);
+  in.roll_rad = lane_value(m.roll_rad, lane);
+  in.pitch_rad = lane_value(m.pitch_rad, lane);
+  in.yaw_rad = lane_value(m.yaw_rad, lane);
+  in.roll_rate_rad_s = lane_value(m.roll_rate_rad_s, lane);
+  in.pitch_rate_rad_s = lane_value(m.pitch_rate_rad_s, lane);
+  in.yaw_rate_rad_s = lane_value(m.yaw_rate_rad_s, lane);
+  in.cos_roll_cos_pitch = lane_value(m.cos_roll_cos_pitch, lane);
+  in.f_contact_N = lane_value(m.f_contact_N, lane);
+}
+
+/// The time of tick k (s), as Simulator::time_of computes it, lane by lane.
+template <class L>
+[[gnu::always_inline]] inline L time_of(const Simulator& s, const L& k) {
+  const double rate = s.ticks_per_second();
+  return rate > 0.0 ? L(k / broadcast<L>(rate)) : L(k * broadcast<L>(s.scenario().time.physics_dt_s));
+}
+
+/// Lane `lane`'s held command (N).
+template <class L>
+inline Vec4 held_command(const L (&command)[4], std::size_t lane) {
+  return Vec4(lane_value(command[0], lane), lane_value(command[1], lane),
+              lane_value(command[2], lane), lane_value(command[3], lane));
+}
+
+/// The sense stage at state x; `yaw` unwraps. `lone`: the one episode's plant (kPerCall loops:
+/// its tool).
+template <class C>
+[[gnu::always_inline]] inline TickTruth<typename C::L> sense(
+    const EpisodeModel<typename C::L>& model, const FlatState<typename C::L, C::kLag>& x,
+    YawUnwrapper<typename C::L>& yaw, const Plant& lone) {
+  using L = typename C::L;
+  TickTruth<L> truth;
+  truth.R = rotation_entries(x[6], x[7], x[8], x[9]);
+  truth.euler = euler_from_entries(truth.R);
+  truth.euler.yaw_rad = yaw.update(truth.euler.yaw_rad);
+  const L z_W_in_B[3] = {truth.R.r20, truth.R.r21, truth.R.r22};
+  if constexpr (C::kBranch == ContactBranch::kPerCall) {
+    const ToolOffset& tool = lone.tool();
+    truth.contact = is_ceiling(model.plant.surface)
+                        ? contact_wrench_at<true>(model.plant.surface, tool, x, z_W_in_B)
+                        : contact_wrench_at<false>(model.plant.surface, tool, x, z_W_in_B);
+  } else {
+    (void)lone;
+    truth.contact = contact_wrench_at<C::kBranch == ContactBranch::kCeiling>(
+        model.plant.surface, ToolOffset{}, x, z_W_in_B);
+  }
+  return truth;
+}
+
+/// Why a lane ended, for the driver's on_end(lane, how, divergence or null).
+enum class LaneEnd { kDuration, kDiverged };
+
+/// Runs the tick from the state s (every running lane at a control tick, its truth sensed) on
+/// the running lanes of `lanes`, until none runs, or (kPause) until the next control tick after
+/// at least one tick: there the driver gives the next commands (a lane at its last tick then
+/// ends without a last control update). A whole run (no pause) ends each lane at its last tick
+/// after that tick's control update and observation. on_end(lane, LaneEnd, const
+/// SimulationDiverged*) is called once per lane that ends, at the tick it ends, with s at that
+/// tick. `control` computes rotor commands (update(t, measurement, references, dt, rotor,
+/// record) and kNonFiniteCause; it may change the references, as a force set-point does);
+/// `observer` sees every tick (engine/observers.hpp).
+template <class C, bool kPause, class Control, class Observer, class OnEnd>
+[[gnu::always_inline]] inline void advance(const EpisodeModel<typename C::L>& model,
+                                           typename C::State& s, typename C::Lanes& lanes,
+                                           Control& control, Observer& observer, OnEnd&& on_end) {
+  using L = typename C::L;
+  constexpr std::size_t kLanes = C::kLanes;
+  const Simulator& first = *lanes.simulator[0];
+  const Plant& lone = first.plant();
+  const double dt = first.scenario().time.physics_dt_s;
+  const double control_dt = first.scenario().time.control_dt_s;
+  const long long control_every = first.ticks().control_every;
+  const bool tool_at_cg = C::kPlain || lone.tool_at_cg();
+  ControllerOutput* const record = observer.record();
+
+  const auto running = [&] {
+    bool any_lane = false;
+    for (std::size_t i = 0; i < lanes.n; ++i) any_lane = any_lane || lanes.running[i];
+    return any_lane;
+  };
+  const auto end = [&](std::size_t i, LaneEnd how, const SimulationDiverged* why) {
+    lanes.running[i] = false;
+    on_end(i, how, why);
+  };
+  // Lanes at their last tick end there.
+  const auto end_at_duration = [&](const Mask<L>& last) {
+    for (std::size_t i = 0; i < lanes.n; ++i) {
+      if (lanes.running[i] && lane_value(last, i) != 0) end(i, LaneEnd::kDuration, nullptr);
+    }
+  };
+
+  // The stages, in the order a tick runs them (sense ends the tick: s holds the next one's).
+  const auto control_update = [&]() QUADFORCE_STAGE {
+    const SensedState<L> truth = true_state<L>(s.x, s.truth);
+    // A reference: ideal sensors hand the truth itself over, without a copy.
+    const auto& measured = C::Sensors::measure(truth);
+    for (std::size_t lane = 0; lane < kLanes; ++lane) {
+      const ReferencesAt& r = lanes.references[lane]->at(lane_value(s.t_s, lane));
+      set_lane(s.reference.z_m, lane, r.flight.z_m);
+      set_lane(s.reference.roll_rad, lane, r.flight.roll_rad);
+      set_lane(s.reference.pitch_rad, lane, r.flight.pitch_rad);
+      set_lane(s.reference.yaw_rad, lane, r.flight.yaw_rad);
+      set_lane(s.reference.force_N, lane, r.force_N);
+      if (record != nullptr && lane == 0) observer.on_references(r);
+    }
+    L rotor[4];
+    control.update(s.t_s, measured, s.reference, control_dt, rotor, record);
+    return std::to_array(rotor);
+  };
+  const auto actuate = [&](const std::array<L, 4>& rotor) QUADFORCE_STAGE {
+    const Mask<L> finite = ((rotor[0] - rotor[0]) + (rotor[1] - rotor[1]) +
+                            (rotor[2] - rotor[2]) + (rotor[3] - rotor[3])) == broadcast<L>(0.0);
+    if (!all(finite)) {
+      for (std::size_t i = 0; i < lanes.n; ++i) {
+        if (!lanes.running[i] || lane_value(finite, i) != 0) continue;
+        const SimulationDiverged d(lane_value(s.t_s, i), Control::kNonFiniteCause);
+        end(i, LaneEnd::kDiverged, &d);
+      }
+    }
+    for (std::size_t j = 0; j < 4; ++j) s.command[j] = saturated_thrust(model.plant, rotor[j]);
+    // Clipped exactly where a command lies outside [thrust_min, thrust_max].
+    if constexpr (kIsLanes<L>) {
+      s.saturated = (rotor[0] != s.command[0]) | (rotor[1] != s.command[1]) |
+                    (rotor[2] != s.command[2]) | (rotor[3] != s.command[3]);
+    } else {
+      s.saturated = rotor[0] != s.command[0] || rotor[1] != s.command[1] ||
+                    rotor[2] != s.command[2] || rotor[3] != s.command[3];
+    }
+    // Without lag the command acts at once; with lag the motors start at the first command.
+    if constexpr (C::kLag) {
+      const Mask<L> start = s.tick == broadcast<L>(0.0);
+      if (any(start)) {
+        for (std::size_t lane = 0; lane < kLanes; ++lane) {
+          if (lane_value(start, lane) == 0) continue;
+          for (std::size_t j = 0; j < 4; ++j) set_lane(s.x[13 + j], lane, lane_value(s.command[j], lane));
+        }
+      }
+    } else {
+      rotor_wrench(model.plant, s.command, s.held_U);
+    }
+  };
+  const auto integrate = [&]() QUADFORCE_STAGE {
+    if (tool_at_cg) [[likely]] {
+      s.x = batch_detail::rk4_lane_step<L, C::kLag, C::kBranch>(model.plant, s.x, s.command,
+                                                                s.held_U, dt);
+    } else if constexpr (!C::kPlain) {
+      const Vec4 F = held_command(s.command, 0);
+      s.x = Plant::flatten<C::kLag>(lone.rk4_step(batch_detail::lane_of<L, C::kLag>(s.x, 0, F), F, dt));
+    }
+    s.tick = s.tick + broadcast<L>(1.0);
+    s.t_s = time_of(first, s.tick);
+    const L* thrust = s.command;
+    if constexpr (C::kLag) thrust = &s.x[13];
+    const Mask<L> inside = episode::inside_envelope(
+        model.envelope, episode::StateView<L>{&s.x[0], &s.x[3], &s.x[6], &s.x[10], thrust});
+    s.truth = sense<C>(model, s.x, s.yaw, lone);
+    if (!all(inside)) {
+      for (std::size_t i = 0; i < lanes.n; ++i) {
+        if (!lanes.running[i] || lane_value(inside, i) != 0) continue;
+        try {
+          lanes.simulator[i]->throw_diverged(
+              batch_detail::lane_of<L, C::kLag>(s.x, i, held_command(s.command, i)),
+              lane_value(s.t_s, i));
+        } catch (const SimulationDiverged& d) {
+          end(i, LaneEnd::kDiverged, &d);
+        }
+      }
+    }
+  };
+
+  for (long long phase = 0, ticks = 0;; ++ticks) {
+    const Mask<L> last = s.tick == model.last_tick;
+    if (phase == 0) {
+      if constexpr (kPause) {
+        if (ticks > 0) {
+          end_at_duration(last);
+          return;
+        }
+      }
+      actuate(control_update());
+      if (!running()) return;
+    }
+    observer.observe(s, lanes);
+    if (any(last)) [[unlikely]] {
+      end_at_duration(last);
+      if (!running()) return;
+    }
+    integrate();
+    if (!running()) return;
+    phase = phase + 1 == control_every ? 0 : phase + 1;
+  }
+}
+
+/// A control policy over any Controller, one episode, through its virtual update (already
+/// reset by the caller).
+class VirtualController {
+ public:
+  static constexpr const char* kNonFiniteCause = "the controller produced a non-finite rotor command";
+
+  VirtualController(Controller& controller, const RotorMixer& mixer)
+      : controller_(controller), mixer_(mixer) {}
+
+  void update(double t_s, const SensedState<double>& m, ReferenceSignals<double>& r,
+              double dt_s, double (&rotor)[4], ControllerOutput* record) {
+    ControllerInput in;
+    in.t_s = t_s;
+    measured_input(m, 0, in);
+    in.z_ref_m = r.z_m;
+    in.roll_ref_rad = r.roll_rad;
+    in.pitch_ref_rad = r.pitch_rad;
+    in.yaw_ref_rad = r.yaw_rad;
+    in.f_desired_N = r.force_N;
+    ControllerOutput& out = record != nullptr ? *record : out_;
+    out = ControllerOutput{};  // what a controller without the logged signals shows
+    out.z_cmd_m = r.z_m;
+    controller_.update(in, dt_s, out);
+    if (std::isnan(out.U[0])) {  // not given: the wrench the commands produce
+      const Vec4 U = mixer_.wrench(Vec4(out.rotor_thrust_N[0], out.rotor_thrust_N[1],
+                                        out.rotor_thrust_N[2], out.rotor_thrust_N[3]));
+      for (int i = 0; i < 4; ++i) out.U[i] = U[i];
+    }
+    for (int i = 0; i < 4; ++i) rotor[i] = out.rotor_thrust_N[i];
+  }
+
+ private:
+  Controller& controller_;
+  const RotorMixer& mixer_;
+  ControllerOutput out_;
+};
+
+/// One update of the paper's closed loop (control/paper_controller.hpp) on measurement m and
+/// references r, lane by lane.
+template <class L>
+[[gnu::always_inline]] inline ClosedLoopOutput<L> paper_law_update(
+    const ClosedLoopCoefficients<L>& law, const ClosedLoopStructure& structure,
+    ClosedLoopMemory<L>& memory, const L& t_s, const SensedState<L>& m,
+    const ReferenceSignals<L>& r, double dt_s) {
+  const FlightSignals<L> s{r.z_m,       r.roll_rad,          r.pitch_rad,
+                           r.yaw_rad,   m.state[2],          m.state[5],
+                           m.roll_rad,  m.pitch_rad,         m.yaw_rad,
+                           m.roll_rate_rad_s, m.pitch_rate_rad_s, m.yaw_rate_rad_s,
+                           m.cos_roll_cos_pitch};
+  return closed_loop_law(law, structure, memory, t_s, s, m.f_contact_N, r.force_N, dt_s);
+}
+
+/// The paper's controller with its law inline, one lane per controller: the law's memory lives
+/// in the policy, from tick to tick in registers (the controllers' own memory is not advanced).
+template <class L>
+class InlinePaperLaw {
+ public:
+  static constexpr const char* kNonFiniteCause = "the controller produced a non-finite rotor command";
+
+  explicit InlinePaperLaw(const std::array<const PaperController*, kLanesOf<L>>& controllers)
+      : law_(gather_lanes<ClosedLoopCoefficients, L>(
+            controllers, [](const PaperController& c) -> auto& { return c.coefficients(); })),
+        structure_(controllers[0]->structure()) {}
+
+  /// One update at each lane's time t_s; `record`, if not null, gets what a trajectory sample
+  /// shows of it (one lane only).
+  [[gnu::always_inline]] void update(const L& t_s, const SensedState<L>& m,
+                                     ReferenceSignals<L>& r, double dt_s, L (&rotor)[4],
+                                     ControllerOutput* record) {
+    const ClosedLoopOutput<L> o = paper_law_update(law_, structure_, memory_, t_s, m, r, dt_s);
+    for (int i = 0; i < 4; ++i) rotor[i] = o.flight.rotor_forces_N[i];
+    if constexpr (!kIsLanes<L>) {
+      if (record != nullptr) {
+        for (int i = 0; i < 4; ++i) {
+          record->rotor_thrust_N[i] = o.flight.rotor_forces_N[i];
+          record->U[i] = o.flight.U[i];
+        }
+        record->z_c_m = o.force.z_c_m;
+        record->z_cmd_m = o.force.z_cmd_m;
+        record->force_control_engaged = o.force.engaged;
+      }
+    } else {
+      (void)record;
+    }
+  }
+
+ private:
+  const ClosedLoopCoefficients<L> law_;
+  const ClosedLoopStructure structure_;
+  ClosedLoopMemory<L> memory_{};
+};
+
+}  // namespace quadforce::engine
+
+#undef QUADFORCE_STAGE

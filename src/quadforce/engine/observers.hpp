@@ -1,0 +1,123 @@
+// What a driver attaches to the engine's tick (engine/advance.hpp) to watch it: an observer
+// sees every tick after its control stage, in lane form, and reads the truth (the state, the
+// sense stage's contact and angles), never the measurement. A whole run attaches the metrics
+// (RunMetrics) and, with a SampleSink, the trajectory (Samples); a step-by-step driver attaches
+// what it needs, or nothing (NoObserver). An observer has
+//   observe(state, lanes)      at each tick
+//   record()                   where a control update writes its logged signals, or nullptr
+//   on_references(r)           lane 0's references at each control update (with a record)
+// Private to the library, like advance.hpp.
+#pragma once
+
+#include <array>
+#include <limits>
+#include <optional>
+
+#include "quadforce/engine/advance.hpp"
+
+namespace quadforce::engine {
+
+/// Watches nothing: the loop it is given compiles to the stages alone.
+struct NoObserver {
+  template <class S, class Lanes>
+  [[gnu::always_inline]] void observe(const S&, const Lanes&) {}
+  static constexpr ControllerOutput* record() { return nullptr; }
+  void on_references(const ReferencesAt&) {}
+};
+
+/// The run's metrics (sim/metrics.hpp): the every-tick part in lane form, the end windows and
+/// the summary per lane.
+template <class L>
+class RunMetrics {
+ public:
+  static constexpr std::size_t kLanes = kLanesOf<L>;
+
+  /// Lane `lane` measures the run of `scenario` from its start.
+  void restart_lane(std::size_t lane, const Scenario& scenario) {
+    set_lane(hot_.band, lane, scenario.metrics.force_band);
+    set_lane(hot_.impact_window_s, lane, scenario.metrics.impact_window_s);
+    lane_[lane].emplace(scenario.metrics, scenario.time.duration_s, scenario.time.physics_dt_s);
+    end_windows_start_s_ = std::min(end_windows_start_s_, lane_[lane]->end_windows_start_s());
+  }
+
+  template <class S, class Lanes>
+  [[gnu::always_inline]] void observe(const S& s, const Lanes& lanes) {
+    const L cos_tilt = episode::cos_tilt_of(&s.x[6]);
+    const L& f = s.truth.contact.normal_force_N;
+    const Mask<L> outside = hot_.add(s.t_s, f, s.reference.force_N, s.truth.contact.penetration_m,
+                                     cos_tilt, s.reference.yaw_rad, s.truth.euler.yaw_rad, s.x[2],
+                                     s.saturated);
+    // The windows at the end of the run, per lane: one test on the usual path.
+    if (any(s.t_s >= broadcast<L>(end_windows_start_s_))) [[unlikely]] {
+      for (std::size_t i = 0; i < lanes.n; ++i) {
+        if (!lanes.running[i]) continue;
+        const double f_i = lane_value(f, i);
+        lane_[i]->add_end_windows(lane_value(s.t_s, i), f_i, f_i - lane_value(s.reference.force_N, i),
+                                  lane_value(outside, i) != 0, lane_value(hot_.contact, i) != 0,
+                                  lane_value(hot_.contact_time_s, i),
+                                  lane_value(s.reference.z_m, i) - lane_value(s.x[2], i));
+      }
+    }
+  }
+  static constexpr ControllerOutput* record() { return nullptr; }
+  void on_references(const ReferencesAt&) {}
+
+  /// Lane `lane`'s summary after `steps` RK4 steps; `completed`: it reached its duration.
+  RunSummary finish(std::size_t lane, long long steps, bool completed) const {
+    return lane_[lane]->finish(steps, completed, hot_.lane(lane));
+  }
+
+ private:
+  episode::LaneMetrics<L> hot_;
+  std::array<std::optional<episode::MetricsAccumulator>, kLanes> lane_;
+  double end_windows_start_s_ = std::numeric_limits<double>::infinity();  ///< the earliest lane's
+};
+
+/// The trajectory of one episode: a Sample to `sink` (null: none) every output_every ticks
+/// (lane 0 of a one-episode loop), with the signals of the control update in force.
+class Samples {
+ public:
+  Samples(SampleSink* sink, long long output_every) : sink_(sink), output_every_(output_every) {}
+
+  template <class S, class Lanes>
+  void observe(const S& s, const Lanes& lanes) {
+    if (sink_ == nullptr || s.tick != double(next_output_) || !lanes.running[0]) [[likely]] return;
+    next_output_ += output_every_;
+    sample_.t_s = s.t_s;
+    sample_.state = batch_detail::lane_of<double, S::kLag>(s.x, 0, held_command(s.command, 0));
+    sample_.euler = {s.truth.euler.roll_rad, s.truth.euler.pitch_rad, s.truth.euler.yaw_rad};
+    sample_.contact = contact_state_of(s.truth.contact);  // the sense stage's, of this tick
+    sample_.f_measured_N = sample_.contact.normal_force_N;  // ideal force sensor
+    sink_->on_sample(sample_);
+  }
+  ControllerOutput* record() { return sink_ != nullptr ? &sample_.control : nullptr; }
+  void on_references(const ReferencesAt& r) { sample_.references = r; }
+
+ private:
+  SampleSink* sink_;
+  long long output_every_;
+  long long next_output_ = 0;
+  Sample sample_;  ///< its control part written at the control updates and held in between
+};
+
+/// Two observers, in order.
+template <class A, class B>
+struct BothObservers {
+  A& a;
+  B& b;
+  template <class S, class Lanes>
+  [[gnu::always_inline]] void observe(const S& s, const Lanes& lanes) {
+    a.observe(s, lanes);
+    b.observe(s, lanes);
+  }
+  ControllerOutput* record() {
+    ControllerOutput* r = a.record();
+    return r != nullptr ? r : b.record();
+  }
+  void on_references(const ReferencesAt& r) {
+    a.on_references(r);
+    b.on_references(r);
+  }
+};
+
+}  // namespace quadforce::engine
