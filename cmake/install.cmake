@@ -39,11 +39,12 @@ set_target_properties(quadforce_all PROPERTIES EXPORT_NAME quadforce)
 # a whole: Lanes4 is a GCC vector type whose layout and calling convention depend on the -m
 # flags of the build that includes it (issue 15: public headers hold no compiler-specific
 # vector types and no Eigen fixed-size vectorisable members).
-set(quadforce_public_dirs model control sim io sweep tune view cli)
+set(quadforce_public_dirs model control sim engine io sweep tune view cli)
 set(quadforce_private_headers
-  # The tick pipeline, templated on the lane type and calling the lanes' RK4 kernel: compiled
-  # only into engine/run_loops.cpp, once per instruction set.
+  # The engine's tick and its observers, templated on the lane type and calling the lanes' RK4
+  # kernel: compiled only into the engine's drivers, once per instruction set.
   engine/advance.hpp
+  engine/observers.hpp
   # Names yaml-cpp types (YAML::Node), a private dependency of io and sweep: installing it
   # would make yaml-cpp's headers part of the package's interface.
   io/yaml_bounded.hpp

@@ -162,11 +162,11 @@ template <class L>
   in.f_contact_N = lane_value(m.f_contact_N, lane);
 }
 
-/// The time of tick k (s), as Simulator::time_of computes it, lane by lane.
+/// The time of tick k (s), as Simulator::time_of computes it, lane by lane: k / rate when
+/// rate (ticks per second) is a whole number, else k dt.
 template <class L>
-[[gnu::always_inline]] inline L time_of(const Simulator& s, const L& k) {
-  const double rate = s.ticks_per_second();
-  return rate > 0.0 ? L(k / broadcast<L>(rate)) : L(k * broadcast<L>(s.scenario().time.physics_dt_s));
+[[gnu::always_inline]] inline L time_of(const L& k, double rate, double dt_s) {
+  return rate > 0.0 ? L(k / broadcast<L>(rate)) : L(k * broadcast<L>(dt_s));
 }
 
 /// Lane `lane`'s held command (N).
@@ -209,8 +209,8 @@ enum class LaneEnd { kDuration, kDiverged };
 /// at least one tick: there the driver gives the next commands (a lane at its last tick then
 /// ends without a last control update). A whole run (no pause) ends each lane at its last tick
 /// after that tick's control update and observation. on_end(lane, LaneEnd, const
-/// SimulationDiverged*) is called once per lane that ends, at the tick it ends, with s at that
-/// tick. `control` computes rotor commands (update(t, measurement, references, dt, rotor,
+/// SimulationDiverged*, tick) is called once per lane that ends, at the tick it ends, with s at
+/// that tick. `control` computes rotor commands (update(t, measurement, references, dt, rotor,
 /// record) and kNonFiniteCause; it may change the references, as a force set-point does);
 /// `observer` sees every tick (engine/observers.hpp).
 template <class C, bool kPause, class Control, class Observer, class OnEnd>
@@ -222,19 +222,21 @@ template <class C, bool kPause, class Control, class Observer, class OnEnd>
   const Simulator& first = *lanes.simulator[0];
   const Plant& lone = first.plant();
   const double dt = first.scenario().time.physics_dt_s;
+  const double rate = first.ticks_per_second();
   const double control_dt = first.scenario().time.control_dt_s;
   const long long control_every = first.ticks().control_every;
   const bool tool_at_cg = C::kPlain || lone.tool_at_cg();
   ControllerOutput* const record = observer.record();
 
   const auto running = [&] {
+    if constexpr (kLanes == 1) return lanes.running[0];
     bool any_lane = false;
     for (std::size_t i = 0; i < lanes.n; ++i) any_lane = any_lane || lanes.running[i];
     return any_lane;
   };
   const auto end = [&](std::size_t i, LaneEnd how, const SimulationDiverged* why) {
     lanes.running[i] = false;
-    on_end(i, how, why);
+    on_end(i, how, why, static_cast<long long>(lane_value(s.tick, i)));
   };
   // Lanes at their last tick end there.
   const auto end_at_duration = [&](const Mask<L>& last) {
@@ -244,7 +246,7 @@ template <class C, bool kPause, class Control, class Observer, class OnEnd>
   };
 
   // The stages, in the order a tick runs them (sense ends the tick: s holds the next one's).
-  const auto control_update = [&]() QUADFORCE_STAGE {
+  const auto control_update = [&](L (&rotor)[4]) QUADFORCE_STAGE {
     const SensedState<L> truth = true_state<L>(s.x, s.truth);
     // A reference: ideal sensors hand the truth itself over, without a copy.
     const auto& measured = C::Sensors::measure(truth);
@@ -257,11 +259,9 @@ template <class C, bool kPause, class Control, class Observer, class OnEnd>
       set_lane(s.reference.force_N, lane, r.force_N);
       if (record != nullptr && lane == 0) observer.on_references(r);
     }
-    L rotor[4];
     control.update(s.t_s, measured, s.reference, control_dt, rotor, record);
-    return std::to_array(rotor);
   };
-  const auto actuate = [&](const std::array<L, 4>& rotor) QUADFORCE_STAGE {
+  const auto actuate = [&](const L (&rotor)[4]) QUADFORCE_STAGE {
     const Mask<L> finite = ((rotor[0] - rotor[0]) + (rotor[1] - rotor[1]) +
                             (rotor[2] - rotor[2]) + (rotor[3] - rotor[3])) == broadcast<L>(0.0);
     if (!all(finite)) {
@@ -302,7 +302,7 @@ template <class C, bool kPause, class Control, class Observer, class OnEnd>
       s.x = Plant::flatten<C::kLag>(lone.rk4_step(batch_detail::lane_of<L, C::kLag>(s.x, 0, F), F, dt));
     }
     s.tick = s.tick + broadcast<L>(1.0);
-    s.t_s = time_of(first, s.tick);
+    s.t_s = time_of(s.tick, rate, dt);
     const L* thrust = s.command;
     if constexpr (C::kLag) thrust = &s.x[13];
     const Mask<L> inside = episode::inside_envelope(
@@ -331,7 +331,9 @@ template <class C, bool kPause, class Control, class Observer, class OnEnd>
           return;
         }
       }
-      actuate(control_update());
+      L rotor[4];
+      control_update(rotor);
+      actuate(rotor);
       if (!running()) return;
     }
     observer.observe(s, lanes);

@@ -261,7 +261,8 @@ struct EpisodeBatch::LaneEngine final : EpisodeBatch::Engine {
       if (any_held) before.emplace(g);
       const std::array<bool, kWidth> running = lanes.running;  // this step's, for the actions
       // Lane `lane` ends: its signals stay as they are at this tick.
-      const auto on_end = [&](std::size_t lane, engine::LaneEnd how, const SimulationDiverged* d) {
+      const auto on_end = [&](std::size_t lane, engine::LaneEnd how, const SimulationDiverged* d,
+                            long long) {
         Episode& episode = b.episodes_[first + lane];
         e.write_signals(g, lane, first + lane);
         episode.signals.end = how == engine::LaneEnd::kDuration ? EpisodeEnd::kDuration

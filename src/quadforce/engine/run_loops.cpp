@@ -53,13 +53,12 @@ template <class C, class Control>
   }
   s.yaw = YawUnwrapper<L>(initial_yaw);
   s.tick = broadcast<L>(0.0);
-  s.t_s = time_of(first, s.tick);
+  s.t_s = time_of(s.tick, first.ticks_per_second(), first.scenario().time.physics_dt_s);
 
   RunMetrics<L> metrics;
   for (std::size_t lane = 0; lane < kLanes; ++lane) metrics.restart_lane(lane, lanes.simulator[lane]->scenario());
   // Lane i ends: its metrics, and the divergence that stopped it.
-  const auto on_end = [&](std::size_t i, LaneEnd how, const SimulationDiverged* d) {
-    const long long steps = static_cast<long long>(lane_value(s.tick, i));
+  const auto on_end = [&](std::size_t i, LaneEnd how, const SimulationDiverged* d, long long steps) {
     RunSummary& r = results[i].summary;
     r = metrics.finish(i, steps, how == LaneEnd::kDuration);
     if (how == LaneEnd::kDiverged) {
@@ -75,7 +74,7 @@ template <class C, class Control>
       lanes.simulator[i]->check_envelope(initial[i], 0.0);
     } catch (const SimulationDiverged& d) {
       lanes.running[i] = false;
-      on_end(i, LaneEnd::kDiverged, &d);
+      on_end(i, LaneEnd::kDiverged, &d, 0);
     }
   }
   s.truth = sense<C>(model, s.x, s.yaw, first.plant());
