@@ -5,7 +5,8 @@
 
 #include "quadforce/control/admittance_filter.hpp"
 #include "quadforce/lanes/rk4_kernel.hpp"
-#include "quadforce/sim/paper_controller_params.hpp"
+#include "quadforce/kinds/controller_registry.hpp"
+#include "quadforce/kinds/paper_controller_params.hpp"
 #include "quadforce/engine/simulator.hpp"
 #include "quadforce/io/builtin_scenarios.hpp"
 #include "quadforce/io/scenario_yaml.hpp"
@@ -117,20 +118,20 @@ void BM_PaperForceEpisode(benchmark::State& state) {
   const long output = state.range(0);
   const Scenario s = paper_force();
   const Simulator sim(s);
-  PaperController commander(paper_controller_params(s));
+  const CompiledLaw& law = *controller_registry().compiled_law("paper");  // as `quadforce run`
   const std::size_t samples = io::trajectory_samples(sim.ticks());
   long long steps = 0;
   for (auto _ : state) {
     if (output == 1) {
       io::TrajectoryCsv csv(samples);
-      steps += sim.run(commander, &csv).physics_steps;
+      steps += law.simulate(sim, &csv).summary.physics_steps;
       benchmark::DoNotOptimize(csv.view().data());
     } else if (output == 2) {
       io::TrajectoryNpy npy(samples);
-      steps += sim.run(commander, &npy).physics_steps;
+      steps += law.simulate(sim, &npy).summary.physics_steps;
       benchmark::DoNotOptimize(npy.file().data());
     } else {
-      steps += sim.run(commander, nullptr).physics_steps;
+      steps += law.simulate(sim, nullptr).summary.physics_steps;
     }
   }
   state.SetItemsProcessed(steps);  // the time column is per episode (ms)
@@ -142,7 +143,7 @@ BENCHMARK(BM_PaperForceEpisode)
     ->Arg(2)
     ->Unit(benchmark::kMillisecond);
 
-/// Four paper-force episodes at once (Simulator::run_batch, as sweeps run them), ceiling
+/// Four paper-force episodes at once (the paper law's simulate_lanes, as sweeps run them), ceiling
 /// stiffness 1000, 1500, 2000 and 2500 N/m; items = physics steps of all four, so that
 /// items_per_second compares with BM_PaperForceEpisode/output:0.
 void BM_PaperForceBatchOfFour(benchmark::State& state) {
@@ -152,17 +153,12 @@ void BM_PaperForceBatchOfFour(benchmark::State& state) {
         {"duration=30", "environment.surface.stiffness=" + std::to_string(1000 + 500 * i)}));
   }
   std::vector<Simulator> sims(scenarios.begin(), scenarios.end());
-  std::vector<PaperController> commanders;
-  for (const Scenario& s : scenarios) commanders.emplace_back(paper_controller_params(s));
   std::vector<const Simulator*> sim_pointers;
-  std::vector<const PaperController*> commander_pointers;
-  for (int i = 0; i < kLaneCount; ++i) {
-    sim_pointers.push_back(&sims[static_cast<std::size_t>(i)]);
-    commander_pointers.push_back(&commanders[static_cast<std::size_t>(i)]);
-  }
+  for (int i = 0; i < kLaneCount; ++i) sim_pointers.push_back(&sims[static_cast<std::size_t>(i)]);
+  const CompiledLaw& law = *controller_registry().compiled_law("paper");
   long long steps = 0;
   for (auto _ : state) {
-    for (const BatchRunResult& r : Simulator::run_batch(sim_pointers, commander_pointers)) {
+    for (const BatchRunResult& r : law.simulate_lanes(sim_pointers)) {
       steps += r.summary.physics_steps;
     }
   }

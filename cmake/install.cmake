@@ -39,12 +39,15 @@ set_target_properties(quadforce_all PROPERTIES EXPORT_NAME quadforce)
 # a whole: Lanes4 is a GCC vector type whose layout and calling convention depend on the -m
 # flags of the build that includes it (issue 15: public headers hold no compiler-specific
 # vector types and no Eigen fixed-size vectorisable members).
-set(quadforce_public_dirs model control sim engine io sweep tune view cli)
+set(quadforce_public_dirs model control sim engine kinds io sweep tune view cli)
 set(quadforce_private_headers
   # The engine's tick and its observers, templated on the lane type and calling the lanes' RK4
   # kernel: compiled only into the engine's drivers, once per instruction set.
   engine/advance.hpp
   engine/observers.hpp
+  engine/run_episodes.hpp
+  engine/batch_engine.hpp
+  engine/compiled_law_of.hpp
   # Names yaml-cpp types (YAML::Node), a private dependency of io and sweep: installing it
   # would make yaml-cpp's headers part of the package's interface.
   io/yaml_bounded.hpp

@@ -15,8 +15,8 @@
 #include "quadforce/cli/cli.hpp"
 #include "quadforce/control/controller.hpp"
 #include "quadforce/control/paper_controller.hpp"
-#include "quadforce/sim/controller_registry.hpp"
-#include "quadforce/sim/paper_controller_params.hpp"
+#include "quadforce/kinds/controller_registry.hpp"
+#include "quadforce/kinds/paper_controller_params.hpp"
 #include "quadforce/sim/scenario.hpp"
 
 namespace {

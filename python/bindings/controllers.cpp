@@ -13,7 +13,7 @@
 
 #include "bindings.hpp"
 #include "quadforce/control/paper_controller.hpp"
-#include "quadforce/sim/paper_controller_params.hpp"
+#include "quadforce/kinds/paper_controller_params.hpp"
 #include "quadforce/sim/scenario.hpp"
 
 namespace quadforce::python {

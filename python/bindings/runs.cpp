@@ -19,7 +19,7 @@
 #include "quadforce/io/summary_json.hpp"
 #include "quadforce/io/system_memory.hpp"
 #include "quadforce/io/trajectory_columns.hpp"
-#include "quadforce/sim/controller_registry.hpp"
+#include "quadforce/kinds/controller_registry.hpp"
 #include "quadforce/engine/simulator.hpp"
 
 namespace quadforce::python {
@@ -251,12 +251,14 @@ py::tuple run(const Scenario& scenario, const py::object& controller) {
     if (sim.ticks().output_every > WatchingController::kWatchControlAbove) {
       watching.emplace(*built_in, watch, sim.ticks().control_every);
     }
-    Controller& control = watching ? static_cast<Controller&>(*watching) : *built_in;
     {
       const py::gil_scoped_release no_gil;
       const auto start = Clock::now();
       try {
-        r = sim.simulate(control, &trajectory);
+        // Watched through its updates (sparse output), else as the CLI runs it: the kind's
+        // compiled law inline where it has one (the same bits).
+        r = watching ? sim.simulate(*watching, &trajectory)
+                     : controller_registry().simulate(sim, *built_in, &trajectory);
       } catch (const Interrupted&) {
       }
       wall_time_s = std::chrono::duration<double>(Clock::now() - start).count();

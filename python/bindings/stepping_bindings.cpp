@@ -17,6 +17,7 @@
 #include "quadforce/io/scenario_yaml.hpp"
 #include "quadforce/sim/envelope.hpp"
 #include "quadforce/engine/episode_batch.hpp"
+#include "quadforce/kinds/controller_registry.hpp"
 #include "quadforce/sweep/param_spec.hpp"
 
 namespace quadforce::python {
@@ -82,7 +83,8 @@ BatchAction action_of(const std::string& name) {
 
 /// An EpisodeBatch made from Python: bad scenarios are ScenarioErrors.
 std::unique_ptr<EpisodeBatch> make_batch(const std::vector<Scenario>& scenarios, BatchAction action) {
-  return scenario_errors([&] { return std::make_unique<EpisodeBatch>(scenarios, action); });
+  return scenario_errors([&] { return std::make_unique<EpisodeBatch>(
+        scenarios, action, controller_registry().compiled_law(scenarios.front().controller_kind)); });
 }
 
 /// quadforce.Simulator's core: one episode, rotor thrusts in.

@@ -1,6 +1,7 @@
-# quadforce_core: the model (parameters and laws), the controllers, the simulation pipeline and
-# the SIMD lane machinery. Needs only Eigen. Layers above it, each its own library: io (YAML,
-# CSV, JSON), sweep, tune, cli.
+# quadforce_core: bottom-up, the model (parameters and laws), the SIMD lane machinery, the
+# controllers, the scenario and its pieces (sim/), the engine that runs its tick (engine/), and
+# the controller kinds (kinds/). Each folder includes only folders before it. Needs only Eigen.
+# Layers above it, each its own library: io (YAML, CSV, JSON), sweep, tune, view, cli.
 add_library(quadforce_core
   model/math.cpp
   model/plant.cpp
@@ -11,17 +12,18 @@ add_library(quadforce_core
   control/paper_controller.cpp
   control/pid.cpp
   control/rotor_replay.cpp
-  sim/contact_analysis.cpp
-  sim/controller_registry.cpp
   sim/metrics.cpp
-  sim/paper_controller_params.cpp
   sim/references.cpp
   sim/scenario.cpp
-  sim/scenario_check.cpp
   sim/schedule.cpp
   engine/simulator.cpp
   engine/run_loops.cpp
-  engine/episode_batch.cpp)
+  engine/episode_batch.cpp
+  kinds/contact_analysis.cpp
+  kinds/controller_registry.cpp
+  kinds/paper_controller_params.cpp
+  kinds/paper_kind.cpp
+  kinds/scenario_check.cpp)
 add_library(quadforce::core ALIAS quadforce_core)
 # Headers are included as "quadforce/<folder>/<file>.hpp", from the source tree or an install.
 target_include_directories(quadforce_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
@@ -36,7 +38,7 @@ target_link_libraries(quadforce_core PUBLIC Eigen3::Eigen PRIVATE $<BUILD_INTERF
 target_compile_options(quadforce_core PRIVATE -fno-math-errno -ffp-contract=off)
 # Lanes4 values pass between inline functions of this file only; GCC's note that their ABI
 # differs with and without AVX does not concern them.
-set_source_files_properties(engine/run_loops.cpp engine/episode_batch.cpp
+set_source_files_properties(engine/run_loops.cpp engine/episode_batch.cpp kinds/paper_kind.cpp
                             PROPERTIES COMPILE_OPTIONS "-Wno-psabi")
 
 add_subdirectory(io)

@@ -9,7 +9,8 @@
 
 #include "quadforce/control/admittance_filter.hpp"
 #include "quadforce/engine/episode_batch.hpp"
-#include "quadforce/sim/paper_controller_params.hpp"
+#include "quadforce/kinds/controller_registry.hpp"
+#include "quadforce/kinds/paper_controller_params.hpp"
 #include "quadforce/engine/simulator.hpp"
 
 namespace {
@@ -60,7 +61,8 @@ TEST(NoAllocation, AWholeEpisodeWithOutputOffAllocatesNothing) {
 
 TEST(NoAllocation, SteppingAndRestartingTheEpisodesOfABatchAllocatesNothing) {
   const std::vector<Scenario> scenarios(6, pressing_scenario());  // two groups of lanes
-  EpisodeBatch batch(scenarios, BatchAction::kForceSetpoint);
+  EpisodeBatch batch(scenarios, BatchAction::kForceSetpoint,
+                     controller_registry().compiled_law("paper"));
   const std::vector<double> f_d(6, 5.0);
   const long long before = g_allocations.load();
   for (int k = 0; k < 11000; ++k) {
@@ -74,22 +76,17 @@ TEST(NoAllocation, SteppingAndRestartingTheEpisodesOfABatchAllocatesNothing) {
 }
 
 TEST(NoAllocation, ABatchOfFourAllocatesTheSameForAnyLength) {
-  // run_batch allocates its result vector up front, never per step: a batch
+  // simulate_lanes allocates its result vector up front, never per step: a batch
   // of 12 s episodes allocates exactly what a batch of 1 s episodes does.
   const auto allocations_of = [](double duration_s) {
     Scenario s = pressing_scenario();
     s.time.duration_s = duration_s;
     const std::vector<Simulator> sims(4, Simulator(s));
-    std::vector<PaperController> commanders(4, PaperController(paper_controller_params(s)));
     std::vector<const Simulator*> sim_pointers;
-    std::vector<const PaperController*> commander_pointers;
-    for (std::size_t i = 0; i < 4; ++i) {
-      sim_pointers.push_back(&sims[i]);
-      commander_pointers.push_back(&commanders[i]);
-    }
+    for (std::size_t i = 0; i < 4; ++i) sim_pointers.push_back(&sims[i]);
+    const CompiledLaw& law = *controller_registry().compiled_law("paper");
     const long long before = g_allocations.load();
-    const std::vector<BatchRunResult> results =
-        Simulator::run_batch(sim_pointers, commander_pointers);
+    const std::vector<BatchRunResult> results = law.simulate_lanes(sim_pointers);
     const long long during = g_allocations.load() - before;
     for (const BatchRunResult& r : results) EXPECT_FALSE(r.diverged);
     return during;

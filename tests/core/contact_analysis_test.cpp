@@ -1,4 +1,4 @@
-// The linearised contact loop (sim/contact_analysis.hpp) against closed forms: the PD loop on
+// The linearised contact loop (kinds/contact_analysis.hpp) against closed forms: the PD loop on
 // the spring, the PID's cubic, the rotor lag, the quasi-static force time constant of
 // docs/equations.md, the sign that makes the loop unstable, and the sampled loop. Its agreement
 // with the simulator is in tests/scenarios/contact_analysis_sim_test.cpp.
@@ -8,7 +8,7 @@
 #include <complex>
 #include <stdexcept>
 
-#include "quadforce/sim/contact_analysis.hpp"
+#include "quadforce/kinds/contact_analysis.hpp"
 
 namespace quadforce {
 namespace {

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "quadforce/sim/controller_registry.hpp"
-#include "quadforce/sim/paper_controller_params.hpp"
+#include "quadforce/kinds/controller_registry.hpp"
+#include "quadforce/kinds/paper_controller_params.hpp"
 #include "quadforce/engine/simulator.hpp"
 
 namespace quadforce {

@@ -11,7 +11,7 @@
 #include <cstdint>
 #include <string>
 
-#include "quadforce/sim/paper_controller_params.hpp"
+#include "quadforce/kinds/paper_controller_params.hpp"
 #include "quadforce/lanes/lanes4.hpp"
 #include "quadforce/sim/envelope.hpp"
 #include "quadforce/sim/metrics.hpp"

@@ -1,4 +1,4 @@
-// check_scenario (sim/scenario_check.hpp): the one verdict the loader, and so validate, sweep,
+// check_scenario (kinds/scenario_check.hpp): the one verdict the loader, and so validate, sweep,
 // tune, analyze and Python's load, give on a scenario: the time plan, the controller kind and
 // the controller's own checks, each at the scenario key its value comes from.
 #include <gtest/gtest.h>
@@ -8,9 +8,9 @@
 #include <string>
 
 #include "quadforce/control/paper_controller.hpp"
-#include "quadforce/sim/controller_registry.hpp"
-#include "quadforce/sim/paper_controller_params.hpp"
-#include "quadforce/sim/scenario_check.hpp"
+#include "quadforce/kinds/controller_registry.hpp"
+#include "quadforce/kinds/paper_controller_params.hpp"
+#include "quadforce/kinds/scenario_check.hpp"
 
 namespace quadforce {
 namespace {

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "quadforce/control/rotor_replay.hpp"
-#include "quadforce/sim/paper_controller_params.hpp"
+#include "quadforce/kinds/paper_controller_params.hpp"
 #include "quadforce/engine/simulator.hpp"
 
 namespace quadforce {

@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "quadforce/sim/paper_controller_params.hpp"
+#include "quadforce/kinds/paper_controller_params.hpp"
 #include "quadforce/engine/simulator.hpp"
 #include "quadforce/io/builtin_scenarios.hpp"
 #include "quadforce/io/scenario_yaml.hpp"

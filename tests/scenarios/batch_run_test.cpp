@@ -1,7 +1,8 @@
-// Simulator::run_batch runs four episodes with their RK4 steps in SIMD lanes. Each lane's
-// summary, or its divergence, must be exactly what the episode gives when run alone (the same
-// loop on one episode): both without output and with a trajectory sink, whose samples must
-// not disturb the run.
+// A compiled law's simulate_lanes (the paper kind's) runs four episodes in SIMD lanes. Each
+// lane's summary, or its divergence, must be exactly what the episode gives when run alone
+// (the same loop on one episode), with the law inline and through the PaperController's
+// virtual update: both without output and with a trajectory sink, whose samples must not
+// disturb the run.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -12,7 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "quadforce/sim/paper_controller_params.hpp"
+#include "quadforce/kinds/controller_registry.hpp"
+#include "quadforce/kinds/paper_controller_params.hpp"
 #include "quadforce/engine/simulator.hpp"
 #include "quadforce/io/builtin_scenarios.hpp"
 #include "quadforce/io/scenario_yaml.hpp"
@@ -51,11 +53,21 @@ class DiscardingSink final : public SampleSink {
 
 /// One run alone, through simulate (no throw): its summary up to a divergence, and the
 /// divergence; run() must throw that same divergence.
+/// The paper kind's compiled law (engine/compiled_law.hpp), as the registry holds it.
+const CompiledLaw& paper_law() { return *controller_registry().compiled_law("paper"); }
+
+/// One run alone with the law inline, which must equal the run of a PaperController through its
+/// virtual update bit for bit (summary and divergence) and, through simulate (no throw), its
+/// summary up to a divergence; run() must throw that same divergence.
 BatchRunResult run_alone(const Scenario& scenario, SampleSink* sink) {
   PaperController commander(paper_controller_params(scenario));
   const Simulator simulator(scenario);
-  BatchRunResult r = simulator.simulate(commander, sink);
+  const BatchRunResult r = paper_law().simulate(simulator, sink);
+  const BatchRunResult virtual_run = simulator.simulate(commander, sink);
+  expect_identical(virtual_run.summary, r.summary, "the virtual update against the inline law");
+  EXPECT_EQ(virtual_run.diverged.has_value(), r.diverged.has_value());
   if (r.diverged) {
+    EXPECT_EQ(std::string(virtual_run.diverged->what()), std::string(r.diverged->what()));
     EXPECT_THROW(simulator.run(commander, nullptr), SimulationDiverged);
   }
   return r;
@@ -65,15 +77,9 @@ BatchRunResult run_alone(const Scenario& scenario, SampleSink* sink) {
 /// outcome, returns the batch's.
 std::vector<BatchRunResult> expect_batch_equals_single_runs(const std::vector<Scenario>& scenarios) {
   std::vector<Simulator> sims(scenarios.begin(), scenarios.end());
-  std::vector<PaperController> commanders;
-  for (const Scenario& s : scenarios) commanders.emplace_back(paper_controller_params(s));
   std::vector<const Simulator*> sim_pointers;
-  std::vector<const PaperController*> commander_pointers;
-  for (std::size_t i = 0; i < sims.size(); ++i) {
-    sim_pointers.push_back(&sims[i]);
-    commander_pointers.push_back(&commanders[i]);
-  }
-  const std::vector<BatchRunResult> batch = Simulator::run_batch(sim_pointers, commander_pointers);
+  for (std::size_t i = 0; i < sims.size(); ++i) sim_pointers.push_back(&sims[i]);
+  const std::vector<BatchRunResult> batch = paper_law().simulate_lanes(sim_pointers);
   EXPECT_EQ(batch.size(), scenarios.size());
   for (std::size_t i = 0; i < std::min(batch.size(), scenarios.size()); ++i) {
     DiscardingSink sink;
@@ -221,25 +227,24 @@ TEST(BatchRun, RefusesEpisodesThatCannotShareTheirSteps) {
   EXPECT_FALSE(a.batches_with(Simulator(builtin("paper-force", {"duration=31"}))));
   EXPECT_FALSE(a.batches_with(Simulator(builtin("paper-force", {"vehicle.rotor.time_constant=0.02"}))));
   EXPECT_FALSE(a.batches_with(Simulator(builtin("paper-force", {"vehicle.tool_offset=[0, 0, 0.1]"}))));
-  // A different branch of the loop: control period, derivative source, force-loop structure.
   EXPECT_FALSE(a.batches_with(Simulator(builtin("paper-force", {"control_dt=0.002"}))));
-  EXPECT_FALSE(a.batches_with(Simulator(builtin("paper-force", {"controller.derivative=measurement"}))));
-  EXPECT_FALSE(a.batches_with(Simulator(builtin("paper-force", {"force_control.mode=force"}))));
-  EXPECT_FALSE(a.batches_with(Simulator(builtin("paper-force", {"force_control.engage.mode=always"}))));
-  EXPECT_FALSE(a.batches_with(
-      Simulator(builtin("paper-force", {"force_control.correction_sign=literal_epsilon"}))));
+  // A different branch of the law: derivative source, force-loop structure (the kind's law
+  // decides, CompiledLaw::same_branches; the registry asks both).
+  const ControllerRegistry& registry = controller_registry();
+  EXPECT_TRUE(registry.share_lanes(a, Simulator(builtin("paper-force", {"force_control.filter.k=9"}))));
+  EXPECT_FALSE(registry.share_lanes(a, Simulator(builtin("paper-force", {"controller.derivative=measurement"}))));
+  EXPECT_FALSE(registry.share_lanes(a, Simulator(builtin("paper-force", {"force_control.mode=force"}))));
+  EXPECT_FALSE(registry.share_lanes(a, Simulator(builtin("paper-force", {"force_control.engage.mode=always"}))));
+  EXPECT_FALSE(registry.share_lanes(
+      a, Simulator(builtin("paper-force", {"force_control.correction_sign=literal_epsilon"}))));
 
   const Simulator b(builtin("paper-force", {"duration=31"}));
-  const PaperController ca(paper_controller_params(base)), cb(paper_controller_params(base));
   const std::vector<const Simulator*> sims{&a, &b};
-  const std::vector<const PaperController*> commanders{&ca, &cb};
-  EXPECT_THROW(Simulator::run_batch(sims, commanders), std::invalid_argument);
-  // Controllers must share the structure too.
-  const PaperController other(
-      paper_controller_params(builtin("paper-force", {"force_control.mode=force"})));
-  const std::vector<const Simulator*> same{&a, &a};
-  const std::vector<const PaperController*> mixed{&ca, &other};
-  EXPECT_THROW(Simulator::run_batch(same, mixed), std::invalid_argument);
+  EXPECT_THROW((void)paper_law().simulate_lanes(sims), std::invalid_argument);
+  // The laws must share their branches too.
+  const Simulator other(builtin("paper-force", {"force_control.mode=force"}));
+  const std::vector<const Simulator*> mixed{&a, &other};
+  EXPECT_THROW((void)paper_law().simulate_lanes(mixed), std::invalid_argument);
 }
 
 }  // namespace

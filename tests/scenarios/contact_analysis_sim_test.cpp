@@ -1,4 +1,4 @@
-// `quadforce analyze`'s model (sim/contact_analysis.hpp) against the simulator, on the shipped
+// `quadforce analyze`'s model (kinds/contact_analysis.hpp) against the simulator, on the shipped
 // paper-force: the predicted force time constant is the simulated one, and the sign the
 // analysis calls unstable runs away in simulation.
 #include <gtest/gtest.h>
@@ -8,8 +8,8 @@
 
 #include "quadforce/io/builtin_scenarios.hpp"
 #include "quadforce/io/scenario_yaml.hpp"
-#include "quadforce/sim/contact_analysis.hpp"
-#include "quadforce/sim/paper_controller_params.hpp"
+#include "quadforce/kinds/contact_analysis.hpp"
+#include "quadforce/kinds/paper_controller_params.hpp"
 #include "quadforce/engine/simulator.hpp"
 
 namespace quadforce {

@@ -15,7 +15,7 @@
 #include "quadforce/control/rotor_replay.hpp"
 #include "quadforce/io/builtin_scenarios.hpp"
 #include "quadforce/io/scenario_yaml.hpp"
-#include "quadforce/sim/controller_registry.hpp"
+#include "quadforce/kinds/controller_registry.hpp"
 #include "quadforce/engine/episode_batch.hpp"
 #include "quadforce/engine/simulator.hpp"
 
@@ -43,6 +43,9 @@ BatchRunResult reference_run(const Scenario& s, Recorder& rec, Controller* contr
 }
 
 std::uint64_t bits(double x) { return std::bit_cast<std::uint64_t>(x); }
+
+/// The paper kind's compiled law: what drives force set-points.
+const CompiledLaw* paper_law() { return controller_registry().compiled_law("paper"); }
 
 /// The state and contact of signals equal sample k's, bit for bit, of samples (a sample at
 /// every tick); k = e.tick. The rotors' thrust: sample k shows the command of the update at k
@@ -115,7 +118,7 @@ TEST(EpisodeBatch, ForceSetpointsOfTheScheduleGiveEachEpisodesRunBitForBit) {
       builtin("paper-force", {"duration=14", "vehicle.inertia=[0.02,0.02,0.04]"})};
   std::vector<Recorder> runs(scenarios.size());
   for (std::size_t i = 0; i < scenarios.size(); ++i) reference_run(scenarios[i], runs[i]);
-  EpisodeBatch batch(scenarios, BatchAction::kForceSetpoint);
+  EpisodeBatch batch(scenarios, BatchAction::kForceSetpoint, paper_law());
   step_force_setpoints_to_the_end(batch, runs);
 }
 
@@ -126,7 +129,7 @@ TEST(EpisodeBatch, TheHybridModeAndAYawTurnStepInLanesBitForBit) {
                                "environment.surface.stiffness=100000"})};
   std::vector<Recorder> runs(scenarios.size());
   for (std::size_t i = 0; i < scenarios.size(); ++i) reference_run(scenarios[i], runs[i]);
-  EpisodeBatch batch(scenarios, BatchAction::kForceSetpoint);
+  EpisodeBatch batch(scenarios, BatchAction::kForceSetpoint, paper_law());
   step_force_setpoints_to_the_end(batch, runs);
 }
 
@@ -163,10 +166,10 @@ TEST(EpisodeBatch, ABatchOfOneRunsAToolAwayFromTheCentreOfGravityAsTheSimulatorD
   std::vector<Recorder> runs(1);
   reference_run(scenarios[0], runs[0]);
   ASSERT_GT(runs[0].samples.back().contact.normal_force_N, 0.0);
-  EpisodeBatch batch(scenarios, BatchAction::kForceSetpoint);
+  EpisodeBatch batch(scenarios, BatchAction::kForceSetpoint, paper_law());
   step_force_setpoints_to_the_end(batch, runs);
   const Scenario two[] = {scenarios[0], scenarios[0]};
-  EXPECT_THROW(EpisodeBatch(two, BatchAction::kForceSetpoint), std::invalid_argument);
+  EXPECT_THROW(EpisodeBatch(two, BatchAction::kForceSetpoint, paper_law()), std::invalid_argument);
 }
 
 TEST(EpisodeBatch, AnEpisodeRestartedMidwayRunsFromItsStartWhileTheOthersGoOn) {
@@ -174,7 +177,7 @@ TEST(EpisodeBatch, AnEpisodeRestartedMidwayRunsFromItsStartWhileTheOthersGoOn) {
   Recorder run;
   reference_run(s, run);
   const std::vector<Scenario> scenarios(3, s);
-  EpisodeBatch batch(scenarios, BatchAction::kForceSetpoint);
+  EpisodeBatch batch(scenarios, BatchAction::kForceSetpoint, paper_law());
   std::vector<double> actions(3);
   const long long restart_at = 10500;  // in contact: filter, PID and engagement all in use
   for (long long k = 0; k < 12000; ++k) {
@@ -195,7 +198,7 @@ TEST(EpisodeBatch, AHeldEpisodeStaysAtItsTickWhileItsLaneNeighboursAdvance) {
   Recorder run;
   reference_run(s, run);
   const std::vector<Scenario> scenarios(3, s);
-  EpisodeBatch batch(scenarios, BatchAction::kForceSetpoint);
+  EpisodeBatch batch(scenarios, BatchAction::kForceSetpoint, paper_law());
   std::vector<double> f_d(3, 5.0);
   for (int k = 0; k < 10200; ++k) batch.step(f_d);  // in contact
   batch.reset(1);
@@ -244,7 +247,7 @@ TEST(EpisodeBatch, ScenariosThatCannotShareLanesAreRefusedWithTheKeyAndWhy) {
   const auto refused = [&](const Scenario& b, BatchAction action) -> std::string {
     const Scenario both[] = {a, b};
     try {
-      EpisodeBatch batch(both, action);
+      EpisodeBatch batch(both, action, paper_law());
     } catch (const std::invalid_argument& e) {
       return e.what();
     }

@@ -9,7 +9,7 @@
 
 #include "quadforce/io/builtin_scenarios.hpp"
 #include "quadforce/io/scenario_yaml.hpp"
-#include "quadforce/sim/controller_registry.hpp"
+#include "quadforce/kinds/controller_registry.hpp"
 #include "quadforce/engine/simulator.hpp"
 
 namespace quadforce {
@@ -116,7 +116,7 @@ TEST(HybridForce, FixedStiffnessFarFromTheTruthIsSlowerThanTheEstimate) {
 }
 
 TEST(HybridForce, ParametersTheLawCannotUseAreRefusedByName) {
-  // Refused by the loader (the controller's own checks, sim/scenario_check.hpp), at the key,
+  // Refused by the loader (the controller's own checks, kinds/scenario_check.hpp), at the key,
   // as `validate` and `run` refuse them.
   const auto message = [](const std::vector<std::string>& sets) {
     try {

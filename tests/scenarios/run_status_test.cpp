@@ -10,7 +10,7 @@
 #include "quadforce/control/rotor_replay.hpp"
 #include "quadforce/io/builtin_scenarios.hpp"
 #include "quadforce/io/scenario_yaml.hpp"
-#include "quadforce/sim/paper_controller_params.hpp"
+#include "quadforce/kinds/paper_controller_params.hpp"
 #include "quadforce/engine/simulator.hpp"
 
 namespace quadforce {

@@ -2,7 +2,7 @@
 // sweep.yaml (repeats the sweep; strict), and merging shards.
 #include <gtest/gtest.h>
 
-#include "quadforce/sim/paper_controller_params.hpp"
+#include "quadforce/kinds/paper_controller_params.hpp"
 #include "quadforce/sweep/merge.hpp"
 #include "quadforce/sweep/sweep_file.hpp"
 #include "support/text_assertions.hpp"

@@ -11,7 +11,8 @@
 
 #include "quadforce/io/builtin_scenarios.hpp"
 #include "quadforce/io/scenario_yaml.hpp"
-#include "quadforce/sim/contact_analysis.hpp"
+#include "quadforce/kinds/contact_analysis.hpp"
+#include "quadforce/kinds/controller_registry.hpp"
 
 namespace quadforce::cli {
 
@@ -197,7 +198,17 @@ CLI::App* add_analyze_command(CLI::App& app, AnalyzeOptions& options) {
 ContactAnalysis analyzed(const Scenario& s, const io::ScenarioSource& source,
                          const std::vector<std::string>& sets) {
   try {
-    return analyze_contact(s);
+    const ContactLinearisation linearise = controller_registry().linearisation(s.controller_kind);
+    if (linearise == nullptr) {
+      std::string kinds;
+      for (const std::string& k : controller_registry().kinds()) {
+        if (controller_registry().linearisation(k) != nullptr) kinds += (kinds.empty() ? "" : ", ") + k;
+      }
+      throw std::invalid_argument("controller.kind: the contact analysis models the kinds that "
+                                  "register a linearisation (" + kinds + "), got '" +
+                                  s.controller_kind + "'");
+    }
+    return linearise(s);
   } catch (const std::invalid_argument& e) {
     const std::string what = e.what();
     const std::size_t colon = what.find(": ");

@@ -1,4 +1,4 @@
-// `quadforce analyze`: the linearised altitude/force loop in contact (sim/contact_analysis.hpp),
+// `quadforce analyze`: the linearised altitude/force loop in contact (kinds/contact_analysis.hpp),
 // its poles, force time constant, damping and stability, as text or JSON.
 #pragma once
 

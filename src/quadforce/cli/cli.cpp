@@ -24,7 +24,7 @@
 #include "quadforce/cli/tune_command.hpp"
 #include "quadforce/cli/view_command.hpp"
 #include "quadforce/control/rotor_replay.hpp"
-#include "quadforce/sim/controller_registry.hpp"
+#include "quadforce/kinds/controller_registry.hpp"
 #include "quadforce/engine/simulator.hpp"
 #include "quadforce/io/builtin_scenarios.hpp"
 #include "quadforce/io/files.hpp"
@@ -269,7 +269,7 @@ int cmd_run(const std::string& scenario_arg, const std::vector<std::string>& set
   // Ctrl-C while it runs leaves nothing either.
   io::OutputDir out_dir(out.empty() ? default_out(s) : out, io::OutputDir::OnSignal::kRemove);
   const auto start = Clock::now();
-  const BatchRunResult r = sim.simulate(*controller, trajectory.sink());
+  const BatchRunResult r = controller_registry().simulate(sim, *controller, trajectory.sink());
   return finish_run(out_dir, s, trajectory, r, seconds_since(start), logs);
 }
 
@@ -290,18 +290,19 @@ int cmd_replay(const std::string& inputs, const std::string& scenario_arg,
 int cmd_bench(const std::string& scenario_arg, const std::vector<std::string>& sets,
               int episodes, int lanes, bool json) {
   const Scenario s = load(scenario_arg, sets);
-  // One simulator per lane: batches of `lanes` episodes of the paper's controller, as sweeps
-  // run them; another controller kind runs one episode at a time.
+  // One simulator per lane: batches of `lanes` episodes of a kind with a compiled law, as
+  // sweeps run them; another controller kind runs one episode at a time.
   const std::vector<Simulator> sims(static_cast<std::size_t>(lanes), Simulator(s));
-  const std::unique_ptr<Controller> controller = controller_registry().make(s);
-  const auto* paper = dynamic_cast<const PaperController*>(controller.get());
-  if (lanes > 1 && paper == nullptr) {
+  const ControllerRegistry& registry = controller_registry();
+  const std::unique_ptr<Controller> controller = registry.make(s);
+  const CompiledLaw* law = registry.compiled_law(s.controller_kind);
+  if (lanes > 1 && law == nullptr) {
     throw std::runtime_error("bench --lanes " + std::to_string(lanes) + ": controller.kind " +
-                             s.controller_kind + " runs one episode at a time (only the "
-                             "built-in paper controller runs in lanes); use --lanes 1");
+                             s.controller_kind + " runs one episode at a time (it registers no "
+                             "law the engine compiles, engine/compiled_law.hpp); use --lanes 1");
   }
   // A simulator batches with a copy of itself unless its plant cannot use lanes at all.
-  if (lanes > 1 && !sims[0].batches_with(sims[0])) {
+  if (lanes > 1 && !registry.share_lanes(sims[0], sims[0])) {
     throw std::runtime_error("bench --lanes " + std::to_string(lanes) + ": scenario " + s.name +
                              " cannot run in lanes (its tool is away from the centre of gravity); use --lanes 1");
   }
@@ -310,12 +311,13 @@ int cmd_bench(const std::string& scenario_arg, const std::vector<std::string>& s
   for (int done = 0; done < episodes;) {
     const std::size_t n = static_cast<std::size_t>(std::min(lanes, episodes - done));
     if (n == 1) {
-      steps += sims[0].run(*controller, nullptr).physics_steps;
+      const BatchRunResult r = registry.simulate(sims[0], *controller, nullptr);
+      if (r.diverged) throw *r.diverged;
+      steps += r.summary.physics_steps;
     } else {
       std::vector<const Simulator*> sim_pointers;
-      const std::vector<const PaperController*> controllers(n, paper);
       for (std::size_t i = 0; i < n; ++i) sim_pointers.push_back(&sims[i]);
-      for (const BatchRunResult& r : Simulator::run_batch(sim_pointers, controllers)) {
+      for (const BatchRunResult& r : law->simulate_lanes(sim_pointers)) {
         if (r.diverged) throw *r.diverged;
         steps += r.summary.physics_steps;
       }

@@ -2,7 +2,7 @@
 // command with more controllers in it.
 //
 // A program that registers its own controllers (quadforce::register_controller,
-// sim/controller_registry.hpp) calls run() from its main() after registering them:
+// kinds/controller_registry.hpp) calls run() from its main() after registering them:
 //
 //   int main(int argc, char** argv) {
 //     quadforce::register_controller("my_kind", "one line for `schema`", make_my_controller);

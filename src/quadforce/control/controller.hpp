@@ -1,7 +1,7 @@
 // The interface every controller implements: what it is given at a control update (the
 // measured state, the measured contact wrench and the references) and what it returns (rotor
 // thrust commands). The paper's controller (paper_controller.hpp) is one implementation; a
-// user's controller is another, registered under a `controller.kind` (sim/controller_registry.hpp).
+// user's controller is another, registered under a `controller.kind` (kinds/controller_registry.hpp).
 //
 // Frames and units (docs/conventions.md): world W with z up; body B at the centre of gravity,
 // x forward (toward the Front rotor), y left, z up; SI units. Plain doubles and arrays only, so

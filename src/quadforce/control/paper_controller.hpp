@@ -100,7 +100,7 @@ struct PaperControllerIssue {
 class PaperController final : public Controller {
  public:
   /// Why `params` cannot make a controller, with the scenario key it comes from; empty when
-  /// they can. Never throws, never allocates. The scenario checks (sim/scenario_check.hpp) call
+  /// they can. Never throws, never allocates. The scenario checks (kinds/scenario_check.hpp) call
   /// it, so a loader refuses what this constructor would.
   static PaperControllerIssue diagnose(const PaperControllerParams& params) noexcept;
   /// diagnose()'s "KEY: TEXT" message, or nullptr when the parameters can make a controller.

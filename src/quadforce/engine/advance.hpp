@@ -384,49 +384,46 @@ class VirtualController {
   ControllerOutput out_;
 };
 
-/// One update of the paper's closed loop (control/paper_controller.hpp) on measurement m and
-/// references r, lane by lane.
+/// What a compiled law's update gives, per lane (engine/compiled_law.hpp): the rotor commands,
+/// the wrench U they are meant to make, and a force loop's logged signals (a law without one
+/// gives z_cmd = z_ref, z_c = 0, not engaged).
 template <class L>
-[[gnu::always_inline]] inline ClosedLoopOutput<L> paper_law_update(
-    const ClosedLoopCoefficients<L>& law, const ClosedLoopStructure& structure,
-    ClosedLoopMemory<L>& memory, const L& t_s, const SensedState<L>& m,
-    const ReferenceSignals<L>& r, double dt_s) {
-  const FlightSignals<L> s{r.z_m,       r.roll_rad,          r.pitch_rad,
-                           r.yaw_rad,   m.state[2],          m.state[5],
-                           m.roll_rad,  m.pitch_rad,         m.yaw_rad,
-                           m.roll_rate_rad_s, m.pitch_rate_rad_s, m.yaw_rate_rad_s,
-                           m.cos_roll_cos_pitch};
-  return closed_loop_law(law, structure, memory, t_s, s, m.f_contact_N, r.force_N, dt_s);
-}
+struct LawOutput {
+  L rotor_N[4];
+  L U[4];
+  L z_c_m, z_cmd_m;
+  Mask<L> engaged;
+};
 
-/// The paper's controller with its law inline, one lane per controller: the law's memory lives
-/// in the policy, from tick to tick in registers (the controllers' own memory is not advanced).
-template <class L>
-class InlinePaperLaw {
+/// A compiled law as a control policy, one lane per episode. Law: Coefficients<T> and
+/// Memory<T> (structs made only of T), Structure (the same in every lane), and
+/// update(coefficients, structure, memory, t, measurement, references, dt) -> LawOutput<L>.
+/// The law's memory lives in the policy, from tick to tick in registers.
+template <class Law, class L>
+class InlineLaw {
  public:
   static constexpr const char* kNonFiniteCause = "the controller produced a non-finite rotor command";
 
-  explicit InlinePaperLaw(const std::array<const PaperController*, kLanesOf<L>>& controllers)
-      : law_(gather_lanes<ClosedLoopCoefficients, L>(
-            controllers, [](const PaperController& c) -> auto& { return c.coefficients(); })),
-        structure_(controllers[0]->structure()) {}
+  InlineLaw(const typename Law::template Coefficients<L>& coefficients,
+            const typename Law::Structure& structure)
+      : law_(coefficients), structure_(structure) {}
 
   /// One update at each lane's time t_s; `record`, if not null, gets what a trajectory sample
   /// shows of it (one lane only).
   [[gnu::always_inline]] void update(const L& t_s, const SensedState<L>& m,
                                      ReferenceSignals<L>& r, double dt_s, L (&rotor)[4],
                                      ControllerOutput* record) {
-    const ClosedLoopOutput<L> o = paper_law_update(law_, structure_, memory_, t_s, m, r, dt_s);
-    for (int i = 0; i < 4; ++i) rotor[i] = o.flight.rotor_forces_N[i];
+    const LawOutput<L> o = Law::update(law_, structure_, memory_, t_s, m, r, dt_s);
+    for (int i = 0; i < 4; ++i) rotor[i] = o.rotor_N[i];
     if constexpr (!kIsLanes<L>) {
       if (record != nullptr) {
         for (int i = 0; i < 4; ++i) {
-          record->rotor_thrust_N[i] = o.flight.rotor_forces_N[i];
-          record->U[i] = o.flight.U[i];
+          record->rotor_thrust_N[i] = o.rotor_N[i];
+          record->U[i] = o.U[i];
         }
-        record->z_c_m = o.force.z_c_m;
-        record->z_cmd_m = o.force.z_cmd_m;
-        record->force_control_engaged = o.force.engaged;
+        record->z_c_m = o.z_c_m;
+        record->z_cmd_m = o.z_cmd_m;
+        record->force_control_engaged = o.engaged;
       }
     } else {
       (void)record;
@@ -434,9 +431,9 @@ class InlinePaperLaw {
   }
 
  private:
-  const ClosedLoopCoefficients<L> law_;
-  const ClosedLoopStructure structure_;
-  ClosedLoopMemory<L> memory_{};
+  const typename Law::template Coefficients<L> law_;
+  const typename Law::Structure structure_;
+  typename Law::template Memory<L> memory_{};
 };
 
 }  // namespace quadforce::engine

@@ -17,7 +17,6 @@
 #include <vector>
 
 #include "quadforce/control/controller.hpp"
-#include "quadforce/control/paper_controller.hpp"
 #include "quadforce/sim/scenario.hpp"
 
 namespace quadforce {
@@ -61,6 +60,15 @@ struct EpisodeSignals {
 };
 
 class Simulator;
+class CompiledLaw;
+class EpisodeBatch;
+namespace engine {
+class BatchEngine;
+template <class Sensors, class L, bool kLag, bool kCeiling, bool kTool, class Law>
+struct LaneEngine;
+template <class Law>
+std::unique_ptr<BatchEngine> make_batch_engine(EpisodeBatch& batch);
+}  // namespace engine
 
 class EpisodeBatch {
  public:
@@ -69,7 +77,10 @@ class EpisodeBatch {
   /// (a ceiling, or not), tools at the centre of gravity (but for a batch of one); with kForceSetpoint, controller.kind
   /// paper with one structure (Simulator::batches_with). Durations may differ. Throws
   /// std::invalid_argument naming the first scenario that does not fit, and why.
-  EpisodeBatch(std::span<const Scenario> scenarios, BatchAction action);
+  /// `law`: the compiled law (engine/compiled_law.hpp) of the scenarios' controller kind,
+  /// needed for kForceSetpoint (a kind's law from the registry, kinds/controller_registry.hpp).
+  EpisodeBatch(std::span<const Scenario> scenarios, BatchAction action,
+               const CompiledLaw* law = nullptr);
   ~EpisodeBatch();
   EpisodeBatch(const EpisodeBatch&) = delete;
   EpisodeBatch& operator=(const EpisodeBatch&) = delete;
@@ -98,15 +109,13 @@ class EpisodeBatch {
   long long control_every() const { return control_every_; }
 
  private:
-  struct Engine;  // the lanes and their step, compiled per instruction set (lanes/)
-  /// L = Lanes4: four episodes per group; L = double with kTool: the one episode of a batch
-  /// whose tool is away from the centre of gravity (the Simulator's one-episode loop).
-  template <class Sensors, class L, bool kLag, bool kCeiling, bool kTool>
-  struct LaneEngine;
+  template <class Sensors, class L, bool kLag, bool kCeiling, bool kTool, class Law>
+  friend struct engine::LaneEngine;  // the lanes and their step (engine/batch_engine.hpp)
+  template <class Law>
+  friend std::unique_ptr<engine::BatchEngine> engine::make_batch_engine(EpisodeBatch& batch);
 
   struct Episode {
     std::unique_ptr<const Simulator> simulator;
-    std::unique_ptr<const PaperController> controller;  // kForceSetpoint
     EpisodeSignals signals;
     std::string cause;
   };
@@ -117,10 +126,11 @@ class EpisodeBatch {
   Episode make_episode(std::size_t i, const Scenario& scenario) const;
 
   BatchAction action_;
+  const CompiledLaw* law_;  ///< kForceSetpoint
   bool tool_engine_ = false;  ///< one episode with its tool away from the centre of gravity
   long long control_every_ = 1;
   std::vector<Episode> episodes_;
-  std::unique_ptr<Engine> engine_;
+  std::unique_ptr<engine::BatchEngine> engine_;
 };
 
 }  // namespace quadforce

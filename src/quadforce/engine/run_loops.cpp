@@ -1,173 +1,37 @@
-// The whole-run driver of the engine's tick (engine/advance.hpp): every lane from its start
-// to its duration or divergence, with the run's metrics attached and, with a SampleSink, its
-// trajectory. Its loops, each compiled once per instruction set (QUADFORCE_LANE_CLONES):
-// Simulator::run_batch's up to four episodes of the paper's controller in SIMD lanes, and
-// Simulator::run's one episode, with the paper's law inline or any controller through its
-// virtual update.
-#include <array>
-#include <optional>
+// Simulator::run's loops: one episode of any Controller through its virtual update, the whole
+// run (engine/run_episodes.hpp), one function per case, each compiled once per instruction set
+// (QUADFORCE_LANE_CLONES). A kind whose law the engine compiles runs through its CompiledLaw
+// instead (engine/compiled_law_of.hpp).
 #include <span>
 
-#include "quadforce/engine/advance.hpp"
-#include "quadforce/engine/observers.hpp"
+#include "quadforce/engine/run_episodes.hpp"
 #include "quadforce/lanes/lanes4.hpp"
 
 namespace quadforce {
-namespace engine {
-namespace {
-
-/// Runs simulations (at most C::kLanes, all batching with the first) with `control` from their
-/// start to their end; results[i] is simulations[i]'s summary, and divergence if it diverged.
-template <class C, class Control>
-[[gnu::always_inline]] inline void run_episodes(std::span<const Simulator* const> simulations,
-                                                Control& control, SampleSink* sink,
-                                                std::span<BatchRunResult> results) {
-  using L = typename C::L;
-  constexpr std::size_t kLanes = C::kLanes;
-  typename C::Lanes lanes;
-  // At most kLanes (run_batch checks): the bound also spares GCC a false overflow warning.
-  lanes.n = std::min(simulations.size(), kLanes);
-  // Lanes beyond n repeat lane 0: they run, and nothing reads them.
-  std::array<const Plant*, kLanes> plants;
-  std::array<std::optional<ReferenceTracker>, kLanes> references;
-  std::array<VehicleState, kLanes> initial;
-  for (std::size_t lane = 0; lane < kLanes; ++lane) {
-    const Simulator* sim = simulations[lane < lanes.n ? lane : 0];
-    lanes.simulator[lane] = sim;
-    plants[lane] = &sim->plant();
-    references[lane].emplace(sim->scenario().references);
-    lanes.references[lane] = &*references[lane];
-    initial[lane] = sim->initial_state();
-  }
-  const Simulator& first = *lanes.simulator[0];
-  EpisodeModel<L> model;
-  model.plant = gather_lanes<PlantCoefficients, L>(plants, [](const Plant& p) -> auto& { return p.coefficients(); });
-  model.envelope = gather_lanes<EnvelopeLimits, L>(lanes.simulator, [](const Simulator& s) -> auto& { return s.envelope(); });
-  model.last_tick = broadcast<L>(double(first.ticks().physics_steps));
-
-  typename C::State s;
-  s.x = batch_detail::pack<L, C::kLag>(initial);
-  L initial_yaw;
-  for (std::size_t lane = 0; lane < kLanes; ++lane) {
-    set_lane(initial_yaw, lane, lanes.simulator[lane]->scenario().initial.attitude.yaw_rad);
-  }
-  s.yaw = YawUnwrapper<L>(initial_yaw);
-  s.tick = broadcast<L>(0.0);
-  s.t_s = time_of(s.tick, first.ticks_per_second(), first.scenario().time.physics_dt_s);
-
-  RunMetrics<L> metrics;
-  for (std::size_t lane = 0; lane < kLanes; ++lane) metrics.restart_lane(lane, lanes.simulator[lane]->scenario());
-  // Lane i ends: its metrics, and the divergence that stopped it.
-  const auto on_end = [&](std::size_t i, LaneEnd how, const SimulationDiverged* d, long long steps) {
-    RunSummary& r = results[i].summary;
-    r = metrics.finish(i, steps, how == LaneEnd::kDuration);
-    if (how == LaneEnd::kDiverged) {
-      results[i].diverged = *d;
-      r.status = EpisodeStatus::kDiverged;
-      r.diverged_time_s = d->time_s();
-      r.diverged_cause = d->cause();
-    }
-  };
-  for (std::size_t i = 0; i < lanes.n; ++i) {
-    lanes.running[i] = true;
-    try {
-      lanes.simulator[i]->check_envelope(initial[i], 0.0);
-    } catch (const SimulationDiverged& d) {
-      lanes.running[i] = false;
-      on_end(i, LaneEnd::kDiverged, &d, 0);
-    }
-  }
-  s.truth = sense<C>(model, s.x, s.yaw, first.plant());
-  if constexpr (C::kPlain) {
-    (void)sink;
-    advance<C, false>(model, s, lanes, control, metrics, on_end);
-  } else {
-    Samples samples(sink, first.ticks().output_every);
-    BothObservers<RunMetrics<L>, Samples> observers{metrics, samples};
-    advance<C, false>(model, s, lanes, control, observers, on_end);
-  }
-}
-
-/// The loop of a plain run (kPlain) or not, its contact branch fixed where it can be.
-template <class Sensors, class L, bool kLag, bool kPlain, bool kCeiling>
-using RunLoop = Loop<Sensors, L, kLag,
-                     !kPlain ? ContactBranch::kPerCall
-                             : (kCeiling ? ContactBranch::kCeiling : ContactBranch::kGeneral)>;
-
-}  // namespace
-}  // namespace engine
-
-template <class Sensors, bool kLag, bool kCeiling>
-QUADFORCE_LANE_CLONES void Simulator::run_lanes(std::span<const Simulator* const> simulations,
-                                                std::span<const PaperController* const> controllers,
-                                                std::span<BatchRunResult> results) {
-  std::array<const PaperController*, kLaneCount> law_of;
-  for (std::size_t lane = 0; lane < kLaneCount; ++lane) {
-    law_of[lane] = controllers[lane < controllers.size() ? lane : 0];
-  }
-  engine::InlinePaperLaw<Lanes4> control(law_of);
-  engine::run_episodes<engine::RunLoop<Sensors, Lanes4, kLag, true, kCeiling>>(simulations, control,
-                                                                              nullptr, results);
-}
 
 // Cloned too: AVX's three-operand encoding saves register copies, 17 % of a lone step's
 // instructions (callgrind: 1724 to 1437). Without FMA its bits are the baseline copy's.
-template <class Sensors, bool kLag, bool kPlain, bool kCeiling, bool kInlineLaw>
+template <class Sensors, bool kLag, bool kPlain, bool kCeiling>
 QUADFORCE_LANE_CLONES void Simulator::run_alone(const Simulator& simulation, Controller& controller,
                                                 SampleSink* sink, BatchRunResult& result) {
   const Simulator* const simulations[1] = {&simulation};
-  const std::span<BatchRunResult> results(&result, 1);
-  if constexpr (kInlineLaw) {
-    engine::InlinePaperLaw<double> control({static_cast<const PaperController*>(&controller)});
-    engine::run_episodes<engine::RunLoop<Sensors, double, kLag, kPlain, kCeiling>>(simulations, control,
-                                                                                  sink, results);
-  } else {
-    engine::VirtualController control(controller, simulation.plant_.mixer());
-    engine::run_episodes<engine::RunLoop<Sensors, double, kLag, kPlain, kCeiling>>(simulations, control,
-                                                                                  sink, results);
-  }
-}
-
-void Simulator::run_batch_lanes(std::span<const Simulator* const> simulations,
-                                std::span<const PaperController* const> controllers,
-                                std::span<BatchRunResult> results) {
-  bool ceilings = true;  // every lane's surface a ceiling: the loop compiles that branch alone
-  for (const Simulator* s : simulations) ceilings = ceilings && s->plant_.ceiling();
-  with_sensor_model(simulations[0]->scenario_.sensors.model, [&]<class Sensors>() {
-    const auto run = [&]<bool kLag>() {
-      if (ceilings) {
-        run_lanes<Sensors, kLag, true>(simulations, controllers, results);
-      } else {
-        run_lanes<Sensors, kLag, false>(simulations, controllers, results);
-      }
-    };
-    if (simulations[0]->plant_.has_lag()) {
-      run.template operator()<true>();
-    } else {
-      run.template operator()<false>();
-    }
-  });
+  engine::VirtualController control(controller, simulation.plant_.mixer());
+  engine::run_episodes<engine::RunLoop<Sensors, double, kLag, kPlain, kCeiling>>(
+      simulations, control, sink, std::span<BatchRunResult>(&result, 1));
 }
 
 void Simulator::run_one(const Simulator& simulation, Controller& controller, SampleSink* sink,
                         BatchRunResult& result) {
   const bool plain = sink == nullptr && simulation.plant_.tool_at_cg();
-  const bool inline_law = dynamic_cast<PaperController*>(&controller) != nullptr;
+  const bool ceiling = simulation.plant_.ceiling();
   with_sensor_model(simulation.scenario_.sensors.model, [&]<class Sensors>() {
-    const bool ceiling = simulation.plant_.ceiling();
     const auto run = [&]<bool kLag>() {
-      if (plain && ceiling && inline_law) {
-        run_alone<Sensors, kLag, true, true, true>(simulation, controller, sink, result);
-      } else if (plain && ceiling) {
-        run_alone<Sensors, kLag, true, true, false>(simulation, controller, sink, result);
-      } else if (plain && inline_law) {
-        run_alone<Sensors, kLag, true, false, true>(simulation, controller, sink, result);
+      if (plain && ceiling) {
+        run_alone<Sensors, kLag, true, true>(simulation, controller, sink, result);
       } else if (plain) {
-        run_alone<Sensors, kLag, true, false, false>(simulation, controller, sink, result);
-      } else if (inline_law) {
-        run_alone<Sensors, kLag, false, false, true>(simulation, controller, sink, result);
+        run_alone<Sensors, kLag, true, false>(simulation, controller, sink, result);
       } else {
-        run_alone<Sensors, kLag, false, false, false>(simulation, controller, sink, result);
+        run_alone<Sensors, kLag, false, false>(simulation, controller, sink, result);
       }
     };
     if (simulation.plant_.has_lag()) {

@@ -30,7 +30,6 @@ SimulationDiverged::SimulationDiverged(double t_s, const std::string& cause)
 Simulator::Simulator(const Scenario& scenario)
     : scenario_(scenario),
       plant_(scenario.plant),
-      structure_(closed_loop_structure(scenario.force_control, scenario.gains.derivative)),
       ticks_(tick_plan(scenario.time)),
       envelope_{scenario.envelope.max_distance_m * scenario.envelope.max_distance_m,
                 scenario.envelope.max_speed_m_s * scenario.envelope.max_speed_m_s,
@@ -94,27 +93,8 @@ bool Simulator::batches_with(const Simulator& other) const {
          ticks_.physics_steps == other.ticks_.physics_steps &&
          plant_.tool_at_cg() && other.plant_.tool_at_cg() &&  // the contact lanes implement
          plant_.has_lag() == other.plant_.has_lag() &&
-         a.controller_kind == b.controller_kind && structure_ == other.structure_ &&
+         a.controller_kind == b.controller_kind &&
          a.sensors.model == b.sensors.model;
-}
-
-std::vector<BatchRunResult> Simulator::run_batch(
-    std::span<const Simulator* const> simulations,
-    std::span<const PaperController* const> controllers) {
-  const std::size_t n = simulations.size();
-  if (n == 0 || n > kLaneCount || controllers.size() != n) {
-    throw std::invalid_argument(
-        "Simulator::run_batch: needs 1 to 4 simulations, one controller each");
-  }
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!simulations[0]->batches_with(*simulations[i]) ||
-        !(controllers[i]->structure() == controllers[0]->structure())) {
-      throw std::invalid_argument("Simulator::run_batch: simulations that cannot share a batch");
-    }
-  }
-  std::vector<BatchRunResult> results(n);
-  run_batch_lanes(simulations, controllers, results);
-  return results;
 }
 
 }  // namespace quadforce

@@ -11,7 +11,6 @@
 #include <vector>
 
 #include "quadforce/control/controller.hpp"
-#include "quadforce/control/paper_controller.hpp"
 #include "quadforce/model/plant.hpp"
 #include "quadforce/sim/envelope.hpp"
 #include "quadforce/sim/metrics.hpp"
@@ -49,9 +48,9 @@ class Simulator {
   /// Checks the time plan (throws std::invalid_argument).
   explicit Simulator(const Scenario& scenario);
 
-  /// Runs the whole duration with `controller` (reset first). `sink` may be null (no
-  /// trajectory); it receives every sample up to a divergence. Throws SimulationDiverged. A
-  /// PaperController's law runs inline, its memory held in the loop (its own is not advanced).
+  /// Runs the whole duration with `controller` (reset first), through its virtual update.
+  /// `sink` may be null (no trajectory); it receives every sample up to a divergence. Throws
+  /// SimulationDiverged. (A kind's compiled law runs inline: CompiledLaw::simulate.)
   RunSummary run(Controller& controller, SampleSink* sink) const;
 
   /// run() without the throw: a divergence ends the run with its summary up to then (status
@@ -59,20 +58,12 @@ class Simulator {
   /// before it (all finite).
   BatchRunResult simulate(Controller& controller, SampleSink* sink) const;
 
-  /// Whether `other` can run in one batch with this simulator: the same physics and control
-  /// steps and number of steps, plants that lanes can step together (tools at the centre of gravity, the same motor-lag setting), and the same
-  /// controller structure (derivative source; force-loop mode, engagement and sign), so that
-  /// every branch of the loop is the same in all lanes. Numbers may differ.
+  /// Whether `other` can run in one batch of lanes with this simulator as far as the engine
+  /// goes: the same physics and control steps and number of steps, the same controller kind
+  /// and sensor model, plants that lanes can step together (tools at the centre of gravity,
+  /// the same motor-lag setting). Numbers may differ. The kind's law decides the rest
+  /// (CompiledLaw::same_branches, engine/compiled_law.hpp).
   bool batches_with(const Simulator& other) const;
-
-  /// Runs up to kLaneCount simulations at once, simulations[i] driven by controllers[i] (each
-  /// built from simulations[i]'s scenario), the whole pipeline in SIMD lanes: plant, contact,
-  /// sensors, controllers, envelope. Every result, summary or divergence, equals what
-  /// simulations[i].run(*controllers[i], nullptr) gives, bit for bit. All must batch with the
-  /// first, and the controllers must share its structure (std::invalid_argument otherwise).
-  /// The controllers' own state is not advanced.
-  static std::vector<BatchRunResult> run_batch(std::span<const Simulator* const> simulations,
-                                               std::span<const PaperController* const> controllers);
 
   const Plant& plant() const { return plant_; }
   const Scenario& scenario() const { return scenario_; }
@@ -96,33 +87,20 @@ class Simulator {
  private:
   friend class EpisodeBatch;  // steps episodes of simulators one control period at a time
 
-  /// run_batch's loop: the engine's tick (engine/advance.hpp) in lanes, compiled once per
-  /// instruction set (engine/run_loops.cpp).
-  template <class Sensors, bool kLag, bool kCeiling>
-  static void run_lanes(std::span<const Simulator* const> simulations,
-                        std::span<const PaperController* const> controllers,
-                        std::span<BatchRunResult> results);
-  /// run's loop: the engine's tick on one episode, the paper's law inline (kInlineLaw: the
-  /// controller is a PaperController), another controller through its virtual update. kPlain:
-  /// no sink and the tool at the centre of gravity, the contact branch fixed (kCeiling). One
-  /// function per case, compiled once per instruction set: a function holding all four loops
-  /// took one episode 5 % more instructions per step.
-  template <class Sensors, bool kLag, bool kPlain, bool kCeiling, bool kInlineLaw>
+  /// run's loop: the engine's tick on one episode, the controller through its virtual update.
+  /// kPlain: no sink and the tool at the centre of gravity, the contact branch fixed
+  /// (kCeiling). One function per case, compiled once per instruction set
+  /// (engine/run_loops.cpp): a function holding all the loops took one episode 5 % more
+  /// instructions per step.
+  template <class Sensors, bool kLag, bool kPlain, bool kCeiling>
   static void run_alone(const Simulator& simulation, Controller& controller, SampleSink* sink,
                         BatchRunResult& result);
-  /// Picks run's run_alone: sensor model, lag, plain, the controller's kind.
+  /// Picks run's run_alone: sensor model, lag, plain.
   static void run_one(const Simulator& simulation, Controller& controller, SampleSink* sink,
                       BatchRunResult& result);
-  /// Picks run_batch's run_lanes: sensor model and lag (the same in every lane: batches_with).
-  static void run_batch_lanes(std::span<const Simulator* const> simulations,
-                              std::span<const PaperController* const> controllers,
-                              std::span<BatchRunResult> results);
 
   Scenario scenario_;
   Plant plant_;
-  /// The structure of the paper's controller the scenario describes (what batches_with
-  /// compares: lanes share their law's branches).
-  ClosedLoopStructure structure_;
   TickPlan ticks_;
   EnvelopeLimits<double> envelope_;
   double ticks_per_second_;  ///< 1 / physics_dt if that is a whole number, else 0

@@ -1,6 +1,6 @@
 #include "quadforce/io/scenario_schema.hpp"
 
-#include "quadforce/sim/controller_registry.hpp"
+#include "quadforce/kinds/controller_registry.hpp"
 
 #include <fmt/format.h>
 
@@ -327,7 +327,7 @@ struct Tables {
       Table<Scenario> t("Scenario::controller_kind, FlightControllerGains");
       t.text("kind", [](Scenario& s) -> std::string& { return s.controller_kind; },
              "The controller that flies the run: a kind registered in the controller registry "
-             "(sim/controller_registry.hpp); paper is the paper's controller (eq. 3-13), "
+             "(kinds/controller_registry.hpp); paper is the paper's controller (eq. 3-13), "
              "built from the keys below and force_control. A program that links quadforce "
              "may register more (examples/feedforward_controller).")
           .choices = [] { return controller_registry().kinds(); };

@@ -4,7 +4,7 @@
 #include "quadforce/io/input_limits.hpp"
 #include "quadforce/io/scenario_schema.hpp"
 #include "quadforce/io/yaml_bounded.hpp"
-#include "quadforce/sim/scenario_check.hpp"
+#include "quadforce/kinds/scenario_check.hpp"
 
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
@@ -444,7 +444,7 @@ void check_relations(const Context& ctx, const YAML::Node& root, const Scenario&
   }
 
   // What running it would check besides (the controller's own checks, its registry's kind):
-  // the core's one verdict (sim/scenario_check.hpp), reported at the key's line or --set.
+  // the core's one verdict (kinds/scenario_check.hpp), reported at the key's line or --set.
   if (const std::optional<ScenarioIssue> issue = check_scenario(s)) fail(issue->key, issue->message);
 }
 

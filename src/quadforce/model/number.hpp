@@ -12,7 +12,7 @@
 
 namespace quadforce {
 
-/// How many episodes a batch of lanes carries (Simulator::run_batch).
+/// How many episodes a batch of lanes carries (CompiledLaw::simulate_lanes, engine/compiled_law.hpp).
 inline constexpr int kLaneCount = 4;
 
 template <class T>

@@ -64,7 +64,7 @@ class Plant {
   VehicleState rk4_step(const VehicleState& x, const Vec4& saturated_command_N,
                         double dt_s) const;
 
-  /// The numbers the equations read (per lane: see Simulator::run_batch).
+  /// The numbers the equations read (per lane: see CompiledLaw::simulate_lanes).
   const PlantCoefficients<double>& coefficients() const { return coefficients_; }
   bool has_lag() const { return has_lag_; }
   /// The tool offset is zero (the case lanes support).

@@ -1,5 +1,5 @@
 // The plant's equations of motion on a flat state, written once for a number type T: double for
-// one episode (Plant), Lanes4 for four at a time (Simulator::run_batch). Both give
+// one episode (Plant), Lanes4 for four at a time (CompiledLaw::simulate_lanes). Both give
 // the same bits per lane: the same IEEE operations in the same order, no contraction into FMA,
 // library functions (tanh) called lane by lane.
 #pragma once

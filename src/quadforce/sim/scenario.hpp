@@ -99,7 +99,7 @@ struct Scenario {
   std::string description;
   TimeSettings time;
   PlantModel plant;
-  /// The controller that flies the run: a kind registered in sim/controller_registry.hpp
+  /// The controller that flies the run: a kind registered in kinds/controller_registry.hpp
   /// (YAML `controller.kind`). "paper", the default, is the paper's controller built from
   /// `gains` and `force_control`; other kinds read what they need of the scenario.
   std::string controller_kind = "paper";

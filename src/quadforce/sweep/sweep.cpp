@@ -16,7 +16,7 @@
 
 #include <sched.h>
 
-#include "quadforce/sim/controller_registry.hpp"
+#include "quadforce/kinds/controller_registry.hpp"
 
 namespace quadforce::sweep {
 namespace {
@@ -197,15 +197,16 @@ RunStatus run_status(EpisodeStatus status) {
 
 namespace {
 
-/// A run ready to start: its scenario loaded and its simulator and controller built.
+/// A run ready to start: its scenario loaded and its simulator and controller built (the
+/// factory's refusal rejects the run here).
 struct PreparedRun {
   explicit PreparedRun(const Scenario& s)
       : simulator(s),
         controller(controller_registry().make(s)),
-        paper(dynamic_cast<const PaperController*>(controller.get())) {}
+        law(controller_registry().compiled_law(s.controller_kind)) {}
   Simulator simulator;
   std::unique_ptr<Controller> controller;
-  const PaperController* paper;  ///< the controller if it is the paper's (it can run in lanes)
+  const CompiledLaw* law;  ///< the kind's compiled law, if it has one (it runs inline, in lanes)
 };
 
 /// Builds run `run`, or records in `out` why it is rejected.
@@ -233,7 +234,7 @@ void record(const BatchRunResult& result, RunOutcome& out) {
 
 /// Runs a prepared run by itself, its result into `out`.
 void run_alone(PreparedRun& p, RunOutcome& out) {
-  record(p.simulator.simulate(*p.controller, nullptr), out);
+  record(controller_registry().simulate(p.simulator, *p.controller, nullptr), out);
 }
 
 }  // namespace
@@ -302,20 +303,22 @@ std::vector<RunOutcome> run_several(const SweepPlan& plan, std::span<const std::
   std::vector<std::unique_ptr<PreparedRun>> prepared(runs.size());
   for (std::size_t i = 0; i < runs.size(); ++i) prepared[i] = prepare(plan, runs[i], out[i]);
 
-  // The first loaded run and those that batch with it share the lanes; the rest run alone.
+  // The first loaded run of a kind with a compiled law and those that share lanes with it run
+  // in lanes; the rest run alone.
   std::vector<std::size_t> lanes;
   std::vector<const Simulator*> sims;
-  std::vector<const PaperController*> controllers;
+  const CompiledLaw* law = nullptr;
+  const ControllerRegistry& registry = controller_registry();
   for (std::size_t i = 0; i < runs.size() && lanes.size() < kLaneCount; ++i) {
-    if (prepared[i] && prepared[i]->paper != nullptr &&
-        (sims.empty() || sims.front()->batches_with(prepared[i]->simulator))) {
+    if (prepared[i] && prepared[i]->law != nullptr &&
+        (sims.empty() || registry.share_lanes(*sims.front(), prepared[i]->simulator))) {
       lanes.push_back(i);
       sims.push_back(&prepared[i]->simulator);
-      controllers.push_back(prepared[i]->paper);
+      law = prepared[i]->law;
     }
   }
   if (!lanes.empty()) {
-    const std::vector<BatchRunResult> results = Simulator::run_batch(sims, controllers);
+    const std::vector<BatchRunResult> results = law->simulate_lanes(sims);
     for (std::size_t j = 0; j < lanes.size(); ++j) {
       record(results[j], out[lanes[j]]);
       prepared[lanes[j]].reset();

@@ -114,8 +114,9 @@ struct RunOutcome {
 /// Loads and runs one run (no trajectory). A rejected value or a divergence is an outcome.
 RunOutcome run_one(const SweepPlan& plan, std::size_t run);
 
-/// Loads and runs up to kLaneCount runs, those that can share their physics steps as one
-/// Simulator::run_batch and the others alone: the outcomes are those of run_one, in order.
+/// Loads and runs up to kLaneCount runs, those that can share SIMD lanes (a kind with a compiled
+/// law, ControllerRegistry::share_lanes) as one CompiledLaw::simulate_lanes and the others
+/// alone: the outcomes are those of run_one, in order.
 std::vector<RunOutcome> run_several(const SweepPlan& plan, std::span<const std::size_t> runs);
 
 struct ExecuteOptions {
@@ -148,7 +149,7 @@ SweepResults execute(const SweepPlan& plan, const ExecuteOptions& options);
 
 /// The scenario of each of `runs` loaded, on `threads` workers, before any of them runs: every
 /// check that `quadforce run` makes (the loader's, the time plan's and the controller's:
-/// sim/scenario_check.hpp). When one is refused: the loader's message for the first such run
+/// kinds/scenario_check.hpp). When one is refused: the loader's message for the first such run
 /// (lowest index) as it is, then "(run R: KEY=VALUE, ...; N of the M runs checked are
 /// refused)"; nullopt when none is.
 std::optional<std::string> refused_runs(const SweepPlan& plan, std::span<const std::size_t> runs,

@@ -260,7 +260,7 @@ Tuner::Tuner(TuneDefinition definition) : def_(std::move(definition)) {
     throw TuneError(as_robust(e.what()));
   }
   // Before the first evaluation, every run of the robust set is checked as `run` would check it
-  // (sim/scenario_check.hpp), at the start and at both ends of every range (the others at their
+  // (kinds/scenario_check.hpp), at the start and at both ends of every range (the others at their
   // start): a value the scenario refuses there is an error, not a penalised evaluation.
   // Without --robust the ends are loaded above; the start (clamped into the ranges) here.
   {

@@ -9,20 +9,15 @@
 #include <optional>
 #include <string>
 
+#include "quadforce/kinds/controller_registry.hpp"
 #include "quadforce/sim/scenario.hpp"
 
 namespace quadforce {
 
-/// Why a scenario cannot run: the scenario key (dotted, as in docs/scenario-format.md) that the
-/// failing value comes from, and what was expected ("expected ..."), without the key.
-struct ScenarioIssue {
-  std::string key;
-  std::string message;
-};
-
 /// The first issue of `scenario` in the order a run meets them (the time plan, then the
-/// controller), or nullopt when `quadforce run` would start it. For a kind other than the
-/// built-in "paper" this builds the controller once through controller_registry() and reports
+/// controller), or nullopt when `quadforce run` would start it. A kind with a check of its own
+/// (ControllerKind::check) is checked by it; for any other this builds the controller once
+/// through controller_registry() and reports
 /// what its factory throws (std::invalid_argument): a message that starts with a scenario key
 /// and ": " is reported at that key, any other at controller.kind.
 std::optional<ScenarioIssue> check_scenario(const Scenario& scenario);

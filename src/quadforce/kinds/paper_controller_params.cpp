@@ -1,4 +1,4 @@
-#include "quadforce/sim/paper_controller_params.hpp"
+#include "quadforce/kinds/paper_controller_params.hpp"
 
 namespace quadforce {
 

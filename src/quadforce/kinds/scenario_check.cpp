@@ -1,10 +1,9 @@
-#include "quadforce/sim/scenario_check.hpp"
+#include "quadforce/kinds/scenario_check.hpp"
 
 #include <charconv>
 #include <stdexcept>
 
-#include "quadforce/sim/controller_registry.hpp"
-#include "quadforce/sim/paper_controller_params.hpp"
+#include "quadforce/kinds/controller_registry.hpp"
 
 namespace quadforce {
 namespace {
@@ -61,24 +60,7 @@ std::optional<ScenarioIssue> check_scenario(const Scenario& s) {
     return ScenarioIssue{"controller.kind", "expected a registered controller kind (" + names +
                                                 "), got '" + s.controller_kind + "'"};
   }
-  if (s.controller_kind == kPaperControllerKind) {
-    // What the registry's "paper" factory checks, without building the controller.
-    if (const PaperControllerIssue issue = PaperController::diagnose(paper_controller_params(s))) {
-      ScenarioIssue out{issue.key, issue.text};
-      // The values a relation between keys compares, which the static text cannot hold.
-      const HybridForceParams& h = s.force_control.hybrid;
-      if (out.key == "force_control.hybrid.contact_speed" && h.contact_speed_m_s > 0.0) {
-        out.message += "; approach_speed = " + number_text(h.approach_speed_m_s) + " m/s, got " +
-                       number_text(h.contact_speed_m_s) + " m/s";
-      } else if (out.key == "force_control.hybrid.residual_time_constant") {
-        out.message += "; kd/kp = " +
-                       number_text(hybrid_derivative_lead_s(s.gains.altitude, s.gains.derivative)) +
-                       " s, got " + number_text(h.residual_time_constant_s) + " s";
-      }
-      return out;
-    }
-    return std::nullopt;
-  }
+  if (registry.has_check(s.controller_kind)) return registry.check(s);
   try {
     (void)registry.make(s);
   } catch (const std::invalid_argument& e) {

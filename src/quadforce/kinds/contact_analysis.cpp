@@ -1,4 +1,4 @@
-#include "quadforce/sim/contact_analysis.hpp"
+#include "quadforce/kinds/contact_analysis.hpp"
 
 #include <algorithm>
 #include <charconv>

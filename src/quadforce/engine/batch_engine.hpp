@@ -1,0 +1,340 @@
+// EpisodeBatch's engine (engine/episode_batch.hpp): the engine's tick (engine/advance.hpp) on
+// groups of four episodes in SIMD lanes, driven one control period per step: advance() to the
+// next control tick, then the episodes' signals. The stages are the tick's own, in its order,
+// so that each lane gives the bits of its episode run alone; what differs from a whole run is
+// who holds the loop: the caller, between steps. Private: engine/episode_batch.cpp instantiates
+// it for rotor-thrust actions, a compiled law (engine/compiled_law_of.hpp) for force
+// set-points, each function once per instruction set (QUADFORCE_LANE_CLONES); they hand Lanes4
+// values to each other through memory only.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "quadforce/engine/advance.hpp"
+#include "quadforce/engine/episode_batch.hpp"
+#include "quadforce/engine/observers.hpp"
+#include "quadforce/lanes/lanes4.hpp"
+
+namespace quadforce::engine {
+
+/// What EpisodeBatch asks of its engine.
+class BatchEngine {
+ public:
+  virtual ~BatchEngine() = default;
+  /// Episode i's law numbers from `scenario` (before restart; throws std::invalid_argument
+  /// when they cannot be made, episode i unchanged).
+  virtual void load(std::size_t i, const Scenario& scenario) = 0;
+  /// Slot i (an episode, or an idle lane of the last group) takes its episode's data anew.
+  virtual void restart(std::size_t i) = 0;
+  virtual void step(std::span<const double> actions, std::span<const std::uint8_t> hold) = 0;
+};
+
+/// No law: the action is the rotor thrusts.
+struct NoLaw {
+  template <class T>
+  struct Coefficients {};
+  template <class T>
+  struct Memory {};
+  struct Structure {};
+  static Coefficients<double> coefficients(const Scenario&) { return {}; }
+  static Structure structure(const Scenario&) { return {}; }
+};
+
+namespace batch_lanes {
+
+/// Lane `lane` of a mask (a bool for one episode) set to b.
+template <class M>
+void set_mask_lane(M& m, std::size_t lane, bool b) {
+  if constexpr (std::is_same_v<M, bool>) {
+    (void)lane;
+    m = b;
+  } else {
+    m[lane] = b ? -1 : 0;
+  }
+}
+
+// scatter_lane, zero_lane and copy_lane (lanes/lanes4.hpp), and their one-episode forms.
+template <template <class> class S, class L>
+void scatter_to_lane(S<L>& lanes, std::size_t lane, const S<double>& one) {
+  if constexpr (kIsLanes<L>) {
+    scatter_lane<S>(lanes, lane, one);
+  } else {
+    (void)lane;
+    lanes = one;
+  }
+}
+template <bool kLanes, class S>
+void zero_the_lane(S& lanes, std::size_t lane) {
+  if constexpr (kLanes) {
+    zero_lane(lanes, lane);
+  } else {
+    (void)lane;
+    lanes = S{};
+  }
+}
+template <bool kLanes, class S>
+void copy_the_lane(S& to, const S& from, std::size_t lane) {
+  if constexpr (kLanes) {
+    copy_lane(to, from, lane);
+  } else {
+    (void)lane;
+    to = from;
+  }
+}
+
+
+}  // namespace batch_lanes
+using namespace batch_lanes;
+
+/// L = Lanes4: four episodes per group; L = double with kTool: the one episode of a batch
+/// whose tool is away from the centre of gravity (the Simulator's one-episode loop). Law: a
+/// compiled law (engine/compiled_law_of.hpp) driven by force set-points, or NoLaw (the action
+/// is the rotor thrusts).
+template <class Sensors, class L, bool kLag, bool kCeiling, bool kTool, class Law>
+struct LaneEngine final : BatchEngine {
+  static constexpr std::size_t kWidth = kLanesOf<L>;  // episodes per group
+  static_assert(!kTool || !kIsLanes<L>, "lanes run tools at the centre of gravity only");
+  static constexpr bool kNoLaw = std::is_same_v<Law, NoLaw>;  // rotor-thrust actions
+  /// The engine's loop: lanes with their contact branch fixed, or (kTool) one episode with the
+  /// plant's tool, its branch chosen per call, as the Simulator runs it.
+  using C = Loop<Sensors, L, kLag,
+                         kTool ? ContactBranch::kPerCall
+                               : (kCeiling ? ContactBranch::kCeiling
+                                           : ContactBranch::kGeneral)>;
+
+  /// Four episodes' numbers, lane i of each the episode of slot 4 g + i. Aligned for AVX:
+  /// code compiled for the baseline gives Lanes4 16-byte alignment, and the AVX2 copy of the
+  /// engine's functions, which assumes 32, would otherwise fault on half of the heap's groups.
+  struct alignas(32) Group {
+    EpisodeModel<L> model;
+    typename C::State state;
+    [[no_unique_address]] typename Law::template Coefficients<L> law;
+    [[no_unique_address]] typename Law::template Memory<L> memory{};
+  };
+
+  /// kRotorThrusts: the action is the command, lane by lane; a lane that does not run keeps
+  /// its command.
+  struct ThrustActions {
+    static constexpr const char* kNonFiniteCause = "the action holds a non-finite rotor thrust";
+    const Group& g;
+    std::span<const double> actions;  // of the group's first episode on
+    const std::array<bool, kWidth>& running;
+    [[gnu::always_inline]] void update(const L&, const SensedState<L>&, ReferenceSignals<L>&,
+                                       double, L (&rotor)[4], ControllerOutput*) {
+      for (std::size_t lane = 0; lane < kWidth; ++lane) {
+        for (std::size_t j = 0; j < 4; ++j) {
+          set_lane(rotor[j], lane,
+                   running[lane] ? actions[lane * 4 + j] : lane_value(g.state.command[j], lane));
+        }
+      }
+    }
+  };
+
+  /// kForceSetpoint: the law with the action's f_d in place of the schedule's; its signals go
+  /// to the episodes that run.
+  struct ForceSetpoints {
+    static constexpr const char* kNonFiniteCause = "the controller produced a non-finite rotor command";
+    LaneEngine& e;
+    Group& g;
+    std::size_t first;  // the group's first episode
+    std::span<const double> actions;
+    const std::array<bool, kWidth>& running;
+    [[gnu::always_inline]] void update(const L& t_s, const SensedState<L>& m,
+                                       ReferenceSignals<L>& r, double dt_s, L (&rotor)[4],
+                                       ControllerOutput*) {
+      for (std::size_t lane = 0; lane < kWidth; ++lane) {
+        if (running[lane]) set_lane(r.force_N, lane, actions[lane]);
+      }
+      const LawOutput<L> o = Law::update(g.law, e.structure, g.memory, t_s, m, r, dt_s);
+      for (int j = 0; j < 4; ++j) rotor[j] = o.rotor_N[j];
+      for (std::size_t lane = 0; lane < kWidth; ++lane) {
+        if (!running[lane]) continue;
+        EpisodeSignals& sig = e.batch.episodes_[first + lane].signals;
+        sig.z_c_m = lane_value(o.z_c_m, lane);
+        sig.z_cmd_m = lane_value(o.z_cmd_m, lane);
+        sig.force_control_engaged = lane_value(o.engaged, lane) != 0;
+      }
+    }
+  };
+
+  explicit LaneEngine(EpisodeBatch& b)
+      : batch(b),
+        structure(Law::structure(b.episodes_[0].simulator->scenario())),
+        groups((b.size() + kWidth - 1) / kWidth),
+        references(groups.size() * kWidth),
+        coefficients(b.size()) {
+    for (std::size_t i = 0; i < b.size(); ++i) load(i, b.episodes_[i].simulator->scenario());
+    for (std::size_t i = 0; i < groups.size() * kWidth; ++i) restart(i);
+  }
+
+  void load(std::size_t i, const Scenario& scenario) override {
+    coefficients[i] = Law::coefficients(scenario);
+  }
+  void restart(std::size_t i) override { restart_slot(*this, i); }
+  void step(std::span<const double> actions, std::span<const std::uint8_t> hold) override {
+    step_groups(*this, actions, hold);
+  }
+
+  /// The episode of slot i: an idle lane of the last group repeats the group's first episode.
+  std::size_t episode_of(std::size_t slot) const {
+    return slot < batch.size() ? slot : slot - slot % kWidth;
+  }
+
+  /// Episode `i` (lane `lane` of g) at its current tick: its signals, from the measurement.
+  [[gnu::always_inline]] void write_signals(Group& g, std::size_t lane, std::size_t i) {
+    const typename C::State& st = g.state;
+    const SensedState<L> m = Sensors::measure(true_state<L>(st.x, st.truth));
+    EpisodeBatch::Episode& e = batch.episodes_[i];
+    EpisodeSignals& s = e.signals;
+    s.tick = static_cast<long long>(lane_value(st.tick, lane));
+    const double t = lane_value(st.t_s, lane);
+    ControllerInput& in = s.measured;
+    in.t_s = t;
+    measured_input(m, lane, in);
+    const ReferencesAt& r = references[i]->at(t);
+    in.z_ref_m = r.flight.z_m;
+    in.roll_ref_rad = r.flight.roll_rad;
+    in.pitch_ref_rad = r.flight.pitch_rad;
+    in.yaw_ref_rad = r.flight.yaw_rad;
+    in.f_desired_N = r.force_N;
+    for (std::size_t k = 0; k < 4; ++k) {
+      s.command_N[k] = lane_value(st.command[k], lane);
+      if constexpr (kLag) {
+        s.rotor_thrust_N[k] = lane_value(st.x[13 + k], lane);
+      } else {
+        s.rotor_thrust_N[k] = lane_value(st.command[k], lane);
+      }
+    }
+    s.penetration_m = lane_value(st.truth.contact.penetration_m, lane);
+    s.saturated = lane_value(st.saturated, lane) != 0;
+    if (batch.action_ == BatchAction::kRotorThrusts) s.z_cmd_m = in.z_ref_m;
+  }
+
+  static QUADFORCE_LANE_CLONES void restart_slot(LaneEngine& e, std::size_t slot) {
+    Group& g = e.groups[slot / kWidth];
+    typename C::State& st = g.state;
+    const std::size_t lane = slot % kWidth;
+    const std::size_t i = e.episode_of(slot);
+    EpisodeBatch::Episode& episode = e.batch.episodes_[i];
+    const Simulator& sim = *episode.simulator;
+    scatter_to_lane<PlantCoefficients>(g.model.plant, lane, sim.plant().coefficients());
+    scatter_to_lane<EnvelopeLimits>(g.model.envelope, lane, sim.envelope());
+    set_lane(g.model.last_tick, lane, double(sim.ticks().physics_steps));
+    if constexpr (!kNoLaw) {
+      scatter_to_lane<Law::template Coefficients>(g.law, lane, e.coefficients[i]);
+      zero_the_lane<kIsLanes<L>>(g.memory, lane);  // a law's memory starts at zero
+    }
+    zero_the_lane<kIsLanes<L>>(st, lane);
+    const VehicleState x0 = sim.initial_state();
+    const FlatState<double, kLag> flat = Plant::flatten<kLag>(x0);
+    for (std::size_t k = 0; k < flat.size(); ++k) set_lane(st.x[k], lane, flat[k]);
+    set_lane(st.t_s, lane, sim.time_of(0));
+    st.yaw.restart_lane(lane, sim.scenario().initial.attitude.yaw_rad);
+    e.references[slot].emplace(sim.scenario().references);
+    // The sense stage of tick 0 for this lane alone: the other lanes keep their tick's.
+    YawUnwrapper<L> yaw = st.yaw;
+    const TickTruth<L> truth = sense<C>(g.model, st.x, yaw, sim.plant());
+    copy_the_lane<kIsLanes<L>>(st.truth, truth, lane);
+    st.yaw.restart_lane(lane, lane_value(yaw.unwrapped(), lane));
+    if (slot != i) return;
+    EpisodeSignals& s = episode.signals;
+    s = EpisodeSignals{};
+    episode.cause.clear();
+    e.write_signals(g, lane, i);
+    try {
+      sim.check_envelope(x0, s.measured.t_s);
+    } catch (const SimulationDiverged& d) {
+      s.end = EpisodeEnd::kDiverged;
+      episode.cause = d.cause();
+    }
+  }
+
+  static QUADFORCE_LANE_CLONES void step_groups(LaneEngine& e, std::span<const double> actions,
+                                                std::span<const std::uint8_t> hold) {
+    EpisodeBatch& b = e.batch;
+    const std::size_t n = b.size();
+    const std::size_t width = action_size(b.action_);
+    for (std::size_t gi = 0; gi < e.groups.size(); ++gi) {
+      Group& g = e.groups[gi];
+      const std::size_t first = gi * kWidth;
+      typename C::Lanes lanes;
+      lanes.n = kWidth;
+      std::array<bool, kWidth> held{};  // running, but held where they are this step
+      bool any_running = false, any_held = false;
+      for (std::size_t lane = 0; lane < kWidth; ++lane) {
+        const std::size_t i = first + lane;
+        const bool runs = i < n && b.episodes_[i].signals.end == EpisodeEnd::kRunning;
+        held[lane] = runs && !hold.empty() && hold[i] != 0;
+        lanes.running[lane] = runs && !held[lane];
+        lanes.simulator[lane] = b.episodes_[e.episode_of(i)].simulator.get();
+        lanes.references[lane] = &*e.references[i];
+        any_running = any_running || lanes.running[lane];
+        any_held = any_held || held[lane];
+      }
+      if (!any_running) continue;
+      // The group advances as a whole: held lanes get their numbers back afterwards.
+      std::optional<Group> before;
+      if (any_held) before.emplace(g);
+      const std::array<bool, kWidth> running = lanes.running;  // this step's, for the actions
+      // Lane `lane` ends: its signals stay as they are at this tick.
+      const auto on_end = [&](std::size_t lane, LaneEnd how, const SimulationDiverged* d,
+                            long long) {
+        EpisodeBatch::Episode& episode = b.episodes_[first + lane];
+        e.write_signals(g, lane, first + lane);
+        episode.signals.end = how == LaneEnd::kDuration ? EpisodeEnd::kDuration
+                                                                : EpisodeEnd::kDiverged;
+        episode.cause = d != nullptr ? d->cause() : std::string();
+      };
+      NoObserver none;
+      const std::span<const double> group_actions =
+          actions.subspan(first * width, std::min(kWidth, n - first) * width);
+      if constexpr (kNoLaw) {
+        ThrustActions control{g, group_actions, running};
+        advance<C, true>(g.model, g.state, lanes, control, none, on_end);
+      } else {
+        ForceSetpoints control{e, g, first, group_actions, running};
+        advance<C, true>(g.model, g.state, lanes, control, none, on_end);
+      }
+      for (std::size_t lane = 0; lane < kWidth; ++lane) {
+        if (lanes.running[lane]) e.write_signals(g, lane, first + lane);
+        if (held[lane]) copy_the_lane<kIsLanes<L>>(g, *before, lane);
+      }
+    }
+  }
+
+  EpisodeBatch& batch;
+  typename Law::Structure structure;
+  std::vector<Group> groups;
+  std::vector<std::optional<ReferenceTracker>> references;  // per slot, into its scenario
+  std::vector<typename Law::template Coefficients<double>> coefficients;  // per episode
+};
+
+
+/// The batch engine of `batch`'s episodes (they fit one another: EpisodeBatch checks) with Law:
+/// its sensor model, lag, kind of surface, and lanes or (a tool away from the centre of
+/// gravity, one episode) not.
+template <class Law>
+std::unique_ptr<BatchEngine> make_batch_engine(EpisodeBatch& batch) {
+  const Simulator& first = *batch.episodes_[0].simulator;
+  return with_sensor_model(first.scenario().sensors.model, [&]<class Sensors>() {
+    const auto make = [&]<bool kLag>() -> std::unique_ptr<BatchEngine> {
+      if (batch.tool_engine_) {
+        return std::make_unique<LaneEngine<Sensors, double, kLag, false, true, Law>>(batch);
+      }
+      if (first.plant().ceiling()) {
+        return std::make_unique<LaneEngine<Sensors, Lanes4, kLag, true, false, Law>>(batch);
+      }
+      return std::make_unique<LaneEngine<Sensors, Lanes4, kLag, false, false, Law>>(batch);
+    };
+    return first.plant().has_lag() ? make.template operator()<true>()
+                                   : make.template operator()<false>();
+  });
+}
+
+}  // namespace quadforce::engine
