@@ -28,6 +28,7 @@ quadforce_test_suite(quadforce_io_tests io quadforce_io yaml-cpp fmt::fmt ZLIB::
 quadforce_test_suite(quadforce_cli_tests cli quadforce_io fmt::fmt ZLIB::ZLIB)
 quadforce_test_suite(quadforce_view_tests view quadforce_view nlohmann_json::nlohmann_json)
 quadforce_test_suite(quadforce_scenario_tests scenarios quadforce_io)
+quadforce_test_suite(quadforce_engine_tests engine quadforce_io)
 quadforce_test_suite(quadforce_sweep_tests sweep quadforce_sweep)
 quadforce_test_suite(quadforce_tune_tests tune quadforce_tune)
 quadforce_test_suite(quadforce_alloc_tests alloc quadforce_core)

@@ -76,9 +76,10 @@ struct EpisodeModel {
 
 /// What a tick changes, lane i episode i's (mjData): one type for every driver. Only numbers
 /// of the lane type, so that a lane of it can be copied or zeroed (lanes/lanes4.hpp).
-template <class L, bool kLagV>
+template <class L, bool kLagV, class SensorsT>
 struct EpisodeState {
   static constexpr bool kLag = kLagV;
+  using Sensors = SensorsT;
   FlatState<L, kLag> x{};
   L command[4] = {};      ///< saturated rotor command (N), held between control updates
   L held_U[4] = {};       ///< its rotor wrench, for RK4 without lag
@@ -88,6 +89,8 @@ struct EpisodeState {
   ReferenceSignals<L> reference{};  ///< of the last control update
   L tick{};               ///< physics ticks since the episode's start (whole numbers)
   L t_s{};                ///< the time of `tick` (s)
+  /// The sensor model's memory (its samples in flight); nothing for ideal sensors.
+  [[no_unique_address]] typename SensorsT::template State<L> sensor{};
 };
 
 /// Who the lanes are: what is per episode but not numbers of the lane type.
@@ -112,7 +115,7 @@ struct Loop {
   static constexpr bool kPlain = kBranchV != ContactBranch::kPerCall;
   static constexpr std::size_t kLanes = kLanesOf<LT>;
   static_assert(kPlain || !kIsLanes<LT>, "lanes run the plain loop only");
-  using State = EpisodeState<LT, kLagV>;
+  using State = EpisodeState<LT, kLagV, SensorsT>;
   using Lanes = LaneSet<kLanes>;
 };
 
@@ -201,6 +204,17 @@ template <class C>
   return truth;
 }
 
+/// The sensor model samples the truth of s's tick (stateful models only).
+template <class C>
+[[gnu::always_inline]] inline void sample_sensors(typename C::State& s, const SensorPlan& plan) {
+  if constexpr (C::Sensors::kStateful) {
+    C::Sensors::sample(s.sensor, true_state<typename C::L>(s.x, s.truth), s.tick, plan);
+  } else {
+    (void)s;
+    (void)plan;
+  }
+}
+
 /// Why a lane ended, for the driver's on_end(lane, how, divergence or null).
 enum class LaneEnd { kDuration, kDiverged };
 
@@ -225,6 +239,7 @@ template <class C, bool kPause, class Control, class Observer, class OnEnd>
   const double rate = first.ticks_per_second();
   const double control_dt = first.scenario().time.control_dt_s;
   const long long control_every = first.ticks().control_every;
+  const SensorPlan plan = SensorPlan::of(first.scenario().sensors, dt);
   const bool tool_at_cg = C::kPlain || lone.tool_at_cg();
   ControllerOutput* const record = observer.record();
 
@@ -249,7 +264,7 @@ template <class C, bool kPause, class Control, class Observer, class OnEnd>
   const auto control_update = [&](L (&rotor)[4]) QUADFORCE_STAGE {
     const SensedState<L> truth = true_state<L>(s.x, s.truth);
     // A reference: ideal sensors hand the truth itself over, without a copy.
-    const auto& measured = C::Sensors::measure(truth);
+    const auto& measured = C::Sensors::measure(s.sensor, truth, s.tick, plan);
     for (std::size_t lane = 0; lane < kLanes; ++lane) {
       const ReferencesAt& r = lanes.references[lane]->at(lane_value(s.t_s, lane));
       set_lane(s.reference.z_m, lane, r.flight.z_m);
@@ -308,6 +323,7 @@ template <class C, bool kPause, class Control, class Observer, class OnEnd>
     const Mask<L> inside = episode::inside_envelope(
         model.envelope, episode::StateView<L>{&s.x[0], &s.x[3], &s.x[6], &s.x[10], thrust});
     s.truth = sense<C>(model, s.x, s.yaw, lone);
+    sample_sensors<C>(s, plan);
     if (!all(inside)) {
       for (std::size_t i = 0; i < lanes.n; ++i) {
         if (!lanes.running[i] || lane_value(inside, i) != 0) continue;

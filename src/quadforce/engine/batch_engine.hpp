@@ -165,6 +165,8 @@ struct LaneEngine final : BatchEngine {
 
   explicit LaneEngine(EpisodeBatch& b)
       : batch(b),
+        plan(SensorPlan::of(b.episodes_[0].simulator->scenario().sensors,
+                            b.episodes_[0].simulator->scenario().time.physics_dt_s)),
         structure(Law::structure(b.episodes_[0].simulator->scenario())),
         groups((b.size() + kWidth - 1) / kWidth),
         references(groups.size() * kWidth),
@@ -189,7 +191,8 @@ struct LaneEngine final : BatchEngine {
   /// Episode `i` (lane `lane` of g) at its current tick: its signals, from the measurement.
   [[gnu::always_inline]] void write_signals(Group& g, std::size_t lane, std::size_t i) {
     const typename C::State& st = g.state;
-    const SensedState<L> m = Sensors::measure(true_state<L>(st.x, st.truth));
+    const SensedState<L> truth = true_state<L>(st.x, st.truth);
+    const SensedState<L> m = Sensors::measure(st.sensor, truth, st.tick, plan);
     EpisodeBatch::Episode& e = batch.episodes_[i];
     EpisodeSignals& s = e.signals;
     s.tick = static_cast<long long>(lane_value(st.tick, lane));
@@ -203,6 +206,8 @@ struct LaneEngine final : BatchEngine {
     in.pitch_ref_rad = r.flight.pitch_rad;
     in.yaw_ref_rad = r.flight.yaw_rad;
     in.f_desired_N = r.force_N;
+    s.truth = in;  // the time and references; then the true state and contact
+    measured_input(truth, lane, s.truth);
     for (std::size_t k = 0; k < 4; ++k) {
       s.command_N[k] = lane_value(st.command[k], lane);
       if constexpr (kLag) {
@@ -242,6 +247,9 @@ struct LaneEngine final : BatchEngine {
     const TickTruth<L> truth = sense<C>(g.model, st.x, yaw, sim.plant());
     copy_the_lane<kIsLanes<L>>(st.truth, truth, lane);
     st.yaw.restart_lane(lane, lane_value(yaw.unwrapped(), lane));
+    // The sensors' first sample (the other lanes' at their tick, if due, are taken again: the
+    // same truth, the same numbers).
+    sample_sensors<C>(st, e.plan);
     if (slot != i) return;
     EpisodeSignals& s = episode.signals;
     s = EpisodeSignals{};
@@ -309,6 +317,7 @@ struct LaneEngine final : BatchEngine {
   }
 
   EpisodeBatch& batch;
+  SensorPlan plan;  ///< the batch's sensors (the same in every episode)
   typename Law::Structure structure;
   std::vector<Group> groups;
   std::vector<std::optional<ReferenceTracker>> references;  // per slot, into its scenario

@@ -79,8 +79,8 @@ std::string EpisodeBatch::misfit(const Scenario& scenario, const Simulator& simu
     return "environment.surface: a ceiling in some episodes of the batch and another surface in "
            "others";
   }
-  if (scenario.sensors.model != a.sensors.model) {
-    return "sensors.model: differs from the batch's";
+  if (!(scenario.sensors == a.sensors)) {
+    return "sensors: the model or its parameters differ from the batch's";
   }
   if (action_ == BatchAction::kForceSetpoint && !law_->same_branches(scenario, a)) {
     return "force_control.mode, force_control.engage.mode and controller.derivative must be the "

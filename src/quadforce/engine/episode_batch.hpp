@@ -46,9 +46,13 @@ enum class EpisodeEnd : std::uint8_t {
 /// Frames and units as in ControllerInput (docs/conventions.md).
 struct EpisodeSignals {
   long long tick = 0;  ///< physics ticks since the episode's start
-  /// What a controller is given at this tick: the measured state and contact, and the
-  /// scenario's references at measured.t_s (f_desired_N is the schedule's, not the action's).
+  /// What a controller is given at this tick: the measured state and contact (the sensor
+  /// model's, sim/sensors.hpp), and the scenario's references at measured.t_s (f_desired_N is
+  /// the schedule's, not the action's).
   ControllerInput measured;
+  /// The true state and contact at this tick, beside the same time and references: what the
+  /// trajectory and the metrics show (equal to `measured` with ideal sensors).
+  ControllerInput truth;
   double rotor_thrust_N[4] = {};  ///< the rotors' thrust now (N): the lag's states, or the command
   double command_N[4] = {};       ///< the command in force, after the thrust limits (N)
   double penetration_m = 0.0;     ///< tool depth beyond the surface (m); negative when apart

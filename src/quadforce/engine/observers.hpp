@@ -77,7 +77,8 @@ class RunMetrics {
 /// (lane 0 of a one-episode loop), with the signals of the control update in force.
 class Samples {
  public:
-  Samples(SampleSink* sink, long long output_every) : sink_(sink), output_every_(output_every) {}
+  Samples(SampleSink* sink, long long output_every, const SensorPlan& plan)
+      : sink_(sink), output_every_(output_every), plan_(plan) {}
 
   template <class S, class Lanes>
   void observe(const S& s, const Lanes& lanes) {
@@ -87,7 +88,9 @@ class Samples {
     sample_.state = batch_detail::lane_of<double, S::kLag>(s.x, 0, held_command(s.command, 0));
     sample_.euler = {s.truth.euler.roll_rad, s.truth.euler.pitch_rad, s.truth.euler.yaw_rad};
     sample_.contact = contact_state_of(s.truth.contact);  // the sense stage's, of this tick
-    sample_.f_measured_N = sample_.contact.normal_force_N;  // ideal force sensor
+    // What the force sensor reads at this tick (the truth itself with ideal sensors).
+    sample_.f_measured_N =
+        S::Sensors::force_reading(s.sensor, true_state<double>(s.x, s.truth), s.tick, plan_, 0);
     sink_->on_sample(sample_);
   }
   ControllerOutput* record() { return sink_ != nullptr ? &sample_.control : nullptr; }
@@ -96,6 +99,7 @@ class Samples {
  private:
   SampleSink* sink_;
   long long output_every_;
+  SensorPlan plan_;
   long long next_output_ = 0;
   Sample sample_;  ///< its control part written at the control updates and held in between
 };

@@ -76,11 +76,13 @@ template <class C, class Control>
     }
   }
   s.truth = sense<C>(model, s.x, s.yaw, first.plant());
+  sample_sensors<C>(s, SensorPlan::of(first.scenario().sensors, first.scenario().time.physics_dt_s));
   if constexpr (C::kPlain) {
     (void)sink;
     advance<C, false>(model, s, lanes, control, metrics, on_end);
   } else {
-    Samples samples(sink, first.ticks().output_every);
+    Samples samples(sink, first.ticks().output_every,
+                    SensorPlan::of(first.scenario().sensors, first.scenario().time.physics_dt_s));
     BothObservers<RunMetrics<L>, Samples> observers{metrics, samples};
     advance<C, false>(model, s, lanes, control, observers, on_end);
   }

@@ -94,7 +94,7 @@ bool Simulator::batches_with(const Simulator& other) const {
          plant_.tool_at_cg() && other.plant_.tool_at_cg() &&  // the contact lanes implement
          plant_.has_lag() == other.plant_.has_lag() &&
          a.controller_kind == b.controller_kind &&
-         a.sensors.model == b.sensors.model;
+         a.sensors == b.sensors;
 }
 
 }  // namespace quadforce

@@ -60,7 +60,7 @@ class Simulator {
 
   /// Whether `other` can run in one batch of lanes with this simulator as far as the engine
   /// goes: the same physics and control steps and number of steps, the same controller kind
-  /// and sensor model, plants that lanes can step together (tools at the centre of gravity,
+  /// and sensors (model and parameters), plants that lanes can step together (tools at the centre of gravity,
   /// the same motor-lag setting). Numbers may differ. The kind's law decides the rest
   /// (CompiledLaw::same_branches, engine/compiled_law.hpp).
   bool batches_with(const Simulator& other) const;

@@ -196,7 +196,8 @@ const NameTable<CorrectionSign> kCorrectionSignNames{
 const NameTable<EngageMode> kEngageNames{{"on_contact", EngageMode::kOnContact},
                                          {"at_time", EngageMode::kAtTime},
                                          {"always", EngageMode::kAlways}};
-const NameTable<SensorModel> kSensorModelNames{{"ideal", SensorModel::kIdeal}};
+const NameTable<SensorModel> kSensorModelNames{{"ideal", SensorModel::kIdeal},
+                                                {"sampled_force", SensorModel::kSampledForce}};
 
 constexpr const char* kMultiple =
     "an integer multiple of physics_dt; at most 10^10 steps ([limits](#limits))";
@@ -512,7 +513,17 @@ struct Tables {
       t.choice("model", [](SensorParams& p) -> SensorModel& { return p.model; },
                kSensorModelNames,
                "What the controllers are given at each control update (sim/sensors.hpp). ideal: "
-               "the true state and the true contact force, as the paper assumes.");
+               "the true state and the true contact force, as the paper assumes. "
+               "sampled_force: the state ideal, the contact force and torque sampled every "
+               "force_sample_period, held, and delayed by force_delay (0 until the first sample "
+               "arrives).");
+      t.number("force_sample_period",
+               [](SensorParams& p) -> double& { return p.force_sample_period_s; }, "s", kPositive,
+               "sampled_force: the period of the force/torque samples.")
+          .relation = "a whole multiple of physics_dt";
+      t.number("force_delay", [](SensorParams& p) -> double& { return p.force_delay_s; }, "s",
+               kNonNegative, "sampled_force: the transport delay from a sample to the controller.")
+          .relation = "a whole multiple of physics_dt, at most 62 force_sample_period";
       sensors = t.done();
     }
     {

@@ -37,6 +37,39 @@ std::optional<ScenarioIssue> check_time(const TimeSettings& t) {
   return std::nullopt;
 }
 
+/// The sensor model's checks across keys (its keys' own ranges are the schema's).
+std::optional<ScenarioIssue> check_sensors(const SensorParams& p, double physics_dt_s) {
+  const SensorParams defaults;
+  if (p.model != SensorModel::kSampledForce) {
+    if (p.force_sample_period_s != defaults.force_sample_period_s) {
+      return ScenarioIssue{"sensors.force_sample_period",
+                           "used by sensors.model sampled_force only; leave it out"};
+    }
+    if (p.force_delay_s != defaults.force_delay_s) {
+      return ScenarioIssue{"sensors.force_delay", "used by sensors.model sampled_force only; leave it out"};
+    }
+    return std::nullopt;
+  }
+  const long long every = whole_ratio(p.force_sample_period_s, physics_dt_s);
+  if (every == 0) {
+    return ScenarioIssue{"sensors.force_sample_period",
+                         "expected a positive integer multiple of physics_dt = " +
+                             number_text(physics_dt_s) + " s"};
+  }
+  const long long delay = p.force_delay_s == 0.0 ? 0 : whole_ratio(p.force_delay_s, physics_dt_s);
+  if (p.force_delay_s != 0.0 && delay == 0) {
+    return ScenarioIssue{"sensors.force_delay", "expected 0 or an integer multiple of physics_dt = " +
+                                                    number_text(physics_dt_s) + " s"};
+  }
+  if (delay > SampledForceSensor::kMaxDelaySamples * every) {
+    return ScenarioIssue{"sensors.force_delay",
+                         "expected at most " + std::to_string(SampledForceSensor::kMaxDelaySamples) +
+                             " force_sample_period (the samples in flight), got " +
+                             number_text(p.force_delay_s) + " s"};
+  }
+  return std::nullopt;
+}
+
 /// A message's leading scenario key ("a.b_c.d: ..."), or empty.
 std::string leading_key(const std::string& message) {
   const std::size_t colon = message.find(": ");
@@ -53,6 +86,7 @@ std::string leading_key(const std::string& message) {
 
 std::optional<ScenarioIssue> check_scenario(const Scenario& s) {
   if (std::optional<ScenarioIssue> issue = check_time(s.time)) return issue;
+  if (std::optional<ScenarioIssue> issue = check_sensors(s.sensors, s.time.physics_dt_s)) return issue;
   ControllerRegistry& registry = controller_registry();
   if (!registry.contains(s.controller_kind)) {
     std::string names;
