@@ -12,6 +12,7 @@ add_library(quadforce_core
   control/pid.cpp
   control/rotor_replay.cpp
   sim/contact_analysis.cpp
+  sim/controller_params.cpp
   sim/controller_registry.cpp
   sim/metrics.cpp
   sim/paper_controller_params.cpp

@@ -154,6 +154,17 @@ class Table {
     return f;
   }
 
+  /// The parameters of the registered kind that get_kind(s) names, held in get(s).
+  template <class Get, class GetKind>
+  SchemaField& kind_params(std::string key, Get get, GetKind get_kind, std::string doc) {
+    SchemaField& f = add(std::move(key), FieldKind::kKindParams, "", std::move(doc));
+    f.kind_params = [get](void* o) -> ControllerParamValues& { return get(*static_cast<S*>(o)); };
+    f.kind_of_params = [get_kind](void* o) -> const std::string& {
+      return get_kind(*static_cast<S*>(o));
+    };
+    return f;
+  }
+
   /// The entry added last, to refine it.
   SchemaField& last() { return table_.fields.back(); }
 
@@ -351,6 +362,13 @@ struct Tables {
            "Pitch PID, eq. (6): u_theta (N m) per rad.");
       axis("yaw", &FlightControllerGains::yaw, "N m",
            "Yaw PID, eq. (6): u_psi (N m) per rad; the yaw error is wrapped to [−π, π).");
+      t.kind_params(
+          "params", [](Scenario& s) -> ControllerParamValues& { return s.controller_params; },
+          [](Scenario& s) -> const std::string& { return s.controller_kind; },
+          "The parameters of the controller kind that kind names, declared when it was "
+          "registered (sim/controller_registry.hpp; quadforce schema lists each kind's): each "
+          "a number in its range. A key of another kind, or of none, is refused. paper has "
+          "none.");
       controller = t.done();
     }
     {
@@ -625,7 +643,8 @@ std::string type_of(const SchemaField& f) {
     case FieldKind::kText: return f.choices ? "choice" : "string";
     case FieldKind::kChoice: return "choice";
     case FieldKind::kSchedule: return "schedule";
-    case FieldKind::kSection: return "mapping";
+    case FieldKind::kSection:
+    case FieldKind::kKindParams: return "mapping";
   }
   return "?";
 }
@@ -653,6 +672,7 @@ std::string default_of(const SchemaField& f, void* object, bool markdown) {
       return s.changes().empty() ? code(num(s.initial_value())) : "a schedule";
     }
     case FieldKind::kSection: return "";
+    case FieldKind::kKindParams: return "each parameter's default";
   }
   return "";
 }
@@ -677,6 +697,8 @@ std::string accepted_of(const SchemaField& f, bool markdown) {
       break;
     case FieldKind::kSchedule: a = "any values"; break;
     case FieldKind::kSection: break;
+    case FieldKind::kKindParams: a = "the parameters of the kind " + code("controller.kind") +
+                                     " names"; break;
   }
   if (!f.relation.empty()) a += (a.empty() ? "" : "; ") + f.relation;
   return a;
@@ -711,7 +733,27 @@ void walk(const SchemaTable& table, void* object, const std::string& prefix,
   }
 }
 
+Range range_of(const ControllerParam& p) { return Range{p.min, p.max, p.min_open, p.max_open}; }
+
+/// The registered kinds and their parameters, for the printers.
+struct KindParams {
+  std::string kind;
+  std::string description;
+  ControllerParamTable params;
+};
+
+std::vector<KindParams> registered_kind_params() {
+  std::vector<KindParams> out;
+  const ControllerRegistry& registry = controller_registry();
+  for (const std::string& k : registry.kinds()) {
+    out.push_back({k, registry.description(k), registry.params(k)});
+  }
+  return out;
+}
+
 }  // namespace
+
+Range controller_param_range(const ControllerParam& param) { return range_of(param); }
 
 const SchemaTable& scenario_schema() { return tables().root; }
 
@@ -742,6 +784,18 @@ std::string schema_text() {
     out += fmt::format("{}\n  type: {}; unit: {}; default: {}; accepted: {}\n  {}\n", path,
                        type_of(f), unit_shown(f, section_unit), default_of(f, o, false),
                        accepted_of(f, false), f.doc);
+    if (f.kind != FieldKind::kKindParams) return;
+    // Each kind, and under it the keys it accepts here.
+    for (const KindParams& k : registered_kind_params()) {
+      out += fmt::format("  kind {}: {}\n", k.kind, k.description);
+      if (k.params.empty()) out += "    no parameters\n";
+      for (const ControllerParam& p : k.params) {
+        out += fmt::format("    {}.{}\n      type: number; unit: {}; default: {}; accepted: {}\n"
+                           "      {}\n",
+                           path, p.name, p.unit, num(p.default_value), range_of(p).interval(),
+                           p.meaning);
+      }
+    }
   };
   walk(scenario_schema(), &defaults, "", "", row);
   return out;
@@ -764,6 +818,14 @@ std::string schema_markdown_block(const std::string& name) {
     out += fmt::format("| `{}` | {} | {} | {} | {} | {} |\n", path, type_of(f),
                        escaped(unit_shown(f, section_unit)), escaped(default_of(f, o, true)),
                        escaped(accepted_of(f, true)), escaped(f.doc));
+    if (f.kind != FieldKind::kKindParams) return;
+    for (const KindParams& k : registered_kind_params()) {
+      for (const ControllerParam& p : k.params) {
+        out += fmt::format("| `{}.{}` | number | {} | `{}` | {} | Kind `{}`: {} |\n", path,
+                           p.name, escaped(p.unit), num(p.default_value),
+                           escaped(range_of(p).interval()), k.kind, escaped(p.meaning));
+      }
+    }
   };
   const SchemaTable& root = scenario_schema();
   if (name == "top-level") {

@@ -12,6 +12,11 @@
 // Adding a key: one field in the core struct, one entry in the table of its section in
 // scenario_schema.cpp (and, if it relates to other keys, a check after the read in
 // scenario_yaml.cpp).
+//
+// One mapping is not in these tables: `controller.params` (FieldKind::kKindParams), whose keys
+// are the parameters that the kind named by `controller.kind` registered with its factory
+// (sim/controller_registry.hpp, sim/controller_params.hpp). The reader, the writer and the
+// printers below take its keys from the registry; a kind adds its keys there, not here.
 #pragma once
 
 #include <functional>
@@ -48,6 +53,9 @@ enum class FieldKind {
   kChoice,    ///< one of the names `choices()` (an enum of the core)
   kSchedule,  ///< a number, or a mapping {initial, changes} (docs/scenario-format.md#schedules)
   kSection,   ///< a mapping of the keys of `table`
+  /// A mapping of the parameters of the registered controller kind that the scenario's
+  /// controller.kind names (`controller.params`): each a number in its declared range.
+  kKindParams,
 };
 
 struct SchemaTable;
@@ -81,6 +89,8 @@ struct SchemaField {
   std::function<std::string(const void*)> get_choice;        ///< kChoice
   std::function<bool(void*, std::string_view)> set_choice;   ///< kChoice: false if no such name
   std::function<Schedule&(void*)> schedule;                  ///< kSchedule
+  std::function<ControllerParamValues&(void*)> kind_params;  ///< kKindParams: the values
+  std::function<const std::string&(void*)> kind_of_params;  ///< kKindParams: their kind
   const SchemaTable* table = nullptr;                        ///< kSection
   std::function<void*(void*)> child;                         ///< kSection: the table's object
   bool flow = false;          ///< kSection: written on one line ({kp: 30, ki: 0.1, ...})
@@ -100,6 +110,9 @@ struct SchemaTable {
   const SchemaField* find(std::string_view key) const;
 };
 
+/// The accepted interval of a controller kind's parameter.
+Range controller_param_range(const ControllerParam& param);
+
 /// The top level of a scenario file (its object is a Scenario).
 const SchemaTable& scenario_schema();
 
@@ -107,7 +120,8 @@ const SchemaTable& scenario_schema();
 /// `scenario`; nullptr if there is no such key.
 const SchemaField* find_field(std::string_view path, Scenario& scenario, void** object);
 
-/// The schema as plain text, one key a line (`quadforce schema`).
+/// The schema as plain text, one key a line (`quadforce schema`); under controller.params, each
+/// registered kind with its description and its parameters.
 std::string schema_text();
 
 /// The schema as the Markdown tables of docs/scenario-format.md, one per top-level section, each

@@ -4,6 +4,7 @@
 #include "quadforce/io/input_limits.hpp"
 #include "quadforce/io/scenario_schema.hpp"
 #include "quadforce/io/yaml_bounded.hpp"
+#include "quadforce/sim/controller_registry.hpp"
 #include "quadforce/sim/scenario_check.hpp"
 
 #include <fmt/format.h>
@@ -238,6 +239,53 @@ std::string names_of(const SchemaField& f) {
   return names;
 }
 
+/// controller.params: the parameters of the kind the scenario names (its controller.kind, read
+/// before), each from the file or a --set, else at its default. Every key that the kind does not
+/// declare is refused: a key of another kind is named as such.
+void read_kind_params(Section& parent, const SchemaField& f, void* object) {
+  const Context& ctx = parent.ctx();
+  const std::string& kind = f.kind_of_params(object);
+  const ControllerRegistry& registry = controller_registry();
+  const ControllerParamTable table = registry.params(kind);
+  Section sec(ctx, parent.get(f.key), parent.path_of(f.key));
+  const auto declared = [&](const ControllerParamTable& t, const std::string& key) {
+    return std::any_of(t.begin(), t.end(), [&](const ControllerParam& p) { return p.name == key; });
+  };
+  std::string names;
+  for (const ControllerParam& p : table) names += (names.empty() ? "" : ", ") + p.name;
+  if (names.empty()) names = "none";
+  if (sec.node().IsDefined()) {
+    std::vector<std::string> seen;
+    for (const auto& kv : sec.node()) {
+      const std::string& key = kv.first.Scalar();
+      const std::string shown = sec.path_of(echoed(key));
+      if (std::find(seen.begin(), seen.end(), key) != seen.end()) {
+        ctx.fail(shown, kv.first, "duplicate key");
+      }
+      seen.push_back(key);
+      if (declared(table, key)) continue;
+      std::string owners;
+      for (const std::string& k : registry.kinds()) {
+        if (k != kind && declared(registry.params(k), key)) owners += (owners.empty() ? "" : ", ") + k;
+      }
+      if (!owners.empty()) {
+        ctx.fail(shown, kv.first,
+                 fmt::format("'{}' is a parameter of controller kind {}, not of controller.kind "
+                             "'{}', whose parameters are: {}",
+                             echoed(key), owners, kind, names));
+      }
+      ctx.fail(shown, kv.first,
+               fmt::format("unknown key '{}'; the parameters of controller kind '{}' are: {}",
+                           echoed(key), kind, names));
+    }
+  }
+  ControllerParamValues values;
+  for (const ControllerParam& p : table) {
+    values.set(p.name, sec.number(p.name, p.default_value, controller_param_range(p), p.unit));
+  }
+  f.kind_params(object) = std::move(values);
+}
+
 /// The table-driven read: every key of `table` from `sec` into `object` (of `scenario`). An
 /// absent key keeps the object's value, which is the default of the default-constructed
 /// Scenario the read starts from, or takes the value of the key it defaults to.
@@ -253,6 +301,10 @@ void read_table(Section& sec, const SchemaTable& table, void* object,
     }
     if (f.kind == FieldKind::kSchedule) {
       read_schedule(sec, f.key, f.required, message_unit(f, section_unit), f.schedule(object));
+      continue;
+    }
+    if (f.kind == FieldKind::kKindParams) {
+      read_kind_params(sec, f, object);
       continue;
     }
     const YAML::Node n = sec.get(f.key);
@@ -317,7 +369,8 @@ void read_table(Section& sec, const SchemaTable& table, void* object,
         }
         break;
       case FieldKind::kSchedule:
-      case FieldKind::kSection: break;  // above
+      case FieldKind::kSection:
+      case FieldKind::kKindParams: break;  // above
     }
   }
 }
@@ -543,6 +596,8 @@ void write_schedule(YAML::Emitter& out, const Schedule& s, const std::string& un
 void write_table(YAML::Emitter& out, const SchemaTable& table, void* object,
                  const std::string& section_unit, bool flow) {
   for (const SchemaField& f : table.fields) {
+    // A kind without parameters (paper) has no controller.params: its text is as before.
+    if (f.kind == FieldKind::kKindParams && f.kind_params(object).empty()) continue;
     out << YAML::Key << f.key << YAML::Value;
     const std::string comment = comment_of(f, section_unit);
     switch (f.kind) {
@@ -565,6 +620,25 @@ void write_table(YAML::Emitter& out, const SchemaTable& table, void* object,
       case FieldKind::kText: out << f.text(object); break;
       case FieldKind::kChoice: out << f.get_choice(object); break;
       case FieldKind::kSchedule: write_schedule(out, f.schedule(object), comment); continue;
+      case FieldKind::kKindParams: {
+        // In the order the kind declares them, each with its unit.
+        const ControllerParamValues& values = f.kind_params(object);
+        const ControllerParamTable declared = controller_registry().params(f.kind_of_params(object));
+        out << YAML::BeginMap;
+        for (const ControllerParam& p : declared) {
+          if (const double* v = values.find(p.name)) {
+            out << YAML::Key << p.name << YAML::Value << num(*v);
+            if (!flow) out << YAML::Comment(p.unit);
+          }
+        }
+        for (const auto& [name, value] : values.values()) {  // values the kind does not declare
+          const bool known = std::any_of(declared.begin(), declared.end(),
+                                            [&](const ControllerParam& p) { return p.name == name; });
+          if (!known) out << YAML::Key << name << YAML::Value << num(value);
+        }
+        out << YAML::EndMap;
+        continue;
+      }
       case FieldKind::kSection:
         if (f.flow) out << YAML::Flow;
         out << YAML::BeginMap;

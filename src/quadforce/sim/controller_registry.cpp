@@ -14,7 +14,8 @@ ControllerRegistry::ControllerRegistry() {
                       "force loop; runs in SIMD lanes",
                       [](const Scenario& s) -> std::unique_ptr<Controller> {
                         return std::make_unique<PaperController>(paper_controller_params(s));
-                      }});
+                      },
+                      ControllerParamTable{}});
 }
 
 const ControllerRegistry::Entry* ControllerRegistry::find(std::string_view kind) const {
@@ -26,6 +27,11 @@ const ControllerRegistry::Entry* ControllerRegistry::find(std::string_view kind)
 
 void ControllerRegistry::add(std::string kind, std::string description,
                              ControllerFactory factory) {
+  add(std::move(kind), std::move(description), ControllerParamTable{}, std::move(factory));
+}
+
+void ControllerRegistry::add(std::string kind, std::string description,
+                             ControllerParamTable params, ControllerFactory factory) {
   const bool plain = !kind.empty() && kind.find_first_not_of(
                                           "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
                                           "0123456789_-") == std::string::npos;
@@ -34,12 +40,16 @@ void ControllerRegistry::add(std::string kind, std::string description,
                                 "'-', got '" + kind + "'");
   }
   if (!factory) throw std::invalid_argument("ControllerRegistry::add: no factory for '" + kind + "'");
+  if (const std::string issue = controller_param_table_issue(kind, params); !issue.empty()) {
+    throw std::invalid_argument("ControllerRegistry::add: " + issue);
+  }
   const std::lock_guard<std::mutex> lock(mutex_);
   if (find(kind) != nullptr) {
     throw std::invalid_argument("ControllerRegistry::add: controller kind '" + kind +
                                 "' is already registered");
   }
-  entries_.push_back({std::move(kind), std::move(description), std::move(factory)});
+  entries_.push_back({std::move(kind), std::move(description), std::move(factory),
+                      std::move(params)});
 }
 
 bool ControllerRegistry::contains(std::string_view kind) const {
@@ -61,18 +71,33 @@ std::string ControllerRegistry::description(std::string_view kind) const {
   return e != nullptr ? e->description : std::string();
 }
 
+ControllerParamTable ControllerRegistry::params(std::string_view kind) const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  const Entry* e = find(kind);
+  return e != nullptr ? e->params : ControllerParamTable{};
+}
+
 std::unique_ptr<Controller> ControllerRegistry::make(const Scenario& scenario) const {
   ControllerFactory factory;
+  ControllerParamTable params;
   {
     const std::lock_guard<std::mutex> lock(mutex_);
     const Entry* e = find(scenario.controller_kind);
-    if (e != nullptr) factory = e->factory;
+    if (e != nullptr) {
+      factory = e->factory;
+      params = e->params;
+    }
   }
   if (!factory) {
     std::string names;
     for (const std::string& k : kinds()) names += (names.empty() ? "" : ", ") + k;
     throw std::invalid_argument("controller.kind: no controller '" + scenario.controller_kind +
                                 "' is registered; the kinds are: " + names);
+  }
+  // A factory sees only values its table accepts (an absent one is for its at() to report).
+  if (const std::optional<ControllerParamIssue> issue =
+          controller_params_issue(scenario.controller_kind, params, scenario.controller_params)) {
+    throw std::invalid_argument(issue->key + ": " + issue->message);
   }
   return factory(scenario);
 }
@@ -84,6 +109,12 @@ ControllerRegistry& controller_registry() {
 
 void register_controller(std::string kind, std::string description, ControllerFactory factory) {
   controller_registry().add(std::move(kind), std::move(description), std::move(factory));
+}
+
+void register_controller(std::string kind, std::string description, ControllerParamTable params,
+                         ControllerFactory factory) {
+  controller_registry().add(std::move(kind), std::move(description), std::move(params),
+                            std::move(factory));
 }
 
 }  // namespace quadforce

@@ -2,7 +2,10 @@
 // from the scenario. The built-in kinds are registered from the start: "paper" (the paper's
 // controller, eq. 3-13, the default). A program that links quadforce registers its own kinds
 // before it loads scenarios; then `run`, `sweep` and `bench` (cli/cli.hpp) run them like the
-// built-in ones. The built-in "paper" kind runs in SIMD lanes in sweeps and `bench --lanes 4`;
+// built-in ones. A kind may declare parameters of its own (sim/controller_params.hpp): the
+// scenario file gives them under `controller.params`, the reader checks them against the
+// kind's table, and the factory reads them with scenario.controller_params.at(name). The
+// built-in "paper" kind runs in SIMD lanes in sweeps and `bench --lanes 4`;
 // a registered controller runs one episode at a time.
 #pragma once
 
@@ -14,6 +17,7 @@
 #include <vector>
 
 #include "quadforce/control/controller.hpp"
+#include "quadforce/sim/controller_params.hpp"
 #include "quadforce/sim/scenario.hpp"
 
 namespace quadforce {
@@ -33,11 +37,18 @@ class ControllerRegistry {
   /// Registers `kind` (letters, digits, '_' and '-'); throws std::invalid_argument if the name
   /// is not such a name or is taken. `description`: one line for `quadforce schema`.
   void add(std::string kind, std::string description, ControllerFactory factory);
+  /// As above, with the kind's parameters: the keys controller.params.NAME of a scenario whose
+  /// controller.kind is `kind`. Throws std::invalid_argument also for a table that
+  /// controller_param_table_issue() refuses.
+  void add(std::string kind, std::string description, ControllerParamTable params,
+           ControllerFactory factory);
 
   bool contains(std::string_view kind) const;
   /// The registered kinds, sorted.
   std::vector<std::string> kinds() const;
   std::string description(std::string_view kind) const;
+  /// The parameters `kind` declares (none for an unregistered kind).
+  ControllerParamTable params(std::string_view kind) const;
 
   /// The controller of scenario.controller_kind; throws std::invalid_argument naming the kinds
   /// when it is not registered, or what the factory throws.
@@ -48,6 +59,7 @@ class ControllerRegistry {
     std::string kind;
     std::string description;
     ControllerFactory factory;
+    ControllerParamTable params;
   };
   const Entry* find(std::string_view kind) const;
 
@@ -61,5 +73,8 @@ ControllerRegistry& controller_registry();
 
 /// Registers a kind in controller_registry() (see ControllerRegistry::add).
 void register_controller(std::string kind, std::string description, ControllerFactory factory);
+/// Registers a kind with its parameters in controller_registry() (see ControllerRegistry::add).
+void register_controller(std::string kind, std::string description, ControllerParamTable params,
+                         ControllerFactory factory);
 
 }  // namespace quadforce

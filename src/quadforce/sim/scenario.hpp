@@ -7,6 +7,7 @@
 #include "quadforce/control/flight_controller.hpp"
 #include "quadforce/control/force_controller.hpp"
 #include "quadforce/model/plant.hpp"
+#include "quadforce/sim/controller_params.hpp"
 #include "quadforce/sim/schedule.hpp"
 #include "quadforce/sim/sensors.hpp"
 
@@ -103,6 +104,9 @@ struct Scenario {
   /// (YAML `controller.kind`). "paper", the default, is the paper's controller built from
   /// `gains` and `force_control`; other kinds read what they need of the scenario.
   std::string controller_kind = "paper";
+  /// The values of the parameters controller_kind declares (YAML `controller.params`; the
+  /// kind's table is in the registry). Empty for "paper", which declares none.
+  ControllerParamValues controller_params;
   FlightControllerGains gains;
   ForceControlParams force_control;
   SensorParams sensors;  ///< what the controllers are given of the true state

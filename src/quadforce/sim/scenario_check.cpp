@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <stdexcept>
+#include <utility>
 
 #include "quadforce/sim/controller_registry.hpp"
 #include "quadforce/sim/paper_controller_params.hpp"
@@ -60,6 +61,10 @@ std::optional<ScenarioIssue> check_scenario(const Scenario& s) {
     for (const std::string& k : registry.kinds()) names += (names.empty() ? "" : ", ") + k;
     return ScenarioIssue{"controller.kind", "expected a registered controller kind (" + names +
                                                 "), got '" + s.controller_kind + "'"};
+  }
+  if (std::optional<ControllerParamIssue> issue = controller_params_issue(
+          s.controller_kind, registry.params(s.controller_kind), s.controller_params)) {
+    return ScenarioIssue{std::move(issue->key), std::move(issue->message)};
   }
   if (s.controller_kind == kPaperControllerKind) {
     // What the registry's "paper" factory checks, without building the controller.
