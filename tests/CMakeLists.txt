@@ -31,6 +31,10 @@ quadforce_test_suite(quadforce_scenario_tests scenarios quadforce_io)
 quadforce_test_suite(quadforce_sweep_tests sweep quadforce_sweep)
 quadforce_test_suite(quadforce_tune_tests tune quadforce_tune)
 quadforce_test_suite(quadforce_alloc_tests alloc quadforce_core)
+# A registered kind's parameters through reader, schema, sweep and tune. Its kinds go into the
+# process-global registry: a suite of its own, so that the io suite's docs tables see only the
+# built-in kinds.
+quadforce_test_suite(quadforce_kind_tests kinds quadforce_tune)
 # The committed fuzz inputs (fuzz/corpus, fuzz/regressions) through the fuzzed entry points.
 quadforce_test_suite(quadforce_fuzz_input_tests fuzz quadforce_sweep quadforce_view quadforce_tune)
 # The harnesses' shared bodies (fuzz/*_fuzz.hpp) run here too.

@@ -5,9 +5,11 @@
 
 #include <bit>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "quadforce/sim/controller_registry.hpp"
@@ -146,6 +148,148 @@ TEST(ControllerRegistry, RefusesTakenAndMalformedKindsAndNamesTheKindsOfAnUnknow
     EXPECT_NE(std::string(e.what()).find("'nonesuch'"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("paper"), std::string::npos) << e.what();
   }
+}
+
+/// The message of the std::invalid_argument that registering `params` throws, or "" if none.
+std::string add_refusal(const ControllerParamTable& params) {
+  ControllerRegistry registry;
+  try {
+    registry.add("with_params", "", params,
+                 [](const Scenario& s) { return std::make_unique<HoverThrust>(s); });
+  } catch (const std::invalid_argument& e) {
+    EXPECT_FALSE(registry.contains("with_params")) << "a refused kind was registered";
+    return e.what();
+  }
+  return "";
+}
+
+ControllerParam gain_param() {
+  return {.name = "gain", .unit = "1", .default_value = 1.0, .min = 0.0, .max = 2.0,
+          .meaning = "a gain"};
+}
+
+TEST(ControllerRegistry, AKindsParameterTableIsKeptAndTheThreeArgumentFormHasNone) {
+  ControllerRegistry registry;
+  const ControllerFactory factory = [](const Scenario& s) {
+    return std::make_unique<HoverThrust>(s);
+  };
+  registry.add("plain", "no parameters", factory);
+  ControllerParam second = gain_param();
+  second.name = "lag";
+  second.unit = "s";
+  second.min_open = true;
+  second.default_value = 0.1;
+  registry.add("tuned", "two parameters", {gain_param(), second}, factory);
+  EXPECT_TRUE(registry.params("plain").empty());
+  EXPECT_TRUE(registry.params("paper").empty());
+  EXPECT_TRUE(registry.params("nonesuch").empty());
+  const ControllerParamTable t = registry.params("tuned");
+  ASSERT_EQ(t.size(), 2U);
+  EXPECT_EQ(t[0].name, "gain");  // in the order declared
+  EXPECT_EQ(t[1].name, "lag");
+  EXPECT_EQ(t[1].unit, "s");
+  const ControllerParamValues d = defaults_of(t);
+  EXPECT_EQ(d.at("gain"), 1.0);
+  EXPECT_EQ(d.at("lag"), 0.1);
+}
+
+TEST(ControllerRegistry, RefusesAParameterTableThatCannotBeScenarioKeys) {
+  EXPECT_EQ(add_refusal({gain_param()}), "");
+  ControllerParam p = gain_param();
+  p.name = "Gain";
+  EXPECT_EQ(add_refusal({p}), "ControllerRegistry::add: controller kind 'with_params': parameter "
+                              "'Gain': a name is lowercase letters, digits and '_', starting "
+                              "with a letter");
+  p.name = "a.b";
+  EXPECT_NE(add_refusal({p}), "");
+  p.name = "";
+  EXPECT_NE(add_refusal({p}), "");
+  EXPECT_EQ(add_refusal({gain_param(), gain_param()}),
+            "ControllerRegistry::add: controller kind 'with_params': parameter 'gain' is "
+            "declared twice");
+  p = gain_param();
+  p.unit = "";
+  EXPECT_EQ(add_refusal({p}), "ControllerRegistry::add: controller kind 'with_params': parameter "
+                              "'gain': no unit (\"1\" for a pure number)");
+  p = gain_param();
+  p.meaning = "";
+  EXPECT_NE(add_refusal({p}), "");
+  p = gain_param();
+  p.default_value = 3.0;
+  EXPECT_EQ(add_refusal({p}), "ControllerRegistry::add: controller kind 'with_params': parameter "
+                              "'gain': the default 3 is not a number in [0, 2]");
+  p.default_value = 0.0;
+  p.min_open = true;
+  EXPECT_EQ(add_refusal({p}), "ControllerRegistry::add: controller kind 'with_params': parameter "
+                              "'gain': the default 0 is not a number in (0, 2]");
+  p = gain_param();
+  p.min = 3.0;
+  EXPECT_NE(add_refusal({p}), "");  // min > max
+  p = gain_param();
+  p.max = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_NE(add_refusal({p}), "");
+  p = gain_param();
+  p.default_value = std::numeric_limits<double>::infinity();
+  p.max = std::numeric_limits<double>::infinity();
+  EXPECT_NE(add_refusal({p}), "");  // a default is finite
+}
+
+TEST(ControllerParamValues, AreSortedByNameAndAtNamesTheKeyOfAnAbsentOne) {
+  ControllerParamValues v;
+  v.set("zeta", 3.0);
+  v.set("alpha", 1.0);
+  v.set("mid", 2.0);
+  v.set("alpha", 1.5);  // replaces
+  ASSERT_EQ(v.values().size(), 3U);
+  EXPECT_EQ(v.values()[0], (std::pair<std::string, double>{"alpha", 1.5}));
+  EXPECT_EQ(v.values()[1].first, "mid");
+  EXPECT_EQ(v.values()[2].first, "zeta");
+  EXPECT_EQ(v.at("mid"), 2.0);
+  EXPECT_EQ(v.find("nope"), nullptr);
+  try {
+    (void)v.at("nope");
+    FAIL() << "an absent value was given";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("controller.params.nope: the scenario holds no value "
+                                          "for this parameter (it holds alpha, mid, zeta)", 0),
+              0U)
+        << e.what();
+  }
+}
+
+TEST(ControllerRegistry, MakeRefusesValuesOutsideTheKindsTableAtTheirKey) {
+  ControllerRegistry registry;
+  int built = 0;
+  registry.add("tuned", "", {gain_param()}, [&built](const Scenario& s) {
+    ++built;
+    (void)s.controller_params.at("gain");
+    return std::make_unique<HoverThrust>(s);
+  });
+  Scenario s = pressing_scenario();
+  s.controller_kind = "tuned";
+  s.controller_params.set("gain", 1.5);
+  EXPECT_NE(registry.make(s), nullptr);
+  EXPECT_EQ(built, 1);
+  const auto refusal = [&](const Scenario& x) {
+    try {
+      (void)registry.make(x);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("(built)");
+  };
+  s.controller_params.set("gain", 2.5);
+  EXPECT_EQ(refusal(s), "controller.params.gain: expected a number in [0, 2] (1), got 2.5");
+  s.controller_params.set("gain", std::numeric_limits<double>::quiet_NaN());
+  EXPECT_EQ(refusal(s), "controller.params.gain: expected a number in [0, 2] (1), got nan");
+  s.controller_params = ControllerParamValues{};
+  s.controller_params.set("gain", 1.0);
+  s.controller_params.set("other", 1.0);
+  EXPECT_EQ(refusal(s), "controller.params.other: not a parameter of controller kind 'tuned' (its "
+                        "parameters: gain)");
+  EXPECT_EQ(built, 1);  // the factory saw none of them
+  s.controller_params = ControllerParamValues{};
+  EXPECT_EQ(refusal(s).rfind("controller.params.gain: the scenario holds no value", 0), 0U);
 }
 
 TEST(PaperController, CreateReportsBadParametersWithoutThrowing) {

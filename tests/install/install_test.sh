@@ -9,6 +9,9 @@
 #  4. both run paper-force with the example's controller; their trajectory.csv must be
 #     identical byte for byte, and differ from the built-in `paper` kind's (the user's
 #     controller really ran); the example's `paper` kind must equal the installed quadforce's.
+#     The kind's parameter controller.params.feedforward_gain reaches its factory: 0 gives the
+#     `paper` kind's trajectory, 1 (its default) the run without it; 2.5 is refused at its key;
+#     `app schema` lists it under the kind.
 #  5. (a build with QUADFORCE_BUILD_PYTHON) the Python module is installed where Debian's
 #     /usr/bin/python3 looks under the prefix (PREFIX/lib/python3.<minor>/dist-packages, one of
 #     site.getsitepackages([PREFIX])), imports from there and runs paper-force bit for bit as
@@ -158,6 +161,35 @@ if ! cmp -s "$paper" "$paper_from_example"; then
        "$(first_difference "$paper" "$paper_from_example")"
 fi
 step "  the example's paper kind equals the installed quadforce's"
+
+if [[ -n $kind ]]; then
+  # The kind's parameter reaches its factory: with no feed-forward (gain 0) the kind is the
+  # paper's controller, bit for bit; at the default gain 1 it is the run above.
+  app=$work/build-default/app
+  step "  $kind with controller.params.feedforward_gain = 0 and = 1"
+  quiet "run the example with feedforward_gain=0" "$app" "${run_args[@]}" \
+    --set controller.params.feedforward_gain=0 --out "$work/run-gain0"
+  cmp -s "$paper" "$work/run-gain0/trajectory.csv" ||
+    fail "feedforward_gain=0 differs from the paper kind: " \
+         "$(first_difference "$paper" "$work/run-gain0/trajectory.csv")"
+  quiet "run the example with feedforward_gain=1" "$app" "${run_args[@]}" \
+    --set controller.params.feedforward_gain=1 --out "$work/run-gain1"
+  cmp -s "$reference" "$work/run-gain1/trajectory.csv" ||
+    fail "feedforward_gain=1 (its default) differs from the run without it: " \
+         "$(first_difference "$reference" "$work/run-gain1/trajectory.csv")"
+  grep -q "^feedforward_gain: 1 *# 1$" <(sed -n 's/^ *//p' "$work/run-gain1/scenario.yaml") ||
+    fail "the run's scenario.yaml does not hold controller.params.feedforward_gain: 1"
+  step "  gain 0 equals the paper kind, gain 1 the default"
+  if "$app" validate paper-force --set "controller.kind=$kind" \
+       --set controller.params.feedforward_gain=2.5 >"$log" 2>&1; then
+    fail "feedforward_gain=2.5 (out of [0, 2]) was accepted"
+  fi
+  grep -q "controller.params.feedforward_gain: expected a number in \[0, 2\] (1), got 2.5" "$log" ||
+    fail "feedforward_gain=2.5: not the expected message: $(cat "$log")"
+  "$app" schema | grep -q "^    controller.params.feedforward_gain$" ||
+    fail "app schema does not list controller.params.feedforward_gain under its kind"
+  step "  gain 2.5 refused at its key; app schema lists the parameter under $kind"
+fi
 
 cache_value() { sed -n "s/^$1:[A-Z]*=//p" "$binary_dir/CMakeCache.txt"; }
 if [[ $(cache_value QUADFORCE_BUILD_PYTHON) == ON ]]; then
