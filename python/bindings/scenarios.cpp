@@ -51,6 +51,15 @@ void bind_scenarios(py::module_& m) {
                              "Trajectory sample period (s): one trajectory row per period.")
       .def_property_readonly("controller_kind", [](const Scenario& s) { return s.controller_kind; },
                              "The scenario's controller.kind ('paper' is the paper's controller).")
+      .def_property_readonly(
+          "controller_params",
+          [](const Scenario& s) {
+            py::dict d;
+            for (const auto& [name, value] : s.controller_params.values()) d[py::str(name)] = value;
+            return d;
+          },
+          "The values of the parameters of the scenario's controller kind (controller.params), "
+          "a dict name -> float (a new dict each time); {} for 'paper', which has none.")
       .def("to_yaml", [](const Scenario& s) { return io::scenario_to_yaml(s); },
            "The fully resolved scenario as YAML text: every key with its value, numbers in their "
            "shortest exact form, so that loading it again gives the same scenario (what the CLI "
