@@ -11,8 +11,10 @@
 //
 // Then `run`, `sweep`, `bench` and `validate` accept `--set controller.kind=my_kind` (or
 // `controller: {kind: my_kind}` in a scenario file): run() consults
-// quadforce::controller_registry() when it builds each episode's controller. The installed
-// package's example, examples/feedforward_controller/, is such a program.
+// quadforce::controller_registry() when it builds each episode's controller. A kind registered
+// with a parameter table has its keys controller.params.NAME in every subcommand (`--set`,
+// `sweep --param`, `tune --param`) and listed by `schema`. The installed package's example,
+// examples/feedforward_controller/, is such a program.
 #pragma once
 
 namespace quadforce::cli {
