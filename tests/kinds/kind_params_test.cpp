@@ -166,10 +166,27 @@ TEST_F(KindParams, UnknownDuplicateAndOtherKindsKeysAreRefused) {
             "controller kind kind_params_test_lift, not of controller.kind 'paper', whose "
             "parameters are: none");
   // The kind changed by --set: the file's keys are judged against the kind the run has.
-  EXPECT_EQ(load_error(file_with("    thrust_scale: 1\n"), {"controller.kind=" + std::string(kOther)}),
+  EXPECT_EQ(load_error(file_with("    thrust_scale: 1\n"),
+                       {"controller.kind=" + std::string(kOther)}),
             "lift.yaml:11: controller.params.thrust_scale: 'thrust_scale' is a parameter of "
             "controller kind kind_params_test_lift, not of controller.kind "
             "'kind_params_test_other', whose parameters are: other_gain");
+}
+
+TEST_F(KindParams, OneWrittenBesideTheKindIsRefusedWithWhereItGoes) {
+  io::ScenarioSource flat = file_with("");
+  flat.text += "  thrust_scale: 1.2\n";  // line 10: controller.thrust_scale
+  EXPECT_EQ(load_error(flat),
+            "lift.yaml:10: controller.thrust_scale: unknown key 'thrust_scale'; it is a "
+            "parameter of controller kind kind_params_test_lift, written under "
+            "controller.params (controller.params.thrust_scale); the keys here are: altitude, "
+            "derivative, kind, params, pitch, roll, yaw");
+  // An unknown key before it is reported first, as unknown keys are.
+  io::ScenarioSource both = file_with("");
+  both.text += "  gain: 2\n  thrust_scale: 1.2\n";
+  EXPECT_EQ(load_error(both),
+            "lift.yaml:10: controller.gain: unknown key 'gain'; the keys here are: altitude, "
+            "derivative, kind, params, pitch, roll, yaw");
 }
 
 TEST_F(KindParams, SetReachesThemAndItsRefusalsNameTheSet) {

@@ -249,7 +249,8 @@ void read_kind_params(Section& parent, const SchemaField& f, void* object) {
   const ControllerParamTable table = registry.params(kind);
   Section sec(ctx, parent.get(f.key), parent.path_of(f.key));
   const auto declared = [&](const ControllerParamTable& t, const std::string& key) {
-    return std::any_of(t.begin(), t.end(), [&](const ControllerParam& p) { return p.name == key; });
+    return std::any_of(t.begin(), t.end(),
+                       [&](const ControllerParam& p) { return p.name == key; });
   };
   std::string names;
   for (const ControllerParam& p : table) names += (names.empty() ? "" : ", ") + p.name;
@@ -266,7 +267,9 @@ void read_kind_params(Section& parent, const SchemaField& f, void* object) {
       if (declared(table, key)) continue;
       std::string owners;
       for (const std::string& k : registry.kinds()) {
-        if (k != kind && declared(registry.params(k), key)) owners += (owners.empty() ? "" : ", ") + k;
+        if (k != kind && declared(registry.params(k), key)) {
+          owners += (owners.empty() ? "" : ", ") + k;
+        }
       }
       if (!owners.empty()) {
         ctx.fail(shown, kv.first,
@@ -286,6 +289,35 @@ void read_kind_params(Section& parent, const SchemaField& f, void* object) {
   f.kind_params(object) = std::move(values);
 }
 
+/// A kind's parameter written beside controller.kind instead of under controller.params: refused
+/// as finish() would refuse it, with the place it belongs.
+void refuse_misplaced_kind_params(const Section& sec, const SchemaTable& table) {
+  const auto params_field =
+      std::find_if(table.fields.begin(), table.fields.end(),
+                   [](const SchemaField& f) { return f.kind == FieldKind::kKindParams; });
+  if (params_field == table.fields.end() || !sec.node().IsDefined()) return;
+  const ControllerRegistry& registry = controller_registry();
+  for (const auto& kv : sec.node()) {
+    const std::string& key = kv.first.Scalar();
+    if (table.find(key) != nullptr) continue;
+    std::string owners;
+    for (const std::string& k : registry.kinds()) {
+      const ControllerParamTable t = registry.params(k);
+      if (std::any_of(t.begin(), t.end(),
+                      [&](const ControllerParam& p) { return p.name == key; })) {
+        owners += (owners.empty() ? "" : ", ") + k;
+      }
+    }
+    if (owners.empty()) return;  // finish() refuses it, the first unknown key, as unknown
+    const std::string params_path = sec.path_of(params_field->key);
+    sec.ctx().fail(sec.path_of(echoed(key)), kv.first,
+                   fmt::format("unknown key '{}'; it is a parameter of controller kind {}, "
+                               "written under {} ({}.{}); the keys here are: {}",
+                               echoed(key), owners, params_path, params_path, echoed(key),
+                               table.key_list));
+  }
+}
+
 /// The table-driven read: every key of `table` from `sec` into `object` (of `scenario`). An
 /// absent key keeps the object's value, which is the default of the default-constructed
 /// Scenario the read starts from, or takes the value of the key it defaults to.
@@ -296,6 +328,7 @@ void read_table(Section& sec, const SchemaTable& table, void* object,
     if (f.kind == FieldKind::kSection) {
       Section child(ctx, sec.get(f.key), sec.path_of(f.key), f.table);
       read_table(child, *f.table, f.child(object), f.section_unit, scenario);
+      refuse_misplaced_kind_params(child, *f.table);
       child.finish();
       continue;
     }
@@ -623,7 +656,8 @@ void write_table(YAML::Emitter& out, const SchemaTable& table, void* object,
       case FieldKind::kKindParams: {
         // In the order the kind declares them, each with its unit.
         const ControllerParamValues& values = f.kind_params(object);
-        const ControllerParamTable declared = controller_registry().params(f.kind_of_params(object));
+        const ControllerParamTable declared =
+            controller_registry().params(f.kind_of_params(object));
         out << YAML::BeginMap;
         for (const ControllerParam& p : declared) {
           if (const double* v = values.find(p.name)) {
@@ -632,8 +666,9 @@ void write_table(YAML::Emitter& out, const SchemaTable& table, void* object,
           }
         }
         for (const auto& [name, value] : values.values()) {  // values the kind does not declare
-          const bool known = std::any_of(declared.begin(), declared.end(),
-                                            [&](const ControllerParam& p) { return p.name == name; });
+          const bool known =
+              std::any_of(declared.begin(), declared.end(),
+                          [&](const ControllerParam& p) { return p.name == name; });
           if (!known) out << YAML::Key << name << YAML::Value << num(value);
         }
         out << YAML::EndMap;
