@@ -365,10 +365,10 @@ struct Tables {
       t.kind_params(
           "params", [](Scenario& s) -> ControllerParamValues& { return s.controller_params; },
           [](Scenario& s) -> const std::string& { return s.controller_kind; },
-          "The parameters of the controller kind that kind names, declared when it was "
-          "registered (sim/controller_registry.hpp; quadforce schema lists each kind's): each "
-          "a number in its range. A key of another kind, or of none, is refused. paper has "
-          "none.");
+          "The parameters of the controller kind named by controller.kind, declared when it "
+          "was registered (sim/controller_registry.hpp; quadforce schema lists each kind's): "
+          "each a number in its range. A key of another kind, or of none, is refused. paper "
+          "has none.");
       controller = t.done();
     }
     {

@@ -51,7 +51,9 @@ class ControllerRegistry {
   ControllerParamTable params(std::string_view kind) const;
 
   /// The controller of scenario.controller_kind; throws std::invalid_argument naming the kinds
-  /// when it is not registered, or what the factory throws.
+  /// when it is not registered, naming the key controller.params.NAME for a value the kind
+  /// does not declare or accept (controller_params_issue; the factory is not called), or what
+  /// the factory throws.
   std::unique_ptr<Controller> make(const Scenario& scenario) const;
 
  private:
