@@ -238,6 +238,27 @@ TEST_F(Cli, BadOverride) {
   EXPECT_FALSE(fs::exists(path("runs")));
 }
 
+TEST_F(Cli, ControllerParamsOfAKindWithoutParametersAreRefusedAndSchemaSaysSo) {
+  // The quadforce command registers only paper, which declares no parameters
+  // (tests/kinds and tests/install run kinds that do).
+  expect_failure(run({"run", "paper-force", "--set", "controller.params.gain=1", "--out", "out"}),
+                 path("out"),
+                 {"--set controller.params.gain=1: controller.params.gain: unknown key 'gain'; "
+                  "the parameters of controller kind 'paper' are: none"});
+  expect_failure(run({"sweep", "paper-force", "--param", "controller.params.gain=1,2", "--out",
+                      "out"}),
+                 path("out"), {"--param controller.params.gain=1,2: controller.params.gain: "
+                               "unknown key 'gain'"});
+  const Result schema = run({"schema"});
+  EXPECT_EQ(schema.exit_code, 0) << schema.err;
+  EXPECT_TRUE(contains(schema.out, "\ncontroller.params\n  type: mapping; unit: —; default: each "
+                                   "parameter's default; accepted: the parameters of the kind "
+                                   "controller.kind names\n"));
+  EXPECT_TRUE(contains(schema.out, "  kind paper: the paper's controller (eq. 3-13): PID altitude "
+                                   "and attitude, admittance force loop; runs in SIMD lanes\n"
+                                   "    no parameters\n"));
+}
+
 TEST_F(Cli, DivergingRunWritesItsFilesUpToTheDivergenceAndExitsThree) {
   // The roll loop's kd/Ixx = 4 / 0.0128 = 312 1/s times a 10 ms control period is 3.1 > 2: the
   // discretised D term is unstable, so a 0.01 rad initial roll grows until the envelope trips.
