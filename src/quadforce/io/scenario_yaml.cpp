@@ -665,7 +665,10 @@ void write_table(YAML::Emitter& out, const SchemaTable& table, void* object,
             if (!flow) out << YAML::Comment(p.unit);
           }
         }
-        for (const auto& [name, value] : values.values()) {  // values the kind does not declare
+        for (const std::pair<std::string, double>& entry : values.values()) {
+          // Values the kind does not declare (a plain reference: lambdas may capture it).
+          const std::string& name = entry.first;
+          const double value = entry.second;
           const bool known =
               std::any_of(declared.begin(), declared.end(),
                           [&](const ControllerParam& p) { return p.name == name; });

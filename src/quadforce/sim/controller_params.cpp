@@ -94,7 +94,9 @@ double ControllerParamValues::at(std::string_view name) const {
 std::optional<ControllerParamIssue> controller_params_issue(std::string_view kind,
                                                             const ControllerParamTable& table,
                                                             const ControllerParamValues& values) {
-  for (const auto& [name, value] : values.values()) {
+  for (const std::pair<std::string, double>& entry : values.values()) {
+    const std::string& name = entry.first;  // a plain reference: lambdas may capture it
+    const double value = entry.second;
     const auto p = std::find_if(table.begin(), table.end(),
                                 [&](const ControllerParam& q) { return q.name == name; });
     const std::string key = "controller.params." + name;
