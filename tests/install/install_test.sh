@@ -186,8 +186,11 @@ if [[ -n $kind ]]; then
   fi
   grep -q "controller.params.feedforward_gain: expected a number in \[0, 2\] (1), got 2.5" "$log" ||
     fail "feedforward_gain=2.5: not the expected message: $(cat "$log")"
-  "$app" schema | grep -q "^    controller.params.feedforward_gain$" ||
-    fail "app schema does not list controller.params.feedforward_gain under its kind"
+  # Into a file first: grep -q in a pipe may close it early, and pipefail would see app's SIGPIPE.
+  "$app" schema >"$work/schema.txt" || fail "app schema failed"
+  under_kind=$(grep -A1 "^  kind $kind: " "$work/schema.txt" || true)
+  [[ $under_kind == *$'\n    controller.params.feedforward_gain' ]] ||
+    fail "app schema does not list controller.params.feedforward_gain under its kind: $under_kind"
   step "  gain 2.5 refused at its key; app schema lists the parameter under $kind"
 fi
 
