@@ -12,6 +12,7 @@ add_library(quadforce_core
   control/paper_controller.cpp
   control/pid.cpp
   control/rotor_replay.cpp
+  sim/controller_params.cpp
   sim/metrics.cpp
   sim/references.cpp
   sim/scenario.cpp

@@ -18,10 +18,16 @@ const ControllerKind* ControllerRegistry::find(std::string_view kind) const {
 
 void ControllerRegistry::add(std::string kind, std::string description,
                              ControllerFactory factory) {
+  add(std::move(kind), std::move(description), ControllerParamTable{}, std::move(factory));
+}
+
+void ControllerRegistry::add(std::string kind, std::string description,
+                             ControllerParamTable params, ControllerFactory factory) {
   ControllerKind k;
   k.name = std::move(kind);
   k.description = std::move(description);
   k.factory = std::move(factory);
+  k.params = std::move(params);
   add(std::move(k));
 }
 
@@ -35,6 +41,9 @@ void ControllerRegistry::add(ControllerKind k) {
                                 "'-', got '" + kind + "'");
   }
   if (!k.factory) throw std::invalid_argument("ControllerRegistry::add: no factory for '" + kind + "'");
+  if (const std::string issue = controller_param_table_issue(kind, k.params); !issue.empty()) {
+    throw std::invalid_argument("ControllerRegistry::add: " + issue);
+  }
   if (k.law && k.law->kind() != kind) {
     throw std::invalid_argument("ControllerRegistry::add: the compiled law of '" + kind +
                                 "' is the law of '" + k.law->kind() + "'");
@@ -64,6 +73,12 @@ std::string ControllerRegistry::description(std::string_view kind) const {
   const std::lock_guard<std::mutex> lock(mutex_);
   const ControllerKind* e = find(kind);
   return e != nullptr ? e->description : std::string();
+}
+
+ControllerParamTable ControllerRegistry::params(std::string_view kind) const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  const ControllerKind* e = find(kind);
+  return e != nullptr ? e->params : ControllerParamTable{};
 }
 
 const CompiledLaw* ControllerRegistry::compiled_law(std::string_view kind) const {
@@ -108,16 +123,25 @@ bool ControllerRegistry::share_lanes(const Simulator& a, const Simulator& b) con
 
 std::unique_ptr<Controller> ControllerRegistry::make(const Scenario& scenario) const {
   ControllerFactory factory;
+  ControllerParamTable params;
   {
     const std::lock_guard<std::mutex> lock(mutex_);
     const ControllerKind* e = find(scenario.controller_kind);
-    if (e != nullptr) factory = e->factory;
+    if (e != nullptr) {
+      factory = e->factory;
+      params = e->params;
+    }
   }
   if (!factory) {
     std::string names;
     for (const std::string& k : kinds()) names += (names.empty() ? "" : ", ") + k;
     throw std::invalid_argument("controller.kind: no controller '" + scenario.controller_kind +
                                 "' is registered; the kinds are: " + names);
+  }
+  // A factory sees only values its table accepts (an absent one is for its at() to report).
+  if (const std::optional<ControllerParamIssue> issue =
+          controller_params_issue(scenario.controller_kind, params, scenario.controller_params)) {
+    throw std::invalid_argument(issue->key + ": " + issue->message);
   }
   return factory(scenario);
 }
@@ -129,6 +153,12 @@ ControllerRegistry& controller_registry() {
 
 void register_controller(std::string kind, std::string description, ControllerFactory factory) {
   controller_registry().add(std::move(kind), std::move(description), std::move(factory));
+}
+
+void register_controller(std::string kind, std::string description, ControllerParamTable params,
+                         ControllerFactory factory) {
+  controller_registry().add(std::move(kind), std::move(description), std::move(params),
+                            std::move(factory));
 }
 
 }  // namespace quadforce

@@ -5,8 +5,11 @@
 // from the start (kinds/paper_kind.cpp): "paper" (the paper's controller, eq. 3-13, the
 // default), which has all of these. A program that links quadforce registers its own kinds
 // before it loads scenarios; then `run`, `sweep` and `bench` (cli/cli.hpp) run them like the
-// built-in ones, one episode at a time through their virtual update. Nothing outside this
-// folder names a kind or a controller class: callers ask the registry.
+// built-in ones, one episode at a time through their virtual update. A kind may declare
+// parameters of its own (sim/controller_params.hpp): the scenario file gives them under
+// `controller.params`, the reader checks them against the kind's table, and the factory reads
+// them with scenario.controller_params.at(name); sweeps and tune vary them like any key.
+// Nothing outside this folder names a kind or a controller class: callers ask the registry.
 #pragma once
 
 #include <functional>
@@ -19,6 +22,7 @@
 
 #include "quadforce/control/controller.hpp"
 #include "quadforce/engine/compiled_law.hpp"
+#include "quadforce/sim/controller_params.hpp"
 #include "quadforce/sim/scenario.hpp"
 
 namespace quadforce {
@@ -48,6 +52,9 @@ struct ControllerKind {
   std::string name;
   std::string description;
   ControllerFactory factory;
+  /// Its own parameters (sim/controller_params.hpp): the keys controller.params.NAME of a
+  /// scenario of this kind, read and checked against this table.
+  ControllerParamTable params;
   ControllerCheck check;  ///< empty: check_scenario builds the controller to check
   std::shared_ptr<const CompiledLaw> law;  ///< empty: one episode at a time, virtual update
   ContactLinearisation linearisation = nullptr;  ///< empty: `analyze` refuses the kind
@@ -61,16 +68,25 @@ class ControllerRegistry {
   /// Registers `kind` (letters, digits, '_' and '-'); throws std::invalid_argument if the name
   /// is not such a name or is taken. `description`: one line for `quadforce schema`.
   void add(std::string kind, std::string description, ControllerFactory factory);
-  /// Registers a kind with its capabilities (a law's kind() must be its name).
+  /// As above, with the kind's parameters: the keys controller.params.NAME of a scenario whose
+  /// controller.kind is `kind`. Throws std::invalid_argument also for a table that
+  /// controller_param_table_issue() refuses.
+  void add(std::string kind, std::string description, ControllerParamTable params,
+           ControllerFactory factory);
+  /// Registers a kind with its parameters and capabilities (a law's kind() must be its name).
   void add(ControllerKind kind);
 
   bool contains(std::string_view kind) const;
   /// The registered kinds, sorted.
   std::vector<std::string> kinds() const;
   std::string description(std::string_view kind) const;
+  /// The parameters `kind` declares (none for an unregistered kind).
+  ControllerParamTable params(std::string_view kind) const;
 
   /// The controller of scenario.controller_kind; throws std::invalid_argument naming the kinds
-  /// when it is not registered, or what the factory throws.
+  /// when it is not registered, naming the key controller.params.NAME for a value the kind
+  /// does not declare or accept (controller_params_issue; the factory is not called), or what
+  /// the factory throws.
   std::unique_ptr<Controller> make(const Scenario& scenario) const;
 
   /// The kind's compiled law, or null (not registered, or it has none). Valid while the
@@ -106,6 +122,9 @@ ControllerRegistry& controller_registry();
 
 /// Registers a kind in controller_registry() (see ControllerRegistry::add).
 void register_controller(std::string kind, std::string description, ControllerFactory factory);
+/// Registers a kind with its parameters in controller_registry().
+void register_controller(std::string kind, std::string description, ControllerParamTable params,
+                         ControllerFactory factory);
 
 /// Registers the built-in kinds in `registry` (kinds/paper_kind.cpp).
 void register_builtin_kinds(ControllerRegistry& registry);

@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <stdexcept>
+#include <utility>
 
 #include "quadforce/kinds/controller_registry.hpp"
 
@@ -93,6 +94,10 @@ std::optional<ScenarioIssue> check_scenario(const Scenario& s) {
     for (const std::string& k : registry.kinds()) names += (names.empty() ? "" : ", ") + k;
     return ScenarioIssue{"controller.kind", "expected a registered controller kind (" + names +
                                                 "), got '" + s.controller_kind + "'"};
+  }
+  if (std::optional<ControllerParamIssue> issue = controller_params_issue(
+          s.controller_kind, registry.params(s.controller_kind), s.controller_params)) {
+    return ScenarioIssue{std::move(issue->key), std::move(issue->message)};
   }
   if (registry.has_check(s.controller_kind)) return registry.check(s);
   try {
