@@ -1,10 +1,18 @@
 # One GoogleTest executable per layer; every TEST is registered with CTest.
 include(GoogleTest)
 
-function(quadforce_test_suite name dir)
-  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
+# quadforce_test_suite(NAME "DIR[;DIR...]" LIBRARIES...): the tests of the source folders
+# DIR (tests/ mirrors src/quadforce/), one executable.
+function(quadforce_test_suite name dirs)
+  set(sources)
+  foreach(dir IN LISTS dirs)
+    file(GLOB found CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
+    if(NOT found)
+      message(WARNING "tests/${dir} has no test sources")
+    endif()
+    list(APPEND sources ${found})
+  endforeach()
   if(NOT sources)
-    message(WARNING "tests/${dir} has no test sources")
     return()
   endif()
   list(SORT sources)
@@ -17,10 +25,11 @@ function(quadforce_test_suite name dir)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-quadforce_test_suite(quadforce_core_tests core quadforce_core)
+# The core's folders below the engine: the model, the lanes, the controllers, the scenario.
+quadforce_test_suite(quadforce_core_tests "model;lanes;control;sim" quadforce_core)
 # They run the lanes' kernels compiled here, for the baseline instruction set; Lanes4 passes
 # only between their inline functions (see src/quadforce/CMakeLists.txt).
-set_source_files_properties(core/lanes_rk4_test.cpp core/lanes_laws_test.cpp PROPERTIES
+set_source_files_properties(lanes/lanes_rk4_test.cpp lanes/lanes_laws_test.cpp PROPERTIES
                             COMPILE_OPTIONS "-Wno-psabi;-ffp-contract=off")
 # ZLIB: mcap_writer_test recomputes MCAP's CRCs with zlib itself.
 find_package(ZLIB REQUIRED)

@@ -75,7 +75,7 @@ std::vector<std::uint64_t> bits(const VehicleState& x) {
 
 /// The lanes' RK4 kernel, compiled into this file for the baseline instruction set (SSE2: what
 /// target_clones' default copy is on a CPU without AVX2); the AVX2 copy that CompiledLaw::simulate_lanes
-/// dispatches to is compared with single runs in tests/scenarios/batch_run_test.cpp.
+/// dispatches to is compared with single runs in tests/engine/batch_run_test.cpp.
 void expect_lanes_equal_single_runs(double time_constant_s, std::size_t lanes,
                                     bool other_normals = false) {
   const std::vector<PlantModel> models = four_models(time_constant_s, other_normals);
