@@ -18,16 +18,27 @@
 // asin, the metrics' end windows, and the naming of a divergence. So each lane gives exactly the
 // bits of its episode run alone: the same templates, in the same order.
 //
-// Where a feature goes (each tried on a branch; the counts are files touched):
-//   a control policy (a kind's inline law): a class with update() and kNonFiniteCause, in the
-//     kind's own file; nothing here changes.
-//   an observer (a metric, a logged signal): a member of engine/observers.hpp's observer and,
-//     for a metric, its row in sim/metrics (2 sites).
-//   a stage's physics (a contact law, a rotor effect): the plant's rates (model/), which the
-//     RK4 here and the lone plant share.
+// Where a feature goes (files touched; the engine itself changes for none of them):
+//   a stateful sensor model: 3 files. sim/sensors.hpp (its class: State, sample, measure,
+//     force_reading; its enum value, parameters and with_sensor_model's case),
+//     io/scenario_schema.cpp (its keys), kinds/scenario_check.cpp (its checks across keys).
+//     sampled_force went in so, beside this file's one-time wiring of the stage.
+//   a controller kind with parameters: its own file (a Controller, a factory and a
+//     ControllerParamTable, given to register_controller), none outside it
+//     (examples/feedforward_controller). To run in lanes, the same file adds a Law and its
+//     CompiledLawOf (kinds/paper_kind.cpp).
+//   a control policy for a driver (an action's form): a class with update() and
+//     kNonFiniteCause beside that driver (engine/batch_engine.hpp's ThrustActions).
+//   a metric: sim/metrics.hpp (its RunSummary field, its every-tick or end-window update, its
+//     finish) and sim/metrics.cpp (its row of metric_fields): 2 files, 4 sites. Counted, not
+//     yet tried.
+//   a trajectory column: io/trajectory_columns.hpp (its row) when the value is in a Sample;
+//     else also Sample (engine/simulator.hpp) and the Samples observer (engine/observers.hpp).
+//     Counted, not yet tried.
 //
-// Private to the library (it names the lanes' kernel): engine/run_loops.cpp and
-// engine/episode_batch.cpp include it and compile each loop once per instruction set.
+// Private to the library (it names the lanes' kernel): the drivers (engine/run_episodes.hpp,
+// engine/batch_engine.hpp) and a kind's compiled law (engine/compiled_law_of.hpp) include it,
+// and each loop is compiled once per instruction set.
 #pragma once
 
 #include <algorithm>

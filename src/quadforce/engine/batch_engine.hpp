@@ -273,22 +273,23 @@ struct LaneEngine final : BatchEngine {
       const std::size_t first = gi * kWidth;
       typename C::Lanes lanes;
       lanes.n = kWidth;
-      std::array<bool, kWidth> held{};  // running, but held where they are this step
-      bool any_running = false, any_held = false;
+      // Paused (the caller's hold flags): running, but kept where they are this step.
+      std::array<bool, kWidth> paused{};
+      bool any_running = false, any_paused = false;
       for (std::size_t lane = 0; lane < kWidth; ++lane) {
         const std::size_t i = first + lane;
         const bool runs = i < n && b.episodes_[i].signals.end == EpisodeEnd::kRunning;
-        held[lane] = runs && !hold.empty() && hold[i] != 0;
-        lanes.running[lane] = runs && !held[lane];
+        paused[lane] = runs && !hold.empty() && hold[i] != 0;
+        lanes.running[lane] = runs && !paused[lane];
         lanes.simulator[lane] = b.episodes_[e.episode_of(i)].simulator.get();
         lanes.references[lane] = &*e.references[i];
         any_running = any_running || lanes.running[lane];
-        any_held = any_held || held[lane];
+        any_paused = any_paused || paused[lane];
       }
       if (!any_running) continue;
-      // The group advances as a whole: held lanes get their numbers back afterwards.
+      // The group advances as a whole: paused lanes get their numbers back afterwards.
       std::optional<Group> before;
-      if (any_held) before.emplace(g);
+      if (any_paused) before.emplace(g);
       const std::array<bool, kWidth> running = lanes.running;  // this step's, for the actions
       // Lane `lane` ends: its signals stay as they are at this tick.
       const auto on_end = [&](std::size_t lane, LaneEnd how, const SimulationDiverged* d,
@@ -311,7 +312,7 @@ struct LaneEngine final : BatchEngine {
       }
       for (std::size_t lane = 0; lane < kWidth; ++lane) {
         if (lanes.running[lane]) e.write_signals(g, lane, first + lane);
-        if (held[lane]) copy_the_lane<kIsLanes<L>>(g, *before, lane);
+        if (paused[lane]) copy_the_lane<kIsLanes<L>>(g, *before, lane);
       }
     }
   }

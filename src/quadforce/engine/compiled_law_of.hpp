@@ -41,24 +41,9 @@ class CompiledLawOf final : public CompiledLaw {
 
   BatchRunResult simulate(const Simulator& simulation, SampleSink* sink) const override {
     const Coefficients<double> law = Law::coefficients(simulation.scenario());
-    const bool plain = sink == nullptr && simulation.plant().tool_at_cg();
-    const bool ceiling = simulation.plant().ceiling();
     BatchRunResult result;
-    with_sensor_model(simulation.scenario().sensors.model, [&]<class Sensors>() {
-      const auto run = [&]<bool kLag>() {
-        if (plain && ceiling) {
-          run_alone<Sensors, kLag, true, true>(simulation, law, sink, result);
-        } else if (plain) {
-          run_alone<Sensors, kLag, true, false>(simulation, law, sink, result);
-        } else {
-          run_alone<Sensors, kLag, false, false>(simulation, law, sink, result);
-        }
-      };
-      if (simulation.plant().has_lag()) {
-        run.template operator()<true>();
-      } else {
-        run.template operator()<false>();
-      }
+    with_lone_loop(simulation, sink, [&]<class Sensors, bool kLag, bool kPlain, bool kCeiling>() {
+      run_alone<Sensors, kLag, kPlain, kCeiling>(simulation, law, sink, result);
     });
     return result;
   }

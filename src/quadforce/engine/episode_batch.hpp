@@ -1,10 +1,11 @@
 // Episodes advanced one control period at a time, from outside: the engine of a step-by-step
 // simulator and of a vectorised environment (the Python module's Simulator and VectorEnv).
-// Each step takes an action per episode (rotor thrusts, or the desired force of the scenario's
-// paper controller) and runs the tick pipeline of engine/advance.hpp for one control period:
-// actuate, then per physics tick integrate, test the envelope and sense. The episodes run four
-// at a time in SIMD lanes; each lane gives the bits of its episode run alone by the Simulator
-// with the same commands (tested). An episode that ends (diverged, or at its duration) keeps
+// Each step takes an action per episode (rotor thrusts, or the desired force given to the
+// compiled law of the scenarios' controller kind) and runs the engine's tick
+// (engine/advance.hpp) to the next control tick: control and actuate, then per physics tick
+// observe, integrate, test the envelope and sense (engine/batch_engine.hpp). The episodes run
+// four at a time in SIMD lanes; each lane gives the bits of its episode run alone by the
+// Simulator with the same commands (tested). An episode that ends (diverged, or at its duration) keeps
 // its last signals until it is reset; episodes restart one by one (reset), so lanes need not
 // be at the same tick.
 #pragma once
@@ -25,8 +26,9 @@ namespace quadforce {
 enum class BatchAction {
   /// Rotor thrust commands [F_F, F_B, R_R, F_L] (N), before the rotors' thrust limits: 4 values.
   kRotorThrusts,
-  /// The desired contact force f_d (N, compressive positive) handed to the scenario's paper
-  /// controller in place of its `references.force` schedule: 1 value.
+  /// The desired contact force f_d (N, compressive positive) handed to the compiled law of the
+  /// scenarios' kind (the paper's controller) in place of its `references.force` schedule: 1
+  /// value.
   kForceSetpoint,
 };
 
@@ -57,7 +59,7 @@ struct EpisodeSignals {
   double command_N[4] = {};       ///< the command in force, after the thrust limits (N)
   double penetration_m = 0.0;     ///< tool depth beyond the surface (m); negative when apart
   bool saturated = false;         ///< the thrust limits clip the command in force
-  /// kForceSetpoint: the paper controller's signals at its last update (else 0, z_ref, false).
+  /// kForceSetpoint: the law's force-loop signals at its last update (else 0, z_ref, false).
   double z_c_m = 0.0, z_cmd_m = 0.0;
   bool force_control_engaged = false;
   EpisodeEnd end = EpisodeEnd::kRunning;
@@ -77,10 +79,11 @@ std::unique_ptr<BatchEngine> make_batch_engine(EpisodeBatch& batch);
 class EpisodeBatch {
  public:
   /// One episode per scenario, each at its start (reset). They must run in lanes together: the
-  /// same physics and control periods, sensor model, motor-lag setting and kind of surface
-  /// (a ceiling, or not), tools at the centre of gravity (but for a batch of one); with kForceSetpoint, controller.kind
-  /// paper with one structure (Simulator::batches_with). Durations may differ. Throws
-  /// std::invalid_argument naming the first scenario that does not fit, and why.
+  /// same physics and control periods, sensors, motor-lag setting and kind of surface (a
+  /// ceiling, or not), tools at the centre of gravity (but for a batch of one); with
+  /// kForceSetpoint, the law's kind with one structure (CompiledLaw::same_branches). Durations
+  /// may differ. Throws std::invalid_argument naming the first scenario that does not fit, and
+  /// why.
   /// `law`: the compiled law (engine/compiled_law.hpp) of the scenarios' controller kind,
   /// needed for kForceSetpoint (a kind's law from the registry, kinds/controller_registry.hpp).
   EpisodeBatch(std::span<const Scenario> scenarios, BatchAction action,

@@ -34,8 +34,8 @@ class RunMetrics {
 
   /// Lane `lane` measures the run of `scenario` from its start.
   void restart_lane(std::size_t lane, const Scenario& scenario) {
-    set_lane(hot_.band, lane, scenario.metrics.force_band);
-    set_lane(hot_.impact_window_s, lane, scenario.metrics.impact_window_s);
+    set_lane(every_tick_.band, lane, scenario.metrics.force_band);
+    set_lane(every_tick_.impact_window_s, lane, scenario.metrics.impact_window_s);
     lane_[lane].emplace(scenario.metrics, scenario.time.duration_s, scenario.time.physics_dt_s);
     end_windows_start_s_ = std::min(end_windows_start_s_, lane_[lane]->end_windows_start_s());
   }
@@ -44,7 +44,7 @@ class RunMetrics {
   [[gnu::always_inline]] void observe(const S& s, const Lanes& lanes) {
     const L cos_tilt = episode::cos_tilt_of(&s.x[6]);
     const L& f = s.truth.contact.normal_force_N;
-    const Mask<L> outside = hot_.add(s.t_s, f, s.reference.force_N, s.truth.contact.penetration_m,
+    const Mask<L> outside = every_tick_.add(s.t_s, f, s.reference.force_N, s.truth.contact.penetration_m,
                                      cos_tilt, s.reference.yaw_rad, s.truth.euler.yaw_rad, s.x[2],
                                      s.saturated);
     // The windows at the end of the run, per lane: one test on the usual path.
@@ -53,8 +53,8 @@ class RunMetrics {
         if (!lanes.running[i]) continue;
         const double f_i = lane_value(f, i);
         lane_[i]->add_end_windows(lane_value(s.t_s, i), f_i, f_i - lane_value(s.reference.force_N, i),
-                                  lane_value(outside, i) != 0, lane_value(hot_.contact, i) != 0,
-                                  lane_value(hot_.contact_time_s, i),
+                                  lane_value(outside, i) != 0, lane_value(every_tick_.contact, i) != 0,
+                                  lane_value(every_tick_.contact_time_s, i),
                                   lane_value(s.reference.z_m, i) - lane_value(s.x[2], i));
       }
     }
@@ -64,11 +64,11 @@ class RunMetrics {
 
   /// Lane `lane`'s summary after `steps` RK4 steps; `completed`: it reached its duration.
   RunSummary finish(std::size_t lane, long long steps, bool completed) const {
-    return lane_[lane]->finish(steps, completed, hot_.lane(lane));
+    return lane_[lane]->finish(steps, completed, every_tick_.lane(lane));
   }
 
  private:
-  episode::LaneMetrics<L> hot_;
+  episode::LaneMetrics<L> every_tick_;
   std::array<std::optional<episode::MetricsAccumulator>, kLanes> lane_;
   double end_windows_start_s_ = std::numeric_limits<double>::infinity();  ///< the earliest lane's
 };

@@ -94,4 +94,29 @@ using RunLoop = Loop<Sensors, L, kLag,
                      !kPlain ? ContactBranch::kPerCall
                              : (kCeiling ? ContactBranch::kCeiling : ContactBranch::kGeneral)>;
 
+/// Calls run.template operator()<Sensors, kLag, kPlain, kCeiling>() with the loop of one
+/// episode of `simulation`: its sensor model, motor lag, plain (no sink, the tool at the centre
+/// of gravity) or not, and for a plain loop a ceiling or another surface.
+template <class Run>
+void with_lone_loop(const Simulator& simulation, SampleSink* sink, Run&& run) {
+  const bool plain = sink == nullptr && simulation.plant().tool_at_cg();
+  const bool ceiling = simulation.plant().ceiling();
+  with_sensor_model(simulation.scenario().sensors.model, [&]<class Sensors>() {
+    const auto with_lag = [&]<bool kLag>() {
+      if (plain && ceiling) {
+        run.template operator()<Sensors, kLag, true, true>();
+      } else if (plain) {
+        run.template operator()<Sensors, kLag, true, false>();
+      } else {
+        run.template operator()<Sensors, kLag, false, false>();
+      }
+    };
+    if (simulation.plant().has_lag()) {
+      with_lag.template operator()<true>();
+    } else {
+      with_lag.template operator()<false>();
+    }
+  });
+}
+
 }  // namespace quadforce::engine

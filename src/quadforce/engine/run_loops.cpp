@@ -22,23 +22,8 @@ QUADFORCE_LANE_CLONES void Simulator::run_alone(const Simulator& simulation, Con
 
 void Simulator::run_one(const Simulator& simulation, Controller& controller, SampleSink* sink,
                         BatchRunResult& result) {
-  const bool plain = sink == nullptr && simulation.plant_.tool_at_cg();
-  const bool ceiling = simulation.plant_.ceiling();
-  with_sensor_model(simulation.scenario_.sensors.model, [&]<class Sensors>() {
-    const auto run = [&]<bool kLag>() {
-      if (plain && ceiling) {
-        run_alone<Sensors, kLag, true, true>(simulation, controller, sink, result);
-      } else if (plain) {
-        run_alone<Sensors, kLag, true, false>(simulation, controller, sink, result);
-      } else {
-        run_alone<Sensors, kLag, false, false>(simulation, controller, sink, result);
-      }
-    };
-    if (simulation.plant_.has_lag()) {
-      run.template operator()<true>();
-    } else {
-      run.template operator()<false>();
-    }
+  engine::with_lone_loop(simulation, sink, [&]<class Sensors, bool kLag, bool kPlain, bool kCeiling>() {
+    run_alone<Sensors, kLag, kPlain, kCeiling>(simulation, controller, sink, result);
   });
 }
 

@@ -36,8 +36,9 @@ class SampleSink {
   virtual void on_sample(const Sample& sample) = 0;
 };
 
-/// One run: its summary, and the divergence that stopped it if one did (the summary then holds
-/// the metrics up to the divergence, status kDiverged).
+/// One run's result, alone or as a lane of a batch (hence the name): its summary, and the
+/// divergence that stopped it if one did (the summary then holds the metrics up to the
+/// divergence, status kDiverged).
 struct BatchRunResult {
   RunSummary summary;
   std::optional<SimulationDiverged> diverged;

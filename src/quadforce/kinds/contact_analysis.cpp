@@ -1,4 +1,5 @@
 #include "quadforce/kinds/contact_analysis.hpp"
+#include "quadforce/sim/number_text.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -198,13 +199,6 @@ LinearLoop contact_loop(const ContactLoopParams& p) {
   return L;
 }
 
-/// x in the shortest form that reads back (as the loader's messages print numbers).
-std::string shortest(double x) {
-  char buffer[32];
-  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, x);
-  return ec == std::errc() ? std::string(buffer, end) : std::string("?");
-}
-
 /// cond_2 of the columns of V (each of unit norm, as Eigen's eigenvectors are): infinite when V
 /// is singular to working precision (a defective matrix).
 double condition_number(const Eigen::MatrixXcd& V) {
@@ -302,13 +296,13 @@ ContactLoopParams contact_loop_params(const Scenario& s) {
         surface.normal_W.z() == -1.0)) {
     throw std::invalid_argument(
         "environment.surface.normal: the contact analysis is of a ceiling, normal [0, 0, -1] "
-        "(the vertical loop); got [" + shortest(surface.normal_W.x()) + ", " +
-        shortest(surface.normal_W.y()) + ", " + shortest(surface.normal_W.z()) + "]");
+        "(the vertical loop); got [" + number_text(surface.normal_W.x()) + ", " +
+        number_text(surface.normal_W.y()) + ", " + number_text(surface.normal_W.z()) + "]");
   }
   if (!(surface.stiffness_N_per_m > 0.0)) {
     throw std::invalid_argument("environment.surface.stiffness: the contact analysis needs a "
                                 "surface that pushes (k_e > 0 N/m), got " +
-                                shortest(surface.stiffness_N_per_m));
+                                number_text(surface.stiffness_N_per_m));
   }
   ContactLoopParams p;
   p.mass_kg = s.plant.vehicle.mass_kg;
@@ -336,7 +330,7 @@ ContactAnalysis analyze_contact(const ContactLoopParams& params) {
   if (params.mode != ForceControlMode::kNone && params.mode != ForceControlMode::kHybrid &&
       !(params.filter.a > 0.0)) {
     throw std::invalid_argument("force_control.filter.a: must be > 0 N s^2/m, got " +
-                                shortest(params.filter.a) + " (mode " +
+                                number_text(params.filter.a) + " (mode " +
                                 mode_name(params.mode) + ")");
   }
   if (!(params.control_dt_s > 0.0)) {

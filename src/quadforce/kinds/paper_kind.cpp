@@ -13,6 +13,7 @@
 #include "quadforce/kinds/contact_analysis.hpp"
 #include "quadforce/kinds/controller_registry.hpp"
 #include "quadforce/kinds/paper_controller_params.hpp"
+#include "quadforce/sim/number_text.hpp"
 
 namespace quadforce {
 namespace {
@@ -56,13 +57,6 @@ struct PaperLaw {
     return out;
   }
 };
-
-/// x in the shortest form that reads back.
-std::string number_text(double x) {
-  char buffer[32];
-  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, x);
-  return ec == std::errc() ? std::string(buffer, end) : std::string("?");
-}
 
 /// What the paper factory checks, without building the controller.
 std::optional<ScenarioIssue> check_paper(const Scenario& s) {

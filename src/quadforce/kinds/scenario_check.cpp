@@ -5,16 +5,10 @@
 #include <utility>
 
 #include "quadforce/kinds/controller_registry.hpp"
+#include "quadforce/sim/number_text.hpp"
 
 namespace quadforce {
 namespace {
-
-/// x in the shortest form that reads back.
-std::string number_text(double x) {
-  char buffer[32];
-  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, x);
-  return ec == std::errc() ? std::string(buffer, end) : std::string("?");
-}
 
 /// The time plan's checks (tick_plan), each at the key it is about.
 std::optional<ScenarioIssue> check_time(const TimeSettings& t) {

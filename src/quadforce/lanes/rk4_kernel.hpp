@@ -11,6 +11,8 @@
 #include "quadforce/model/plant_rates.hpp"
 #include "quadforce/model/plant.hpp"
 
+// `batch_detail`: the lanes' kernel (pack and unpack a lane, the RK4 step on lane states), an
+// implementation detail of the engine's loops and of the batches they run.
 namespace quadforce::batch_detail {
 
 constexpr std::size_t kLanes = kLaneCount;

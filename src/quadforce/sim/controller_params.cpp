@@ -1,4 +1,5 @@
 #include "quadforce/sim/controller_params.hpp"
+#include "quadforce/sim/number_text.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -7,13 +8,6 @@
 
 namespace quadforce {
 namespace {
-
-/// x in the shortest form that reads back.
-std::string number_text(double x) {
-  char buffer[32];
-  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, x);
-  return ec == std::errc() ? std::string(buffer, end) : std::string("?");
-}
 
 bool key_name(std::string_view name) {
   return !name.empty() && name.front() >= 'a' && name.front() <= 'z' &&

@@ -32,6 +32,8 @@ struct EnvelopeLimits {
   T cos_max_tilt;
 };
 
+// `episode`: what the engine's tick computes of one episode's state, written on the number
+// type (one episode, or four in lanes); not a type, the name of the pieces of a tick.
 namespace episode {
 
 /// The numbers of one state, for one lane or several: p_W (m), v_W (m/s), q_WB as x, y, z, w,
