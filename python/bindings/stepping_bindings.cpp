@@ -6,6 +6,8 @@
 #include <pybind11/stl.h>
 
 #include <array>
+#include <chrono>
+#include <limits>
 #include <cmath>
 #include <cstdint>
 #include <optional>
@@ -15,6 +17,7 @@
 
 #include "bindings.hpp"
 #include "quadforce/io/scenario_yaml.hpp"
+#include "quadforce/io/summary_json.hpp"
 #include "quadforce/sim/envelope.hpp"
 #include "quadforce/engine/episode_batch.hpp"
 #include "quadforce/kinds/controller_registry.hpp"
@@ -95,6 +98,7 @@ class SimulatorCore {
   void reset() {
     const BusyGuard busy(busy_, "Simulator.reset");
     batch_->reset(0);
+    wall_time_s_ = 0.0;
   }
   /// One control period with these commands (4 real numbers, read by real_numbers()); the
   /// episode's end afterwards.
@@ -109,14 +113,23 @@ class SimulatorCore {
                             std::string(end_name(signals().end)) + ") at t = " +
                             std::to_string(signals().measured.t_s) + " s; call reset()");
     }
+    const auto start = std::chrono::steady_clock::now();
     batch_->step(f);
+    wall_time_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return end_name(signals().end);
   }
   const EpisodeSignals& signals() const { return batch_->signals(0); }
   const EpisodeBatch& batch() const { return *batch_; }
+  /// summary.json's text of the episode once it has ended (run()'s for the same commands;
+  /// wall_time_s: the time spent in its steps), else None.
+  py::object summary_json() const {
+    if (signals().end == EpisodeEnd::kRunning) return py::none();
+    return py::str(io::summary_json(batch_->scenario(0), batch_->summary(0), wall_time_s_).dump());
+  }
 
  private:
   std::unique_ptr<EpisodeBatch> batch_;
+  double wall_time_s_ = 0.0;
   BusyFlag busy_{"Simulator"};
 };
 
@@ -292,6 +305,23 @@ class VectorEnvCore {
     for (const sweep::Param& p : params_) names.push_back(p.key);
     return names;
   }
+  /// summary.json's text of each episode that ended at the last step (terminated or truncated)
+  /// and was stepped to its end, else None (running, reset, or ended by a non-finite action,
+  /// which is not stepped). wall_time_s is null: the episodes share their steps.
+  std::vector<py::object> summaries() const {
+    const BusyGuard busy(busy_, "VectorEnv.summaries");
+    std::vector<py::object> out;
+    out.reserve(size());
+    for (std::size_t i = 0; i < size(); ++i) {
+      const bool ended = pending_reset_[i] != 0 && action_end_[i].empty() &&
+                         batch_->signals(i).end != EpisodeEnd::kRunning;
+      out.push_back(ended ? py::object(py::str(io::summary_json(batch_->scenario(i), batch_->summary(i),
+                                                               std::numeric_limits<double>::quiet_NaN())
+                                                   .dump()))
+                          : py::object(py::none()));
+    }
+    return out;
+  }
   /// Why each episode diverged ("" where it did not), as the last step left them.
   std::vector<std::string> divergences() const {
     const BusyGuard busy(busy_, "VectorEnv.divergences");
@@ -423,7 +453,8 @@ void bind_stepping(py::module_& m) {
       .def_property_readonly("contact", [](const SimulatorCore& s) { return contact_of(s.signals()); })
       .def_property_readonly("command_N", [](const SimulatorCore& s) { return array_of(s.signals().command_N, 4); })
       .def_property_readonly("saturated", [](const SimulatorCore& s) { return s.signals().saturated; })
-      .def_property_readonly("scenario", [](const SimulatorCore& s) { return s.batch().scenario(0); });
+      .def_property_readonly("scenario", [](const SimulatorCore& s) { return s.batch().scenario(0); })
+      .def_property_readonly("summary_json", [](const SimulatorCore& s) { return s.summary_json(); });
 
   py::class_<VectorEnvCore>(m, "_VectorEnvCore")
       .def(py::init<const Scenario&, std::size_t, const std::vector<std::string>&, const std::string&,
@@ -437,6 +468,7 @@ void bind_stepping(py::module_& m) {
       .def("parameter_values", [](const VectorEnvCore& e) { return e.parameter_values(); })
       .def("parameter_names", [](const VectorEnvCore& e) { return e.parameter_names(); })
       .def("divergences", [](const VectorEnvCore& e) { return e.divergences(); })
+      .def("summaries", [](const VectorEnvCore& e) { return e.summaries(); })
       .def("scenario", [](const VectorEnvCore& e, std::size_t i) { return e.scenario(i); })
       .def_property_readonly("num_envs", [](const VectorEnvCore& e) { return e.size(); })
       .def_property_readonly("thrust_limits", [](const VectorEnvCore& e) {

@@ -4,6 +4,7 @@ depending on gymnasium). Both run on the C++ core's EpisodeBatch: the episodes a
 lanes, four at a time, each with the bits of the same episode run by quadforce.run().
 """
 
+import json as _json
 import random as _random
 
 import numpy as _np
@@ -75,7 +76,7 @@ class Simulator(_Uninitialised):
             from . import DivergenceError
 
             raise DivergenceError(self._core.divergence_message, self._core.time_s,
-                                  self._core.cause, None, None, self.scenario)
+                                  self._core.cause, None, self.summary, self.scenario)
         return end == "running"
 
     @property
@@ -89,6 +90,14 @@ class Simulator(_Uninitialised):
     def done(self):
         """Whether the episode has ended (duration reached, or diverged)."""
         return self._core.end != "running"
+
+    @property
+    def summary(self):
+        """summary.json's dict of the episode once it has ended (duration reached, or
+        diverged), else None: the metrics run() gives for the same commands, bit for bit;
+        wall_time_s is the time spent in its steps."""
+        text = self._core.summary_json
+        return None if text is None else _json.loads(text)
 
     @property
     def state(self):
@@ -272,6 +281,9 @@ class VectorEnv(_Uninitialised):
         info = self._info(was_reset)
         if terminated.any():
             info["divergence"] = self._core.divergences()
+        if terminated.any() or truncated.any():
+            # Each episode that ended on this step: its summary.json dict (None for the others).
+            info["summary"] = [None if t is None else _json.loads(t) for t in self._core.summaries()]
         if self.reward_function is not None:
             reward = _quadforce._real_array(self.reward_function(obs, actions, info),
                                             [(self.num_envs,)], "VectorEnv: the reward function's return")

@@ -18,6 +18,7 @@
 #include "quadforce/engine/simulator.hpp"
 #include "quadforce/io/builtin_scenarios.hpp"
 #include "quadforce/io/scenario_yaml.hpp"
+#include "support/summaries.hpp"
 
 namespace quadforce {
 namespace {
@@ -30,19 +31,7 @@ Scenario builtin(const std::string& name, const std::vector<std::string>& sets) 
 }
 
 std::uint64_t bits(double x) { return std::bit_cast<std::uint64_t>(x); }
-std::optional<std::uint64_t> bits(const std::optional<double>& x) {
-  return x ? std::optional<std::uint64_t>(bits(*x)) : std::nullopt;
-}
-
-/// Every metric of the table, the status and the divergence's cause, compared by their bits.
-void expect_identical(const RunSummary& a, const RunSummary& b, const std::string& what) {
-  SCOPED_TRACE(what);
-  EXPECT_EQ(a.status, b.status);
-  for (const MetricField& m : metric_fields()) {
-    EXPECT_EQ(bits(m.value(a)), bits(m.value(b))) << m.name;
-  }
-  EXPECT_EQ(a.diverged_cause, b.diverged_cause);
-}
+using test::expect_identical;
 
 /// Takes every sample and keeps none: a run with output, without the cost of keeping it.
 class DiscardingSink final : public SampleSink {

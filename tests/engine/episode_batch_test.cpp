@@ -18,6 +18,7 @@
 #include "quadforce/kinds/controller_registry.hpp"
 #include "quadforce/engine/episode_batch.hpp"
 #include "quadforce/engine/simulator.hpp"
+#include "support/summaries.hpp"
 
 namespace quadforce {
 namespace {
@@ -29,6 +30,7 @@ Scenario builtin(const std::string& name, std::vector<std::string> sets = {}) {
 
 struct Recorder final : SampleSink {
   std::vector<Sample> samples;
+  BatchRunResult result;  ///< the run's
   void on_sample(const Sample& s) override { samples.push_back(s); }
 };
 
@@ -39,7 +41,8 @@ BatchRunResult reference_run(const Scenario& s, Recorder& rec, Controller* contr
     own = controller_registry().make(s);
     controller = own.get();
   }
-  return Simulator(s).simulate(*controller, &rec);
+  rec.result = Simulator(s).simulate(*controller, &rec);
+  return rec.result;
 }
 
 std::uint64_t bits(double x) { return std::bit_cast<std::uint64_t>(x); }
@@ -105,6 +108,9 @@ void step_force_setpoints_to_the_end(EpisodeBatch& batch, const std::vector<Reco
   for (std::size_t i = 0; i < batch.size(); ++i) {
     EXPECT_EQ(batch.signals(i).end, EpisodeEnd::kDuration);
     EXPECT_EQ(std::size_t(batch.signals(i).tick) + 1, runs[i].samples.size());
+    // The metrics taken in the lanes, step by step, are the run's.
+    test::expect_identical(batch.summary(i), runs[i].result.summary,
+                           "summary of episode " + std::to_string(i));
   }
 }
 
@@ -156,6 +162,8 @@ TEST(EpisodeBatch, RotorThrustsReplayTheRunsCommandsThroughLagLimitsAndALongCont
   EXPECT_EQ(batch.signals(0).end, EpisodeEnd::kDuration);
   EXPECT_EQ(std::size_t(batch.signals(0).tick) + 1, run.samples.size());
   expect_state_bits(batch.signals(0), run.samples, true, "last");
+  // The same commands, the same metrics: the replay's summary is the run's, bit for bit.
+  test::expect_identical(batch.summary(0), run.result.summary, "replayed summary");
 }
 
 TEST(EpisodeBatch, ABatchOfOneRunsAToolAwayFromTheCentreOfGravityAsTheSimulatorDoes) {
@@ -229,6 +237,8 @@ TEST(EpisodeBatch, ADivergenceEndsTheEpisodeAtTheSimulatorsTimeWithItsCause) {
   EXPECT_EQ(batch.signals(0).end, EpisodeEnd::kDiverged);
   EXPECT_EQ(bits(batch.signals(0).measured.t_s), bits(r.diverged->time_s()));
   EXPECT_EQ(batch.divergence(0), r.diverged->cause());
+  test::expect_identical(batch.summary(0), r.summary, "the diverged episode's summary");
+  EXPECT_EQ(bits(*batch.summary(0).diverged_time_s), bits(r.diverged->time_s()));
   EXPECT_EQ(batch.signals(1).end, EpisodeEnd::kRunning) << "the other lane goes on";
   // An ended episode stays as it ended.
   const long long tick = batch.signals(0).tick;

@@ -46,6 +46,61 @@ def test_simulator_replaying_a_runs_commands_gives_its_trajectory_bit_for_bit():
     assert sim.time_s == 0.0 and not sim.done
 
 
+def same_summary(got, want):
+    """summary.json's dicts equal in every key but wall_time_s (numbers by their bits)."""
+    assert set(got) == set(want)
+    for key in want:
+        if key == "wall_time_s":
+            continue
+        g, w = got[key], want[key]
+        if isinstance(w, float):
+            assert isinstance(g, float) and bits([g])[0] == bits([w])[0], key
+        else:
+            assert g == w, key
+
+
+def test_simulator_summary_is_runs_for_the_same_commands_bit_for_bit():
+    # Through contact, with a control period of 5 physics steps (the end on a control tick).
+    set = {"duration": 12, "control_dt": 0.005, "output.dt": 0.005}
+    r = quadforce.run("paper-force", set=set)
+    sim = quadforce.Simulator("paper-force", set=set)
+    assert sim.summary is None  # it runs
+    for row in r.trajectory[:-1]:
+        sim.step([row["F_F"], row["F_B"], row["F_R"], row["F_L"]])
+    assert sim.done and r.summary["contact_time_s"] is not None
+    same_summary(sim.summary, r.summary)
+    assert sim.summary["wall_time_s"] > 0.0
+    sim.reset()
+    assert sim.summary is None
+
+
+def test_simulator_divergence_carries_its_summary():
+    sim = quadforce.Simulator("paper-force")
+    with pytest.raises(quadforce.DivergenceError) as e:
+        while sim.step([6.0, 0.0, 6.0, 0.0]):
+            pass
+    assert e.value.summary["status"] == "diverged"
+    assert e.value.summary["diverged_time_s"] == e.value.time_s
+    assert e.value.summary["diverged_cause"] == e.value.cause
+
+
+def test_vector_env_reports_each_finished_episodes_summary_in_info():
+    r = quadforce.run("paper-force", set={"duration": 11})
+    env = quadforce.VectorEnv("paper-force", 5, set={"duration": 11}, action="force_setpoint",
+                              seed=3)
+    obs, info = env.reset()
+    f_d = list(env.observation_names).index("f_desired")
+    while True:
+        obs, reward, terminated, truncated, info = env.step(obs[:, f_d][:, None])
+        if truncated.any():
+            break
+        assert "summary" not in info
+    assert truncated.all()
+    for i in range(5):
+        same_summary(info["summary"][i], r.summary)
+        assert info["summary"][i]["wall_time_s"] is None  # the episodes share their steps
+
+
 def test_simulator_runs_a_tool_away_from_the_centre_of_gravity():
     # Tool 5 cm ahead and 10 cm above: off-centre pressing pitches the vehicle.
     sim, traj = replay_and_compare({"duration": 12, "vehicle.tool_offset": [0.05, 0, 0.1]})

@@ -271,18 +271,24 @@ template <class C, bool kPause, class Control, class Observer, class OnEnd>
     }
   };
 
+  // Lane `lane`'s references: the schedules at its time.
+  const auto scheduled = [&](std::size_t lane) QUADFORCE_STAGE -> const ReferencesAt& {
+    const ReferencesAt& r = lanes.references[lane]->at(lane_value(s.t_s, lane));
+    set_lane(s.reference.z_m, lane, r.flight.z_m);
+    set_lane(s.reference.roll_rad, lane, r.flight.roll_rad);
+    set_lane(s.reference.pitch_rad, lane, r.flight.pitch_rad);
+    set_lane(s.reference.yaw_rad, lane, r.flight.yaw_rad);
+    set_lane(s.reference.force_N, lane, r.force_N);
+    return r;
+  };
+
   // The stages, in the order a tick runs them (sense ends the tick: s holds the next one's).
   const auto control_update = [&](L (&rotor)[4]) QUADFORCE_STAGE {
     const SensedState<L> truth = true_state<L>(s.x, s.truth);
     // A reference: ideal sensors hand the truth itself over, without a copy.
     const auto& measured = C::Sensors::measure(s.sensor, truth, s.tick, plan);
     for (std::size_t lane = 0; lane < kLanes; ++lane) {
-      const ReferencesAt& r = lanes.references[lane]->at(lane_value(s.t_s, lane));
-      set_lane(s.reference.z_m, lane, r.flight.z_m);
-      set_lane(s.reference.roll_rad, lane, r.flight.roll_rad);
-      set_lane(s.reference.pitch_rad, lane, r.flight.pitch_rad);
-      set_lane(s.reference.yaw_rad, lane, r.flight.yaw_rad);
-      set_lane(s.reference.force_N, lane, r.force_N);
+      const ReferencesAt& r = scheduled(lane);
       if (record != nullptr && lane == 0) observer.on_references(r);
     }
     control.update(s.t_s, measured, s.reference, control_dt, rotor, record);
@@ -354,6 +360,15 @@ template <class C, bool kPause, class Control, class Observer, class OnEnd>
     if (phase == 0) {
       if constexpr (kPause) {
         if (ticks > 0) {
+          // Lanes at their last tick end here with no control update (the others wait for
+          // their next command); their last tick is observed with the references of its time.
+          if (any(last)) [[unlikely]] {
+            for (std::size_t i = 0; i < lanes.n; ++i) {
+              if (lanes.running[i] && lane_value(last, i) != 0) scheduled(i);
+            }
+            control.adjust_references(s.reference);
+            observer.observe_lanes(s, lanes, last);
+          }
           end_at_duration(last);
           return;
         }

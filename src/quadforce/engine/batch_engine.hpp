@@ -116,6 +116,7 @@ struct LaneEngine final : BatchEngine {
     typename C::State state;
     [[no_unique_address]] typename Law::template Coefficients<L> law;
     [[no_unique_address]] typename Law::template Memory<L> memory{};
+    episode::LaneMetrics<L> metrics;  ///< the run's metrics, every tick's part
   };
 
   /// kRotorThrusts: the action is the command, lane by lane; a lane that does not run keeps
@@ -125,6 +126,7 @@ struct LaneEngine final : BatchEngine {
     const Group& g;
     std::span<const double> actions;  // of the group's first episode on
     const std::array<bool, kWidth>& running;
+    void adjust_references(ReferenceSignals<L>&) const {}
     [[gnu::always_inline]] void update(const L&, const SensedState<L>&, ReferenceSignals<L>&,
                                        double, L (&rotor)[4], ControllerOutput*) {
       for (std::size_t lane = 0; lane < kWidth; ++lane) {
@@ -145,12 +147,16 @@ struct LaneEngine final : BatchEngine {
     std::size_t first;  // the group's first episode
     std::span<const double> actions;
     const std::array<bool, kWidth>& running;
-    [[gnu::always_inline]] void update(const L& t_s, const SensedState<L>& m,
-                                       ReferenceSignals<L>& r, double dt_s, L (&rotor)[4],
-                                       ControllerOutput*) {
+    /// The action's f_d in place of the schedule's, in the lanes that run.
+    void adjust_references(ReferenceSignals<L>& r) const {
       for (std::size_t lane = 0; lane < kWidth; ++lane) {
         if (running[lane]) set_lane(r.force_N, lane, actions[lane]);
       }
+    }
+    [[gnu::always_inline]] void update(const L& t_s, const SensedState<L>& m,
+                                       ReferenceSignals<L>& r, double dt_s, L (&rotor)[4],
+                                       ControllerOutput*) {
+      adjust_references(r);
       const LawOutput<L> o = Law::update(g.law, e.structure, g.memory, t_s, m, r, dt_s);
       for (int j = 0; j < 4; ++j) rotor[j] = o.rotor_N[j];
       for (std::size_t lane = 0; lane < kWidth; ++lane) {
@@ -170,6 +176,7 @@ struct LaneEngine final : BatchEngine {
         structure(Law::structure(b.episodes_[0].simulator->scenario())),
         groups((b.size() + kWidth - 1) / kWidth),
         references(groups.size() * kWidth),
+        accumulators(groups.size() * kWidth),
         coefficients(b.size()) {
     for (std::size_t i = 0; i < b.size(); ++i) load(i, b.episodes_[i].simulator->scenario());
     for (std::size_t i = 0; i < groups.size() * kWidth; ++i) restart(i);
@@ -236,6 +243,7 @@ struct LaneEngine final : BatchEngine {
       zero_the_lane<kIsLanes<L>>(g.memory, lane);  // a law's memory starts at zero
     }
     zero_the_lane<kIsLanes<L>>(st, lane);
+    start_lane_metrics(g.metrics, lane, sim.scenario(), e.accumulators[slot]);
     const VehicleState x0 = sim.initial_state();
     const FlatState<double, kLag> flat = Plant::flatten<kLag>(x0);
     for (std::size_t k = 0; k < flat.size(); ++k) set_lane(st.x[k], lane, flat[k]);
@@ -260,7 +268,20 @@ struct LaneEngine final : BatchEngine {
     } catch (const SimulationDiverged& d) {
       s.end = EpisodeEnd::kDiverged;
       episode.cause = d.cause();
+      episode.summary = e.metrics_of(gi_of(slot)).finish(lane, 0, false);
+      mark_diverged(episode.summary, d);
     }
+  }
+
+  static std::size_t gi_of(std::size_t slot) { return slot / kWidth; }
+
+  /// The metrics of group gi's lanes, over the group's every-tick part and its slots'
+  /// accumulators.
+  using Metrics = RunMetrics<L, std::array<episode::MetricsAccumulator*, kWidth>>;
+  Metrics metrics_of(std::size_t gi) {
+    std::array<episode::MetricsAccumulator*, kWidth> of;
+    for (std::size_t lane = 0; lane < kWidth; ++lane) of[lane] = &*accumulators[gi * kWidth + lane];
+    return Metrics(groups[gi].metrics, of);
   }
 
   static QUADFORCE_LANE_CLONES void step_groups(LaneEngine& e, std::span<const double> actions,
@@ -291,25 +312,28 @@ struct LaneEngine final : BatchEngine {
       std::optional<Group> before;
       if (any_paused) before.emplace(g);
       const std::array<bool, kWidth> running = lanes.running;  // this step's, for the actions
-      // Lane `lane` ends: its signals stay as they are at this tick.
+      Metrics metrics = e.metrics_of(gi);
+      // Lane `lane` ends: its signals stay as they are at this tick, its summary is taken.
       const auto on_end = [&](std::size_t lane, LaneEnd how, const SimulationDiverged* d,
-                            long long) {
+                              long long steps) {
         EpisodeBatch::Episode& episode = b.episodes_[first + lane];
         e.write_signals(g, lane, first + lane);
         episode.signals.end = how == LaneEnd::kDuration ? EpisodeEnd::kDuration
-                                                                : EpisodeEnd::kDiverged;
+                                                        : EpisodeEnd::kDiverged;
         episode.cause = d != nullptr ? d->cause() : std::string();
+        episode.summary = metrics.finish(lane, steps, how == LaneEnd::kDuration);
+        if (d != nullptr) mark_diverged(episode.summary, *d);
       };
-      NoObserver none;
       const std::span<const double> group_actions =
           actions.subspan(first * width, std::min(kWidth, n - first) * width);
       if constexpr (kNoLaw) {
         ThrustActions control{g, group_actions, running};
-        advance<C, true>(g.model, g.state, lanes, control, none, on_end);
+        advance<C, true>(g.model, g.state, lanes, control, metrics, on_end);
       } else {
         ForceSetpoints control{e, g, first, group_actions, running};
-        advance<C, true>(g.model, g.state, lanes, control, none, on_end);
+        advance<C, true>(g.model, g.state, lanes, control, metrics, on_end);
       }
+      g.metrics = metrics.every_tick();
       for (std::size_t lane = 0; lane < kWidth; ++lane) {
         if (lanes.running[lane]) e.write_signals(g, lane, first + lane);
         if (paused[lane]) copy_the_lane<kIsLanes<L>>(g, *before, lane);
@@ -322,6 +346,7 @@ struct LaneEngine final : BatchEngine {
   typename Law::Structure structure;
   std::vector<Group> groups;
   std::vector<std::optional<ReferenceTracker>> references;  // per slot, into its scenario
+  std::vector<std::optional<episode::MetricsAccumulator>> accumulators;  // per slot
   std::vector<typename Law::template Coefficients<double>> coefficients;  // per episode
 };
 

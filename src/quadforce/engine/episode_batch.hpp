@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "quadforce/control/controller.hpp"
+#include "quadforce/sim/metrics.hpp"
 #include "quadforce/sim/scenario.hpp"
 
 namespace quadforce {
@@ -109,6 +110,10 @@ class EpisodeBatch {
   void step(std::span<const double> actions, std::span<const std::uint8_t> hold = {});
 
   const EpisodeSignals& signals(std::size_t i) const { return episodes_[i].signals; }
+  /// Episode i's summary once it has ended (signals(i).end != kRunning): the metrics of
+  /// Simulator::run for the same commands, bit for bit (its status, divergence time and cause
+  /// when it diverged). Not meaningful while it runs.
+  const RunSummary& summary(std::size_t i) const { return episodes_[i].summary; }
   /// Why episode i diverged (SimulationDiverged's cause), or empty.
   const std::string& divergence(std::size_t i) const { return episodes_[i].cause; }
   const Scenario& scenario(std::size_t i) const;
@@ -123,6 +128,7 @@ class EpisodeBatch {
 
   struct Episode {
     std::unique_ptr<const Simulator> simulator;
+    RunSummary summary;  ///< once it has ended
     EpisodeSignals signals;
     std::string cause;
   };

@@ -2,8 +2,9 @@
 // sees every tick after its control stage, in lane form, and reads the truth (the state, the
 // sense stage's contact and angles), never the measurement. A whole run attaches the metrics
 // (RunMetrics) and, with a SampleSink, the trajectory (Samples); a step-by-step driver attaches
-// what it needs, or nothing (NoObserver). An observer has
+// the metrics, or nothing (NoObserver). An observer has
 //   observe(state, lanes)      at each tick
+//   observe_lanes(state, lanes, mask)  the tick for some lanes alone (a paused driver's last)
 //   record()                   where a control update writes its logged signals, or nullptr
 //   on_references(r)           lane 0's references at each control update (with a record)
 // Private to the library, like advance.hpp.
@@ -12,6 +13,7 @@
 #include <array>
 #include <limits>
 #include <optional>
+#include <utility>
 
 #include "quadforce/engine/advance.hpp"
 
@@ -21,18 +23,47 @@ namespace quadforce::engine {
 struct NoObserver {
   template <class S, class Lanes>
   [[gnu::always_inline]] void observe(const S&, const Lanes&) {}
+  template <class S, class Lanes, class M>
+  void observe_lanes(const S&, const Lanes&, const M&) {}
   static constexpr ControllerOutput* record() { return nullptr; }
   void on_references(const ReferencesAt&) {}
 };
 
-/// The run's metrics (sim/metrics.hpp): the every-tick part in lane form, the end windows and
-/// the summary per lane.
+/// Lane `lane` of `every_tick`, and its accumulator, start measuring the run of `scenario`.
 template <class L>
+void start_lane_metrics(episode::LaneMetrics<L>& every_tick, std::size_t lane,
+                        const Scenario& scenario,
+                        std::optional<episode::MetricsAccumulator>& accumulator) {
+  episode::LaneMetrics<double> fresh;
+  fresh.band = scenario.metrics.force_band;
+  fresh.impact_window_s = scenario.metrics.impact_window_s;
+  every_tick.set_lane_to(lane, fresh);
+  accumulator.emplace(scenario.metrics, scenario.time.duration_s, scenario.time.physics_dt_s);
+}
+
+/// The run's metrics (sim/metrics.hpp): the every-tick part in lane form (held by value, so
+/// that a whole run keeps it in registers; a step-by-step driver copies it in and out), the
+/// end windows in the driver's accumulators, and the summary per lane.
+/// Accumulators: an array of kLanesOf<L> std::optional<MetricsAccumulator> (a whole run's own:
+/// held in the observer, which a run keeps beside its loop) or of pointers to them (a
+/// step-by-step driver's, kept from step to step).
+template <class L, class Accumulators>
 class RunMetrics {
  public:
   static constexpr std::size_t kLanes = kLanesOf<L>;
 
-  /// Lane `lane` measures the run of `scenario` from its start.
+  /// `every_tick`: the lanes' every-tick part so far; `lanes[i]`: lane i's accumulator (both
+  /// started by start_lane_metrics).
+  RunMetrics(const episode::LaneMetrics<L>& every_tick, Accumulators lanes)
+      : every_tick_(every_tick), lane_(std::move(lanes)) {
+    for (const auto& a : lane_) {
+      end_windows_start_s_ = std::min(end_windows_start_s_, a->end_windows_start_s());
+    }
+  }
+  /// No lane yet: a whole run starts each (restart_lane; Accumulators of optionals).
+  RunMetrics() = default;
+
+  /// Lane `lane` measures the run of `scenario` from its start (a whole run's own lanes).
   void restart_lane(std::size_t lane, const Scenario& scenario) {
     set_lane(every_tick_.band, lane, scenario.metrics.force_band);
     set_lane(every_tick_.impact_window_s, lane, scenario.metrics.impact_window_s);
@@ -44,34 +75,73 @@ class RunMetrics {
   [[gnu::always_inline]] void observe(const S& s, const Lanes& lanes) {
     const L cos_tilt = episode::cos_tilt_of(&s.x[6]);
     const L& f = s.truth.contact.normal_force_N;
-    const Mask<L> outside = every_tick_.add(s.t_s, f, s.reference.force_N, s.truth.contact.penetration_m,
-                                     cos_tilt, s.reference.yaw_rad, s.truth.euler.yaw_rad, s.x[2],
-                                     s.saturated);
+    const Mask<L> outside = every_tick_.add(s.t_s, f, s.reference.force_N,
+                                            s.truth.contact.penetration_m, cos_tilt,
+                                            s.reference.yaw_rad, s.truth.euler.yaw_rad, s.x[2],
+                                            s.saturated);
     // The windows at the end of the run, per lane: one test on the usual path.
     if (any(s.t_s >= broadcast<L>(end_windows_start_s_))) [[unlikely]] {
       for (std::size_t i = 0; i < lanes.n; ++i) {
-        if (!lanes.running[i]) continue;
-        const double f_i = lane_value(f, i);
-        lane_[i]->add_end_windows(lane_value(s.t_s, i), f_i, f_i - lane_value(s.reference.force_N, i),
-                                  lane_value(outside, i) != 0, lane_value(every_tick_.contact, i) != 0,
-                                  lane_value(every_tick_.contact_time_s, i),
-                                  lane_value(s.reference.z_m, i) - lane_value(s.x[2], i));
+        if (lanes.running[i]) end_windows(s, i, lane_value(outside, i) != 0);
       }
+    }
+  }
+
+  /// The tick of s observed for the lanes of `only` alone (their last tick, where a
+  /// step-by-step driver pauses and the others wait for their next command).
+  template <class S, class Lanes>
+  void observe_lanes(const S& s, const Lanes& lanes, const Mask<L>& only) {
+    const L cos_tilt = episode::cos_tilt_of(&s.x[6]);
+    for (std::size_t i = 0; i < lanes.n; ++i) {
+      if (!lanes.running[i] || lane_value(only, i) == 0) continue;
+      episode::LaneMetrics<double> h = every_tick_.lane(i);
+      const bool outside =
+          h.add(lane_value(s.t_s, i), lane_value(s.truth.contact.normal_force_N, i),
+                lane_value(s.reference.force_N, i), lane_value(s.truth.contact.penetration_m, i),
+                lane_value(cos_tilt, i), lane_value(s.reference.yaw_rad, i),
+                lane_value(s.truth.euler.yaw_rad, i), lane_value(s.x[2], i),
+                lane_value(s.saturated, i) != 0);
+      every_tick_.set_lane_to(i, h);
+      if (lane_value(s.t_s, i) >= end_windows_start_s_) end_windows(s, i, outside);
     }
   }
   static constexpr ControllerOutput* record() { return nullptr; }
   void on_references(const ReferencesAt&) {}
 
-  /// Lane `lane`'s summary after `steps` RK4 steps; `completed`: it reached its duration.
+  /// The every-tick part now (a step-by-step driver keeps it until its next step).
+  const episode::LaneMetrics<L>& every_tick() const { return every_tick_; }
+
+  /// Lane `lane`'s summary after `steps` RK4 steps; `completed`: it reached its duration (else
+  /// it diverged: mark_diverged then sets the status, time and cause).
   RunSummary finish(std::size_t lane, long long steps, bool completed) const {
     return lane_[lane]->finish(steps, completed, every_tick_.lane(lane));
   }
 
  private:
-  episode::LaneMetrics<L> every_tick_;
-  std::array<std::optional<episode::MetricsAccumulator>, kLanes> lane_;
+  // Inline, as every use of every_tick_ in the loop: a call taking `this` would hold the
+  // every-tick part in memory rather than in registers (+4 % of a lone run's instructions).
+  template <class S>
+  [[gnu::always_inline]] void end_windows(const S& s, std::size_t i, bool outside) {
+    const double f_i = lane_value(s.truth.contact.normal_force_N, i);
+    lane_[i]->add_end_windows(lane_value(s.t_s, i), f_i, f_i - lane_value(s.reference.force_N, i),
+                              outside, lane_value(every_tick_.contact, i) != 0,
+                              lane_value(every_tick_.contact_time_s, i),
+                              lane_value(s.reference.z_m, i) - lane_value(s.x[2], i));
+  }
+
+  episode::LaneMetrics<L> every_tick_{};
+  Accumulators lane_{};
   double end_windows_start_s_ = std::numeric_limits<double>::infinity();  ///< the earliest lane's
 };
+
+/// r, the summary of a lane that d stopped: its status, the time and the cause. (The whole
+/// run's on_end writes its summary in place, as finish and this: a summary() that returned the
+/// marked copy cost the lone run 4 % of its instructions, callgrind, GCC 12.)
+inline void mark_diverged(RunSummary& r, const SimulationDiverged& d) {
+  r.status = EpisodeStatus::kDiverged;
+  r.diverged_time_s = d.time_s();
+  r.diverged_cause = d.cause();
+}
 
 /// The trajectory of one episode: a Sample to `sink` (null: none) every output_every ticks
 /// (lane 0 of a one-episode loop), with the signals of the control update in force.

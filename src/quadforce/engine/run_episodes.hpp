@@ -53,7 +53,8 @@ template <class C, class Control>
   s.tick = broadcast<L>(0.0);
   s.t_s = time_of(s.tick, first.ticks_per_second(), first.scenario().time.physics_dt_s);
 
-  RunMetrics<L> metrics;
+  using Accumulators = std::array<std::optional<episode::MetricsAccumulator>, kLanes>;
+  RunMetrics<L, Accumulators> metrics;
   for (std::size_t lane = 0; lane < kLanes; ++lane) metrics.restart_lane(lane, lanes.simulator[lane]->scenario());
   // Lane i ends: its metrics, and the divergence that stopped it.
   const auto on_end = [&](std::size_t i, LaneEnd how, const SimulationDiverged* d, long long steps) {
@@ -61,9 +62,7 @@ template <class C, class Control>
     r = metrics.finish(i, steps, how == LaneEnd::kDuration);
     if (how == LaneEnd::kDiverged) {
       results[i].diverged = *d;
-      r.status = EpisodeStatus::kDiverged;
-      r.diverged_time_s = d->time_s();
-      r.diverged_cause = d->cause();
+      mark_diverged(r, *d);
     }
   };
   for (std::size_t i = 0; i < lanes.n; ++i) {
@@ -83,7 +82,7 @@ template <class C, class Control>
   } else {
     Samples samples(sink, first.ticks().output_every,
                     SensorPlan::of(first.scenario().sensors, first.scenario().time.physics_dt_s));
-    BothObservers<RunMetrics<L>, Samples> observers{metrics, samples};
+    BothObservers<RunMetrics<L, Accumulators>, Samples> observers{metrics, samples};
     advance<C, false>(model, s, lanes, control, observers, on_end);
   }
 }

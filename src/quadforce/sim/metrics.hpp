@@ -98,7 +98,6 @@ struct LaneMetrics {
 
   L band{};              ///< metrics.force_band per lane
   L impact_window_s{};   ///< metrics.impact_window per lane (s)
-  long long ticks = 0;   ///< ticks added (every lane is added at every tick while it runs)
   M contact{};           ///< a tick with f > 0 has been seen
   M touching{};          ///< f > 0 at the last tick
   M force_task{};        ///< f_d > 0 at some tick
@@ -213,8 +212,41 @@ struct LaneMetrics {
     const L yaw_error = wrap_angle(yaw_ref_rad - yaw_rad);
     yaw_square_sum += yaw_error * yaw_error;
     z_m = z;
-    ++ticks;
     return outside;
+  }
+
+  /// Lane i set to one episode's values (a lane restarting, or a tick added to it alone).
+  void set_lane_to(std::size_t i, const LaneMetrics<double>& s) {
+    const auto mask = [](bool b) { return b ? -1 : 0; };
+    if constexpr (kIsLanes<L>) {
+      band[i] = s.band;
+      impact_window_s[i] = s.impact_window_s;
+      contact[i] = mask(s.contact);
+      touching[i] = mask(s.touching);
+      force_task[i] = mask(s.force_task);
+      in_band[i] = mask(s.in_band);
+      last_saturated[i] = mask(s.last_saturated);
+      contact_time_s[i] = s.contact_time_s;
+      impact_end_s[i] = s.impact_end_s;
+      impact_peak_N[i] = s.impact_peak_N;
+      impact_peak_time_s[i] = s.impact_peak_time_s;
+      last_error_N[i] = s.last_error_N;
+      in_band_since_s[i] = s.in_band_since_s;
+      peak_force_N[i] = s.peak_force_N;
+      peak_force_time_s[i] = s.peak_force_time_s;
+      force_overshoot_N[i] = s.force_overshoot_N;
+      max_penetration_m[i] = s.max_penetration_m;
+      min_cos_tilt[i] = s.min_cos_tilt;
+      yaw_square_sum[i] = s.yaw_square_sum;
+      z_m[i] = s.z_m;
+      contact_losses[i] = s.contact_losses;
+      force_error_zero_crossings[i] = s.force_error_zero_crossings;
+      saturated_ticks[i] = s.saturated_ticks;
+    } else {
+      (void)i;
+      (void)mask;
+      *this = s;
+    }
   }
 
   /// Lane i's values.
@@ -222,7 +254,6 @@ struct LaneMetrics {
     LaneMetrics<double> s;
     s.band = lane_value(band, i);
     s.impact_window_s = lane_value(impact_window_s, i);
-    s.ticks = ticks;
     s.contact = lane_value(contact, i) != 0;
     s.touching = lane_value(touching, i) != 0;
     s.force_task = lane_value(force_task, i) != 0;
@@ -326,7 +357,9 @@ class MetricsAccumulator {
     }
     const long long saturated_steps = h.saturated_ticks - (completed && h.last_saturated ? 1 : 0);
     r.rotor_saturation_s = double(saturated_steps) * physics_dt_s_;
-    r.yaw_rmse_rad = h.ticks > 0 ? std::sqrt(h.yaw_square_sum / double(h.ticks)) : 0.0;
+    // The ticks observed: 0 to physics_steps when completed, else those before the divergence.
+    const long long ticks = physics_steps + (completed ? 1 : 0);
+    r.yaw_rmse_rad = ticks > 0 ? std::sqrt(h.yaw_square_sum / double(ticks)) : 0.0;
     r.max_tilt_rad = std::acos(std::clamp(h.min_cos_tilt, -1.0, 1.0));
     if (h.force_task && !h.contact) {
       r.status = EpisodeStatus::kNoContact;
