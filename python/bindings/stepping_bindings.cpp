@@ -16,8 +16,11 @@
 #include <vector>
 
 #include "bindings.hpp"
+#include "quadforce/io/files.hpp"
+#include "quadforce/io/run_directory.hpp"
 #include "quadforce/io/scenario_yaml.hpp"
 #include "quadforce/io/summary_json.hpp"
+#include "quadforce/io/trajectory_csv.hpp"
 #include "quadforce/sim/envelope.hpp"
 #include "quadforce/engine/episode_batch.hpp"
 #include "quadforce/kinds/controller_registry.hpp"
@@ -90,15 +93,87 @@ std::unique_ptr<EpisodeBatch> make_batch(const std::vector<Scenario>& scenarios,
         scenarios, action, controller_registry().compiled_law(scenarios.front().controller_kind)); });
 }
 
-/// quadforce.Simulator's core: one episode, rotor thrusts in.
+/// Runs f, an io::OutputDir's work, with its OutputError as Python's OSError.
+template <class F>
+auto os_errors(F&& f) {
+  try {
+    return f();
+  } catch (const io::OutputError& e) {
+    PyErr_SetString(PyExc_OSError, e.what());
+    throw py::error_already_set();
+  }
+}
+
+/// The recording of one episode of a batch (record= of quadforce.Simulator and VectorEnv):
+/// each of its episodes, from its reset to its end, into DIR/episode-NNNNNN (numbered from 0 in
+/// the order they are written) with the files of `quadforce run --out` (trajectory.csv,
+/// summary.json, scenario.yaml: io::commit_run), so that `quadforce plot`, `view` and
+/// `export` read it. The directory is claimed when the episode starts (a bad or busy DIR fails
+/// then, as the CLI's --out does before it simulates); an episode reset before its end, or
+/// ended by an action that is not finite, is not written.
+class EpisodeRecorder {
+ public:
+  EpisodeRecorder(std::string dir, std::size_t episode)
+      : dir_(std::move(dir)), episode_(episode) {}
+
+  /// The episode starts anew: call before the batch's reset(episode).
+  void start(EpisodeBatch& batch, const Scenario& scenario) {
+    batch.record(episode_, nullptr);
+    out_.reset();
+    path_ = dir_ + "/episode-" + six_digits(written_.size());
+    out_ = os_errors([&] { return std::make_unique<io::OutputDir>(path_); });
+    // Room for its rows (a guess from the duration: more still fit).
+    csv_.emplace(static_cast<std::size_t>(scenario.time.duration_s / scenario.time.output_dt_s) + 1);
+    batch.record(episode_, &*csv_);
+  }
+  /// After a step: if the episode has ended, writes its directory.
+  void finish_if_ended(const EpisodeBatch& batch, double wall_time_s) {
+    if (!out_ || batch.signals(episode_).end == EpisodeEnd::kRunning) return;
+    const std::unique_ptr<io::OutputDir> out = std::move(out_);
+    os_errors([&] {
+      return io::commit_run(*out, batch.scenario(episode_), batch.summary(episode_), wall_time_s,
+                            io::OutputFileView{io::kTrajectoryCsvFile, csv_->view()}, {},
+                            {io::kTrajectoryNpyFile, io::kMcapFile, io::kViewFile});
+    });
+    written_.push_back(path_);
+  }
+  /// The directories written so far, in order.
+  const std::vector<std::string>& written() const { return written_; }
+  std::size_t episode() const { return episode_; }
+
+ private:
+  static std::string six_digits(std::size_t k) {
+    std::string digits = std::to_string(k);
+    return std::string(digits.size() < 6 ? 6 - digits.size() : 0, '0') + digits;
+  }
+
+  std::string dir_;
+  std::size_t episode_;
+  std::string path_;                    ///< the running episode's directory
+  std::unique_ptr<io::OutputDir> out_;  ///< claimed, until the episode ends
+  std::optional<io::TrajectoryCsv> csv_;
+  std::vector<std::string> written_;
+};
+
+/// quadforce.Simulator's core: one episode, rotor thrusts in; record_dir: see EpisodeRecorder.
 class SimulatorCore {
  public:
-  explicit SimulatorCore(const Scenario& scenario)
-      : batch_(make_batch({scenario}, BatchAction::kRotorThrusts)) {}
+  SimulatorCore(const Scenario& scenario, const std::optional<std::string>& record_dir)
+      : batch_(make_batch({scenario}, BatchAction::kRotorThrusts)) {
+    if (record_dir) {
+      recorder_.emplace(*record_dir, 0);
+      recorder_->start(*batch_, scenario);
+      batch_->reset(0);
+    }
+  }
   void reset() {
     const BusyGuard busy(busy_, "Simulator.reset");
+    if (recorder_) recorder_->start(*batch_, batch_->scenario(0));
     batch_->reset(0);
     wall_time_s_ = 0.0;
+  }
+  std::vector<std::string> recorded() const {
+    return recorder_ ? recorder_->written() : std::vector<std::string>{};
   }
   /// One control period with these commands (4 real numbers, read by real_numbers()); the
   /// episode's end afterwards.
@@ -116,6 +191,7 @@ class SimulatorCore {
     const auto start = std::chrono::steady_clock::now();
     batch_->step(f);
     wall_time_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (recorder_) recorder_->finish_if_ended(*batch_, wall_time_s_);
     return end_name(signals().end);
   }
   const EpisodeSignals& signals() const { return batch_->signals(0); }
@@ -129,6 +205,7 @@ class SimulatorCore {
 
  private:
   std::unique_ptr<EpisodeBatch> batch_;
+  std::optional<EpisodeRecorder> recorder_;
   double wall_time_s_ = 0.0;
   BusyFlag busy_{"Simulator"};
 };
@@ -174,7 +251,8 @@ double default_reward(const EpisodeSignals& s) {
 class VectorEnvCore {
  public:
   VectorEnvCore(const Scenario& base, std::size_t num_envs, const std::vector<std::string>& params,
-                const std::string& action, std::uint64_t seed)
+                const std::string& action, std::uint64_t seed,
+                const std::optional<std::string>& record_dir, std::size_t record_env)
       : action_(action_of(action)),
         variants_(scenario_errors([&] {
           return io::ScenarioVariants(io::ScenarioSource{"scenario " + base.name,
@@ -199,8 +277,22 @@ class VectorEnvCore {
     scenarios.reserve(num_envs);
     for (std::size_t i = 0; i < num_envs; ++i) scenarios.push_back(draw(i));
     batch_ = make_batch(scenarios, action_);
+    if (record_dir) {
+      if (record_env >= num_envs) {
+        throw py::value_error("VectorEnv: record_env: expected an env in [0, " +
+                              std::to_string(num_envs - 1) + "], got " +
+                              std::to_string(record_env));
+      }
+      recorder_.emplace(*record_dir, record_env);
+      recorder_->start(*batch_, scenarios[record_env]);
+      batch_->reset(record_env);
+    }
     // The first reset() draws these again: VectorEnv(seed=s).reset() == reset(seed=s).
     reseed_unguarded(seed);
+  }
+
+  std::vector<std::string> recorded() const {
+    return recorder_ ? recorder_->written() : std::vector<std::string>{};
   }
 
   void reseed(std::uint64_t seed) {
@@ -258,6 +350,7 @@ class VectorEnvCore {
       py::gil_scoped_release unlocked;
       batch_->step(actions.values, hold);
     }
+    if (recorder_) recorder_->finish_if_ended(*batch_, std::numeric_limits<double>::quiet_NaN());
     py::array_t<double> reward(static_cast<py::ssize_t>(n));
     py::array_t<bool> terminated(static_cast<py::ssize_t>(n));
     py::array_t<bool> truncated(static_cast<py::ssize_t>(n));
@@ -373,10 +466,13 @@ class VectorEnvCore {
 
   void restart(std::size_t i) {
     action_end_[i].clear();
+    const bool recorded = recorder_ && recorder_->episode() == i;
     if (params_.empty()) {
+      if (recorded) recorder_->start(*batch_, base_);
       batch_->reset(i);
     } else {
       const Scenario s = draw(i);
+      if (recorded) recorder_->start(*batch_, s);
       scenario_errors([&] { batch_->reset(i, s); });
     }
   }
@@ -391,6 +487,7 @@ class VectorEnvCore {
   /// Why an episode ended at the last step for its action (not finite), or empty.
   std::vector<std::string> action_end_;
   std::unique_ptr<EpisodeBatch> batch_;
+  std::optional<EpisodeRecorder> recorder_;
   mutable BusyFlag busy_{"VectorEnv"};
 };
 
@@ -435,7 +532,9 @@ void bind_stepping(py::module_& m) {
                              "Contact torque about the centre of gravity in B (N m), shape (3,).");
 
   py::class_<SimulatorCore>(m, "_SimulatorCore")
-      .def(py::init<const Scenario&>(), py::arg("scenario"))
+      .def(py::init<const Scenario&, const std::optional<std::string>&>(), py::arg("scenario"),
+           py::arg("record"))
+      .def_property_readonly("recorded", &SimulatorCore::recorded)
       .def("reset", [](SimulatorCore& s) { s.reset(); })
       .def("step", [](SimulatorCore& s, py::handle f) { return s.step(f); }, py::arg("thrusts_N"))
       .def_property_readonly("time_s", [](const SimulatorCore& s) { return s.signals().measured.t_s; })
@@ -458,9 +557,10 @@ void bind_stepping(py::module_& m) {
 
   py::class_<VectorEnvCore>(m, "_VectorEnvCore")
       .def(py::init<const Scenario&, std::size_t, const std::vector<std::string>&, const std::string&,
-                    std::uint64_t>(),
+                    std::uint64_t, const std::optional<std::string>&, std::size_t>(),
            py::arg("scenario"), py::arg("num_envs"), py::arg("params"), py::arg("action"),
-           py::arg("seed"))
+           py::arg("seed"), py::arg("record"), py::arg("record_env"))
+      .def_property_readonly("recorded", &VectorEnvCore::recorded)
       .def("reseed", [](VectorEnvCore& e, std::uint64_t seed) { e.reseed(seed); }, py::arg("seed"))
       .def("reset_all", [](VectorEnvCore& e) { return e.reset_all(); })
       .def("step", [](VectorEnvCore& e, py::handle a) { return e.step(a); }, py::arg("actions"))

@@ -5,6 +5,7 @@ lanes, four at a time, each with the bits of the same episode run by quadforce.r
 """
 
 import json as _json
+import os as _os
 import random as _random
 
 import numpy as _np
@@ -34,8 +35,21 @@ def _scenario(scenario, set):
     return load(scenario, set)
 
 
+def _record_dir(record, name):
+    """record=: None, or a directory path (str or os.PathLike)."""
+    if record is None:
+        return None
+    if isinstance(record, (str, _os.PathLike)):
+        path = _os.fspath(record)
+        if isinstance(path, str) and path:
+            return path
+    raise TypeError("{}: record: expected None or a directory path (str or os.PathLike), got {!r}"
+                    .format(name, record))
+
+
 class Simulator(_Uninitialised):
-    """Simulator(scenario, set=None): one episode, stepped one control period at a time.
+    """Simulator(scenario, set=None, record=None): one episode, stepped one control period at
+    a time.
 
         sim = quadforce.Simulator("paper-force")
         while sim.step([4.0, 4.0, 4.0, 4.0]):   # F_F, F_B, F_R, F_L (N), held for control_dt_s
@@ -47,12 +61,27 @@ class Simulator(_Uninitialised):
     motor lag. Frames and units: docs/conventions.md (world z up; body x forward, y left, z up;
     SI units).
 
-    Raises ScenarioError for a bad scenario.
+    record: None, or a directory DIR: each episode, from its start (construction or reset())
+    to its end (duration reached, or diverged), is written into DIR/episode-000000,
+    DIR/episode-000001, ... (numbered in the order they end) with the files of `quadforce run
+    --out` (trajectory.csv, summary.json, scenario.yaml; docs/outputs.md), so that `quadforce
+    plot`, `view` and `export` work on it. An episode reset before its end is not written.
+    `recorded` lists the directories written. The trajectory is the run's for the same
+    commands (output.dt as the scenario's), with the control columns of a controller without
+    logged signals (the command, its wrench u_*, z_cmd = z_ref); at the last tick, when it is
+    a control tick, no command is asked for and the row shows the one held.
+
+    Raises ScenarioError for a bad scenario, OSError when DIR cannot be written into.
     """
 
-    def __init__(self, scenario, set=None):
+    def __init__(self, scenario, set=None, record=None):
         self.scenario = _scenario(scenario, set)
-        self._core = _quadforce._SimulatorCore(self.scenario)
+        self._core = _quadforce._SimulatorCore(self.scenario, _record_dir(record, "Simulator"))
+
+    @property
+    def recorded(self):
+        """The run directories written by record= so far, in order (a list of str)."""
+        return list(self._core.recorded)
 
     def reset(self):
         """Back to the scenario's initial state at t = 0."""
@@ -177,7 +206,7 @@ def _seed(seed, name):
 
 class VectorEnv(_Uninitialised):
     """VectorEnv(scenario, num_envs, set=None, action="rotor_thrusts", seed=None, params=None,
-    reward=None): num_envs episodes of one scenario stepped together, with Gymnasium's
+    reward=None, record=None, record_env=0): num_envs episodes of one scenario stepped together, with Gymnasium's
     vector-environment API (reset, step, spaces) and no dependency on gymnasium.
 
     scenario, set=: as in quadforce.load.
@@ -201,6 +230,12 @@ class VectorEnv(_Uninitialised):
     with more than one environment their tools must sit at the centre of gravity
     (ScenarioError names the key otherwise).
     reward: None for the default, or a function reward(obs, actions, info) -> (num_envs,) array.
+    record: None, or a directory DIR: each episode of env `record_env` (an int in [0,
+        num_envs - 1]) that reaches its end by its duration or a divergence is written into
+        DIR/episode-000000, ... with the files of `quadforce run --out`, as Simulator's record=
+        (with force_setpoint, the law's own signals in the control columns); `recorded` lists
+        them. Its scenario.yaml holds the episode's drawn parameters; summary.json's
+        wall_time_s is null. An episode ended by an action that is not finite is not written.
 
     Observations, shape (num_envs, len(observation_names)), float64, named as trajectory.csv's
     columns: t, x, y, z, vx, vy, vz, roll, pitch, yaw, p, q, r, F_F, F_B, F_R, F_L, f_contact,
@@ -228,8 +263,10 @@ class VectorEnv(_Uninitialised):
     """
 
     def __init__(self, scenario, num_envs, set=None, action="rotor_thrusts", seed=None,
-                 params=None, reward=None):
+                 params=None, reward=None, record=None, record_env=0):
         self.num_envs = _checks.integer(num_envs, "VectorEnv: num_envs", 1, MAX_NUM_ENVS)
+        record = _record_dir(record, "VectorEnv")
+        record_env = _checks.integer(record_env, "VectorEnv: record_env", 0, self.num_envs - 1)
         if action not in ("rotor_thrusts", "force_setpoint"):
             _checks.text(action, "VectorEnv: action")
             raise ValueError("VectorEnv: action: expected 'rotor_thrusts' or 'force_setpoint', got {!r}"
@@ -242,7 +279,8 @@ class VectorEnv(_Uninitialised):
         self.reward_function = reward
         self.scenario = _scenario(scenario, set)
         self._core = _quadforce._VectorEnvCore(self.scenario, self.num_envs,
-                                               _param_arguments(params), action, self.seed)
+                                               _param_arguments(params), action, self.seed,
+                                               record, record_env)
         self.observation_names = OBSERVATION_NAMES
         if action == "rotor_thrusts":
             self.action_names = ("F_F", "F_B", "F_R", "F_L")
@@ -297,6 +335,11 @@ class VectorEnv(_Uninitialised):
             values = self._core.parameter_values()
             info["parameters"] = {name: values[:, j].copy() for j, name in enumerate(names)}
         return info
+
+    @property
+    def recorded(self):
+        """The run directories written by record= so far, in order (a list of str)."""
+        return list(self._core.recorded)
 
     def close(self):
         """Nothing to release (Gymnasium's API)."""

@@ -4,6 +4,7 @@
 // refuse scenarios that cannot share lanes.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
 #include <cstring>
 #include <cstdint>
@@ -15,6 +16,7 @@
 #include "quadforce/control/rotor_replay.hpp"
 #include "quadforce/io/builtin_scenarios.hpp"
 #include "quadforce/io/scenario_yaml.hpp"
+#include "quadforce/io/trajectory_columns.hpp"
 #include "quadforce/kinds/controller_registry.hpp"
 #include "quadforce/engine/episode_batch.hpp"
 #include "quadforce/engine/simulator.hpp"
@@ -126,6 +128,78 @@ TEST(EpisodeBatch, ForceSetpointsOfTheScheduleGiveEachEpisodesRunBitForBit) {
   for (std::size_t i = 0; i < scenarios.size(); ++i) reference_run(scenarios[i], runs[i]);
   EpisodeBatch batch(scenarios, BatchAction::kForceSetpoint, paper_law());
   step_force_setpoints_to_the_end(batch, runs);
+}
+
+/// A recorded episode's samples are its run's, bit for bit, but for the columns of the command
+/// at the last tick (a control tick): no command is asked for there, so they hold the one
+/// before (the previous sample's, a sample being taken at every tick).
+void expect_recorded(const std::vector<Sample>& recorded, const std::vector<Sample>& run) {
+  ASSERT_EQ(recorded.size(), run.size());
+  ASSERT_GE(run.size(), 2u);
+  const std::vector<std::string> held = {"F_F", "F_B", "F_R", "F_L", "z_c", "z_cmd",
+                                         "u_T", "u_phi", "u_theta", "u_psi",
+                                         "force_control_engaged"};
+  for (std::size_t k = 0; k < run.size(); ++k) {
+    const io::TrajectoryRow got = io::trajectory_row(recorded[k]);
+    const io::TrajectoryRow want = io::trajectory_row(run[k]);
+    const io::TrajectoryRow before = io::trajectory_row(k > 0 ? recorded[k - 1] : recorded[k]);
+    for (std::size_t c = 0; c < io::kTrajectoryColumnCount; ++c) {
+      const std::string name(io::kTrajectoryColumns[c].name);
+      const bool last_command =
+          k + 1 == run.size() && std::find(held.begin(), held.end(), name) != held.end();
+      ASSERT_EQ(bits(got[c]), bits(last_command ? before[c] : want[c]))
+          << "sample " << k << " (t = " << run[k].t_s << " s), column " << name;
+    }
+  }
+}
+
+TEST(EpisodeBatch, ARecordedEpisodeInALaneGivesItsRunsSamples) {
+  // Episode 2 (lane 2 of the first group) recorded; the force set-points the schedule's, so
+  // that the law's signals are the run's too.
+  const std::vector<Scenario> scenarios = {
+      builtin("paper-force", {"duration=11"}),
+      builtin("paper-force", {"duration=11", "vehicle.mass=1.1"}),
+      builtin("paper-force", {"duration=11", "environment.surface.stiffness=5000"}),
+      builtin("paper-force", {"duration=10"}),
+      builtin("paper-force", {"duration=11", "vehicle.inertia=[0.02,0.02,0.04]"})};
+  std::vector<Recorder> runs(scenarios.size());
+  for (std::size_t i = 0; i < scenarios.size(); ++i) reference_run(scenarios[i], runs[i]);
+  EpisodeBatch batch(scenarios, BatchAction::kForceSetpoint, paper_law());
+  Recorder recorded;
+  batch.record(2, &recorded);
+  EXPECT_TRUE(recorded.samples.empty()) << "a recording starts at the episode's next reset";
+  batch.reset(2);
+  step_force_setpoints_to_the_end(batch, runs);
+  expect_recorded(recorded.samples, runs[2].samples);
+  // Its restart with no recording writes nothing more.
+  batch.record(2, nullptr);
+  batch.reset(2);
+  const std::size_t count = recorded.samples.size();
+  std::vector<double> actions(batch.size(), 5.0);
+  batch.step(actions);
+  EXPECT_EQ(recorded.samples.size(), count);
+}
+
+TEST(EpisodeBatch, ARecordedRotorThrustEpisodeGivesTheReplaysSamples) {
+  // Three episodes, the second recorded, each given the replay's commands.
+  const Scenario s = builtin("paper-force", {"duration=2"});
+  const std::vector<RotorInputRow> rows = {{0.0, Vec4(2.5, 2.5, 2.5, 2.5)},
+                                           {0.5, Vec4(2.6, 2.4, 2.5, 2.5)}};
+  RotorReplayController replay(rows);
+  Recorder run;
+  reference_run(s, run, &replay);
+  const std::vector<Scenario> scenarios(3, s);
+  EpisodeBatch batch(scenarios, BatchAction::kRotorThrusts);
+  Recorder recorded;
+  batch.record(1, &recorded);
+  batch.reset(1);
+  while (batch.signals(1).end == EpisodeEnd::kRunning) {
+    const Vec4& F = rows[batch.signals(1).measured.t_s >= rows[1].t_s ? 1 : 0].rotor_forces_N;
+    std::vector<double> actions;
+    for (std::size_t i = 0; i < batch.size(); ++i) actions.insert(actions.end(), F.data(), F.data() + 4);
+    batch.step(actions);
+  }
+  expect_recorded(recorded.samples, run.samples);
 }
 
 TEST(EpisodeBatch, TheHybridModeAndAYawTurnStepInLanesBitForBit) {

@@ -264,3 +264,113 @@ def test_vector_env_bad_specs_and_bad_draws_raise_scenario_errors():
         quadforce.VectorEnv("paper-force", 64, params=["vehicle.mass=normal:0:1"], seed=1)
     with pytest.raises(quadforce.ScenarioError, match="control_dt"):
         quadforce.VectorEnv("paper-force", 2, set={"control_dt": 0.0015})
+
+
+HELD_COLUMNS = ["F_F", "F_B", "F_R", "F_L", "z_c", "z_cmd", "u_T", "u_phi", "u_theta", "u_psi",
+                "force_control_engaged"]
+
+
+def csv_rows(path):
+    """trajectory.csv's header and rows, as the text's fields."""
+    lines = path.read_text().splitlines()
+    return lines[0].split(","), [line.split(",") for line in lines[1:]]
+
+
+def opens_with_view_and_plot(cli_path, run_dir, tmp_path):
+    """`quadforce view` and `quadforce plot` read the run directory and write their files."""
+    import subprocess
+
+    page = tmp_path / "recorded-view.html"
+    v = subprocess.run([cli_path, "view", str(run_dir), "--out", str(page)], capture_output=True,
+                       text=True)
+    assert v.returncode == 0, v.stderr
+    assert page.stat().st_size > 10000
+    p = subprocess.run([cli_path, "plot", str(run_dir)], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    assert any(f.suffix in (".png", ".pdf", ".svg") for f in run_dir.iterdir()), p.stdout
+
+
+def test_a_recorded_vector_env_episode_is_the_clis_run_and_opens_with_view_and_plot(
+        cli_path, tmp_path):
+    # Env 2 of 5 (lane 2 of the first group) given the schedule's f_d: its recording is the
+    # CLI's run directory for the same scenario, but for the command held at the last tick.
+    import subprocess
+
+    # A sample at every control update: the last row's held command is the row before's.
+    set = {"duration": 11, "control_dt": 0.005, "output.dt": 0.005}
+    cli_dir = tmp_path / "cli"
+    r = subprocess.run([cli_path, "run", "paper-force", "--set", "duration=11", "--set",
+                        "control_dt=0.005", "--set", "output.dt=0.005", "--out", str(cli_dir)],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    env = quadforce.VectorEnv("paper-force", 5, set=set, action="force_setpoint", seed=1,
+                              record=tmp_path / "rec", record_env=2)
+    obs, info = env.reset()
+    f_d = list(env.observation_names).index("f_desired")
+    truncated = np.zeros(5, dtype=bool)
+    while not truncated.all():
+        obs, reward, terminated, truncated, info = env.step(obs[:, f_d][:, None])
+    assert env.recorded == [str(tmp_path / "rec" / "episode-000000")]
+    run_dir = tmp_path / "rec" / "episode-000000"
+    assert {"scenario.yaml", "summary.json", "trajectory.csv"} <= {f.name for f in run_dir.iterdir()}
+    header, got = csv_rows(run_dir / "trajectory.csv")
+    cli_header, want = csv_rows(cli_dir / "trajectory.csv")
+    assert header == cli_header and len(got) == len(want) == 2201
+    assert got[:-1] == want[:-1]  # every row but the last, character for character
+    for c, name in enumerate(header):
+        expected = got[-2][c] if name in HELD_COLUMNS else want[-1][c]
+        assert got[-1][c] == expected, name
+    assert (run_dir / "scenario.yaml").read_text() == (cli_dir / "scenario.yaml").read_text()
+    import json
+
+    rec_summary = json.loads((run_dir / "summary.json").read_text())
+    cli_summary = json.loads((cli_dir / "summary.json").read_text())
+    assert rec_summary["wall_time_s"] is None
+    del rec_summary["wall_time_s"], cli_summary["wall_time_s"]
+    assert rec_summary == cli_summary
+    opens_with_view_and_plot(cli_path, run_dir, tmp_path)
+    # The next episode of env 2 (auto-reset) goes into the next directory.
+    for _ in range(3):
+        obs, reward, terminated, truncated, info = env.step(obs[:, f_d][:, None])
+    assert len(env.recorded) == 1
+
+
+def test_a_recorded_simulator_episode_holds_the_replayed_run_and_a_reset_one_is_not_written(
+        cli_path, tmp_path):
+    set = {"duration": 12, "control_dt": 0.005, "output.dt": 0.005}
+    traj = quadforce.run("paper-force", set=set).trajectory
+    sim = quadforce.Simulator("paper-force", set=set, record=str(tmp_path / "rec"))
+    for k in range(100):  # a start, abandoned by the reset: not written
+        sim.step([traj[k]["F_F"], traj[k]["F_B"], traj[k]["F_R"], traj[k]["F_L"]])
+    sim.reset()
+    for row in traj[:-1]:
+        sim.step([row["F_F"], row["F_B"], row["F_R"], row["F_L"]])
+    assert sim.done and sim.recorded == [str(tmp_path / "rec" / "episode-000000")]
+    run_dir = tmp_path / "rec" / "episode-000000"
+    header, rows = csv_rows(run_dir / "trajectory.csv")
+    assert len(rows) == len(traj)
+    recorded = np.array([[float(v) for v in row] for row in rows])
+    for name in STATE_COLUMNS + ["t", "f_contact", "penetration", "f_desired", "z_ref"]:
+        c = header.index(name)
+        assert np.array_equal(bits(recorded[:, c]), bits(traj[name])), name
+    # The commands it was given, and a controller without logged signals: z_cmd is z_ref.
+    for name in ["F_F", "F_B", "F_R", "F_L"]:
+        c = header.index(name)
+        assert np.array_equal(bits(recorded[:-1, c]), bits(traj[name][:-1])), name
+    assert np.array_equal(recorded[:, header.index("z_cmd")], traj["z_ref"])
+    import json
+
+    written = json.loads((run_dir / "summary.json").read_text())
+    assert written == sim.summary
+    opens_with_view_and_plot(cli_path, run_dir, tmp_path)
+
+
+def test_record_refuses_a_path_that_is_not_one_and_a_directory_it_cannot_write(tmp_path):
+    with pytest.raises(TypeError, match="record: expected None or a directory path"):
+        quadforce.Simulator("paper-force", record=3)
+    with pytest.raises(ValueError, match=r"record_env: expected an int in \[0, 3\], got 4"):
+        quadforce.VectorEnv("paper-force", 4, record=str(tmp_path), record_env=4)
+    blocker = tmp_path / "file"
+    blocker.write_text("not a directory")
+    with pytest.raises(OSError, match="exists and is not a directory"):
+        quadforce.Simulator("paper-force", record=str(blocker))

@@ -29,6 +29,7 @@
 #include "quadforce/io/builtin_scenarios.hpp"
 #include "quadforce/io/files.hpp"
 #include "quadforce/io/rotor_inputs_csv.hpp"
+#include "quadforce/io/run_directory.hpp"
 #include "quadforce/io/scenario_schema.hpp"
 #include "quadforce/io/scenario_yaml.hpp"
 #include "quadforce/io/summary_json.hpp"
@@ -88,10 +89,6 @@ class BothSinks final : public SampleSink {
   SampleSink& a_;
   SampleSink& b_;
 };
-
-/// The files `run --log` adds to a run (the logs made of its trajectory).
-constexpr const char* kMcapLog = "run.mcap";
-constexpr const char* kViewLog = "view.html";
 
 /// The trajectory of a run in the format chosen by --trajectory (csv, npy or none), collected in
 /// memory while it runs, and with --log the samples as doubles for the logs (the .npy buffer,
@@ -192,8 +189,8 @@ class TrajectoryOutput {
         logs.empty() ? "" : " without --log", coarser));
   }
 
-  static constexpr const char* kCsv = "trajectory.csv";
-  static constexpr const char* kNpy = "trajectory.npy";
+  static constexpr const char* kCsv = io::kTrajectoryCsvFile;
+  static constexpr const char* kNpy = io::kTrajectoryNpyFile;
   std::optional<io::TrajectoryCsv> csv_;
   std::optional<io::TrajectoryNpy> npy_;
   std::optional<io::TrajectoryNpy> table_;
@@ -206,16 +203,6 @@ class TrajectoryOutput {
 /// removed with the other superseded files: it would show that run, not this one.
 void write_run(io::OutputDir& out, const Scenario& s, TrajectoryOutput& trajectory,
                const RunSummary& r, double wall_time_s, const std::vector<std::string>& logs) {
-  const std::string summary = io::summary_json(s, r, wall_time_s).dump(2) + "\n";
-  const std::string scenario = io::scenario_to_yaml(s);
-  std::vector<io::OutputFileView> files;
-  std::string listed;
-  if (std::optional<io::OutputFileView> t = trajectory.file()) {
-    files.push_back(*t);
-    listed = t->name + ", ";
-  }
-  files.push_back({"summary.json", summary});
-  files.push_back({"scenario.yaml", scenario});
   std::vector<std::string> superseded = trajectory.superseded();
   const auto wants = [&](const char* log) {
     return std::find(logs.begin(), logs.end(), log) != logs.end();
@@ -227,17 +214,20 @@ void write_run(io::OutputDir& out, const Scenario& s, TrajectoryOutput& trajecto
     if (wants("mcap")) mcap = io::run_to_mcap(s, table, generator).bytes;
     if (wants("view")) page = view::run_to_view(s, table, {}, generator).html;
   }
-  for (const auto& [log, name, bytes] :
-       {std::tuple{"mcap", kMcapLog, &mcap}, std::tuple{"view", kViewLog, &page}}) {
+  std::vector<io::OutputFileView> log_files;
+  for (const auto& [log, name, bytes] : {std::tuple{"mcap", io::kMcapFile, &mcap},
+                                         std::tuple{"view", io::kViewFile, &page}}) {
     if (wants(log)) {
-      files.push_back({name, *bytes});
+      log_files.push_back({name, *bytes});
     } else {
       superseded.emplace_back(name);
     }
   }
-  out.commit(files, superseded);
   std::string names;
-  for (const io::OutputFileView& f : files) names += (names.empty() ? "" : ", ") + f.name;
+  for (const std::string& name :
+       io::commit_run(out, s, r, wall_time_s, trajectory.file(), log_files, superseded)) {
+    names += (names.empty() ? "" : ", ") + name;
+  }
   fmt::print("wrote {}{}\n", out.path(""), names);
 }
 

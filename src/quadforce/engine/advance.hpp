@@ -289,7 +289,7 @@ template <class C, bool kPause, class Control, class Observer, class OnEnd>
     const auto& measured = C::Sensors::measure(s.sensor, truth, s.tick, plan);
     for (std::size_t lane = 0; lane < kLanes; ++lane) {
       const ReferencesAt& r = scheduled(lane);
-      if (record != nullptr && lane == 0) observer.on_references(r);
+      if (record != nullptr) observer.on_references(lane, r);
     }
     control.update(s.t_s, measured, s.reference, control_dt, rotor, record);
   };
@@ -437,6 +437,18 @@ struct LawOutput {
   Mask<L> engaged;
 };
 
+/// What a trajectory sample shows of lane `lane` of a law's update.
+template <class L>
+void record_law_output(const LawOutput<L>& o, std::size_t lane, ControllerOutput& record) {
+  for (int i = 0; i < 4; ++i) {
+    record.rotor_thrust_N[i] = lane_value(o.rotor_N[i], lane);
+    record.U[i] = lane_value(o.U[i], lane);
+  }
+  record.z_c_m = lane_value(o.z_c_m, lane);
+  record.z_cmd_m = lane_value(o.z_cmd_m, lane);
+  record.force_control_engaged = lane_value(o.engaged, lane) != 0;
+}
+
 /// A compiled law as a control policy, one lane per episode. Law: Coefficients<T> and
 /// Memory<T> (structs made only of T), Structure (the same in every lane), and
 /// update(coefficients, structure, memory, t, measurement, references, dt) -> LawOutput<L>.
@@ -458,15 +470,7 @@ class InlineLaw {
     const LawOutput<L> o = Law::update(law_, structure_, memory_, t_s, m, r, dt_s);
     for (int i = 0; i < 4; ++i) rotor[i] = o.rotor_N[i];
     if constexpr (!kIsLanes<L>) {
-      if (record != nullptr) {
-        for (int i = 0; i < 4; ++i) {
-          record->rotor_thrust_N[i] = o.rotor_N[i];
-          record->U[i] = o.U[i];
-        }
-        record->z_c_m = o.z_c_m;
-        record->z_cmd_m = o.z_cmd_m;
-        record->force_control_engaged = o.engaged;
-      }
+      if (record != nullptr) record_law_output(o, 0, *record);
     } else {
       (void)record;
     }

@@ -120,21 +120,33 @@ struct LaneEngine final : BatchEngine {
   };
 
   /// kRotorThrusts: the action is the command, lane by lane; a lane that does not run keeps
-  /// its command.
+  /// its command. A record (lane record_lane's) shows it as a whole run shows a controller
+  /// without logged signals (VirtualController): the command, the wrench `mixer` makes of it,
+  /// z_cmd the altitude reference.
   struct ThrustActions {
     static constexpr const char* kNonFiniteCause = "the action holds a non-finite rotor thrust";
     const Group& g;
     std::span<const double> actions;  // of the group's first episode on
     const std::array<bool, kWidth>& running;
+    std::size_t record_lane;
+    const RotorMixer& mixer;  // record_lane's
     void adjust_references(ReferenceSignals<L>&) const {}
-    [[gnu::always_inline]] void update(const L&, const SensedState<L>&, ReferenceSignals<L>&,
-                                       double, L (&rotor)[4], ControllerOutput*) {
+    [[gnu::always_inline]] void update(const L&, const SensedState<L>&,
+                                       const ReferenceSignals<L>& r, double, L (&rotor)[4],
+                                       ControllerOutput* record) {
       for (std::size_t lane = 0; lane < kWidth; ++lane) {
         for (std::size_t j = 0; j < 4; ++j) {
           set_lane(rotor[j], lane,
                    running[lane] ? actions[lane * 4 + j] : lane_value(g.state.command[j], lane));
         }
       }
+      if (record == nullptr) [[likely]] return;
+      *record = ControllerOutput{};
+      Vec4 F;
+      for (int j = 0; j < 4; ++j) F[j] = record->rotor_thrust_N[j] = lane_value(rotor[j], record_lane);
+      const Vec4 U = mixer.wrench(F);
+      for (int j = 0; j < 4; ++j) record->U[j] = U[j];
+      record->z_cmd_m = lane_value(r.z_m, record_lane);
     }
   };
 
@@ -147,6 +159,7 @@ struct LaneEngine final : BatchEngine {
     std::size_t first;  // the group's first episode
     std::span<const double> actions;
     const std::array<bool, kWidth>& running;
+    std::size_t record_lane;
     /// The action's f_d in place of the schedule's, in the lanes that run.
     void adjust_references(ReferenceSignals<L>& r) const {
       for (std::size_t lane = 0; lane < kWidth; ++lane) {
@@ -155,10 +168,11 @@ struct LaneEngine final : BatchEngine {
     }
     [[gnu::always_inline]] void update(const L& t_s, const SensedState<L>& m,
                                        ReferenceSignals<L>& r, double dt_s, L (&rotor)[4],
-                                       ControllerOutput*) {
+                                       ControllerOutput* record) {
       adjust_references(r);
       const LawOutput<L> o = Law::update(g.law, e.structure, g.memory, t_s, m, r, dt_s);
       for (int j = 0; j < 4; ++j) rotor[j] = o.rotor_N[j];
+      if (record != nullptr) [[unlikely]] record_law_output(o, record_lane, *record);
       for (std::size_t lane = 0; lane < kWidth; ++lane) {
         if (!running[lane]) continue;
         EpisodeSignals& sig = e.batch.episodes_[first + lane].signals;
@@ -259,6 +273,14 @@ struct LaneEngine final : BatchEngine {
     // same truth, the same numbers).
     sample_sensors<C>(st, e.plan);
     if (slot != i) return;
+    // Its trajectory from this start on, if the batch records it.
+    if (e.batch.recorded_ == i) {
+      e.recording = Samples(e.batch.recording_sink_, sim.ticks().output_every, e.plan, lane);
+      e.recording_group = gi_of(slot);
+    } else if (e.recording_group == gi_of(slot) && e.recording.lane() == lane) {
+      e.recording = Samples(nullptr, 1, e.plan);
+      e.recording_group = kNoGroup;
+    }
     EpisodeSignals& s = episode.signals;
     s = EpisodeSignals{};
     episode.cause.clear();
@@ -326,12 +348,15 @@ struct LaneEngine final : BatchEngine {
       };
       const std::span<const double> group_actions =
           actions.subspan(first * width, std::min(kWidth, n - first) * width);
+      Samples& samples = gi == e.recording_group ? e.recording : e.no_recording;
+      BothObservers<Metrics, Samples> observers{metrics, samples};
       if constexpr (kNoLaw) {
-        ThrustActions control{g, group_actions, running};
-        advance<C, true>(g.model, g.state, lanes, control, metrics, on_end);
+        ThrustActions control{g, group_actions, running, samples.lane(),
+                              lanes.simulator[samples.lane()]->plant().mixer()};
+        advance<C, true>(g.model, g.state, lanes, control, observers, on_end);
       } else {
-        ForceSetpoints control{e, g, first, group_actions, running};
-        advance<C, true>(g.model, g.state, lanes, control, metrics, on_end);
+        ForceSetpoints control{e, g, first, group_actions, running, samples.lane()};
+        advance<C, true>(g.model, g.state, lanes, control, observers, on_end);
       }
       g.metrics = metrics.every_tick();
       for (std::size_t lane = 0; lane < kWidth; ++lane) {
@@ -347,6 +372,12 @@ struct LaneEngine final : BatchEngine {
   std::vector<Group> groups;
   std::vector<std::optional<ReferenceTracker>> references;  // per slot, into its scenario
   std::vector<std::optional<episode::MetricsAccumulator>> accumulators;  // per slot
+  /// The trajectory of the episode the batch records (EpisodeBatch::record), in group
+  /// recording_group; the other groups observe no_recording, which has no sink.
+  static constexpr std::size_t kNoGroup = static_cast<std::size_t>(-1);
+  Samples recording{nullptr, 1, SensorPlan{}};
+  Samples no_recording{nullptr, 1, SensorPlan{}};
+  std::size_t recording_group = kNoGroup;
   std::vector<typename Law::template Coefficients<double>> coefficients;  // per episode
 };
 

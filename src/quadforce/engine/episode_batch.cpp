@@ -91,6 +91,14 @@ std::string EpisodeBatch::misfit(const Scenario& scenario, const Simulator& simu
 
 void EpisodeBatch::reset(std::size_t i) { engine_->restart(i); }
 
+void EpisodeBatch::record(std::size_t i, SampleSink* sink) {
+  if (i >= size()) {
+    throw std::invalid_argument(text("EpisodeBatch::record: episode ", i, " of ", size()));
+  }
+  recorded_ = sink != nullptr ? i : kNotRecorded;
+  recording_sink_ = sink;
+}
+
 void EpisodeBatch::reset(std::size_t i, const Scenario& scenario) {
   Episode e = make_episode(i, scenario);
   engine_->load(i, e.simulator->scenario());  // may throw: episode i unchanged then

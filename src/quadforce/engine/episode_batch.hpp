@@ -67,6 +67,7 @@ struct EpisodeSignals {
 };
 
 class Simulator;
+class SampleSink;
 class CompiledLaw;
 class EpisodeBatch;
 namespace engine {
@@ -109,6 +110,14 @@ class EpisodeBatch {
   /// divergence.
   void step(std::span<const double> actions, std::span<const std::uint8_t> hold = {});
 
+  /// Records episode i's trajectory into `sink` from its next reset on, until it ends (null:
+  /// no episode recorded; one episode at a time). The samples are those Simulator::simulate
+  /// gives a sink for the same commands, but for the last tick when it is a control tick:
+  /// there no command is asked for, and its sample shows the command held. With rotor-thrust
+  /// actions the control signals are those of a controller without logged signals (the
+  /// command, its wrench, z_cmd = z_ref). `sink` must outlive the recording.
+  void record(std::size_t i, SampleSink* sink);
+
   const EpisodeSignals& signals(std::size_t i) const { return episodes_[i].signals; }
   /// Episode i's summary once it has ended (signals(i).end != kRunning): the metrics of
   /// Simulator::run for the same commands, bit for bit (its status, divergence time and cause
@@ -143,6 +152,9 @@ class EpisodeBatch {
   bool tool_engine_ = false;  ///< one episode with its tool away from the centre of gravity
   long long control_every_ = 1;
   std::vector<Episode> episodes_;
+  static constexpr std::size_t kNotRecorded = static_cast<std::size_t>(-1);
+  std::size_t recorded_ = kNotRecorded;  ///< the episode record() names
+  SampleSink* recording_sink_ = nullptr;
   std::unique_ptr<engine::BatchEngine> engine_;
 };
 

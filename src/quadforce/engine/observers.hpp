@@ -2,17 +2,18 @@
 // sees every tick after its control stage, in lane form, and reads the truth (the state, the
 // sense stage's contact and angles), never the measurement. A whole run attaches the metrics
 // (RunMetrics) and, with a SampleSink, the trajectory (Samples); a step-by-step driver attaches
-// the metrics, or nothing (NoObserver). An observer has
+// the metrics and, for an episode it records, its trajectory. An observer has
 //   observe(state, lanes)      at each tick
 //   observe_lanes(state, lanes, mask)  the tick for some lanes alone (a paused driver's last)
 //   record()                   where a control update writes its logged signals, or nullptr
-//   on_references(r)           lane 0's references at each control update (with a record)
+//   on_references(lane, r)     each lane's references at each control update (with a record)
 // Private to the library, like advance.hpp.
 #pragma once
 
 #include <array>
 #include <limits>
 #include <optional>
+#include <type_traits>
 #include <utility>
 
 #include "quadforce/engine/advance.hpp"
@@ -26,7 +27,7 @@ struct NoObserver {
   template <class S, class Lanes, class M>
   void observe_lanes(const S&, const Lanes&, const M&) {}
   static constexpr ControllerOutput* record() { return nullptr; }
-  void on_references(const ReferencesAt&) {}
+  void on_references(std::size_t, const ReferencesAt&) {}
 };
 
 /// Lane `lane` of `every_tick`, and its accumulator, start measuring the run of `scenario`.
@@ -106,7 +107,7 @@ class RunMetrics {
     }
   }
   static constexpr ControllerOutput* record() { return nullptr; }
-  void on_references(const ReferencesAt&) {}
+  void on_references(std::size_t, const ReferencesAt&) {}
 
   /// The every-tick part now (a step-by-step driver keeps it until its next step).
   const episode::LaneMetrics<L>& every_tick() const { return every_tick_; }
@@ -143,33 +144,53 @@ inline void mark_diverged(RunSummary& r, const SimulationDiverged& d) {
   r.diverged_cause = d.cause();
 }
 
-/// The trajectory of one episode: a Sample to `sink` (null: none) every output_every ticks
-/// (lane 0 of a one-episode loop), with the signals of the control update in force.
+/// The trajectory of one episode, lane `lane` of the loop, from its start: a Sample to `sink`
+/// (null: none) every output_every ticks, with the signals of the control update in force.
 class Samples {
  public:
-  Samples(SampleSink* sink, long long output_every, const SensorPlan& plan)
-      : sink_(sink), output_every_(output_every), plan_(plan) {}
+  Samples(SampleSink* sink, long long output_every, const SensorPlan& plan,
+          std::size_t lane = 0)
+      : sink_(sink), output_every_(output_every), plan_(plan), lane_(lane) {}
+
+  /// The lane whose control updates write record().
+  std::size_t lane() const { return lane_; }
 
   template <class S, class Lanes>
   void observe(const S& s, const Lanes& lanes) {
-    if (sink_ == nullptr || s.tick != double(next_output_) || !lanes.running[0]) [[likely]] return;
+    if (sink_ == nullptr || lane_value(s.tick, lane_) != double(next_output_) ||
+        !lanes.running[lane_]) [[likely]] {
+      return;
+    }
+    using L = std::remove_cvref_t<decltype(s.t_s)>;
     next_output_ += output_every_;
-    sample_.t_s = s.t_s;
-    sample_.state = batch_detail::lane_of<double, S::kLag>(s.x, 0, held_command(s.command, 0));
-    sample_.euler = {s.truth.euler.roll_rad, s.truth.euler.pitch_rad, s.truth.euler.yaw_rad};
-    sample_.contact = contact_state_of(s.truth.contact);  // the sense stage's, of this tick
+    sample_.t_s = lane_value(s.t_s, lane_);
+    sample_.state = batch_detail::lane_of<L, S::kLag>(s.x, lane_, held_command(s.command, lane_));
+    sample_.euler = {lane_value(s.truth.euler.roll_rad, lane_),
+                     lane_value(s.truth.euler.pitch_rad, lane_),
+                     lane_value(s.truth.euler.yaw_rad, lane_)};
+    // The sense stage's, of this tick.
+    sample_.contact = contact_state_of(one_lane(s.truth.contact, lane_));
     // What the force sensor reads at this tick (the truth itself with ideal sensors).
     sample_.f_measured_N =
-        S::Sensors::force_reading(s.sensor, true_state<double>(s.x, s.truth), s.tick, plan_, 0);
+        S::Sensors::force_reading(s.sensor, true_state<L>(s.x, s.truth), s.tick, plan_, lane_);
     sink_->on_sample(sample_);
   }
+  /// A step-by-step driver's last tick of the lanes of `only`: no control update comes
+  /// first, so the sample shows the command held.
+  template <class S, class Lanes, class M>
+  void observe_lanes(const S& s, const Lanes& lanes, const M& only) {
+    if (sink_ != nullptr && lane_value(only, lane_) != 0) observe(s, lanes);
+  }
   ControllerOutput* record() { return sink_ != nullptr ? &sample_.control : nullptr; }
-  void on_references(const ReferencesAt& r) { sample_.references = r; }
+  void on_references(std::size_t lane, const ReferencesAt& r) {
+    if (lane == lane_) sample_.references = r;
+  }
 
  private:
   SampleSink* sink_;
   long long output_every_;
   SensorPlan plan_;
+  std::size_t lane_;
   long long next_output_ = 0;
   Sample sample_;  ///< its control part written at the control updates and held in between
 };
@@ -184,13 +205,18 @@ struct BothObservers {
     a.observe(s, lanes);
     b.observe(s, lanes);
   }
+  template <class S, class Lanes, class M>
+  void observe_lanes(const S& s, const Lanes& lanes, const M& only) {
+    a.observe_lanes(s, lanes, only);
+    b.observe_lanes(s, lanes, only);
+  }
   ControllerOutput* record() {
     ControllerOutput* r = a.record();
     return r != nullptr ? r : b.record();
   }
-  void on_references(const ReferencesAt& r) {
-    a.on_references(r);
-    b.on_references(r);
+  void on_references(std::size_t lane, const ReferencesAt& r) {
+    a.on_references(lane, r);
+    b.on_references(lane, r);
   }
 };
 

@@ -18,6 +18,7 @@ add_library(quadforce_io
   input_limits.cpp
   mcap_writer.cpp
   rotor_inputs_csv.cpp
+  run_directory.cpp
   run_files.cpp
   run_mcap.cpp
   run_scene.cpp

@@ -67,6 +67,27 @@ void scatter_lane(S<Lanes4>& lanes, std::size_t lane, const S<double>& scalar) {
   std::memcpy(&lanes, numbers.data(), sizeof(lanes));
 }
 
+/// Lane `lane` of every number of `lanes`, as one episode's S<double>: scatter_lane's inverse
+/// (one lane of a batch, for its trajectory). For one episode, the episode's own.
+template <template <class> class S>
+S<double> one_lane(const S<Lanes4>& lanes, std::size_t lane) {
+  constexpr std::size_t n = sizeof(S<double>) / sizeof(double);
+  static_assert(std::is_trivially_copyable_v<S<double>> && std::is_trivially_copyable_v<S<Lanes4>>);
+  static_assert(sizeof(S<double>) == n * sizeof(double) && sizeof(S<Lanes4>) == n * sizeof(Lanes4),
+                "S<T> must hold only T");
+  std::array<Lanes4, n> numbers;
+  std::memcpy(numbers.data(), &lanes, sizeof(lanes));
+  std::array<double, n> one;
+  for (std::size_t j = 0; j < n; ++j) one[j] = numbers[j][lane];
+  S<double> scalar;
+  std::memcpy(&scalar, one.data(), sizeof(one));
+  return scalar;
+}
+template <template <class> class S>
+const S<double>& one_lane(const S<double>& one, std::size_t) {
+  return one;
+}
+
 /// Lane `lane` of every element of `lanes`, a struct made only of Lanes4 and Mask<Lanes4>
 /// (64-bit elements, four per element), set to all-zero bits: 0.0, or false. A controller
 /// memory's lane at its reset, where the scalar memory value-initialised is all zeros.
