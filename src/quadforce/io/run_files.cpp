@@ -81,7 +81,9 @@ TrajectoryTable trajectory_table(std::string_view data) {
   }
   TrajectoryTable t;
   t.rows = data.size() / TrajectoryNpy::kRowBytes;
-  t.values.resize(t.rows * kTrajectoryColumnCount);
+  // assign, not resize: GCC 12 sees a null dereference in resize's construction for some
+  // column counts (a false positive, -Wnull-dereference, met adding a 33rd column).
+  t.values.assign(t.rows * kTrajectoryColumnCount, 0.0);
   // Little-endian float64 on disk; this program only builds for little-endian hosts (the
   // writer, trajectory_npy.cpp, stores the doubles' bytes the same way).
   static_assert(std::endian::native == std::endian::little);

@@ -215,36 +215,47 @@ struct LaneMetrics {
     return outside;
   }
 
+  /// f(a.x, b.x) for every number x of LaneMetrics a and b (of any lane types): the one list
+  /// of the fields, for moving a lane in and out.
+  template <class A, class B, class F>
+  static void each_field(A& a, B& b, F&& f) {
+    f(a.band, b.band);
+    f(a.impact_window_s, b.impact_window_s);
+    f(a.contact, b.contact);
+    f(a.touching, b.touching);
+    f(a.force_task, b.force_task);
+    f(a.in_band, b.in_band);
+    f(a.last_saturated, b.last_saturated);
+    f(a.contact_time_s, b.contact_time_s);
+    f(a.impact_end_s, b.impact_end_s);
+    f(a.impact_peak_N, b.impact_peak_N);
+    f(a.impact_peak_time_s, b.impact_peak_time_s);
+    f(a.last_error_N, b.last_error_N);
+    f(a.in_band_since_s, b.in_band_since_s);
+    f(a.peak_force_N, b.peak_force_N);
+    f(a.peak_force_time_s, b.peak_force_time_s);
+    f(a.force_overshoot_N, b.force_overshoot_N);
+    f(a.max_penetration_m, b.max_penetration_m);
+    f(a.min_cos_tilt, b.min_cos_tilt);
+    f(a.yaw_square_sum, b.yaw_square_sum);
+    f(a.z_m, b.z_m);
+    f(a.contact_losses, b.contact_losses);
+    f(a.force_error_zero_crossings, b.force_error_zero_crossings);
+    f(a.saturated_ticks, b.saturated_ticks);
+  }
+
   /// Lane i set to one episode's values (a lane restarting, or a tick added to it alone).
   void set_lane_to(std::size_t i, const LaneMetrics<double>& s) {
-    const auto mask = [](bool b) { return b ? -1 : 0; };
     if constexpr (kIsLanes<L>) {
-      band[i] = s.band;
-      impact_window_s[i] = s.impact_window_s;
-      contact[i] = mask(s.contact);
-      touching[i] = mask(s.touching);
-      force_task[i] = mask(s.force_task);
-      in_band[i] = mask(s.in_band);
-      last_saturated[i] = mask(s.last_saturated);
-      contact_time_s[i] = s.contact_time_s;
-      impact_end_s[i] = s.impact_end_s;
-      impact_peak_N[i] = s.impact_peak_N;
-      impact_peak_time_s[i] = s.impact_peak_time_s;
-      last_error_N[i] = s.last_error_N;
-      in_band_since_s[i] = s.in_band_since_s;
-      peak_force_N[i] = s.peak_force_N;
-      peak_force_time_s[i] = s.peak_force_time_s;
-      force_overshoot_N[i] = s.force_overshoot_N;
-      max_penetration_m[i] = s.max_penetration_m;
-      min_cos_tilt[i] = s.min_cos_tilt;
-      yaw_square_sum[i] = s.yaw_square_sum;
-      z_m[i] = s.z_m;
-      contact_losses[i] = s.contact_losses;
-      force_error_zero_crossings[i] = s.force_error_zero_crossings;
-      saturated_ticks[i] = s.saturated_ticks;
+      each_field(*this, s, [i](auto& lanes, const auto& one) {
+        if constexpr (std::is_same_v<std::remove_cvref_t<decltype(one)>, bool>) {
+          lanes[i] = one ? -1 : 0;  // a mask's lane: all ones where it holds
+        } else {
+          lanes[i] = one;
+        }
+      });
     } else {
       (void)i;
-      (void)mask;
       *this = s;
     }
   }
@@ -252,30 +263,14 @@ struct LaneMetrics {
   /// Lane i's values.
   LaneMetrics<double> lane(std::size_t i) const {
     LaneMetrics<double> s;
-    s.band = lane_value(band, i);
-    s.impact_window_s = lane_value(impact_window_s, i);
-    s.contact = lane_value(contact, i) != 0;
-    s.touching = lane_value(touching, i) != 0;
-    s.force_task = lane_value(force_task, i) != 0;
-    s.in_band = lane_value(in_band, i) != 0;
-    s.last_saturated = lane_value(last_saturated, i) != 0;
-    s.contact_time_s = lane_value(contact_time_s, i);
-    s.impact_end_s = lane_value(impact_end_s, i);
-    s.impact_peak_N = lane_value(impact_peak_N, i);
-    s.impact_peak_time_s = lane_value(impact_peak_time_s, i);
-    s.last_error_N = lane_value(last_error_N, i);
-    s.in_band_since_s = lane_value(in_band_since_s, i);
-    s.peak_force_N = lane_value(peak_force_N, i);
-    s.peak_force_time_s = lane_value(peak_force_time_s, i);
-    s.force_overshoot_N = lane_value(force_overshoot_N, i);
-    s.max_penetration_m = lane_value(max_penetration_m, i);
-    s.min_cos_tilt = lane_value(min_cos_tilt, i);
-    s.yaw_square_sum = lane_value(yaw_square_sum, i);
-    s.z_m = lane_value(z_m, i);
-    s.contact_losses = lane_value(contact_losses, i);
-    s.force_error_zero_crossings =
-        lane_value(force_error_zero_crossings, i);
-    s.saturated_ticks = lane_value(saturated_ticks, i);
+    each_field(s, *this, [i](auto& one, const auto& lanes) {
+      using One = std::remove_cvref_t<decltype(one)>;
+      if constexpr (std::is_same_v<One, bool>) {
+        one = lane_value(lanes, i) != 0;
+      } else {
+        one = static_cast<One>(lane_value(lanes, i));
+      }
+    });
     return s;
   }
 };
