@@ -29,12 +29,17 @@
 //     CompiledLawOf (kinds/paper_kind.cpp).
 //   a control policy for a driver (an action's form): a class with update() and
 //     kNonFiniteCause beside that driver (engine/batch_engine.hpp's ThrustActions).
-//   a metric: sim/metrics.hpp (its RunSummary field, its every-tick or end-window update, its
-//     finish) and sim/metrics.cpp (its row of metric_fields): 2 files, 4 sites. Counted, not
-//     yet tried.
-//   a trajectory column: io/trajectory_columns.hpp (its row) when the value is in a Sample;
-//     else also Sample (engine/simulator.hpp) and the Samples observer (engine/observers.hpp).
-//     Counted, not yet tried.
+//   a metric: 2 files, 6 sites. sim/metrics.hpp: its RunSummary field, its LaneMetrics field
+//     and each_field line, its update in add() (every tick) or MetricsAccumulator (the end
+//     windows), its line in finish; sim/metrics.cpp: its row of metric_fields. Tried with
+//     min_z_m: summary.json, a sweep's results.csv and the CLI's table showed it with no other
+//     change (a value the tick does not yet hand to add() adds RunMetrics::observe).
+//   a trajectory column: 1 file when its value is in a Sample: its row in
+//     io/trajectory_columns.hpp. Tried with tau_z (the contact torque about body z): it built
+//     with no other source change, and the tests that pin the format (header, row bytes,
+//     memory estimates: six files in tests/io, tests/cli, tests/python) failed until told. A
+//     value not yet in a Sample adds its field (engine/simulator.hpp) and its line in Samples
+//     (engine/observers.hpp): 3 files.
 //
 // Private to the library (it names the lanes' kernel): the drivers (engine/run_episodes.hpp,
 // engine/batch_engine.hpp) and a kind's compiled law (engine/compiled_law_of.hpp) include it,

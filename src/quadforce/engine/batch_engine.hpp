@@ -211,9 +211,25 @@ struct LaneEngine final : BatchEngine {
 
   /// Episode `i` (lane `lane` of g) at its current tick: its signals, from the measurement.
   [[gnu::always_inline]] void write_signals(Group& g, std::size_t lane, std::size_t i) {
+    write_signals(g, lane, i, sensed(g));
+  }
+
+  /// Group g's truth and measurement at its lanes' current ticks: what their signals show.
+  struct Sensed {
+    SensedState<L> truth, measured;
+  };
+  Sensed sensed(const Group& g) const {
     const typename C::State& st = g.state;
     const SensedState<L> truth = true_state<L>(st.x, st.truth);
-    const SensedState<L> m = Sensors::measure(st.sensor, truth, st.tick, plan);
+    return {truth, Sensors::measure(st.sensor, truth, st.tick, plan)};
+  }
+
+  /// The same with `now`, sensed(g) (taken once for the lanes of a step).
+  [[gnu::always_inline]] void write_signals(Group& g, std::size_t lane, std::size_t i,
+                                            const Sensed& now) {
+    const typename C::State& st = g.state;
+    const SensedState<L>& truth = now.truth;
+    const SensedState<L>& m = now.measured;
     EpisodeBatch::Episode& e = batch.episodes_[i];
     EpisodeSignals& s = e.signals;
     s.tick = static_cast<long long>(lane_value(st.tick, lane));
@@ -359,8 +375,9 @@ struct LaneEngine final : BatchEngine {
         advance<C, true>(g.model, g.state, lanes, control, observers, on_end);
       }
       g.metrics = metrics.every_tick();
+      const Sensed now = e.sensed(g);
       for (std::size_t lane = 0; lane < kWidth; ++lane) {
-        if (lanes.running[lane]) e.write_signals(g, lane, first + lane);
+        if (lanes.running[lane]) e.write_signals(g, lane, first + lane, now);
         if (paused[lane]) copy_the_lane<kIsLanes<L>>(g, *before, lane);
       }
     }
