@@ -347,8 +347,9 @@ struct LaneEngine final : BatchEngine {
       }
       if (!any_running) continue;
       // The group advances as a whole: paused lanes get their numbers back afterwards.
-      std::optional<Group> before;
-      if (any_paused) before.emplace(g);
+      // (Into a member: a std::optional<Group> on the stack cost some 800 instructions per
+      // group and step even when empty, 40 % of a 1024-env step's engine, callgrind.)
+      if (any_paused) e.before_step = g;
       const std::array<bool, kWidth> running = lanes.running;  // this step's, for the actions
       Metrics metrics = e.metrics_of(gi);
       // Lane `lane` ends: its signals stay as they are at this tick, its summary is taken.
@@ -378,7 +379,7 @@ struct LaneEngine final : BatchEngine {
       const Sensed now = e.sensed(g);
       for (std::size_t lane = 0; lane < kWidth; ++lane) {
         if (lanes.running[lane]) e.write_signals(g, lane, first + lane, now);
-        if (paused[lane]) copy_the_lane<kIsLanes<L>>(g, *before, lane);
+        if (paused[lane]) copy_the_lane<kIsLanes<L>>(g, e.before_step, lane);
       }
     }
   }
@@ -392,6 +393,7 @@ struct LaneEngine final : BatchEngine {
   /// The trajectory of the episode the batch records (EpisodeBatch::record), in group
   /// recording_group; the other groups observe no_recording, which has no sink.
   static constexpr std::size_t kNoGroup = static_cast<std::size_t>(-1);
+  Group before_step;  ///< a group with paused lanes as the step found it
   Samples recording{nullptr, 1, SensorPlan{}};
   Samples no_recording{nullptr, 1, SensorPlan{}};
   std::size_t recording_group = kNoGroup;
