@@ -216,9 +216,11 @@ struct LaneMetrics {
   }
 
   /// f(a.x, b.x) for every number x of LaneMetrics a and b (of any lane types): the one list
-  /// of the fields, for moving a lane in and out.
+  /// of the fields, for moving a lane in and out. Inline, with its lambdas: a whole run's
+  /// on_end reads its lanes through it, and a call would hold the every-tick part in memory
+  /// for the whole loop (+4.9 % of a lone run's instructions, callgrind, GCC 12).
   template <class A, class B, class F>
-  static void each_field(A& a, B& b, F&& f) {
+  [[gnu::always_inline]] static void each_field(A& a, B& b, F&& f) {
     f(a.band, b.band);
     f(a.impact_window_s, b.impact_window_s);
     f(a.contact, b.contact);
@@ -247,7 +249,7 @@ struct LaneMetrics {
   /// Lane i set to one episode's values (a lane restarting, or a tick added to it alone).
   void set_lane_to(std::size_t i, const LaneMetrics<double>& s) {
     if constexpr (kIsLanes<L>) {
-      each_field(*this, s, [i](auto& lanes, const auto& one) {
+      each_field(*this, s, [i](auto& lanes, const auto& one) __attribute__((always_inline)) {
         if constexpr (std::is_same_v<std::remove_cvref_t<decltype(one)>, bool>) {
           lanes[i] = one ? -1 : 0;  // a mask's lane: all ones where it holds
         } else {
@@ -263,7 +265,7 @@ struct LaneMetrics {
   /// Lane i's values.
   LaneMetrics<double> lane(std::size_t i) const {
     LaneMetrics<double> s;
-    each_field(s, *this, [i](auto& one, const auto& lanes) {
+    each_field(s, *this, [i](auto& one, const auto& lanes) __attribute__((always_inline)) {
       using One = std::remove_cvref_t<decltype(one)>;
       if constexpr (std::is_same_v<One, bool>) {
         one = lane_value(lanes, i) != 0;
