@@ -29,11 +29,14 @@
 //     CompiledLawOf (kinds/paper_kind.cpp).
 //   a control policy for a driver (an action's form): a class with update() and
 //     kNonFiniteCause beside that driver (engine/batch_engine.hpp's ThrustActions).
-//   a metric: 2 files, 6 sites. sim/metrics.hpp: its RunSummary field, its LaneMetrics field
-//     and each_field line, its update in add() (every tick) or MetricsAccumulator (the end
-//     windows), its line in finish; sim/metrics.cpp: its row of metric_fields. Tried with
-//     min_z_m: summary.json, a sweep's results.csv and the CLI's table showed it with no other
-//     change (a value the tick does not yet hand to add() adds RunMetrics::observe).
+//   a metric that folds a signal of every tick (largest, smallest, last, RMS): 2 sites in
+//     sim/metrics.hpp, its RunSummary field and its entry in kTickMetrics (name, unit, line,
+//     reduction, signal of the TickView). Tried with min_z_m (the lowest altitude): summary.json,
+//     a sweep's results.csv (lanes) and a run (alone) showed it with no other source change;
+//     the tests that pin the metric list (tests/sweep/execute_test.cpp, tests/cli/cli_test.cpp)
+//     and docs/outputs.md's row follow. A metric with a rule of its own (events, the end
+//     windows) is written into LaneMetrics (field, each_field, add) or MetricsAccumulator,
+//     finish and metric_fields' kRuled: 2 files, 5 to 6 sites.
 //   a trajectory column: 1 file when its value is in a Sample: its row in
 //     io/trajectory_columns.hpp. Tried with tau_z (the contact torque about body z): it built
 //     with no other source change, and the tests that pin the format (header, row bytes,

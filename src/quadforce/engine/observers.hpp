@@ -66,20 +66,20 @@ class RunMetrics {
 
   /// Lane `lane` measures the run of `scenario` from its start (a whole run's own lanes).
   void restart_lane(std::size_t lane, const Scenario& scenario) {
-    set_lane(every_tick_.band, lane, scenario.metrics.force_band);
-    set_lane(every_tick_.impact_window_s, lane, scenario.metrics.impact_window_s);
-    lane_[lane].emplace(scenario.metrics, scenario.time.duration_s, scenario.time.physics_dt_s);
+    start_lane_metrics(every_tick_, lane, scenario, lane_[lane]);
     end_windows_start_s_ = std::min(end_windows_start_s_, lane_[lane]->end_windows_start_s());
+  }
+
+  /// What the metrics read of s's tick.
+  template <class S>
+  [[gnu::always_inline]] static episode::TickView<L> tick_view(const S& s) {
+    return {s.t_s,           &s.x[0],           s.truth.contact,    s.truth.euler,
+            s.reference.z_m, s.reference.yaw_rad, s.reference.force_N, s.saturated};
   }
 
   template <class S, class Lanes>
   [[gnu::always_inline]] void observe(const S& s, const Lanes& lanes) {
-    const L cos_tilt = episode::cos_tilt_of(&s.x[6]);
-    const L& f = s.truth.contact.normal_force_N;
-    const Mask<L> outside = every_tick_.add(s.t_s, f, s.reference.force_N,
-                                            s.truth.contact.penetration_m, cos_tilt,
-                                            s.reference.yaw_rad, s.truth.euler.yaw_rad, s.x[2],
-                                            s.saturated);
+    const Mask<L> outside = every_tick_.add(tick_view(s));
     // The windows at the end of the run, per lane: one test on the usual path.
     if (any(s.t_s >= broadcast<L>(end_windows_start_s_))) [[unlikely]] {
       for (std::size_t i = 0; i < lanes.n; ++i) {
@@ -90,20 +90,18 @@ class RunMetrics {
 
   /// The tick of s observed for the lanes of `only` alone (their last tick, where a
   /// step-by-step driver pauses and the others wait for their next command).
+  /// (All lanes add the tick, each lane's alone as the rules are; the others get their
+  /// numbers back.)
   template <class S, class Lanes>
   void observe_lanes(const S& s, const Lanes& lanes, const Mask<L>& only) {
-    const L cos_tilt = episode::cos_tilt_of(&s.x[6]);
+    const episode::LaneMetrics<L> before = every_tick_;
+    const Mask<L> outside = every_tick_.add(tick_view(s));
     for (std::size_t i = 0; i < lanes.n; ++i) {
-      if (!lanes.running[i] || lane_value(only, i) == 0) continue;
-      episode::LaneMetrics<double> h = every_tick_.lane(i);
-      const bool outside =
-          h.add(lane_value(s.t_s, i), lane_value(s.truth.contact.normal_force_N, i),
-                lane_value(s.reference.force_N, i), lane_value(s.truth.contact.penetration_m, i),
-                lane_value(cos_tilt, i), lane_value(s.reference.yaw_rad, i),
-                lane_value(s.truth.euler.yaw_rad, i), lane_value(s.x[2], i),
-                lane_value(s.saturated, i) != 0);
-      every_tick_.set_lane_to(i, h);
-      if (lane_value(s.t_s, i) >= end_windows_start_s_) end_windows(s, i, outside);
+      if (!lanes.running[i] || lane_value(only, i) == 0) {
+        every_tick_.set_lane_to(i, before.lane(i));
+      } else if (lane_value(s.t_s, i) >= end_windows_start_s_) {
+        end_windows(s, i, lane_value(outside, i) != 0);
+      }
     }
   }
   static constexpr ControllerOutput* record() { return nullptr; }

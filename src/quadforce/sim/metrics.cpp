@@ -1,5 +1,6 @@
 #include "quadforce/sim/metrics.hpp"
 
+#include <algorithm>
 #include <array>
 
 namespace quadforce {
@@ -22,8 +23,9 @@ namespace {
 
 using Value = std::optional<double>;
 
-// The definitions in full are in docs/outputs.md (summary.json); keep the two in step.
-const std::array kFields{
+// The definitions in full are in docs/outputs.md (summary.json); keep the two in step. The
+// metrics with rules of their own; the tick metrics (episode::kTickMetrics) come before `steps`.
+const std::array kRuled{
     MetricField{"contact_time_s", "s", "first tick with a contact force f > 0",
                 [](const RunSummary& r) -> Value { return r.contact_time_s; }},
     MetricField{"force_settling_after_contact_s", "s",
@@ -55,22 +57,34 @@ const std::array kFields{
                 [](const RunSummary& r) -> Value { return r.rotor_saturation_s; }},
     MetricField{"final_force_N", "N", "mean f over metrics.final_window",
                 [](const RunSummary& r) -> Value { return r.final_force_N; }},
-    MetricField{"final_z_m", "m", "altitude z at the last tick",
-                [](const RunSummary& r) -> Value { return r.final_z_m; }},
-    MetricField{"max_penetration_m", "m", "largest tool-point penetration",
-                [](const RunSummary& r) -> Value { return r.max_penetration_m; }},
-    MetricField{"max_tilt_rad", "rad", "largest angle between z_B and z_W",
-                [](const RunSummary& r) -> Value { return r.max_tilt_rad; }},
-    MetricField{"yaw_rmse_rad", "rad", "RMS of the wrapped yaw error",
-                [](const RunSummary& r) -> Value { return r.yaw_rmse_rad; }},
     MetricField{"steps", "1", "RK4 steps taken",
                 [](const RunSummary& r) -> Value { return double(r.physics_steps); }, true},
     MetricField{"diverged_time_s", "s", "time of the divergence (status diverged)",
                 [](const RunSummary& r) -> Value { return r.diverged_time_s; }},
 };
 
+constexpr std::size_t kTail = 2;  // steps, diverged_time_s
+
+template <std::size_t I>
+Value tick_metric_value(const RunSummary& r) {
+  return r.*std::get<I>(episode::kTickMetrics).field;
+}
+
+std::array<MetricField, kRuled.size() + episode::kTickMetricCount> all_fields() {
+  std::array<MetricField, kRuled.size() + episode::kTickMetricCount> all;
+  auto out = std::copy(kRuled.begin(), kRuled.end() - kTail, all.begin());
+  episode::for_each_tick_metric([&](auto i, const auto& m) {
+    *out++ = MetricField{m.name, m.unit, m.description, &tick_metric_value<i>};
+  });
+  std::copy(kRuled.end() - kTail, kRuled.end(), out);
+  return all;
+}
+
 }  // namespace
 
-std::span<const MetricField> metric_fields() { return kFields; }
+std::span<const MetricField> metric_fields() {
+  static const auto fields = all_fields();
+  return fields;
+}
 
 }  // namespace quadforce

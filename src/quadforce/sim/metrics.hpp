@@ -1,18 +1,25 @@
 // The run's metrics (RunSummary), accumulated on every physics tick: the observe stage of the
-// tick pipeline. Their definitions are in docs/outputs.md (summary.json); metric_fields() is
-// the one table of them that summary.json, results.csv and the CLI's printout read.
+// engine's tick (engine/observers.hpp). Their definitions are in docs/outputs.md (summary.json);
+// metric_fields() is the one table of them that summary.json, results.csv and the CLI's
+// printout read. A metric that folds one signal of every tick is an entry of kTickMetrics; the
+// others (events such as first contact, and the windows at the end) have rules of their own.
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <optional>
 #include <span>
 #include <string>
+#include <tuple>
 #include <type_traits>
+#include <utility>
 
 #include "quadforce/model/math.hpp"
 #include "quadforce/model/number.hpp"
+#include "quadforce/model/surface.hpp"
+#include "quadforce/sim/envelope.hpp"
 #include "quadforce/sim/scenario.hpp"
 
 namespace quadforce {
@@ -79,6 +86,113 @@ std::span<const MetricField> metric_fields();
 
 namespace episode {
 
+/// What a metric reads of one tick, in lane form (L = double for one episode): the truth only
+/// (the state, the sense stage's contact and angles) and the references of the control update
+/// in force. Built by the engine's observer (engine/observers.hpp).
+template <class L>
+struct TickView {
+  const L& t_s;  ///< the tick's time (s)
+  /// The flat state (model/plant_rates.hpp): p_W (m) 0-2, v_W (m/s) 3-5, q_WB (x, y, z, w)
+  /// 6-9, w_B (rad/s) 10-12, and with motor lag the rotor thrusts (N) 13-16.
+  const L* x;
+  const ContactWrench<L>& contact;  ///< along the surface's normal
+  const EulerAngles<L>& euler;      ///< Z-Y-X (rad), yaw unwrapped
+  const L& z_ref_m;
+  const L& yaw_ref_rad;
+  const L& f_desired_N;
+  const Mask<L>& saturated;  ///< the held command is clipped by the thrust limits
+};
+
+/// How a tick metric folds its signal over the ticks: one number per lane, started at
+/// `initial`, updated by add (compares, selects, adds and products only: each lane gets the
+/// bits of its episode run alone), read by result at the end with the count of ticks observed.
+namespace reduce {
+/// The largest value (std::max's choice, (a < b) ? b : a), from `initial` on.
+struct Max {
+  double initial;
+  template <class T>
+  [[gnu::always_inline]] static void add(T& v, const T& x) { v = select(v < x, x, v); }
+  static double result(double v, long long) { return v; }
+};
+/// The smallest value (std::min's choice, (b < a) ? b : a), from `initial` on.
+struct Min {
+  double initial;
+  template <class T>
+  [[gnu::always_inline]] static void add(T& v, const T& x) { v = select(x < v, x, v); }
+  static double result(double v, long long) { return v; }
+};
+/// The value at the last tick.
+struct Last {
+  double initial = 0.0;
+  template <class T>
+  [[gnu::always_inline]] static void add(T& v, const T& x) { v = x; }
+  static double result(double v, long long) { return v; }
+};
+/// The root mean square over the ticks (0 without ticks).
+struct RootMeanSquare {
+  double initial = 0.0;
+  template <class T>
+  [[gnu::always_inline]] static void add(T& v, const T& x) { v += x * x; }
+  static double result(double v, long long ticks) {
+    return ticks > 0 ? std::sqrt(v / double(ticks)) : 0.0;
+  }
+};
+}  // namespace reduce
+
+/// A metric that folds one signal of every tick: its name, unit and line for summary.json and
+/// results.csv, the RunSummary field it fills, its reduction, the signal (a function of a
+/// TickView, for one lane type or any), and what becomes of the reduction's result (none: the
+/// result itself).
+template <class Reduction, class Signal>
+struct TickMetric {
+  const char* name;
+  const char* unit;
+  const char* description;
+  double RunSummary::*field;
+  Reduction reduction;
+  Signal signal;
+  double (*then)(double) = nullptr;
+};
+
+/// The angle (rad) of a cosine, clamped into [-1, 1].
+inline double angle_of_cos(double c) { return std::acos(std::clamp(c, -1.0, 1.0)); }
+
+/// The tick metrics, in the order of summary.json (metric_fields places them). A new one is an
+/// entry here and its field in RunSummary: the engine observes it alone and in lanes, the
+/// batch keeps it from step to step, Python's summaries carry it (docs/outputs.md defines it).
+inline constexpr std::tuple kTickMetrics{
+    TickMetric{"final_z_m", "m", "altitude z at the last tick", &RunSummary::final_z_m,
+               reduce::Last{}, [](const auto& k) { return k.x[2]; }},
+    TickMetric{"max_penetration_m", "m", "largest tool-point penetration",
+               &RunSummary::max_penetration_m, reduce::Max{0.0},
+               [](const auto& k) { return k.contact.penetration_m; }},
+    // The angle itself is taken once, at the end.
+    TickMetric{"max_tilt_rad", "rad", "largest angle between z_B and z_W",
+               &RunSummary::max_tilt_rad, reduce::Min{1.0},
+               [](const auto& k) { return cos_tilt_of(&k.x[6]); }, &angle_of_cos},
+    // Wrapped like the yaw controller's error: a reference a full turn away is no error.
+    TickMetric{"yaw_rmse_rad", "rad", "RMS of the wrapped yaw error", &RunSummary::yaw_rmse_rad,
+               reduce::RootMeanSquare{},
+               [](const auto& k) { return wrap_angle(k.yaw_ref_rad - k.euler.yaw_rad); }},
+};
+inline constexpr std::size_t kTickMetricCount = std::tuple_size_v<decltype(kTickMetrics)>;
+
+/// f(std::integral_constant<std::size_t, I>, metric I) for each tick metric, in order.
+template <class F>
+[[gnu::always_inline]] inline void for_each_tick_metric(F&& f) {
+  [&]<std::size_t... I>(std::index_sequence<I...>) __attribute__((always_inline)) {
+    (f(std::integral_constant<std::size_t, I>{}, std::get<I>(kTickMetrics)), ...);
+  }(std::make_index_sequence<kTickMetricCount>{});
+}
+
+/// Each tick metric's starting value.
+template <class L>
+std::array<L, kTickMetricCount> tick_metric_starts() {
+  std::array<L, kTickMetricCount> v{};
+  for_each_tick_metric([&](auto i, const auto& m) { v[i] = broadcast<L>(m.reduction.initial); });
+  return v;
+}
+
 // `&`, not `&&`: one template serves bool (one episode) and Lanes4 masks, for which `&&` is no
 // mask operation. clang's -Wbitwise-instead-of-logical asks for `&&` on the bool instance.
 #if defined(__clang__)
@@ -112,10 +226,7 @@ struct LaneMetrics {
   L peak_force_N{};
   L peak_force_time_s{};
   L force_overshoot_N{};
-  L max_penetration_m{};
-  L min_cos_tilt = broadcast<L>(1.0);
-  L yaw_square_sum{};
-  L z_m{};               ///< altitude at the last tick
+  std::array<L, kTickMetricCount> tick = tick_metric_starts<L>();  ///< kTickMetrics' folds
   Count contact_losses{};
   Count force_error_zero_crossings{};
   Count saturated_ticks{};
@@ -143,10 +254,11 @@ struct LaneMetrics {
     }
   }
 
-  /// One tick at each lane's time t (s); returns where the tick is outside the force band.
-  [[gnu::always_inline]] M add(const L& t, const L& f, const L& f_d, const L& penetration_m,
-                               const L& cos_tilt, const L& yaw_ref_rad, const L& yaw_rad,
-                               const L& z, const M& saturated) {
+  /// One tick, k; returns where it is outside the force band.
+  [[gnu::always_inline]] M add(const TickView<L>& k) {
+    const L& t = k.t_s;
+    const L& f = k.contact.normal_force_N;
+    const L& f_d = k.f_desired_N;
     const L zero = broadcast<L>(0.0);
     const L e = f - f_d;
     force_task |= f_d > zero;
@@ -202,16 +314,11 @@ struct LaneMetrics {
     const M inside = mask_not(outside);
     in_band_since_s = select(inside & mask_not(in_band), t, in_band_since_s);
     in_band = inside;
-    count_where(saturated_ticks, saturated);
-    last_saturated = saturated;
-    // std::max and std::min's choices: (a < b) ? b : a and (b < a) ? b : a.
-    max_penetration_m = select(max_penetration_m < penetration_m, penetration_m, max_penetration_m);
-    // The angle itself is taken once, at the end.
-    min_cos_tilt = select(cos_tilt < min_cos_tilt, cos_tilt, min_cos_tilt);
-    // Wrapped like the yaw controller's error: a reference a full turn away is no error.
-    const L yaw_error = wrap_angle(yaw_ref_rad - yaw_rad);
-    yaw_square_sum += yaw_error * yaw_error;
-    z_m = z;
+    count_where(saturated_ticks, k.saturated);
+    last_saturated = k.saturated;
+    for_each_tick_metric([&](auto i, const auto& m) __attribute__((always_inline)) {
+      m.reduction.add(tick[i], m.signal(k));
+    });
     return outside;
   }
 
@@ -237,10 +344,7 @@ struct LaneMetrics {
     f(a.peak_force_N, b.peak_force_N);
     f(a.peak_force_time_s, b.peak_force_time_s);
     f(a.force_overshoot_N, b.force_overshoot_N);
-    f(a.max_penetration_m, b.max_penetration_m);
-    f(a.min_cos_tilt, b.min_cos_tilt);
-    f(a.yaw_square_sum, b.yaw_square_sum);
-    f(a.z_m, b.z_m);
+    for (std::size_t k = 0; k < kTickMetricCount; ++k) f(a.tick[k], b.tick[k]);
     f(a.contact_losses, b.contact_losses);
     f(a.force_error_zero_crossings, b.force_error_zero_crossings);
     f(a.saturated_ticks, b.saturated_ticks);
@@ -339,8 +443,6 @@ class MetricsAccumulator {
     r.force_overshoot_N = h.force_overshoot_N;
     r.contact_losses = h.contact_losses;
     r.force_error_zero_crossings = h.force_error_zero_crossings;
-    r.final_z_m = h.z_m;
-    r.max_penetration_m = h.max_penetration_m;
     // An oscillating run may end while it passes through the band, and a diverged one ends
     // early: neither has settled.
     const bool oscillates = oscillating(h);
@@ -356,8 +458,10 @@ class MetricsAccumulator {
     r.rotor_saturation_s = double(saturated_steps) * physics_dt_s_;
     // The ticks observed: 0 to physics_steps when completed, else those before the divergence.
     const long long ticks = physics_steps + (completed ? 1 : 0);
-    r.yaw_rmse_rad = ticks > 0 ? std::sqrt(h.yaw_square_sum / double(ticks)) : 0.0;
-    r.max_tilt_rad = std::acos(std::clamp(h.min_cos_tilt, -1.0, 1.0));
+    for_each_tick_metric([&](auto i, const auto& m) {
+      const double v = m.reduction.result(h.tick[i], ticks);
+      r.*m.field = m.then != nullptr ? m.then(v) : v;
+    });
     if (h.force_task && !h.contact) {
       r.status = EpisodeStatus::kNoContact;
     } else if (oscillates) {
