@@ -49,7 +49,7 @@ struct ContactValues {
 };
 
 StateValues state_of(const EpisodeSignals& s) {
-  const ControllerInput& m = s.truth;
+  const ControllerInput& m = s.truth();
   StateValues v{};
   std::copy(m.p_W_m, m.p_W_m + 3, v.p_W_m);
   std::copy(m.v_W_m_s, m.v_W_m_s + 3, v.v_W_m_s);
@@ -63,7 +63,7 @@ StateValues state_of(const EpisodeSignals& s) {
 }
 
 ContactValues contact_of(const EpisodeSignals& s) {
-  const ControllerInput& m = s.truth;
+  const ControllerInput& m = s.truth();
   ContactValues c{};
   c.penetration_m = s.penetration_m;
   c.normal_force_N = m.f_contact_N;
@@ -240,7 +240,7 @@ void write_observation(const EpisodeSignals& s, double* o) {
 /// relative to the desired force (at least 1 N), minus the tilt (rad), minus 0.1 while the
 /// thrust limits clip.
 double default_reward(const EpisodeSignals& s) {
-  const ControllerInput& m = s.truth;
+  const ControllerInput& m = s.truth();
   const double scale = std::max(std::abs(m.f_desired_N), 1.0);
   const double tilt_rad = std::acos(std::clamp(m.cos_roll_cos_pitch, -1.0, 1.0));
   return -std::abs(m.f_contact_N - m.f_desired_N) / scale - tilt_rad - (s.saturated ? 0.1 : 0.0);

@@ -123,7 +123,7 @@ TEST(SensorStage, LanesOfABatchReadTheirOwnDelayedSamplesAndShowTheTruthBeside) 
       const EpisodeSignals& e = batch.signals(i);
       if (e.end != EpisodeEnd::kRunning) continue;
       ASSERT_EQ(static_cast<long long>(truth[i].size()), e.tick);
-      truth[i].push_back(e.truth.f_contact_N);
+      truth[i].push_back(e.truth().f_contact_N);
       reading[i].push_back(e.measured.f_contact_N);
       actions[i] = e.measured.f_desired_N;
       running = true;

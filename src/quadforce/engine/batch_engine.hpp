@@ -214,22 +214,35 @@ struct LaneEngine final : BatchEngine {
     write_signals(g, lane, i, sensed(g));
   }
 
-  /// Group g's truth and measurement at its lanes' current ticks: what their signals show.
+  /// Group g's truth and measurement at its lanes' current ticks: what their signals show
+  /// (one copy for both with sensors that measure the truth itself).
   struct Sensed {
-    SensedState<L> truth, measured;
+    struct None {};
+    SensedState<L> truth;
+    [[no_unique_address]] std::conditional_t<Sensors::kMeasuresTheTruth, None, SensedState<L>>
+        apart;
+    const SensedState<L>& measured() const {
+      if constexpr (Sensors::kMeasuresTheTruth) {
+        return truth;
+      } else {
+        return apart;
+      }
+    }
   };
   Sensed sensed(const Group& g) const {
     const typename C::State& st = g.state;
-    const SensedState<L> truth = true_state<L>(st.x, st.truth);
-    return {truth, Sensors::measure(st.sensor, truth, st.tick, plan)};
+    Sensed now{true_state<L>(st.x, st.truth), {}};
+    if constexpr (!Sensors::kMeasuresTheTruth) {
+      now.apart = Sensors::measure(st.sensor, now.truth, st.tick, plan);
+    }
+    return now;
   }
 
   /// The same with `now`, sensed(g) (taken once for the lanes of a step).
   [[gnu::always_inline]] void write_signals(Group& g, std::size_t lane, std::size_t i,
                                             const Sensed& now) {
     const typename C::State& st = g.state;
-    const SensedState<L>& truth = now.truth;
-    const SensedState<L>& m = now.measured;
+    const SensedState<L>& m = now.measured();
     EpisodeBatch::Episode& e = batch.episodes_[i];
     EpisodeSignals& s = e.signals;
     s.tick = static_cast<long long>(lane_value(st.tick, lane));
@@ -243,8 +256,11 @@ struct LaneEngine final : BatchEngine {
     in.pitch_ref_rad = r.flight.pitch_rad;
     in.yaw_ref_rad = r.flight.yaw_rad;
     in.f_desired_N = r.force_N;
-    s.truth = in;  // the time and references; then the true state and contact
-    measured_input(truth, lane, s.truth);
+    s.truth_is_measured = Sensors::kMeasuresTheTruth;
+    if constexpr (!Sensors::kMeasuresTheTruth) {
+      s.truth_apart = in;  // the time and references; then the true state and contact
+      measured_input(now.truth, lane, s.truth_apart);
+    }
     for (std::size_t k = 0; k < 4; ++k) {
       s.command_N[k] = lane_value(st.command[k], lane);
       if constexpr (kLag) {
@@ -313,9 +329,10 @@ struct LaneEngine final : BatchEngine {
 
   static std::size_t gi_of(std::size_t slot) { return slot / kWidth; }
 
-  /// The metrics of group gi's lanes, over the group's every-tick part and its slots'
-  /// accumulators.
-  using Metrics = RunMetrics<L, std::array<episode::MetricsAccumulator*, kWidth>>;
+  /// The metrics of group gi's lanes, over the group's every-tick part (in place) and its
+  /// slots' accumulators.
+  using Metrics = RunMetrics<L, std::array<episode::MetricsAccumulator*, kWidth>,
+                             episode::LaneMetrics<L>&>;
   Metrics metrics_of(std::size_t gi) {
     std::array<episode::MetricsAccumulator*, kWidth> of;
     for (std::size_t lane = 0; lane < kWidth; ++lane) of[lane] = &*accumulators[gi * kWidth + lane];
@@ -375,7 +392,6 @@ struct LaneEngine final : BatchEngine {
         ForceSetpoints control{e, g, first, group_actions, running, samples.lane()};
         advance<C, true>(g.model, g.state, lanes, control, observers, on_end);
       }
-      g.metrics = metrics.every_tick();
       const Sensed now = e.sensed(g);
       for (std::size_t lane = 0; lane < kWidth; ++lane) {
         if (lanes.running[lane]) e.write_signals(g, lane, first + lane, now);

@@ -54,8 +54,11 @@ struct EpisodeSignals {
   /// the schedule's, not the action's).
   ControllerInput measured;
   /// The true state and contact at this tick, beside the same time and references: what the
-  /// trajectory and the metrics show (equal to `measured` with ideal sensors).
-  ControllerInput truth;
+  /// trajectory and the metrics show. With ideal sensors, `measured` itself.
+  const ControllerInput& truth() const { return truth_is_measured ? measured : truth_apart; }
+  /// The truth where the sensors are not ideal (read it through truth()).
+  ControllerInput truth_apart;
+  bool truth_is_measured = true;
   double rotor_thrust_N[4] = {};  ///< the rotors' thrust now (N): the lag's states, or the command
   double command_N[4] = {};       ///< the command in force, after the thrust limits (N)
   double penetration_m = 0.0;     ///< tool depth beyond the surface (m); negative when apart

@@ -42,27 +42,29 @@ void start_lane_metrics(episode::LaneMetrics<L>& every_tick, std::size_t lane,
   accumulator.emplace(scenario.metrics, scenario.time.duration_s, scenario.time.physics_dt_s);
 }
 
-/// The run's metrics (sim/metrics.hpp): the every-tick part in lane form (held by value, so
-/// that a whole run keeps it in registers; a step-by-step driver copies it in and out), the
-/// end windows in the driver's accumulators, and the summary per lane.
-/// Accumulators: an array of kLanesOf<L> std::optional<MetricsAccumulator> (a whole run's own:
-/// held in the observer, which a run keeps beside its loop) or of pointers to them (a
-/// step-by-step driver's, kept from step to step).
-template <class L, class Accumulators>
+/// The run's metrics (sim/metrics.hpp): the every-tick part in lane form, the end windows in
+/// the driver's accumulators, and the summary per lane. Two forms:
+/// - a whole run's own: EveryTick = LaneMetrics<L>, held by value (so that the run keeps it in
+///   registers), and Accumulators an array of kLanesOf<L> std::optional<MetricsAccumulator>,
+///   held in the observer, which a run keeps beside its loop;
+/// - a step-by-step driver's, kept from step to step in the driver: EveryTick =
+///   LaneMetrics<L>& (a step of one tick updates it where it is; a copy in and out cost the
+///   batch some 50 instructions per episode step) and Accumulators an array of pointers.
+template <class L, class Accumulators, class EveryTick = episode::LaneMetrics<L>>
 class RunMetrics {
  public:
   static constexpr std::size_t kLanes = kLanesOf<L>;
 
   /// `every_tick`: the lanes' every-tick part so far; `lanes[i]`: lane i's accumulator (both
   /// started by start_lane_metrics).
-  RunMetrics(const episode::LaneMetrics<L>& every_tick, Accumulators lanes)
+  RunMetrics(EveryTick every_tick, Accumulators lanes)
       : every_tick_(every_tick), lane_(std::move(lanes)) {
     for (const auto& a : lane_) {
       end_windows_start_s_ = std::min(end_windows_start_s_, a->end_windows_start_s());
     }
   }
   /// No lane yet: a whole run starts each (restart_lane; Accumulators of optionals).
-  RunMetrics() = default;
+  RunMetrics() : every_tick_{} {}
 
   /// Lane `lane` measures the run of `scenario` from its start (a whole run's own lanes).
   void restart_lane(std::size_t lane, const Scenario& scenario) {
@@ -107,9 +109,6 @@ class RunMetrics {
   static constexpr ControllerOutput* record() { return nullptr; }
   void on_references(std::size_t, const ReferencesAt&) {}
 
-  /// The every-tick part now (a step-by-step driver keeps it until its next step).
-  const episode::LaneMetrics<L>& every_tick() const { return every_tick_; }
-
   /// Lane `lane`'s summary after `steps` RK4 steps; `completed`: it reached its duration (else
   /// it diverged: mark_diverged then sets the status, time and cause).
   RunSummary finish(std::size_t lane, long long steps, bool completed) const {
@@ -128,7 +127,7 @@ class RunMetrics {
                               lane_value(s.reference.z_m, i) - lane_value(s.x[2], i));
   }
 
-  episode::LaneMetrics<L> every_tick_{};
+  EveryTick every_tick_;
   Accumulators lane_{};
   double end_windows_start_s_ = std::numeric_limits<double>::infinity();  ///< the earliest lane's
 };

@@ -58,8 +58,9 @@ struct SensorParams {
 /// A sensor model's interface, for the engine's tick (engine/advance.hpp): per-lane State<T>
 /// (numbers of T only, zeroed at an episode's restart), sample() at every physics tick after
 /// the sense stage (kStateful), measure() at a control update (a reference to the truth, or a
-/// value), and force_reading() of one lane for the trajectory's f_measured column. `plan`: the
-/// model's parameters in physics ticks (SensorPlan::of).
+/// value; kMeasuresTheTruth: the truth itself, which drivers then keep once), and
+/// force_reading() of one lane for the trajectory's f_measured column. `plan`: the model's
+/// parameters in physics ticks (SensorPlan::of).
 struct SensorPlan {
   long long force_sample_every = 1;  ///< force_sample_period / physics_dt
   long long force_delay_ticks = 0;   ///< force_delay / physics_dt
@@ -72,6 +73,8 @@ struct SensorPlan {
 /// Ideal sensors: the measurement is the truth, at no cost.
 struct IdealSensors {
   static constexpr bool kStateful = false;  ///< sample() does nothing: the engine skips it
+  /// measure() is the truth itself: a driver keeps one copy for both.
+  static constexpr bool kMeasuresTheTruth = true;
   template <class T>
   struct State {};
   template <class T>
@@ -100,6 +103,7 @@ struct IdealSensors {
 /// 1998). The samples in flight wait in a ring per lane, restarted with the episode.
 struct SampledForceSensor {
   static constexpr bool kStateful = true;
+  static constexpr bool kMeasuresTheTruth = false;
   static constexpr std::size_t kWrench = 7;        ///< f_contact, force_W (3), torque_B (3)
   static constexpr long long kCapacity = 64;       ///< samples in flight, at most
   /// The largest delay a plan may ask, in samples: the ring holds the one read and those after.
