@@ -153,6 +153,13 @@ struct TickMetric {
   Signal signal;
   double (*then)(double) = nullptr;
 };
+// (Aggregate deduction is C++20's, but clang before 17 has it not: spelled out.)
+template <class Reduction, class Signal>
+TickMetric(const char*, const char*, const char*, double RunSummary::*, Reduction, Signal)
+    -> TickMetric<Reduction, Signal>;
+template <class Reduction, class Signal>
+TickMetric(const char*, const char*, const char*, double RunSummary::*, Reduction, Signal,
+           double (*)(double)) -> TickMetric<Reduction, Signal>;
 
 /// The angle (rad) of a cosine, clamped into [-1, 1].
 inline double angle_of_cos(double c) { return std::acos(std::clamp(c, -1.0, 1.0)); }
