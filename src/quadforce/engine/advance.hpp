@@ -397,6 +397,20 @@ template <class C, bool kPause, class Control, class Observer, class OnEnd>
   }
 }
 
+/// What a control update shows of a command that comes without logged signals (a Controller
+/// that logs none, or rotor thrusts given as the action): nothing but z_cmd = z_ref until the
+/// command is written, then (bare_output_wrench) the wrench `mixer` makes of it, unless given.
+inline void start_bare_output(ControllerOutput& out, double z_ref_m) {
+  out = ControllerOutput{};
+  out.z_cmd_m = z_ref_m;
+}
+inline void bare_output_wrench(ControllerOutput& out, const RotorMixer& mixer) {
+  if (!std::isnan(out.U[0])) return;  // given by the controller
+  const Vec4 U = mixer.wrench(Vec4(out.rotor_thrust_N[0], out.rotor_thrust_N[1],
+                                   out.rotor_thrust_N[2], out.rotor_thrust_N[3]));
+  for (int i = 0; i < 4; ++i) out.U[i] = U[i];
+}
+
 /// A control policy over any Controller, one episode, through its virtual update (already
 /// reset by the caller).
 class VirtualController {
@@ -417,14 +431,9 @@ class VirtualController {
     in.yaw_ref_rad = r.yaw_rad;
     in.f_desired_N = r.force_N;
     ControllerOutput& out = record != nullptr ? *record : out_;
-    out = ControllerOutput{};  // what a controller without the logged signals shows
-    out.z_cmd_m = r.z_m;
+    start_bare_output(out, r.z_m);
     controller_.update(in, dt_s, out);
-    if (std::isnan(out.U[0])) {  // not given: the wrench the commands produce
-      const Vec4 U = mixer_.wrench(Vec4(out.rotor_thrust_N[0], out.rotor_thrust_N[1],
-                                        out.rotor_thrust_N[2], out.rotor_thrust_N[3]));
-      for (int i = 0; i < 4; ++i) out.U[i] = U[i];
-    }
+    bare_output_wrench(out, mixer_);
     for (int i = 0; i < 4; ++i) rotor[i] = out.rotor_thrust_N[i];
   }
 

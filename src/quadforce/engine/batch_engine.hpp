@@ -120,9 +120,8 @@ struct LaneEngine final : BatchEngine {
   };
 
   /// kRotorThrusts: the action is the command, lane by lane; a lane that does not run keeps
-  /// its command. A record (lane record_lane's) shows it as a whole run shows a controller
-  /// without logged signals (VirtualController): the command, the wrench `mixer` makes of it,
-  /// z_cmd the altitude reference.
+  /// its command. A record (lane record_lane's) shows it as a bare command (start_bare_output,
+  /// as a whole run shows a controller without logged signals).
   struct ThrustActions {
     static constexpr const char* kNonFiniteCause = "the action holds a non-finite rotor thrust";
     const Group& g;
@@ -141,12 +140,9 @@ struct LaneEngine final : BatchEngine {
         }
       }
       if (record == nullptr) [[likely]] return;
-      *record = ControllerOutput{};
-      Vec4 F;
-      for (int j = 0; j < 4; ++j) F[j] = record->rotor_thrust_N[j] = lane_value(rotor[j], record_lane);
-      const Vec4 U = mixer.wrench(F);
-      for (int j = 0; j < 4; ++j) record->U[j] = U[j];
-      record->z_cmd_m = lane_value(r.z_m, record_lane);
+      start_bare_output(*record, lane_value(r.z_m, record_lane));
+      for (int j = 0; j < 4; ++j) record->rotor_thrust_N[j] = lane_value(rotor[j], record_lane);
+      bare_output_wrench(*record, mixer);
     }
   };
 
