@@ -31,15 +31,23 @@ using Lanes4 = double __attribute__((vector_size(4 * sizeof(double))));
 #define QUADFORCE_LANE_CLONES
 #endif
 
-/// The lane form of numbers held in a struct template S made only of T (nested structs and
-/// arrays of T, such as PlantCoefficients): lane i of every number is scalars[i]'s. S<double>
-/// and S<Lanes4> then list the same numbers in the same order, which the asserts check.
+/// How many numbers S<T> holds, for a struct template made of T's only (checked): what
+/// gather_lanes, scatter_lane and one_lane move between lanes and episodes.
 template <template <class> class S>
-S<Lanes4> gather_lanes(const std::array<const S<double>*, kLaneCount>& scalars) {
+constexpr std::size_t numbers_in() {
   constexpr std::size_t n = sizeof(S<double>) / sizeof(double);
   static_assert(std::is_trivially_copyable_v<S<double>> && std::is_trivially_copyable_v<S<Lanes4>>);
   static_assert(sizeof(S<double>) == n * sizeof(double) && sizeof(S<Lanes4>) == n * sizeof(Lanes4),
                 "S<T> must hold only T");
+  return n;
+}
+
+/// The lane form of numbers held in a struct template S made only of T (nested structs and
+/// arrays of T, such as PlantCoefficients): lane i of every number is scalars[i]'s. S<double>
+/// and S<Lanes4> then list the same numbers in the same order (numbers_in checks it).
+template <template <class> class S>
+S<Lanes4> gather_lanes(const std::array<const S<double>*, kLaneCount>& scalars) {
+  constexpr std::size_t n = numbers_in<S>();
   std::array<Lanes4, n> numbers;
   for (std::size_t lane = 0; lane < scalars.size(); ++lane) {
     std::array<double, n> one;
@@ -55,10 +63,7 @@ S<Lanes4> gather_lanes(const std::array<const S<double>*, kLaneCount>& scalars) 
 /// scalar's (an episode of a batch restarting with parameters of its own).
 template <template <class> class S>
 void scatter_lane(S<Lanes4>& lanes, std::size_t lane, const S<double>& scalar) {
-  constexpr std::size_t n = sizeof(S<double>) / sizeof(double);
-  static_assert(std::is_trivially_copyable_v<S<double>> && std::is_trivially_copyable_v<S<Lanes4>>);
-  static_assert(sizeof(S<double>) == n * sizeof(double) && sizeof(S<Lanes4>) == n * sizeof(Lanes4),
-                "S<T> must hold only T");
+  constexpr std::size_t n = numbers_in<S>();
   std::array<double, n> one;
   std::memcpy(one.data(), &scalar, sizeof(one));
   std::array<Lanes4, n> numbers;
@@ -71,10 +76,7 @@ void scatter_lane(S<Lanes4>& lanes, std::size_t lane, const S<double>& scalar) {
 /// (one lane of a batch, for its trajectory). For one episode, the episode's own.
 template <template <class> class S>
 S<double> one_lane(const S<Lanes4>& lanes, std::size_t lane) {
-  constexpr std::size_t n = sizeof(S<double>) / sizeof(double);
-  static_assert(std::is_trivially_copyable_v<S<double>> && std::is_trivially_copyable_v<S<Lanes4>>);
-  static_assert(sizeof(S<double>) == n * sizeof(double) && sizeof(S<Lanes4>) == n * sizeof(Lanes4),
-                "S<T> must hold only T");
+  constexpr std::size_t n = numbers_in<S>();
   std::array<Lanes4, n> numbers;
   std::memcpy(numbers.data(), &lanes, sizeof(lanes));
   std::array<double, n> one;
