@@ -36,7 +36,7 @@
 //     the tests that pin the metric list (tests/sweep/execute_test.cpp, tests/cli/cli_test.cpp)
 //     and docs/outputs.md's row follow. A metric with a rule of its own (events, the end
 //     windows) is written into LaneMetrics (field, each_field, add) or MetricsAccumulator,
-//     finish and metric_fields' kRuled: 2 files, 5 to 6 sites.
+//     finish and metrics.cpp's kRuledBefore: 2 files, 5 to 6 sites.
 //   a trajectory column: 1 file when its value is in a Sample: its row in
 //     io/trajectory_columns.hpp. Tried with tau_z (the contact torque about body z): it built
 //     with no other source change, and the tests that pin the format (header, row bytes,

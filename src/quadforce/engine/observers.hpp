@@ -75,8 +75,14 @@ class RunMetrics {
   /// What the metrics read of s's tick.
   template <class S>
   [[gnu::always_inline]] static episode::TickView<L> tick_view(const S& s) {
-    return {s.t_s,           &s.x[0],           s.truth.contact,    s.truth.euler,
-            s.reference.z_m, s.reference.yaw_rad, s.reference.force_N, s.saturated};
+    return {s.t_s,
+            &s.x[0],
+            s.truth.contact,
+            s.truth.euler,
+            s.reference.z_m,
+            s.reference.yaw_rad,
+            s.reference.force_N,
+            s.saturated};
   }
 
   template <class S, class Lanes>

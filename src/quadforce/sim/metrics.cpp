@@ -24,8 +24,8 @@ namespace {
 using Value = std::optional<double>;
 
 // The definitions in full are in docs/outputs.md (summary.json); keep the two in step. The
-// metrics with rules of their own; the tick metrics (episode::kTickMetrics) come before `steps`.
-const std::array kRuled{
+// metrics with rules of their own, before and after the tick metrics (episode::kTickMetrics).
+const std::array kRuledBefore{
     MetricField{"contact_time_s", "s", "first tick with a contact force f > 0",
                 [](const RunSummary& r) -> Value { return r.contact_time_s; }},
     MetricField{"force_settling_after_contact_s", "s",
@@ -57,26 +57,29 @@ const std::array kRuled{
                 [](const RunSummary& r) -> Value { return r.rotor_saturation_s; }},
     MetricField{"final_force_N", "N", "mean f over metrics.final_window",
                 [](const RunSummary& r) -> Value { return r.final_force_N; }},
+};
+const std::array kRuledAfter{
     MetricField{"steps", "1", "RK4 steps taken",
                 [](const RunSummary& r) -> Value { return double(r.physics_steps); }, true},
     MetricField{"diverged_time_s", "s", "time of the divergence (status diverged)",
                 [](const RunSummary& r) -> Value { return r.diverged_time_s; }},
 };
 
-constexpr std::size_t kTail = 2;  // steps, diverged_time_s
-
 template <std::size_t I>
 Value tick_metric_value(const RunSummary& r) {
   return r.*std::get<I>(episode::kTickMetrics).field;
 }
 
-std::array<MetricField, kRuled.size() + episode::kTickMetricCount> all_fields() {
-  std::array<MetricField, kRuled.size() + episode::kTickMetricCount> all;
-  auto out = std::copy(kRuled.begin(), kRuled.end() - kTail, all.begin());
+using AllFields =
+    std::array<MetricField, kRuledBefore.size() + episode::kTickMetricCount + kRuledAfter.size()>;
+
+AllFields all_fields() {
+  AllFields all;
+  auto out = std::copy(kRuledBefore.begin(), kRuledBefore.end(), all.begin());
   episode::for_each_tick_metric([&](auto i, const auto& m) {
     *out++ = MetricField{m.name, m.unit, m.description, &tick_metric_value<i>};
   });
-  std::copy(kRuled.end() - kTail, kRuled.end(), out);
+  std::copy(kRuledAfter.begin(), kRuledAfter.end(), out);
   return all;
 }
 
