@@ -128,7 +128,7 @@ class EpisodeRecorder {
   }
   /// After a step: if the episode has ended, writes its directory.
   void finish_if_ended(const EpisodeBatch& batch, double wall_time_s) {
-    if (!out_ || batch.signals(episode_).end == EpisodeEnd::kRunning) return;
+    if (!out_ || batch.end(episode_) == EpisodeEnd::kRunning) return;
     const std::unique_ptr<io::OutputDir> out = std::move(out_);
     os_errors([&] {
       return io::commit_run(*out, batch.scenario(episode_), batch.summary(episode_), wall_time_s,
@@ -210,40 +210,10 @@ class SimulatorCore {
   BusyFlag busy_{"Simulator"};
 };
 
-/// The observation's names, in order: trajectory.csv's names for the same quantities.
-const std::vector<std::string>& observation_names() {
-  static const std::vector<std::string> names = {
-      "t",   "x",   "y",   "z",   "vx",  "vy",       "vz",        "roll",  "pitch",   "yaw", "p",
-      "q",   "r",   "F_F", "F_B", "F_R", "F_L",      "f_contact", "f_desired", "z_ref", "yaw_ref"};
-  return names;
-}
-
-void write_observation(const EpisodeSignals& s, double* o) {
-  const ControllerInput& m = s.measured;
-  o[0] = m.t_s;
-  for (int k = 0; k < 3; ++k) {
-    o[1 + k] = m.p_W_m[k];
-    o[4 + k] = m.v_W_m_s[k];
-    o[10 + k] = m.w_B_rad_s[k];
-  }
-  o[7] = m.roll_rad;
-  o[8] = m.pitch_rad;
-  o[9] = m.yaw_rad;
-  for (int k = 0; k < 4; ++k) o[13 + k] = s.rotor_thrust_N[k];
-  o[17] = m.f_contact_N;
-  o[18] = m.f_desired_N;
-  o[19] = m.z_ref_m;
-  o[20] = m.yaw_ref_rad;
-}
-
-/// The default reward of one step (docs/python.md), of the truth: minus the force error
-/// relative to the desired force (at least 1 N), minus the tilt (rad), minus 0.1 while the
-/// thrust limits clip.
-double default_reward(const EpisodeSignals& s) {
-  const ControllerInput& m = s.truth();
-  const double scale = std::max(std::abs(m.f_desired_N), 1.0);
-  const double tilt_rad = std::acos(std::clamp(m.cos_roll_cos_pitch, -1.0, 1.0));
-  return -std::abs(m.f_contact_N - m.f_desired_N) / scale - tilt_rad - (s.saturated ? 0.1 : 0.0);
+/// The observation's names, in order (EpisodeBatch::observe's rows): trajectory.csv's names
+/// for the same quantities.
+std::vector<std::string> observation_names() {
+  return {kObservationNames.begin(), kObservationNames.end()};
 }
 
 /// quadforce.VectorEnv's core: num_envs episodes, their parameters drawn per episode from
@@ -332,11 +302,15 @@ class VectorEnvCore {
     // Next-step auto-reset: episodes that ended at the last step start again now, unstepped.
     const std::vector<std::uint8_t> reset = pending_reset_;
     std::vector<std::uint8_t> hold = reset;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (reset[i] != 0) {
-        restart(i);
-        continue;
+    if (std::find(reset.begin(), reset.end(), 1) != reset.end()) {
+      for (std::size_t i = 0; i < n; ++i) {
+        if (reset[i] != 0) restart(i);
       }
+    }
+    const auto finite = [](double v) { return std::isfinite(v); };
+    const bool all_finite = std::all_of(actions.values.begin(), actions.values.end(), finite);
+    for (std::size_t i = 0; !all_finite && i < n; ++i) {
+      if (reset[i] != 0) continue;
       for (std::size_t j = 0; j < width; ++j) {
         if (!std::isfinite(actions.values[i * width + j])) {
           hold[i] = 1;
@@ -346,12 +320,14 @@ class VectorEnvCore {
         }
       }
     }
+    py::array_t<double> obs({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(kObservationSize)});
+    py::array_t<double> reward(static_cast<py::ssize_t>(n));
     {
       py::gil_scoped_release unlocked;
       batch_->step(actions.values, hold);
+      batch_->observe({obs.mutable_data(), n * kObservationSize}, {reward.mutable_data(), n});
     }
     if (recorder_) recorder_->finish_if_ended(*batch_, std::numeric_limits<double>::quiet_NaN());
-    py::array_t<double> reward(static_cast<py::ssize_t>(n));
     py::array_t<bool> terminated(static_cast<py::ssize_t>(n));
     py::array_t<bool> truncated(static_cast<py::ssize_t>(n));
     py::array_t<bool> was_reset(static_cast<py::ssize_t>(n));
@@ -360,17 +336,17 @@ class VectorEnvCore {
     bool* trunc = truncated.mutable_data();
     bool* res = was_reset.mutable_data();
     for (std::size_t i = 0; i < n; ++i) {
-      const EpisodeSignals& s = batch_->signals(i);
+      const EpisodeEnd end = batch_->end(i);
       res[i] = reset[i] != 0;
-      term[i] = !res[i] && (s.end == EpisodeEnd::kDiverged || !action_end_[i].empty());
-      trunc[i] = !res[i] && !term[i] && s.end == EpisodeEnd::kDuration;
-      r[i] = res[i] ? 0.0 : default_reward(s);
+      term[i] = !res[i] && (end == EpisodeEnd::kDiverged || !action_end_[i].empty());
+      trunc[i] = !res[i] && !term[i] && end == EpisodeEnd::kDuration;
+      if (res[i]) r[i] = 0.0;
       pending_reset_[i] = term[i] || trunc[i] ? 1 : 0;
     }
     std::vector<py::ssize_t> shape(actions.shape.begin(), actions.shape.end());
     py::array_t<double> read(shape);
     std::copy(actions.values.begin(), actions.values.end(), read.mutable_data());
-    return py::make_tuple(observations_unguarded(), reward, terminated, truncated, was_reset, read);
+    return py::make_tuple(obs, reward, terminated, truncated, was_reset, read);
   }
 
   py::array_t<double> observations() const {
@@ -379,10 +355,8 @@ class VectorEnvCore {
   }
 
   py::array_t<double> observations_unguarded() const {
-    const std::size_t k = observation_names().size();
-    py::array_t<double> obs({static_cast<py::ssize_t>(size()), static_cast<py::ssize_t>(k)});
-    double* o = obs.mutable_data();
-    for (std::size_t i = 0; i < size(); ++i) write_observation(batch_->signals(i), o + i * k);
+    py::array_t<double> obs({static_cast<py::ssize_t>(size()), static_cast<py::ssize_t>(kObservationSize)});
+    batch_->observe({obs.mutable_data(), size() * kObservationSize});
     return obs;
   }
 
@@ -407,7 +381,7 @@ class VectorEnvCore {
     out.reserve(size());
     for (std::size_t i = 0; i < size(); ++i) {
       const bool ended = pending_reset_[i] != 0 && action_end_[i].empty() &&
-                         batch_->signals(i).end != EpisodeEnd::kRunning;
+                         batch_->end(i) != EpisodeEnd::kRunning;
       out.push_back(ended ? py::object(py::str(io::summary_json(batch_->scenario(i), batch_->summary(i),
                                                                std::numeric_limits<double>::quiet_NaN())
                                                    .dump()))

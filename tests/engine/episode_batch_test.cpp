@@ -297,6 +297,52 @@ TEST(EpisodeBatch, AHeldEpisodeStaysAtItsTickWhileItsLaneNeighboursAdvance) {
   }
 }
 
+/// observe() takes the rows and rewards of episodes the last step left in the lanes straight
+/// from them: they are those of their signals, bit for bit, with ideal sensors and with a
+/// sensor whose measurement is not the truth (the reward reads the truth, the row the
+/// measurement), through contact, a held lane and a restart.
+TEST(EpisodeBatch, ObservedRowsAndRewardsAreThoseOfTheEpisodesSignals) {
+  for (const std::vector<std::string>& sensors :
+       {std::vector<std::string>{},
+        std::vector<std::string>{"sensors.model=sampled_force", "sensors.force_sample_period=0.005",
+                                 "sensors.force_delay=0.003"}}) {
+    std::vector<Scenario> scenarios;
+    for (const char* mass : {"1", "1.05", "1.1", "0.95", "1.2", "0.9"}) {
+      std::vector<std::string> sets = sensors;
+      sets.push_back(std::string("vehicle.mass=") + mass);
+      scenarios.push_back(builtin("paper-force", sets));
+    }
+    const std::size_t n = scenarios.size();
+    SCOPED_TRACE(sensors.empty() ? "ideal sensors" : "sampled force");
+    EpisodeBatch batch(scenarios, BatchAction::kForceSetpoint, paper_law());
+    std::vector<double> f_d(n, 5.0), lanes(n * kObservationSize), from_signals(lanes.size()),
+        lane_rewards(n), again(lanes.size()), again_rewards(n);
+    std::vector<std::uint8_t> hold(n, 0);
+    bool apart = false;  // a reward whose truth differs from the measurement's
+    for (int k = 0; k < 10600; ++k) {
+      hold[4] = k % 3 == 0 ? 1 : 0;
+      batch.step(f_d, hold);
+      if (k == 5000) batch.reset(2);
+      if (k % 97 != 0 && k < 10500) continue;
+      batch.observe(lanes, lane_rewards);  // before signals(): the lanes' numbers
+      for (std::size_t i = 0; i < n; ++i) {
+        const EpisodeSignals& e = batch.signals(i);
+        observation_row(e, &from_signals[i * kObservationSize]);
+        ASSERT_EQ(bits(lane_rewards[i]), bits(force_tracking_reward(e))) << "episode " << i << " step " << k;
+        apart = apart || e.truth().f_contact_N != e.measured.f_contact_N;
+      }
+      for (std::size_t j = 0; j < lanes.size(); ++j) {
+        ASSERT_EQ(bits(lanes[j]), bits(from_signals[j])) << "row value " << j << " step " << k;
+      }
+      batch.observe(again, again_rewards);  // now from the signals
+      ASSERT_EQ(again, lanes);
+      ASSERT_EQ(again_rewards, lane_rewards);
+    }
+    EXPECT_EQ(apart, !sensors.empty());
+    EXPECT_GT(batch.signals(0).measured.f_contact_N, 0.5);  // in contact
+  }
+}
+
 TEST(EpisodeBatch, ADivergenceEndsTheEpisodeAtTheSimulatorsTimeWithItsCause) {
   // Front and right rotors only: the vehicle flips; the body-rate bound stops it.
   const Scenario s = builtin("paper-force", {"duration=5"});

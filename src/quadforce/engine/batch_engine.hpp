@@ -33,6 +33,10 @@ class BatchEngine {
   /// Slot i (an episode, or an idle lane of the last group) takes its episode's data anew.
   virtual void restart(std::size_t i) = 0;
   virtual void step(std::span<const double> actions, std::span<const std::uint8_t> hold) = 0;
+  /// Episode i's signals out of its lane (it runs, and a step left them there).
+  virtual void write_signals(std::size_t i) = 0;
+  /// EpisodeBatch::observe.
+  virtual void observe(std::span<double> rows, std::span<double> rewards) = 0;
 };
 
 /// No law: the action is the rotor thrusts.
@@ -199,6 +203,10 @@ struct LaneEngine final : BatchEngine {
   void step(std::span<const double> actions, std::span<const std::uint8_t> hold) override {
     step_groups(*this, actions, hold);
   }
+  void write_signals(std::size_t i) override { write_signals(groups[i / kWidth], i % kWidth, i); }
+  void observe(std::span<double> rows, std::span<double> rewards) override {
+    observe_groups(*this, rows, rewards);
+  }
 
   /// The episode of slot i: an idle lane of the last group repeats the group's first episode.
   std::size_t episode_of(std::size_t slot) const {
@@ -259,15 +267,65 @@ struct LaneEngine final : BatchEngine {
     }
     for (std::size_t k = 0; k < 4; ++k) {
       s.command_N[k] = lane_value(st.command[k], lane);
-      if constexpr (kLag) {
-        s.rotor_thrust_N[k] = lane_value(st.x[13 + k], lane);
-      } else {
-        s.rotor_thrust_N[k] = lane_value(st.command[k], lane);
-      }
+      s.rotor_thrust_N[k] = rotor_thrust(st, k, lane);
     }
     s.penetration_m = lane_value(st.truth.contact.penetration_m, lane);
     s.saturated = lane_value(st.saturated, lane) != 0;
     if (batch.action_ == BatchAction::kRotorThrusts) s.z_cmd_m = in.z_ref_m;
+    e.signals_current = true;
+  }
+
+  /// Lane `lane`'s rotor thrust k now (N): the lag's state, or the command.
+  static double rotor_thrust(const typename C::State& st, std::size_t k, std::size_t lane) {
+    if constexpr (kLag) {
+      return lane_value(st.x[13 + k], lane);
+    } else {
+      return lane_value(st.command[k], lane);
+    }
+  }
+
+  /// EpisodeBatch::observe, group by group: a lane whose signals are in the lanes straight
+  /// from them (observation_row's layout), the others from their signals.
+  static QUADFORCE_LANE_CLONES void observe_groups(LaneEngine& e, std::span<double> rows,
+                                                   std::span<double> rewards) {
+    const std::size_t n = e.batch.size();
+    for (std::size_t gi = 0; gi < e.groups.size(); ++gi) {
+      Group& g = e.groups[gi];
+      const typename C::State& st = g.state;
+      const std::size_t first = gi * kWidth;
+      const Sensed now = e.sensed(g);  // (an optional of it, taken when needed, cost 55 per row)
+      for (std::size_t lane = 0; lane < kWidth && first + lane < n; ++lane) {
+        const std::size_t i = first + lane;
+        const EpisodeBatch::Episode& episode = e.batch.episodes_[i];
+        double* o = rows.data() + i * kObservationSize;
+        if (episode.signals_current) {
+          observation_row(episode.signals, o);
+          if (!rewards.empty()) rewards[i] = force_tracking_reward(episode.signals);
+          continue;
+        }
+        const SensedState<L>& m = now.measured();
+        const double t = lane_value(st.t_s, lane);
+        const ReferencesAt& r = e.references[i]->at(t);
+        o[0] = t;
+        for (std::size_t k = 0; k < 3; ++k) {
+          o[1 + k] = lane_value(m.state[k], lane);
+          o[4 + k] = lane_value(m.state[3 + k], lane);
+          o[10 + k] = lane_value(m.state[10 + k], lane);
+        }
+        o[7] = lane_value(m.roll_rad, lane);
+        o[8] = lane_value(m.pitch_rad, lane);
+        o[9] = lane_value(m.yaw_rad, lane);
+        for (std::size_t k = 0; k < 4; ++k) o[13 + k] = rotor_thrust(st, k, lane);
+        o[17] = lane_value(m.f_contact_N, lane);
+        o[18] = r.force_N;
+        o[19] = r.flight.z_m;
+        o[20] = r.flight.yaw_rad;
+        if (rewards.empty()) continue;
+        rewards[i] = force_tracking_reward(lane_value(now.truth.f_contact_N, lane), r.force_N,
+                                           lane_value(now.truth.cos_roll_cos_pitch, lane),
+                                           lane_value(st.saturated, lane) != 0);
+      }
+    }
   }
 
   static QUADFORCE_LANE_CLONES void restart_slot(LaneEngine& e, std::size_t slot) {
@@ -388,9 +446,9 @@ struct LaneEngine final : BatchEngine {
         ForceSetpoints control{e, g, first, group_actions, running, samples.lane()};
         advance<C, true>(g.model, g.state, lanes, control, observers, on_end);
       }
-      const Sensed now = e.sensed(g);
+      // The lanes that ran hold their signals until asked for (EpisodeBatch::signals, observe).
       for (std::size_t lane = 0; lane < kWidth; ++lane) {
-        if (lanes.running[lane]) e.write_signals(g, lane, first + lane, now);
+        if (lanes.running[lane]) b.episodes_[first + lane].signals_current = false;
         if (paused[lane]) copy_the_lane<kIsLanes<L>>(g, e.before_step, lane);
       }
     }

@@ -128,6 +128,39 @@ void EpisodeBatch::step(std::span<const double> actions, std::span<const std::ui
   engine_->step(actions, hold);
 }
 
+const EpisodeSignals& EpisodeBatch::signals(std::size_t i) const {
+  const Episode& e = episodes_[i];
+  if (!e.signals_current) engine_->write_signals(i);
+  return e.signals;
+}
+
+void EpisodeBatch::observe(std::span<double> rows, std::span<double> rewards) const {
+  if (rows.size() != size() * kObservationSize || (!rewards.empty() && rewards.size() != size())) {
+    throw std::invalid_argument(text("EpisodeBatch::observe: ", rows.size(), " row values and ",
+                                     rewards.size(), " rewards for ", size(), " episodes (",
+                                     kObservationSize, " values per row)"));
+  }
+  engine_->observe(rows, rewards);
+}
+
+void observation_row(const EpisodeSignals& s, double* o) {
+  const ControllerInput& m = s.measured;
+  o[0] = m.t_s;
+  for (int k = 0; k < 3; ++k) {
+    o[1 + k] = m.p_W_m[k];
+    o[4 + k] = m.v_W_m_s[k];
+    o[10 + k] = m.w_B_rad_s[k];
+  }
+  o[7] = m.roll_rad;
+  o[8] = m.pitch_rad;
+  o[9] = m.yaw_rad;
+  for (int k = 0; k < 4; ++k) o[13 + k] = s.rotor_thrust_N[k];
+  o[17] = m.f_contact_N;
+  o[18] = m.f_desired_N;
+  o[19] = m.z_ref_m;
+  o[20] = m.yaw_ref_rad;
+}
+
 const Scenario& EpisodeBatch::scenario(std::size_t i) const {
   return episodes_[i].simulator->scenario_;
 }

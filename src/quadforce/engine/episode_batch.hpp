@@ -10,8 +10,11 @@
 // be at the same tick.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
+#include <algorithm>
+#include <cmath>
 #include <memory>
 #include <span>
 #include <string>
@@ -69,6 +72,33 @@ struct EpisodeSignals {
   EpisodeEnd end = EpisodeEnd::kRunning;
 };
 
+/// One row of EpisodeBatch::observe, in this order: the time, the measured state (position,
+/// velocity, Z-Y-X Euler angles, body rates), the rotors' thrust, the measured normal contact
+/// force, and the references f_desired (the schedule's), z_ref and yaw_ref. Units and frames as
+/// in ControllerInput (docs/conventions.md): s, m, m/s, rad, rad/s, N.
+inline constexpr std::array<const char*, 21> kObservationNames = {
+    "t", "x", "y", "z", "vx", "vy", "vz", "roll", "pitch", "yaw", "p",
+    "q", "r", "F_F", "F_B", "F_R", "F_L", "f_contact", "f_desired", "z_ref", "yaw_ref"};
+inline constexpr std::size_t kObservationSize = kObservationNames.size();
+
+/// Episode signals s as an observation row (kObservationNames) into row[0, kObservationSize).
+void observation_row(const EpisodeSignals& s, double* row);
+
+/// The force-tracking reward of one step (a vector environment's default, docs/python.md):
+/// minus the normal-force error relative to the desired force (at least 1 N), minus the tilt
+/// acos(cos roll cos pitch) (rad), minus 0.1 while the thrust limits clip. All of the truth.
+inline double force_tracking_reward(double f_contact_N, double f_desired_N,
+                                    double cos_roll_cos_pitch, bool saturated) {
+  const double scale = std::max(std::abs(f_desired_N), 1.0);
+  const double tilt_rad = std::acos(std::clamp(cos_roll_cos_pitch, -1.0, 1.0));
+  return -std::abs(f_contact_N - f_desired_N) / scale - tilt_rad - (saturated ? 0.1 : 0.0);
+}
+/// The same of episode signals s (their truth).
+inline double force_tracking_reward(const EpisodeSignals& s) {
+  const ControllerInput& m = s.truth();
+  return force_tracking_reward(m.f_contact_N, m.f_desired_N, m.cos_roll_cos_pitch, s.saturated);
+}
+
 class Simulator;
 class SampleSink;
 class CompiledLaw;
@@ -121,7 +151,18 @@ class EpisodeBatch {
   /// command, its wrench, z_cmd = z_ref). `sink` must outlive the recording.
   void record(std::size_t i, SampleSink* sink);
 
-  const EpisodeSignals& signals(std::size_t i) const { return episodes_[i].signals; }
+  /// Episode i at its current tick. A step leaves the running episodes' signals in the lanes;
+  /// they are written out here, when asked for (so a batch is read from one thread at a time,
+  /// as it is stepped).
+  const EpisodeSignals& signals(std::size_t i) const;
+  /// How episode i stands (signals(i).end, without writing its signals out).
+  EpisodeEnd end(std::size_t i) const { return episodes_[i].signals.end; }
+  /// Every episode's observation row (kObservationNames) into rows[i * kObservationSize ...],
+  /// and (rewards not empty) its force_tracking_reward into rewards[i]: the numbers of
+  /// observation_row(signals(i)) and force_tracking_reward(signals(i)), bit for bit, taken
+  /// from the lanes without writing the signals out. rows: size() * kObservationSize values;
+  /// rewards: size() or none.
+  void observe(std::span<double> rows, std::span<double> rewards = {}) const;
   /// Episode i's summary once it has ended (signals(i).end != kRunning): the metrics of
   /// Simulator::run for the same commands, bit for bit (its status, divergence time and cause
   /// when it diverged). Not meaningful while it runs.
@@ -141,7 +182,10 @@ class EpisodeBatch {
   struct Episode {
     std::unique_ptr<const Simulator> simulator;
     RunSummary summary;  ///< once it has ended
-    EpisodeSignals signals;
+    /// As the last reset, end or signals() wrote them; `end` always current. Written out of
+    /// the lanes when asked for (signals()) while not `signals_current`.
+    mutable EpisodeSignals signals;
+    mutable bool signals_current = true;
     std::string cause;
   };
   /// Why `scenario` cannot join this batch (its simulator given), or empty.
