@@ -376,8 +376,8 @@ template <class C, bool kPause, class Control, class Observer, class OnEnd>
             }
             control.adjust_references(s.reference);
             observer.observe_lanes(s, lanes, last);
+            end_at_duration(last);
           }
-          end_at_duration(last);
           return;
         }
       }
