@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "quadforce/lanes/lanes4.hpp"
 #include "quadforce/model/surface.hpp"
 
 namespace quadforce {
@@ -214,7 +215,7 @@ TEST(Contact, TheCeilingGivesTheBitsOfTheOldCeilingLaw) {
     // The vertical-normal branch gives the old bits; the general one the same values (its sums
     // of products with the zero components may differ in the sign of a zero).
     const SurfaceCoefficients<double> k = coefficients_of(s);
-    ASSERT_TRUE(is_ceiling(k));
+    ASSERT_TRUE(is_linear_ceiling(k));
     const ContactWrench<double> got = contact_wrench<true>(k, ToolOffset{}, pa, va, qa, za, wa);
     const ContactWrench<double> general =
         contact_wrench<false>(k, ToolOffset{}, pa, va, qa, za, wa);
@@ -236,6 +237,67 @@ TEST(Contact, TheCeilingGivesTheBitsOfTheOldCeilingLaw) {
   }
   EXPECT_GT(touching, 50);
   EXPECT_LT(touching, 150);
+}
+
+/// The ceiling with Hunt and Crossley's law: k (N/m^n), n, alpha (s/m).
+SurfaceParams hunt_crossley(double k, double n, double alpha) {
+  SurfaceParams p = ceiling(k, 0.0);
+  p.normal_law = NormalLaw::kHuntCrossley;
+  p.hunt_crossley_exponent = n;
+  p.hunt_crossley_damping_s_per_m = alpha;
+  return p;
+}
+
+TEST(Contact, HuntCrossleyForceIsKTimesDepthToTheNTimesOnePlusThreeHalvesAlphaRate) {
+  const double k = 2.0e5, n = 1.5, alpha = 0.8;
+  const SurfaceParams p = hunt_crossley(k, n, alpha);
+  for (const double depth : {1e-4, 2e-3, 1e-2}) {
+    for (const double rate : {-0.3, 0.0, 0.05, 0.4}) {
+      const ContactState c = at(p, Vec3(0, 0, 5.0 + depth), Vec3(0, 0, rate));
+      // The depth as the law sees it (5 + d - 5 carries ulp(5) = 9e-16 m of round-off).
+      EXPECT_NEAR(c.penetration_m, depth, 1e-15);
+      const double want = k * std::pow(c.penetration_m, n) * (1.0 + 1.5 * alpha * rate);
+      EXPECT_NEAR(c.normal_force_N, want, 1e-14 * want) << depth << " m, " << rate << " m/s";
+      EXPECT_DOUBLE_EQ(c.force_W_N.z(), -c.normal_force_N);
+    }
+  }
+  // At touch-down the force starts from zero whatever the speed (a linear damper jumps to c v).
+  EXPECT_LT(at(p, Vec3(0, 0, 5.0 + 1e-9), Vec3(0, 0, 2.0)).normal_force_N, 1e-7);
+  // Leaving faster than 2 / (3 alpha) it would pull: clipped at 0.
+  EXPECT_EQ(at(p, Vec3(0, 0, 5.0 + 1e-3), Vec3(0, 0, -1.0)).normal_force_N, 0.0);
+  // n = 1 without damping is the linear spring.
+  EXPECT_NEAR(at(hunt_crossley(1000.0, 1.0, 0.0), Vec3(0, 0, 5.004)).normal_force_N, 4.0, 1e-12);
+}
+
+TEST(Contact, HuntCrossleyAndLinearLanesGiveEachLanesOwnForce) {
+  // One group: lanes 0 and 2 Hunt-Crossley, 1 and 3 linear, lane 3 out of contact.
+  const SurfaceParams params[4] = {hunt_crossley(3.0e4, 1.5, 0.5), ceiling(1000.0, 20.0),
+                                   hunt_crossley(5.0e3, 1.2, 0.0), ceiling(800.0, 0.0)};
+  const double z[4] = {5.004, 5.003, 5.01, 4.99}, vz[4] = {0.1, -0.02, 0.3, 0.5};
+  SurfaceCoefficients<Lanes4> lanes{};
+  double p[3][4] = {}, v[3][4] = {};
+  for (std::size_t i = 0; i < 4; ++i) {
+    scatter_lane<SurfaceCoefficients>(lanes, i, coefficients_of(params[i]));
+    p[2][i] = z[i];
+    v[2][i] = vz[i];
+  }
+  const auto lanes_of = [](const double (&x)[4]) { return Lanes4{x[0], x[1], x[2], x[3]}; };
+  const Lanes4 pw[3] = {lanes_of(p[0]), lanes_of(p[1]), lanes_of(p[2])};
+  const Lanes4 vw[3] = {lanes_of(v[0]), lanes_of(v[1]), lanes_of(v[2])};
+  const Lanes4 q[4] = {Lanes4{}, Lanes4{}, Lanes4{}, broadcast<Lanes4>(1.0)};
+  const Lanes4 zb[3] = {Lanes4{}, Lanes4{}, broadcast<Lanes4>(1.0)};
+  const Lanes4 w[3] = {};
+  // Not one linear ceiling in every lane: the general branch (the ceiling branch is the
+  // linear law's alone).
+  ASSERT_FALSE(is_linear_ceiling(lanes));
+  const ContactWrench<Lanes4> f = contact_wrench<false>(lanes, ToolOffset{}, pw, vw, q, zb, w);
+  for (std::size_t i = 0; i < 4; ++i) {
+    const ContactState one = at(params[i], Vec3(0, 0, z[i]), Vec3(0, 0, vz[i]));
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(lane_value(f.normal_force_N, i)),
+              std::bit_cast<std::uint64_t>(one.normal_force_N)) << "lane " << i;
+  }
+  EXPECT_GT(lane_value(f.normal_force_N, 0), 0.0);
+  EXPECT_EQ(lane_value(f.normal_force_N, 3), 0.0);
 }
 
 }  // namespace

@@ -212,7 +212,7 @@ template <class C>
   const L z_W_in_B[3] = {truth.R.r20, truth.R.r21, truth.R.r22};
   if constexpr (C::kBranch == ContactBranch::kPerCall) {
     const ToolOffset& tool = lone.tool();
-    truth.contact = is_ceiling(model.plant.surface)
+    truth.contact = is_linear_ceiling(model.plant.surface)
                         ? contact_wrench_at<true>(model.plant.surface, tool, x, z_W_in_B)
                         : contact_wrench_at<false>(model.plant.surface, tool, x, z_W_in_B);
   } else {

@@ -207,6 +207,8 @@ const NameTable<CorrectionSign> kCorrectionSignNames{
 const NameTable<EngageMode> kEngageNames{{"on_contact", EngageMode::kOnContact},
                                          {"at_time", EngageMode::kAtTime},
                                          {"always", EngageMode::kAlways}};
+const NameTable<NormalLaw> kNormalLawNames{{"linear", NormalLaw::kLinear},
+                                           {"hunt_crossley", NormalLaw::kHuntCrossley}};
 const NameTable<SensorModel> kSensorModelNames{{"ideal", SensorModel::kIdeal},
                                                 {"sampled_force", SensorModel::kSampledForce}};
 
@@ -314,7 +316,21 @@ struct Tables {
                "included).");
       t.number("damping", [](SurfaceParams& c) -> double& { return c.damping_N_s_per_m; },
                "N s/m", kNonNegative,
-               "c_e, on the penetration rate; the total force is still clipped at 0.");
+               "c_e, on the penetration rate (normal_law linear); the total force is still "
+               "clipped at 0.");
+      t.choice("normal_law", [](SurfaceParams& c) -> NormalLaw& { return c.normal_law; },
+               kNormalLawNames,
+               "How the normal force grows with the depth d and its rate ḋ. linear: f = k_e d + "
+               "c_e ḋ. hunt_crossley: f = k_e dⁿ (1 + 3/2 α ḋ) (Hunt and Crossley 1975), with "
+               "k_e in N/mⁿ; the force starts and ends at zero. Either is clipped at 0.");
+      t.number("hunt_crossley_exponent",
+               [](SurfaceParams& c) -> double& { return c.hunt_crossley_exponent; }, "1",
+               kPositive, "n of normal_law hunt_crossley: 1.5 for Hertz's sphere on a plane.");
+      t.number("hunt_crossley_damping",
+               [](SurfaceParams& c) -> double& { return c.hunt_crossley_damping_s_per_m; }, "s/m",
+               kNonNegative,
+               "α of normal_law hunt_crossley; at low impact speeds v the coefficient of "
+               "restitution is about 1 − α v.");
       t.number("yaw_friction_coefficient",
                [](SurfaceParams& c) -> double& { return c.yaw_friction_coefficient_m; }, "m",
                kNonNegative,

@@ -299,6 +299,12 @@ ContactLoopParams contact_loop_params(const Scenario& s) {
         "(the vertical loop); got [" + number_text(surface.normal_W.x()) + ", " +
         number_text(surface.normal_W.y()) + ", " + number_text(surface.normal_W.z()) + "]");
   }
+  if (surface.normal_law != NormalLaw::kLinear) {
+    // Its stiffness at the operating point, n k d^(n-1), would need the equilibrium depth
+    // first; the analysis is of the linear law only.
+    throw std::invalid_argument("environment.surface.normal_law: the contact analysis is of the "
+                                "linear law (a spring k_e and a damper c_e); got hunt_crossley");
+  }
   if (!(surface.stiffness_N_per_m > 0.0)) {
     throw std::invalid_argument("environment.surface.stiffness: the contact analysis needs a "
                                 "surface that pushes (k_e > 0 N/m), got " +

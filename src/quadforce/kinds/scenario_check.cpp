@@ -65,6 +65,26 @@ std::optional<ScenarioIssue> check_sensors(const SensorParams& p, double physics
   return std::nullopt;
 }
 
+/// The surface's checks across keys: each normal law's own keys, and no other's.
+std::optional<ScenarioIssue> check_surface(const SurfaceParams& p) {
+  const SurfaceParams defaults;
+  if (p.normal_law == NormalLaw::kLinear) {
+    if (p.hunt_crossley_exponent != defaults.hunt_crossley_exponent) {
+      return ScenarioIssue{"environment.surface.hunt_crossley_exponent",
+                           "used by environment.surface.normal_law hunt_crossley only; leave it out"};
+    }
+    if (p.hunt_crossley_damping_s_per_m != defaults.hunt_crossley_damping_s_per_m) {
+      return ScenarioIssue{"environment.surface.hunt_crossley_damping",
+                           "used by environment.surface.normal_law hunt_crossley only; leave it out"};
+    }
+  } else if (p.damping_N_s_per_m != defaults.damping_N_s_per_m) {
+    return ScenarioIssue{"environment.surface.damping",
+                         "used by environment.surface.normal_law linear only (hunt_crossley "
+                         "damps through hunt_crossley_damping); leave it out"};
+  }
+  return std::nullopt;
+}
+
 /// A message's leading scenario key ("a.b_c.d: ..."), or empty.
 std::string leading_key(const std::string& message) {
   const std::size_t colon = message.find(": ");
@@ -82,6 +102,7 @@ std::string leading_key(const std::string& message) {
 std::optional<ScenarioIssue> check_scenario(const Scenario& s) {
   if (std::optional<ScenarioIssue> issue = check_time(s.time)) return issue;
   if (std::optional<ScenarioIssue> issue = check_sensors(s.sensors, s.time.physics_dt_s)) return issue;
+  if (std::optional<ScenarioIssue> issue = check_surface(s.plant.surface)) return issue;
   ControllerRegistry& registry = controller_registry();
   if (!registry.contains(s.controller_kind)) {
     std::string names;

@@ -84,7 +84,7 @@ template <class T, bool kLag, ContactBranch kBranch = ContactBranch::kPerCall>
   } else if constexpr (kBranch == ContactBranch::kGeneral) {
     return rk4_rates_step<T, kLag>(c, x, F, held_U, dt_s, contact(std::false_type{}));
   } else {
-    if (is_ceiling(c.surface)) {
+    if (is_linear_ceiling(c.surface)) {
       return rk4_rates_step<T, kLag>(c, x, F, held_U, dt_s, contact(std::true_type{}));
     }
     return rk4_rates_step<T, kLag>(c, x, F, held_U, dt_s, contact(std::false_type{}));

@@ -38,7 +38,7 @@ Plant::Plant(const PlantModel& model)
       coefficients_(coefficients_of(model, mixer_)),
       has_lag_(model.vehicle.rotor.time_constant_s > 0.0),
       tool_(tool_offset_of(model.vehicle.tool_offset_B_m)),
-      ceiling_(is_ceiling(coefficients_.surface)) {}
+      ceiling_(is_linear_ceiling(coefficients_.surface)) {}
 
 Vec4 Plant::saturate(const Vec4& thrust_command_N) const {
   Vec4 F;

@@ -71,7 +71,8 @@ class Plant {
   bool tool_at_cg() const { return tool_.at_cg; }
   /// The tool offset as contact_wrench takes it.
   const ToolOffset& tool() const { return tool_; }
-  /// The surface is a ceiling, normal (0, 0, -1): contact_wrench<true> applies.
+  /// The surface is a ceiling, normal (0, 0, -1), with the linear normal law: contact_wrench<true>
+  /// applies (is_linear_ceiling).
   bool ceiling() const { return ceiling_; }
 
   /// The integrator's flat form of a state, and back (with lag, the thrusts are states; without,
@@ -109,7 +110,7 @@ class Plant {
   PlantCoefficients<double> coefficients_;
   bool has_lag_;
   ToolOffset tool_;  ///< the tool offset as contact_wrench takes it
-  bool ceiling_;     ///< the surface's normal is (0, 0, -1): the law's ceiling branch
+  bool ceiling_;     ///< a linear ceiling, normal (0, 0, -1): the law's ceiling branch
 };
 
 template <bool kLag>

@@ -9,6 +9,17 @@
 
 namespace quadforce {
 
+/// How the surface's normal force grows with the tool's depth d (m) and its rate d_dot (m/s).
+enum class NormalLaw {
+  /// f = k d + c d_dot: the paper's spring (eq. 11), with a linear damper.
+  kLinear,
+  /// f = k d^n (1 + 3/2 alpha d_dot): Hunt and Crossley (1975), "Coefficient of restitution
+  /// interpreted as damping in vibroimpact", J. Appl. Mech. 42(2); in the form of Marhefka and
+  /// Orin (1999), IEEE Trans. SMC-A 29(6). The damping grows with the depth, so the force
+  /// starts and ends at zero, without the linear damper's jump at touch-down.
+  kHuntCrossley,
+};
+
 /// A plane surface modelled as a unilateral spring-damper on the tool point. The default is the
 /// paper's ceiling: normal (0, 0, -1) through (0, 0, z_e), z_e = 5 m.
 struct SurfaceParams {
@@ -20,8 +31,15 @@ struct SurfaceParams {
   Vec3 normal_W = Vec3(0.0, 0.0, -1.0);
   /// Contact stiffness (N/m), k_e; 0 removes the surface's push (and the surface).
   double stiffness_N_per_m = 1000.0;
-  /// Contact damping (N s/m) on the penetration rate.
+  /// Contact damping (N s/m) on the penetration rate (kLinear).
   double damping_N_s_per_m = 0.0;
+  NormalLaw normal_law = NormalLaw::kLinear;
+  /// kHuntCrossley: the depth's exponent n (1.5 for Hertz's sphere on a plane); stiffness_N_per_m
+  /// is then k in N/m^n.
+  double hunt_crossley_exponent = 1.5;
+  /// kHuntCrossley: alpha (s/m), the damping per unit of the penetration rate; for low impact
+  /// speeds the coefficient of restitution is about 1 - alpha v_impact.
+  double hunt_crossley_damping_s_per_m = 0.0;
   /// Spin friction at the contact: torque about the surface normal (the yaw axis for a ceiling)
   /// = coefficient (m) times the normal force (N), opposing the spin rate. 0 disables it.
   double yaw_friction_coefficient_m = 0.0;
@@ -46,6 +64,10 @@ struct SurfaceCoefficients {
   T damping_N_s_per_m;
   T yaw_friction_coefficient_m;
   T yaw_friction_rate_scale_rad_s;
+  /// Hunt-Crossley's exponent n, or 0 for the linear law.
+  T hunt_crossley_exponent;
+  /// Hunt-Crossley's 3/2 alpha (s/m).
+  T hunt_crossley_damping_s_per_m;
 };
 
 inline SurfaceCoefficients<double> coefficients_of(const SurfaceParams& p) {
@@ -56,7 +78,9 @@ inline SurfaceCoefficients<double> coefficients_of(const SurfaceParams& p) {
           p.stiffness_N_per_m,
           p.damping_N_s_per_m,
           p.yaw_friction_coefficient_m,
-          p.yaw_friction_rate_scale_rad_s};
+          p.yaw_friction_rate_scale_rad_s,
+          p.normal_law == NormalLaw::kHuntCrossley ? p.hunt_crossley_exponent : 0.0,
+          1.5 * p.hunt_crossley_damping_s_per_m};
 }
 
 /// Where the tool (the contact point) sits on the vehicle: r_B (m, body frame, from the centre of
@@ -125,13 +149,15 @@ template <class T>
   return (a[0] * b[0] + a[1] * b[1]) + a[2] * b[2];
 }
 
-/// Whether the normal is (0, 0, -1) in every lane, a ceiling: contact_wrench<true> may then be
-/// used. (g, the vector into the surface, is then exactly (+0, +0, 1).)
+/// Whether every lane's surface is a ceiling, normal (0, 0, -1), with the linear normal law
+/// (the paper's): contact_wrench<true> may then be used. (g, the vector into the surface, is
+/// then exactly (+0, +0, 1).) Any other law takes the general branch, so that the paper's path
+/// pays nothing for it.
 template <class T>
-[[gnu::always_inline]] inline bool is_ceiling(const SurfaceCoefficients<T>& c) {
+[[gnu::always_inline]] inline bool is_linear_ceiling(const SurfaceCoefficients<T>& c) {
   const T zero = broadcast<T>(0.0);
   return all((c.into_surface_W[0] == zero) & (c.into_surface_W[1] == zero) &
-             (c.into_surface_W[2] == broadcast<T>(1.0)));
+             (c.into_surface_W[2] == broadcast<T>(1.0)) & (c.hunt_crossley_exponent == zero));
 }
 
 /// Where the tool point is and how it moves, for a tool away from the centre of gravity: the
@@ -172,8 +198,8 @@ template <class T>
 /// The contact law, the one every path calls (Plant, the lanes' RK4 and the tick, for one
 /// lane or several): the tool point p_T = p_W + R_WB r_B against the plane. With g the unit
 /// vector into the surface, the penetration is d = g . p_T - distance and its rate
-/// d_dot = g . v_T; the surface pushes, never pulls: f_n = max(0, k d + c d_dot) while d > 0, on
-/// the vehicle along the normal. The torque about the centre of gravity is the force's lever
+/// d_dot = g . v_T; the surface pushes, never pulls: f_n = max(0, k d + c d_dot) while d > 0
+/// (Hunt-Crossley lanes: max(0, k d^n (1 + 3/2 alpha d_dot))), on the vehicle along the normal. The torque about the centre of gravity is the force's lever
 /// r x F plus the spin friction -mu f_n tanh(omega_n / omega_s) about the normal.
 /// Inputs: the centre's position p_W (m) and velocity v_W (m/s), q_WB (x, y, z, w, |q| may
 /// differ from 1 in RK4 stages: the rotation of q / |q|), z_W_in_B (the last row of that
@@ -181,7 +207,8 @@ template <class T>
 /// centre (a branch, not another law) the full rotation is only formed for spin friction about
 /// a normal that is not vertical. Lanes out of contact get exact zeros (-0 for the force).
 /// Written without loops over arrays so that the compiler keeps every number in a register.
-/// kCeiling: every lane's surface is a ceiling, normal (0, 0, -1) (is_ceiling): the same law
+/// kCeiling: every lane's surface is a ceiling, normal (0, 0, -1), of the linear law
+/// (is_linear_ceiling): the same law
 /// with g = (0, 0, 1) written in, so that the paper's ceiling costs and gives what the horizontal
 /// ceiling it replaces did.
 template <bool kCeiling, class T>
@@ -233,7 +260,22 @@ template <bool kCeiling, class T>
                       v_W_m_s[2] + (w[0] * r[1] - w[1] * r[0])};
     rate = along_g(v_T);
   }
-  const T push = c.stiffness_N_per_m * out.penetration_m + c.damping_N_s_per_m * rate;
+  T push = c.stiffness_N_per_m * out.penetration_m + c.damping_N_s_per_m * rate;
+  if constexpr (!kCeiling) {  // the ceiling branch is the linear law's (is_linear_ceiling)
+    const auto hunt_crossley = touching & (c.hunt_crossley_exponent > zero);
+    if (any(hunt_crossley)) {
+      // d^n per lane (no lane form of pow); lanes out of contact take 0^n = 0.
+      const T d = touching ? out.penetration_m : zero;
+      T depth_n = zero;
+      for (std::size_t i = 0; i < kLanesOf<T>; ++i) {
+        set_lane(depth_n, i, std::pow(lane_value(d, i), lane_value(c.hunt_crossley_exponent, i)));
+      }
+      const T one = broadcast<T>(1.0);
+      push = hunt_crossley ? T(c.stiffness_N_per_m * depth_n *
+                               (one + c.hunt_crossley_damping_s_per_m * rate))
+                           : push;
+    }
+  }
   const T f_n = touching ? ((zero < push) ? push : zero) : zero;  // std::max(0, push)
   out.normal_force_N = f_n;
   // -(f_n g): the zero components are -0 (f_n >= 0 and they are +0 in g). A ceiling: -f_n,
@@ -312,7 +354,7 @@ inline ContactState contact_state(const SurfaceParams& surface, const ToolOffset
   const double z[3] = {z_W_in_B.x(), z_W_in_B.y(), z_W_in_B.z()};
   const double w[3] = {w_B.x(), w_B.y(), w_B.z()};
   const SurfaceCoefficients<double> coefficients = coefficients_of(surface);
-  return contact_state_of(is_ceiling(coefficients)
+  return contact_state_of(is_linear_ceiling(coefficients)
                               ? contact_wrench<true>(coefficients, tool, p, v, q, z, w)
                               : contact_wrench<false>(coefficients, tool, p, v, q, z, w));
 }
