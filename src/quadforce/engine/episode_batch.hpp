@@ -10,11 +10,11 @@
 // be at the same tick.
 #pragma once
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <algorithm>
-#include <cmath>
 #include <memory>
 #include <span>
 #include <string>

@@ -66,8 +66,8 @@ struct SurfaceCoefficients {
   T yaw_friction_rate_scale_rad_s;
   /// Hunt-Crossley's exponent n, or 0 for the linear law.
   T hunt_crossley_exponent;
-  /// Hunt-Crossley's 3/2 alpha (s/m).
-  T hunt_crossley_damping_s_per_m;
+  /// Hunt-Crossley's rate gain 3/2 alpha (s/m).
+  T hunt_crossley_rate_gain_s_per_m;
 };
 
 inline SurfaceCoefficients<double> coefficients_of(const SurfaceParams& p) {
@@ -199,8 +199,9 @@ template <class T>
 /// lane or several): the tool point p_T = p_W + R_WB r_B against the plane. With g the unit
 /// vector into the surface, the penetration is d = g . p_T - distance and its rate
 /// d_dot = g . v_T; the surface pushes, never pulls: f_n = max(0, k d + c d_dot) while d > 0
-/// (Hunt-Crossley lanes: max(0, k d^n (1 + 3/2 alpha d_dot))), on the vehicle along the normal. The torque about the centre of gravity is the force's lever
-/// r x F plus the spin friction -mu f_n tanh(omega_n / omega_s) about the normal.
+/// (Hunt-Crossley lanes: max(0, k d^n (1 + 3/2 alpha d_dot))), on the vehicle along the
+/// normal. The torque about the centre of gravity is the force's lever r x F plus the spin
+/// friction -mu f_n tanh(omega_n / omega_s) about the normal.
 /// Inputs: the centre's position p_W (m) and velocity v_W (m/s), q_WB (x, y, z, w, |q| may
 /// differ from 1 in RK4 stages: the rotation of q / |q|), z_W_in_B (the last row of that
 /// rotation, which the caller has formed) and the body rates w_B (rad/s). With the tool at the
@@ -208,9 +209,8 @@ template <class T>
 /// a normal that is not vertical. Lanes out of contact get exact zeros (-0 for the force).
 /// Written without loops over arrays so that the compiler keeps every number in a register.
 /// kCeiling: every lane's surface is a ceiling, normal (0, 0, -1), of the linear law
-/// (is_linear_ceiling): the same law
-/// with g = (0, 0, 1) written in, so that the paper's ceiling costs and gives what the horizontal
-/// ceiling it replaces did.
+/// (is_linear_ceiling): the same law with g = (0, 0, 1) written in, so that the paper's ceiling
+/// costs and gives what the horizontal ceiling it replaces did.
 template <bool kCeiling, class T>
 [[gnu::always_inline]] inline ContactWrench<T> contact_wrench(
     const SurfaceCoefficients<T>& c, const ToolOffset& tool, const T (&p_W_m)[3],
@@ -272,7 +272,7 @@ template <bool kCeiling, class T>
       }
       const T one = broadcast<T>(1.0);
       push = hunt_crossley ? T(c.stiffness_N_per_m * depth_n *
-                               (one + c.hunt_crossley_damping_s_per_m * rate))
+                               (one + c.hunt_crossley_rate_gain_s_per_m * rate))
                            : push;
     }
   }
