@@ -16,6 +16,7 @@
 
 #include "quadforce/control/controller.hpp"
 #include "quadforce/io/scenario_yaml.hpp"
+#include "quadforce/sim/references.hpp"
 
 namespace quadforce::python {
 
@@ -113,26 +114,13 @@ decltype(auto) scenario_errors(F&& f) {
   }
 }
 
-/// The references a controller is given at one update (Python: quadforce.References).
-struct ReferencesValues {
-  double z_m = 0.0;        ///< altitude reference z_d (m, world z up)
-  double roll_rad = 0.0;   ///< roll reference (rad)
-  double pitch_rad = 0.0;  ///< pitch reference (rad)
-  double yaw_rad = 0.0;    ///< yaw reference (rad)
-  double force_N = 0.0;    ///< desired contact force f_d (N, compressive positive)
-};
-
-inline ReferencesValues references_of(const ControllerInput& in) {
-  return {in.z_ref_m, in.roll_ref_rad, in.pitch_ref_rad, in.yaw_ref_rad, in.f_desired_N};
-}
+/// The references a controller is given at one update (Python: quadforce.References): the
+/// core's, with its conversions set_references and references_of (sim/references.hpp).
+using ReferencesValues = ReferenceSignals<double>;
 
 /// `in` with the references of `r`.
 inline ControllerInput with_references(ControllerInput in, const ReferencesValues& r) {
-  in.z_ref_m = r.z_m;
-  in.roll_ref_rad = r.roll_rad;
-  in.pitch_ref_rad = r.pitch_rad;
-  in.yaw_ref_rad = r.yaw_rad;
-  in.f_desired_N = r.force_N;
+  set_references(r, in);
   return in;
 }
 

@@ -121,6 +121,8 @@ std::vector<Field<ReferencesValues>> references_fields() {
       scalar("pitch_rad", &R::pitch_rad, "Pitch reference (rad)."),
       scalar("yaw_rad", &R::yaw_rad, "Yaw reference (rad)."),
       scalar("force_N", &R::force_N, "Desired contact force f_d (N, compressive positive)."),
+      scalar("x_m", &R::x_m, "World x reference of the centre of gravity (m; the position loop's)."),
+      scalar("y_m", &R::y_m, "World y reference of the centre of gravity (m; the position loop's)."),
   };
 }
 
@@ -204,14 +206,16 @@ void bind_controllers(py::module_& m) {
   py::class_<ReferencesValues> refs_class(
       m, "References",
       "The scenario's references at one control update (its schedules evaluated at t): z_m "
-      "(m), roll_rad, pitch_rad, yaw_rad (rad), force_N (N, compressive positive). Read-only; "
+      "(m), roll_rad, pitch_rad, yaw_rad (rad), force_N (N, compressive positive), x_m, y_m (m). "
+      "Read-only; "
       "References(**fields) makes one (fields default to 0).");
   refs_class.def(py::init([](const py::kwargs& kwargs) {
              ReferencesValues r;
              set_fields(r, kwargs, references_table, "References");
              return r;
            }),
-           "References(z_m=0.0, roll_rad=0.0, pitch_rad=0.0, yaw_rad=0.0, force_N=0.0).");
+           "References(z_m=0.0, roll_rad=0.0, pitch_rad=0.0, yaw_rad=0.0, force_N=0.0, x_m=0.0, "
+           "y_m=0.0).");
   bind_fields(refs_class, references_table, false);
   refs_class.def("__repr__", [](const ReferencesValues& r) { return fields_repr(r, references_table, "References"); });
 

@@ -160,6 +160,24 @@ TEST(BatchRun, LanesDifferInGainsFiltersReferencesAndEnvelopes) {
   });
 }
 
+TEST(BatchRun, ThePositionLoopInLanes) {
+  // The paper's task under position control: lanes that move sideways while pressing, with
+  // different gains, tilt limits (one clips) and headings.
+  const std::vector<std::string> on{"controller.horizontal=position"};
+  const auto with = [&](std::vector<std::string> sets) {
+    sets.insert(sets.begin(), on.begin(), on.end());
+    return builtin("paper-force", sets);
+  };
+  expect_batch_equals_single_runs({
+      with({}),
+      with({"references.x={initial: 0, changes: [{time: 5, value: 0.3}]}",
+            "controller.position={kp: 6, ki: 0.5, kd: 3, integral_limit: 0.2}"}),
+      with({"references.y={initial: 0.1, changes: [{time: 3, value: -2, ramp: 4}]}",
+            "controller.max_tilt=0.05"}),
+      with({"references.x=0.2", "references.y=-0.1", "initial.attitude=[0, 0, 2.0]"}),
+  });
+}
+
 TEST(BatchRun, EveryForceLoopModeAndEngagementInLanes) {
   // Per mode and engagement rule, lanes with different numbers: the engagement latches per lane
   // (here at different thresholds and times).

@@ -73,8 +73,8 @@ std::vector<double> expected_row(const Sample& s) {
           x.rotor_thrust_N[kFront], x.rotor_thrust_N[kBack], x.rotor_thrust_N[kRight],
           x.rotor_thrust_N[kLeft],
           s.contact.normal_force_N, s.f_measured_N, r.force_N,
-          r.flight.z_m, c.z_c_m, c.z_cmd_m, r.flight.yaw_rad,
-          r.flight.roll_rad, r.flight.pitch_rad, s.contact.penetration_m,
+          r.z_m, c.z_c_m, c.z_cmd_m, r.yaw_rad,
+          r.roll_rad, r.pitch_rad, s.contact.penetration_m,
           c.U[0], c.U[1], c.U[2], c.U[3],
           c.force_control_engaged ? 1.0 : 0.0};
 }
@@ -120,10 +120,10 @@ Sample filled_with(double v) {
   s.contact.penetration_m = v;
   s.f_measured_N = v;
   s.references.force_N = v;
-  s.references.flight.z_m = v;
-  s.references.flight.roll_rad = v;
-  s.references.flight.pitch_rad = v;
-  s.references.flight.yaw_rad = v;
+  s.references.z_m = v;
+  s.references.roll_rad = v;
+  s.references.pitch_rad = v;
+  s.references.yaw_rad = v;
   s.control.z_c_m = v;
   s.control.z_cmd_m = v;
   for (double& u : s.control.U) u = v;

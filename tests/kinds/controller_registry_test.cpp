@@ -125,7 +125,7 @@ TEST(ControllerRegistry, ARegisteredKindRunsAndItsUnsetSignalsShowTheCommandsWre
     ASSERT_NEAR(x.control.U[0], s.plant.vehicle.mass_kg * s.plant.gravity_m_s2, 1e-12);
     ASSERT_EQ(x.control.U[1], 0.0);
     ASSERT_EQ(x.control.z_c_m, 0.0);
-    ASSERT_EQ(x.control.z_cmd_m, x.references.flight.z_m);  // no force loop: z_cmd = z_ref
+    ASSERT_EQ(x.control.z_cmd_m, x.references.z_m);  // no force loop: z_cmd = z_ref
   }
 }
 

@@ -50,6 +50,7 @@ struct Case {
   EngageMode engage;
   CorrectionSign sign;
   DerivativeSource derivative;
+  HorizontalMode horizontal = HorizontalMode::kAttitude;
 };
 
 TEST(LanesLaws, ClosedLoopLawInLanesGivesEachLanesBits) {
@@ -64,6 +65,10 @@ TEST(LanesLaws, ClosedLoopLawInLanesGivesEachLanesBits) {
        CorrectionSign::kRaiseOnDeficit, DerivativeSource::kError},
       {"no force loop", ForceControlMode::kNone, EngageMode::kOnContact,
        CorrectionSign::kRaiseOnDeficit, DerivativeSource::kMeasurement},
+      // Errors up to 3 m: the tilt limit clips in some lanes at some steps, and the integral
+      // meets its bound in others.
+      {"position loop", ForceControlMode::kForceError, EngageMode::kOnContact,
+       CorrectionSign::kRaiseOnDeficit, DerivativeSource::kError, HorizontalMode::kPosition},
   };
   const double dt = 1e-3;
   for (const Case& c : cases) {
@@ -89,10 +94,14 @@ TEST(LanesLaws, ClosedLoopLawInLanesGivesEachLanesBits) {
       g.roll = {10.0, 0.5 * d, 4.0 + d};
       g.pitch = {10.0 + d, 0.0, 4.0};
       g.yaw = {20.0, 0.2, 4.0 - 0.5 * d};
+      g.position.mode = c.horizontal;
+      g.position.gains = {4.0 + d, 0.5 * d, 2.8, 0.2 + 0.3 * d};
+      g.position.max_tilt_rad = 0.2 + 0.1 * d;
       FlightControllerModel m{1.0 + 0.1 * d, 9.81 - 0.01 * d, 0.25 + 0.01 * d, 0.0383};
       const ForceController force(f, dt);
-      scalar_coefficients[i] = {force.coefficients(), flight_controller_coefficients(g, m)};
-      structure = {force.structure(), g.derivative};
+      scalar_coefficients[i] = {force.coefficients(), flight_controller_coefficients(g, m),
+                                position_loop_coefficients(g.position, m.gravity_m_s2)};
+      structure = {force.structure(), g.derivative, g.position.mode};
     }
     const ClosedLoopCoefficients<Lanes4> lane_coefficients = lanes_of<ClosedLoopCoefficients>(
         scalar_coefficients);
@@ -102,6 +111,7 @@ TEST(LanesLaws, ClosedLoopLawInLanesGivesEachLanesBits) {
     for (int step = 0; step < 3000; ++step) {
       const double t = dt * step;
       std::array<FlightSignals<double>, kLanes> s;
+      std::array<PositionSignals<double>, kLanes> p;
       std::array<double, kLanes> f_measured, f_desired;
       Lanes4 fl{}, fdl{};
       for (std::size_t i = 0; i < kLanes; ++i) {
@@ -114,17 +124,22 @@ TEST(LanesLaws, ClosedLoopLawInLanesGivesEachLanesBits) {
                 -3.0 + wave(i, step + 3, 0.3, 0.0), wave(i, step, 0.3, 0.0),
                 wave(i, step + 40, 0.2, 0.0),  wave(i, step + 80, 0.1, 0.0),
                 0.99 + wave(i, step, 0.005, 0.0)};
+        p[i] = {wave(i, step, 3.0, 0.5),       wave(i, step + 11, 2.0, -0.5),
+                wave(i, step + 23, 0.5, 0.0),  wave(i, step + 31, 0.4, 0.1),
+                wave(i, step + 7, 1.0, 0.0),   wave(i, step + 13, 0.8, 0.0),
+                s[i].yaw_rad};
         f_measured[i] = std::max(0.0, wave(i, step, 6.0, 1.0));  // contact comes and goes
         f_desired[i] = 5.0 + double(i);
         fl[i] = f_measured[i];
         fdl[i] = f_desired[i];
       }
       const FlightSignals<Lanes4> sl = lanes_of<FlightSignals>(s);
+      const PositionSignals<Lanes4> pl = lanes_of<PositionSignals>(p);
       const ClosedLoopOutput<Lanes4> o =
-          closed_loop_law(lane_coefficients, structure, lane_memory, t, sl, fl, fdl, dt);
+          closed_loop_law(lane_coefficients, structure, lane_memory, t, sl, pl, fl, fdl, dt);
       for (std::size_t i = 0; i < kLanes; ++i) {
         const ClosedLoopOutput<double> e =
-            closed_loop_law(scalar_coefficients[i], structure, scalar_memory[i], t, s[i],
+            closed_loop_law(scalar_coefficients[i], structure, scalar_memory[i], t, s[i], p[i],
                             f_measured[i], f_desired[i], dt);
         ASSERT_EQ(o.force.engaged[i] != 0, e.force.engaged) << "step " << step << ", lane " << i;
         expect_lane(o.force.z_c_m, i, e.force.z_c_m, "z_c");

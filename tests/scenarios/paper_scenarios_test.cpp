@@ -114,7 +114,7 @@ TEST(PaperForce, TracksTheYawTurnWhilePressing) {
   Recorder rec;
   const RunSummary r = run(builtin("paper-force"), &rec);
   const Sample& last = rec.samples.back();
-  EXPECT_NEAR(last.euler.yaw_rad, last.references.flight.yaw_rad, 1e-3);
+  EXPECT_NEAR(last.euler.yaw_rad, last.references.yaw_rad, 1e-3);
   EXPECT_LT(r.yaw_rmse_rad, 1e-3);
   EXPECT_GT(last.contact.normal_force_N, 0.0);  // still pressing after the turn
 }

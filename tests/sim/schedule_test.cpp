@@ -78,11 +78,11 @@ TEST(ReferenceTracker, CachedReferencesEqualTheSchedulesForwardAndBack) {
   for (double t : {2.75, 0.5, 5.1, 3.0, 2.999, 100.0, -1.0, 1.0}) times.push_back(t);
   for (double t : times) {
     const ReferencesAt& at = tracker.at(t);
-    const FlightReference expected = scheduled_reference(r, t);
-    ASSERT_EQ(at.flight.z_m, expected.z_m) << "t = " << t;
-    ASSERT_EQ(at.flight.roll_rad, expected.roll_rad) << "t = " << t;
-    ASSERT_EQ(at.flight.pitch_rad, expected.pitch_rad) << "t = " << t;
-    ASSERT_EQ(at.flight.yaw_rad, expected.yaw_rad) << "t = " << t;
+    const ReferencesAt expected = scheduled_reference(r, t);
+    ASSERT_EQ(at.z_m, expected.z_m) << "t = " << t;
+    ASSERT_EQ(at.roll_rad, expected.roll_rad) << "t = " << t;
+    ASSERT_EQ(at.pitch_rad, expected.pitch_rad) << "t = " << t;
+    ASSERT_EQ(at.yaw_rad, expected.yaw_rad) << "t = " << t;
     ASSERT_EQ(at.force_N, r.force_N(t)) << "t = " << t;
   }
 }
@@ -99,7 +99,7 @@ TEST(ReferenceTracker, ACopyMadeInARampGoesOnByItself) {
   for (int k = 1601; k <= 4000; ++k) {
     const double t = 1e-3 * k;
     const ReferencesAt& at = copy.at(t);
-    ASSERT_EQ(at.flight.yaw_rad, r.yaw_rad(t)) << "t = " << t;
+    ASSERT_EQ(at.yaw_rad, r.yaw_rad(t)) << "t = " << t;
     ASSERT_EQ(at.force_N, r.force_N(t)) << "t = " << t;
   }
 }

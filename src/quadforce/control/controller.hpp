@@ -38,6 +38,7 @@ struct ControllerInput {
   double z_ref_m = 0.0;            ///< altitude reference z_d (m)
   double roll_ref_rad = 0.0, pitch_ref_rad = 0.0, yaw_ref_rad = 0.0;  ///< attitude refs (rad)
   double f_desired_N = 0.0;        ///< desired contact force f_d (N, compressive positive)
+  double x_ref_m = 0.0, y_ref_m = 0.0;  ///< horizontal position references in W (m)
 };
 
 /// What a controller returns. rotor_thrust_N is the command; the rest are signals that the

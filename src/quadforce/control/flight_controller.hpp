@@ -4,6 +4,7 @@
 
 #include "quadforce/model/math.hpp"
 #include "quadforce/control/pid.hpp"
+#include "quadforce/control/position_loop.hpp"
 #include "quadforce/model/vehicle.hpp"
 
 namespace quadforce {
@@ -16,6 +17,8 @@ struct FlightControllerGains {
   PidGains pitch{10.0, 0.0, 4.0};      ///< u_theta (N m) per rad
   PidGains yaw{20.0, 0.0, 4.0};        ///< u_psi (N m) per rad
   DerivativeSource derivative = DerivativeSource::kError;
+  /// The horizontal position loop in front of roll and pitch (off: the paper's structure).
+  PositionLoopParams position;
 };
 
 /// What the controller knows of the vehicle: the paper assumes m, g, l and C exactly.
@@ -24,14 +27,6 @@ struct FlightControllerModel {
   double gravity_m_s2 = 9.81;
   double arm_length_m = 0.25;
   double yaw_moment_coefficient_m = 0.0383;
-};
-
-/// The references of the flight law: altitude (m) and attitude (rad).
-struct FlightReference {
-  double z_m = 0.0;
-  double roll_rad = 0.0;
-  double pitch_rad = 0.0;
-  double yaw_rad = 0.0;
 };
 
 /// The flight controller's numbers per lane.

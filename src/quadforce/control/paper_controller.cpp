@@ -46,6 +46,19 @@ PaperControllerIssue PaperController::diagnose(const PaperControllerParams& p) n
   if (!finite_non_negative(g.roll)) return QUADFORCE_ISSUE("controller.roll", QUADFORCE_GAINS_TEXT);
   if (!finite_non_negative(g.pitch)) return QUADFORCE_ISSUE("controller.pitch", QUADFORCE_GAINS_TEXT);
   if (!finite_non_negative(g.yaw)) return QUADFORCE_ISSUE("controller.yaw", QUADFORCE_GAINS_TEXT);
+  if (g.position.mode == HorizontalMode::kPosition) {
+    if (!finite_non_negative(g.position.gains)) {
+      return QUADFORCE_ISSUE("controller.position", QUADFORCE_GAINS_TEXT);
+    }
+    if (!(g.position.max_tilt_rad > 0.0 && g.position.max_tilt_rad < kPi / 2.0)) {
+      return QUADFORCE_ISSUE("controller.position.max_tilt", "expected a tilt in (0, pi/2) (rad)");
+    }
+    if (!(m.gravity_m_s2 > 0.0)) {
+      return QUADFORCE_ISSUE("gravity",
+                             "expected > 0 with controller.horizontal position (the loop "
+                             "tilts the thrust against g, m/s^2)");
+    }
+  }
 #undef QUADFORCE_GAINS_TEXT
   const ForceControlParams& f = p.force_control;
   if (!(f.filter.a > 0.0 && std::isfinite(f.filter.a))) {
@@ -139,15 +152,16 @@ PaperController::PaperController(const PaperControllerParams& params, Checked) {
   const ForceController force(params.force_control, params.control_dt_s, params.gains.altitude,
                               params.model.mass_kg, params.gains.derivative);
   coefficients_ = {force.coefficients(),
-                   flight_controller_coefficients(params.gains, params.model)};
-  structure_ = closed_loop_structure(params.force_control, params.gains.derivative);
+                   flight_controller_coefficients(params.gains, params.model),
+                   position_loop_coefficients(params.gains.position, params.model.gravity_m_s2)};
+  structure_ = closed_loop_structure(params.force_control, params.gains);
 }
 
 void PaperController::update(const ControllerInput& in, double dt_s,
                              ControllerOutput& out) noexcept {
   const ClosedLoopOutput<double> o = closed_loop_law(
-      coefficients_, structure_, memory_, in.t_s, flight_signals_of(in), in.f_contact_N,
-      in.f_desired_N, dt_s);
+      coefficients_, structure_, memory_, in.t_s, flight_signals_of(in), position_signals_of(in),
+      in.f_contact_N, in.f_desired_N, dt_s);
   out.z_c_m = o.force.z_c_m;
   out.z_cmd_m = o.force.z_cmd_m;
   out.force_control_engaged = o.force.engaged;

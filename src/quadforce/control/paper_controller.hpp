@@ -34,25 +34,30 @@ template <class T>
 struct ClosedLoopCoefficients {
   ForceControlCoefficients<T> force;
   FlightControllerCoefficients<T> flight;
+  PositionLoopCoefficients<T> position;  ///< read only with HorizontalMode::kPosition
 };
 
 /// What changes the closed loop's law rather than its numbers (the same in every lane).
 struct ClosedLoopStructure {
   ForceControlStructure force;
   DerivativeSource derivative = DerivativeSource::kError;
+  HorizontalMode horizontal = HorizontalMode::kAttitude;
   bool operator==(const ClosedLoopStructure&) const = default;
 };
 
-/// The closed loop's structure of a force loop and a derivative source.
+/// The closed loop's structure of a force loop and the flight gains (their derivative source
+/// and horizontal mode).
 inline ClosedLoopStructure closed_loop_structure(const ForceControlParams& force,
-                                                 DerivativeSource derivative) {
-  return {{force.mode, force.correction_sign, force.engage}, derivative};
+                                                 const FlightControllerGains& gains) {
+  return {{force.mode, force.correction_sign, force.engage}, gains.derivative,
+          gains.position.mode};
 }
 
 template <class T>
 struct ClosedLoopMemory {
   ForceControlMemory<T> force;
   FlightControllerMemory<T> flight;
+  PositionLoopMemory<T> position;
 };
 
 template <class T>
@@ -63,14 +68,20 @@ struct ClosedLoopOutput {
 
 /// One update of the force loop (section 3) around the flight controller (section 2) at time
 /// t_s: the force loop corrects the scheduled altitude s.z_ref_m (eq. 12, z'_d = z_d + z_c),
-/// which the altitude loop then tracks. Written once for one lane or several; Time: double, or
-/// T for lanes at times of their own.
+/// which the altitude loop then tracks; with HorizontalMode::kPosition the position loop
+/// (control/position_loop.hpp) gives the roll and pitch references from p. Written once for
+/// one lane or several; Time: double, or T for lanes at times of their own.
 template <class T, class Time = double>
 [[gnu::always_inline]] inline ClosedLoopOutput<T> closed_loop_law(
     const ClosedLoopCoefficients<T>& c, const ClosedLoopStructure& structure,
-    ClosedLoopMemory<T>& m, const Time& t_s, FlightSignals<T> s, const T& f_measured_N,
-    const T& f_desired_N, double dt_s) {
+    ClosedLoopMemory<T>& m, const Time& t_s, FlightSignals<T> s, const PositionSignals<T>& p,
+    const T& f_measured_N, const T& f_desired_N, double dt_s) {
   ClosedLoopOutput<T> out;
+  if (structure.horizontal == HorizontalMode::kPosition) {
+    const PositionLoopOutput<T> attitude = position_law(c.position, m.position, p, dt_s);
+    s.roll_ref_rad = attitude.roll_ref_rad;
+    s.pitch_ref_rad = attitude.pitch_ref_rad;
+  }
   out.force = force_control_law(c.force, structure.force, m.force, t_s, s.z_ref_m, f_measured_N,
                                 f_desired_N, s.z_m, s.z_rate_m_s);
   s.z_ref_m = out.force.z_cmd_m;
@@ -138,6 +149,12 @@ inline FlightSignals<double> flight_signals_of(const ControllerInput& in) {
           in.p_W_m[2],        in.v_W_m_s[2],       in.roll_rad,        in.pitch_rad,
           in.yaw_rad,         in.roll_rate_rad_s,  in.pitch_rate_rad_s, in.yaw_rate_rad_s,
           in.cos_roll_cos_pitch};
+}
+
+/// The position loop's signals of a controller input.
+inline PositionSignals<double> position_signals_of(const ControllerInput& in) {
+  return {in.x_ref_m, in.y_ref_m, in.p_W_m[0], in.p_W_m[1], in.v_W_m_s[0], in.v_W_m_s[1],
+          in.yaw_rad};
 }
 
 }  // namespace quadforce

@@ -69,12 +69,7 @@ namespace quadforce::engine {
 
 using batch_detail::ContactBranch;
 
-/// The references of one control update, per lane.
-template <class L>
-struct ReferenceSignals {
-  L z_m, roll_rad, pitch_rad, yaw_rad;
-  L force_N;  ///< desired contact force f_d (N)
-};
+using quadforce::ReferenceSignals;
 
 /// The sense stage's truth at one tick, per lane: what every tick needs (the rest of the state
 /// is read from the flat state itself).
@@ -282,11 +277,13 @@ template <class C, bool kPause, class Control, class Observer, class OnEnd>
   // Lane `lane`'s references: the schedules at its time.
   const auto scheduled = [&](std::size_t lane) QUADFORCE_STAGE -> const ReferencesAt& {
     const ReferencesAt& r = lanes.references[lane]->at(lane_value(s.t_s, lane));
-    set_lane(s.reference.z_m, lane, r.flight.z_m);
-    set_lane(s.reference.roll_rad, lane, r.flight.roll_rad);
-    set_lane(s.reference.pitch_rad, lane, r.flight.pitch_rad);
-    set_lane(s.reference.yaw_rad, lane, r.flight.yaw_rad);
+    set_lane(s.reference.z_m, lane, r.z_m);
+    set_lane(s.reference.roll_rad, lane, r.roll_rad);
+    set_lane(s.reference.pitch_rad, lane, r.pitch_rad);
+    set_lane(s.reference.yaw_rad, lane, r.yaw_rad);
     set_lane(s.reference.force_N, lane, r.force_N);
+    set_lane(s.reference.x_m, lane, r.x_m);
+    set_lane(s.reference.y_m, lane, r.y_m);
     return r;
   };
 
@@ -425,11 +422,7 @@ class VirtualController {
     ControllerInput in;
     in.t_s = t_s;
     measured_input(m, 0, in);
-    in.z_ref_m = r.z_m;
-    in.roll_ref_rad = r.roll_rad;
-    in.pitch_ref_rad = r.pitch_rad;
-    in.yaw_ref_rad = r.yaw_rad;
-    in.f_desired_N = r.force_N;
+    set_references(r, in);
     ControllerOutput& out = record != nullptr ? *record : out_;
     start_bare_output(out, r.z_m);
     controller_.update(in, dt_s, out);

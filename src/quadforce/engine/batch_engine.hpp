@@ -254,12 +254,7 @@ struct LaneEngine final : BatchEngine {
     ControllerInput& in = s.measured;
     in.t_s = t;
     measured_input(m, lane, in);
-    const ReferencesAt& r = references[i]->at(t);
-    in.z_ref_m = r.flight.z_m;
-    in.roll_ref_rad = r.flight.roll_rad;
-    in.pitch_ref_rad = r.flight.pitch_rad;
-    in.yaw_ref_rad = r.flight.yaw_rad;
-    in.f_desired_N = r.force_N;
+    set_references(references[i]->at(t), in);
     s.truth_is_measured = Sensors::kMeasuresTheTruth;
     if constexpr (!Sensors::kMeasuresTheTruth) {
       s.truth_apart = in;  // the time and references; then the true state and contact
@@ -318,8 +313,8 @@ struct LaneEngine final : BatchEngine {
         for (std::size_t k = 0; k < 4; ++k) o[13 + k] = rotor_thrust(st, k, lane);
         o[17] = lane_value(m.f_contact_N, lane);
         o[18] = r.force_N;
-        o[19] = r.flight.z_m;
-        o[20] = r.flight.yaw_rad;
+        o[19] = r.z_m;
+        o[20] = r.yaw_rad;
         if (rewards.empty()) continue;
         rewards[i] = force_tracking_reward(lane_value(now.truth.f_contact_N, lane), r.force_N,
                                            lane_value(now.truth.cos_roll_cos_pitch, lane),

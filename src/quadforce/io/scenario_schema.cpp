@@ -191,6 +191,8 @@ class Table {
 
 const NameTable<DerivativeSource> kDerivativeNames{{"error", DerivativeSource::kError},
                                                    {"measurement", DerivativeSource::kMeasurement}};
+const NameTable<HorizontalMode> kHorizontalNames{{"attitude", HorizontalMode::kAttitude},
+                                                 {"position", HorizontalMode::kPosition}};
 const NameTable<ForceControlMode> kModeNames{
     {"none", ForceControlMode::kNone},
     {"force", ForceControlMode::kForce},
@@ -365,10 +367,15 @@ struct Tables {
                "Source of ė. error: ė = ẏ_d − ẏ with ẏ_d the backward difference of the "
                "reference (eq. 5-6 as written; a reference step kicks the output for one "
                "period). measurement: ė = −ẏ. ẏ is always the true rate.");
+      // m null: the position loop's gains.
       const auto axis = [&](const char* key, PidGains FlightControllerGains::*m, const char* unit,
                             const char* doc) {
         SchemaField& f = t.section(
-            key, [m](Scenario& s) -> PidGains& { return s.gains.*m; }, pid, doc);
+            key,
+            [m](Scenario& s) -> PidGains& {
+              return m != nullptr ? s.gains.*m : s.gains.position.gains;
+            },
+            pid, doc);
         f.flow = true;
         f.section_unit = unit;
       };
@@ -379,6 +386,21 @@ struct Tables {
            "Pitch PID, eq. (6): u_theta (N m) per rad.");
       axis("yaw", &FlightControllerGains::yaw, "N m",
            "Yaw PID, eq. (6): u_psi (N m) per rad; the yaw error is wrapped to [−π, π).");
+      t.choice("horizontal", [](Scenario& s) -> HorizontalMode& {
+                 return s.gains.position.mode;
+               }, kHorizontalNames,
+               "What roll and pitch track. attitude: references.roll and references.pitch (the "
+               "paper's structure). position: the position loop's angles, from the errors of "
+               "references.x and references.y (docs/controllers.md#position-loop); "
+               "references.roll and .pitch are then refused.");
+      axis("position", nullptr, "m/s^2",
+           "Position loop (controller.horizontal position): the desired horizontal "
+           "acceleration (m/s^2) per m of world x or y error; the derivative acts on the "
+           "measured velocity. Defaults: poles at ω_n = 2 rad/s, ζ = 0.7.");
+      t.number("max_tilt", [](Scenario& s) -> double& { return s.gains.position.max_tilt_rad; },
+               "rad", Range{0.0, kPi / 2.0, true, true},
+               "The largest tilt the position loop asks for: |a| ≤ g tan(max_tilt); the "
+               "integral stops while it clips (controller.horizontal position).");
       t.kind_params(
           "params", [](Scenario& s) -> ControllerParamValues& { return s.controller_params; },
           [](Scenario& s) -> const std::string& { return s.controller_kind; },
@@ -519,6 +541,12 @@ struct Tables {
                  "Yaw reference ψ_d; it may run past ±π (the yaw error is wrapped).");
       t.schedule("force", [](References& r) -> Schedule& { return r.force_N; }, "N",
                  "Desired contact force f_d, compressive positive.");
+      t.schedule("x", [](References& r) -> Schedule& { return r.x_m; }, "m",
+                 "World x of the centre of gravity, tracked by the position loop; only with "
+                 "controller.horizontal position.");
+      t.schedule("y", [](References& r) -> Schedule& { return r.y_m; }, "m",
+                 "World y of the centre of gravity, tracked by the position loop; only with "
+                 "controller.horizontal position.");
       references = t.done();
     }
     {

@@ -32,7 +32,7 @@ struct PaperLaw {
     return PaperController(paper_controller_params(s)).coefficients();
   }
   static Structure structure(const Scenario& s) {
-    return closed_loop_structure(s.force_control, s.gains.derivative);
+    return closed_loop_structure(s.force_control, s.gains);
   }
 
   template <class L>
@@ -44,8 +44,10 @@ struct PaperLaw {
                              m.roll_rad,  m.pitch_rad,         m.yaw_rad,
                              m.roll_rate_rad_s, m.pitch_rate_rad_s, m.yaw_rate_rad_s,
                              m.cos_roll_cos_pitch};
+    const PositionSignals<L> p{r.x_m,      r.y_m,      m.state[0], m.state[1],
+                               m.state[3], m.state[4], m.yaw_rad};
     const ClosedLoopOutput<L> o =
-        closed_loop_law(law, structure, memory, t_s, s, m.f_contact_N, r.force_N, dt_s);
+        closed_loop_law(law, structure, memory, t_s, s, p, m.f_contact_N, r.force_N, dt_s);
     engine::LawOutput<L> out;
     for (int i = 0; i < 4; ++i) {
       out.rotor_N[i] = o.flight.rotor_forces_N[i];

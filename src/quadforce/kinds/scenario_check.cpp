@@ -85,6 +85,46 @@ std::optional<ScenarioIssue> check_surface(const SurfaceParams& p) {
   return std::nullopt;
 }
 
+/// Whether a schedule differs from the constant 0 (an absent key's).
+bool scheduled(const Schedule& s) { return s.initial_value() != 0.0 || !s.changes().empty(); }
+
+/// The horizontal mode's checks: the position loop's keys only with it, the roll and pitch
+/// schedules only without it (it sets them), the paper kind's structure only with that kind.
+std::optional<ScenarioIssue> check_horizontal(const Scenario& s) {
+  const PositionLoopParams& p = s.gains.position;
+  const PositionLoopParams defaults;
+  const bool paper = s.controller_kind == "paper";
+  if (p.mode == HorizontalMode::kPosition) {
+    if (!paper) {
+      return ScenarioIssue{"controller.horizontal",
+                           "the position loop is the paper kind's; controller.kind '" +
+                               s.controller_kind + "' reads references.x and .y itself"};
+    }
+    if (scheduled(s.references.roll_rad)) {
+      return ScenarioIssue{"references.roll", "set by the position loop with "
+                                              "controller.horizontal position; leave it out"};
+    }
+    if (scheduled(s.references.pitch_rad)) {
+      return ScenarioIssue{"references.pitch", "set by the position loop with "
+                                               "controller.horizontal position; leave it out"};
+    }
+    return std::nullopt;
+  }
+  const char* const only = "used by controller.horizontal position only; leave it out";
+  if (p.gains.kp != defaults.gains.kp || p.gains.ki != defaults.gains.ki ||
+      p.gains.kd != defaults.gains.kd || p.gains.integral_limit != defaults.gains.integral_limit) {
+    return ScenarioIssue{"controller.position", only};
+  }
+  if (p.max_tilt_rad != defaults.max_tilt_rad) return ScenarioIssue{"controller.max_tilt", only};
+  if (paper && scheduled(s.references.x_m)) {
+    return ScenarioIssue{"references.x", std::string(only) + " (controller.kind paper)"};
+  }
+  if (paper && scheduled(s.references.y_m)) {
+    return ScenarioIssue{"references.y", std::string(only) + " (controller.kind paper)"};
+  }
+  return std::nullopt;
+}
+
 /// A message's leading scenario key ("a.b_c.d: ..."), or empty.
 std::string leading_key(const std::string& message) {
   const std::size_t colon = message.find(": ");
@@ -103,6 +143,7 @@ std::optional<ScenarioIssue> check_scenario(const Scenario& s) {
   if (std::optional<ScenarioIssue> issue = check_time(s.time)) return issue;
   if (std::optional<ScenarioIssue> issue = check_sensors(s.sensors, s.time.physics_dt_s)) return issue;
   if (std::optional<ScenarioIssue> issue = check_surface(s.plant.surface)) return issue;
+  if (std::optional<ScenarioIssue> issue = check_horizontal(s)) return issue;
   ControllerRegistry& registry = controller_registry();
   if (!registry.contains(s.controller_kind)) {
     std::string names;

@@ -5,12 +5,15 @@
 
 namespace quadforce {
 
-FlightReference scheduled_reference(const References& references, double t_s) {
-  FlightReference r;
+ReferencesAt scheduled_reference(const References& references, double t_s) {
+  ReferencesAt r;
   r.z_m = references.z_m(t_s);
   r.roll_rad = references.roll_rad(t_s);
   r.pitch_rad = references.pitch_rad(t_s);
   r.yaw_rad = references.yaw_rad(t_s);
+  r.force_N = references.force_N(t_s);
+  r.x_m = references.x_m(t_s);
+  r.y_m = references.y_m(t_s);
   return r;
 }
 

@@ -6,24 +6,49 @@
 #include <cstddef>
 #include <limits>
 
+#include "quadforce/control/controller.hpp"
 #include "quadforce/control/flight_controller.hpp"
 #include "quadforce/sim/scenario.hpp"
 
 namespace quadforce {
 
-/// Evaluates all reference schedules at t.
-FlightReference scheduled_reference(const References& references, double t_s);
+/// The references of one control update, per lane (L = double, or lanes): the schedules of
+/// References at one time, as a control policy is given them (it may change them: a force
+/// set-point replaces force_N).
+template <class L>
+struct ReferenceSignals {
+  L z_m{}, roll_rad{}, pitch_rad{}, yaw_rad{};  ///< altitude (m, world z) and attitude (rad)
+  L force_N{};   ///< desired contact force f_d (N, compressive positive)
+  L x_m{}, y_m{};  ///< horizontal position in W (m)
+};
 
 /// All reference schedules at one time.
-struct ReferencesAt {
-  FlightReference flight;
-  double force_N = 0.0;
-};
+using ReferencesAt = ReferenceSignals<double>;
+
+/// Evaluates all reference schedules at t.
+ReferencesAt scheduled_reference(const References& references, double t_s);
+
+/// The references of r as the controller input's.
+inline void set_references(const ReferenceSignals<double>& r, ControllerInput& in) {
+  in.z_ref_m = r.z_m;
+  in.roll_ref_rad = r.roll_rad;
+  in.pitch_ref_rad = r.pitch_rad;
+  in.yaw_ref_rad = r.yaw_rad;
+  in.f_desired_N = r.force_N;
+  in.x_ref_m = r.x_m;
+  in.y_ref_m = r.y_m;
+}
+
+/// The references of a controller input.
+inline ReferenceSignals<double> references_of(const ControllerInput& in) {
+  return {in.z_ref_m, in.roll_ref_rad, in.pitch_ref_rad, in.yaw_ref_rad,
+          in.f_desired_N, in.x_ref_m, in.y_ref_m};
+}
 
 /// Evaluates the reference schedules at control times that mostly grow, each in O(1)
 /// (Schedule::at), and each only when the value it last gave has stopped holding; a schedule
 /// in a ramp follows the ramp's formula until the ramp ends. The same values as
-/// scheduled_reference and references.force_N(t).
+/// scheduled_reference.
 class ReferenceTracker {
  public:
   explicit ReferenceTracker(const References& references) : references_(&references) {}
@@ -48,7 +73,7 @@ class ReferenceTracker {
 
  private:
   static constexpr double kNever = std::numeric_limits<double>::infinity();
-  static constexpr std::size_t kSchedules = 5;  ///< z, roll, pitch, yaw, force
+  static constexpr std::size_t kSchedules = 7;  ///< z, roll, pitch, yaw, force, x, y
   /// What one schedule last gave holds, or follows `ramp`, over [from_s, until_s).
   struct Held {
     std::size_t passed = 0;  ///< Schedule::at's count of changes over
@@ -62,11 +87,13 @@ class ReferenceTracker {
   /// Schedule i's current value, and the schedule, in held_'s order.
   double& value(std::size_t schedule) {
     switch (schedule) {
-      case 0: return current_.flight.z_m;
-      case 1: return current_.flight.roll_rad;
-      case 2: return current_.flight.pitch_rad;
-      case 3: return current_.flight.yaw_rad;
-      default: return current_.force_N;
+      case 0: return current_.z_m;
+      case 1: return current_.roll_rad;
+      case 2: return current_.pitch_rad;
+      case 3: return current_.yaw_rad;
+      case 4: return current_.force_N;
+      case 5: return current_.x_m;
+      default: return current_.y_m;
     }
   }
   const Schedule& schedule(std::size_t i) const {
@@ -75,7 +102,9 @@ class ReferenceTracker {
       case 1: return references_->roll_rad;
       case 2: return references_->pitch_rad;
       case 3: return references_->yaw_rad;
-      default: return references_->force_N;
+      case 4: return references_->force_N;
+      case 5: return references_->x_m;
+      default: return references_->y_m;
     }
   }
 

@@ -74,6 +74,10 @@ struct References {
   Schedule pitch_rad{0.0};
   Schedule yaw_rad{0.0};
   Schedule force_N{0.0};  ///< desired contact force f_d (N, compressive positive)
+  /// The centre of gravity's world x and y (m): tracked by the position loop
+  /// (controller.horizontal position), refused without it.
+  Schedule x_m{0.0};
+  Schedule y_m{0.0};
 };
 
 /// The run starts from this state; rotor thrusts start at the first control command.
