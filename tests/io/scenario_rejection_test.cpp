@@ -120,7 +120,7 @@ TEST(ScenarioRejection, UnknownNestedKeyListsTheKeysOfItsSection) {
                       "  surface:\n"
                       "    height: 5.0\n",
                   8, "environment.surface.height",
-                  {"unknown key 'height'", "damping, distance, hunt_crossley_damping, hunt_crossley_exponent, normal, normal_law, stiffness"});
+                  {"unknown key 'height'", "damping, distance, friction, hunt_crossley_damping, hunt_crossley_exponent, normal, normal_law, stiffness"});
 }
 
 TEST(ScenarioRejection, DuplicateKey) {

@@ -101,6 +101,7 @@ struct EpisodeState {
   YawUnwrapper<L> yaw{L{}};
   TickTruth<L> truth{};   ///< the sense stage's at the current tick
   ReferenceSignals<L> reference{};  ///< of the last control update
+  FrictionAnchor<L> friction{};     ///< the surface's friction anchor, held over each step
   L tick{};               ///< physics ticks since the episode's start (whole numbers)
   L t_s{};                ///< the time of `tick` (s)
   /// The sensor model's memory (its samples in flight); nothing for ideal sensors.
@@ -193,27 +194,38 @@ inline Vec4 held_command(const L (&command)[4], std::size_t lane) {
               lane_value(command[2], lane), lane_value(command[3], lane));
 }
 
-/// The sense stage at state x; `yaw` unwraps. `lone`: the one episode's plant (kPerCall loops:
-/// its tool).
+/// The sense stage at state x; `yaw` unwraps; the friction anchor moves to the state
+/// (update_friction_anchor) before the contact is taken with it. `lone`: the one episode's
+/// plant (kPerCall loops: its tool).
 template <class C>
 [[gnu::always_inline]] inline TickTruth<typename C::L> sense(
     const EpisodeModel<typename C::L>& model, const FlatState<typename C::L, C::kLag>& x,
-    YawUnwrapper<typename C::L>& yaw, const Plant& lone) {
+    YawUnwrapper<typename C::L>& yaw, FrictionAnchor<typename C::L>& friction,
+    const Plant& lone) {
   using L = typename C::L;
   TickTruth<L> truth;
   truth.R = rotation_entries(x[6], x[7], x[8], x[9]);
   truth.euler = euler_from_entries(truth.R);
   truth.euler.yaw_rad = yaw.update(truth.euler.yaw_rad);
   const L z_W_in_B[3] = {truth.R.r20, truth.R.r21, truth.R.r22};
+  const SurfaceCoefficients<L>& surface = model.plant.surface;
+  // The general branch: a surface with friction (the ceiling branch has none).
+  const auto general = [&](const ToolOffset& tool) QUADFORCE_STAGE {
+    update_friction_anchor_at(surface, tool, x, z_W_in_B, friction);
+    return contact_wrench_at<false>(surface, tool, x, z_W_in_B, &friction);
+  };
   if constexpr (C::kBranch == ContactBranch::kPerCall) {
     const ToolOffset& tool = lone.tool();
-    truth.contact = is_linear_ceiling(model.plant.surface)
-                        ? contact_wrench_at<true>(model.plant.surface, tool, x, z_W_in_B)
-                        : contact_wrench_at<false>(model.plant.surface, tool, x, z_W_in_B);
+    truth.contact = is_linear_ceiling(surface)
+                        ? contact_wrench_at<true>(surface, tool, x, z_W_in_B)
+                        : general(tool);
+  } else if constexpr (C::kBranch == ContactBranch::kCeiling) {
+    (void)lone;
+    (void)friction;
+    truth.contact = contact_wrench_at<true>(surface, ToolOffset{}, x, z_W_in_B);
   } else {
     (void)lone;
-    truth.contact = contact_wrench_at<C::kBranch == ContactBranch::kCeiling>(
-        model.plant.surface, ToolOffset{}, x, z_W_in_B);
+    truth.contact = general(ToolOffset{});
   }
   return truth;
 }
@@ -333,10 +345,11 @@ template <class C, bool kPause, class Control, class Observer, class OnEnd>
   const auto integrate = [&]() QUADFORCE_STAGE {
     if (tool_at_cg) [[likely]] {
       s.x = batch_detail::rk4_lane_step<L, C::kLag, C::kBranch>(model.plant, s.x, s.command,
-                                                                s.held_U, dt);
+                                                                s.held_U, dt, &s.friction);
     } else if constexpr (!C::kPlain) {
       const Vec4 F = held_command(s.command, 0);
-      s.x = Plant::flatten<C::kLag>(lone.rk4_step(batch_detail::lane_of<L, C::kLag>(s.x, 0, F), F, dt));
+      s.x = Plant::flatten<C::kLag>(
+          lone.rk4_step(batch_detail::lane_of<L, C::kLag>(s.x, 0, F), F, dt, &s.friction));
     }
     s.tick = s.tick + broadcast<L>(1.0);
     s.t_s = time_of(s.tick, rate, dt);
@@ -344,7 +357,7 @@ template <class C, bool kPause, class Control, class Observer, class OnEnd>
     if constexpr (C::kLag) thrust = &s.x[13];
     const Mask<L> inside = episode::inside_envelope(
         model.envelope, episode::StateView<L>{&s.x[0], &s.x[3], &s.x[6], &s.x[10], thrust});
-    s.truth = sense<C>(model, s.x, s.yaw, lone);
+    s.truth = sense<C>(model, s.x, s.yaw, s.friction, lone);
     sample_sensors<C>(s, plan);
     if (!all(inside)) {
       for (std::size_t i = 0; i < lanes.n; ++i) {

@@ -347,8 +347,10 @@ struct LaneEngine final : BatchEngine {
     e.references[slot].emplace(sim.scenario().references);
     // The sense stage of tick 0 for this lane alone: the other lanes keep their tick's.
     YawUnwrapper<L> yaw = st.yaw;
-    const TickTruth<L> truth = sense<C>(g.model, st.x, yaw, sim.plant());
+    FrictionAnchor<L> friction = st.friction;
+    const TickTruth<L> truth = sense<C>(g.model, st.x, yaw, friction, sim.plant());
     copy_the_lane<kIsLanes<L>>(st.truth, truth, lane);
+    copy_the_lane<kIsLanes<L>>(st.friction, friction, lane);
     st.yaw.restart_lane(lane, lane_value(yaw.unwrapped(), lane));
     // The sensors' first sample (the other lanes' at their tick, if due, are taken again: the
     // same truth, the same numbers).

@@ -76,8 +76,8 @@ std::string EpisodeBatch::misfit(const Scenario& scenario, const Simulator& simu
            "others";
   }
   if (simulator.plant_.ceiling() != first.plant_.ceiling()) {
-    return "environment.surface: a ceiling of the linear normal law in some episodes of the "
-           "batch and another surface or law in others";
+    return "environment.surface: a frictionless ceiling of the linear normal law in some "
+           "episodes of the batch and another surface, law or friction in others";
   }
   if (!(scenario.sensors == a.sensors)) {
     return "sensors: the model or its parameters differ from the batch's";

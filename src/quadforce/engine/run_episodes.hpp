@@ -74,7 +74,7 @@ template <class C, class Control>
       on_end(i, LaneEnd::kDiverged, &d, 0);
     }
   }
-  s.truth = sense<C>(model, s.x, s.yaw, first.plant());
+  s.truth = sense<C>(model, s.x, s.yaw, s.friction, first.plant());
   sample_sensors<C>(s, SensorPlan::of(first.scenario().sensors, first.scenario().time.physics_dt_s));
   if constexpr (C::kPlain) {
     (void)sink;

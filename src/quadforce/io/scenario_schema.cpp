@@ -218,7 +218,7 @@ constexpr const char* kMultiple =
     "an integer multiple of physics_dt; at most 10^10 steps ([limits](#limits))";
 
 struct Tables {
-  SchemaTable pid, output, rotor, vehicle, surface, environment, controller, filter, engage,
+  SchemaTable pid, output, rotor, vehicle, friction, surface, environment, controller, filter, engage,
       correction_limits, assumed_ceiling, hybrid, force_control, sensors, references, initial,
       envelope, metrics, root;
 
@@ -289,6 +289,24 @@ struct Tables {
       vehicle = t.done();
     }
     {
+      Table<FrictionParams> t("FrictionParams");
+      t.number("static", [](FrictionParams& f) -> double& { return f.mu_static; }, "1",
+               kNonNegative,
+               "μ_s: the tool sticks while the tangential force asked for is at most μ_s f; "
+               "0 turns friction off.");
+      t.number("kinetic", [](FrictionParams& f) -> double& { return f.mu_kinetic; }, "1",
+               kNonNegative, "μ_k: a sliding tool is held back by μ_k f against its motion.")
+          .relation = "≤ static";
+      t.number("stiffness", [](FrictionParams& f) -> double& { return f.stiffness_N_per_m; },
+               "N/m", kPositive,
+               "k_t: the tangential spring to the anchor; a held tool yields F / k_t before it "
+               "breaks away.");
+      t.number("damping", [](FrictionParams& f) -> double& { return f.damping_N_s_per_m; },
+               "N s/m", kNonNegative,
+               "c_t: the tangential damper; 200 damps the default k_t critically for 1 kg.");
+      friction = t.done();
+    }
+    {
       // The core holds a point and a unit normal; the file gives the normal and the plane's
       // signed distance from the origin (a scalar, so that sweeps can vary it):
       // point = -distance * normal, distance = -normal . point. Setting the normal keeps the
@@ -344,6 +362,12 @@ struct Tables {
                "rad/s", kPositive,
                "ω_s: the rate about the surface normal (yaw for a ceiling) over which the "
                "friction torque passes smoothly through zero.");
+      SchemaField& friction_field = t.section(
+          "friction", [](SurfaceParams& p) -> FrictionParams& { return p.friction; }, friction,
+          "Coulomb friction at the tool point with stiction (docs/equations.md#friction): a "
+          "tangential spring-damper to an anchor on the surface that holds up to μ_s f and "
+          "slides at μ_k f. Off by default.");
+      friction_field.flow = true;
       surface = t.done();
     }
     {

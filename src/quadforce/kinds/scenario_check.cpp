@@ -82,6 +82,19 @@ std::optional<ScenarioIssue> check_surface(const SurfaceParams& p) {
                          "used by environment.surface.normal_law linear only (hunt_crossley "
                          "damps through hunt_crossley_damping); leave it out"};
   }
+  const FrictionParams& f = p.friction;
+  if (f.mu_kinetic > f.mu_static) {
+    return ScenarioIssue{"environment.surface.friction.kinetic",
+                         "expected at most friction.static = " + number_text(f.mu_static) +
+                             ", got " + number_text(f.mu_kinetic)};
+  }
+  if (f.mu_static == 0.0 && (f.stiffness_N_per_m != defaults.friction.stiffness_N_per_m ||
+                             f.damping_N_s_per_m != defaults.friction.damping_N_s_per_m)) {
+    return ScenarioIssue{f.stiffness_N_per_m != defaults.friction.stiffness_N_per_m
+                             ? "environment.surface.friction.stiffness"
+                             : "environment.surface.friction.damping",
+                         "used with environment.surface.friction.static > 0 only; leave it out"};
+  }
   return std::nullopt;
 }
 

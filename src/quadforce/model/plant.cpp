@@ -49,24 +49,27 @@ Vec4 Plant::saturate(const Vec4& thrust_command_N) const {
 // Out of line: the hot path, a tool at the centre of gravity, stays small.
 template <bool kCeiling, std::size_t n>
 [[gnu::noinline]] ContactWrench<double> Plant::contact_at_tool(
-    const std::array<double, n>& s, const double (&z_W_in_B)[3]) const {
-  return contact_wrench_at<kCeiling>(coefficients_.surface, tool_, s, z_W_in_B);
+    const std::array<double, n>& s, const double (&z_W_in_B)[3],
+    const FrictionAnchor<double>* anchor) const {
+  return contact_wrench_at<kCeiling>(coefficients_.surface, tool_, s, z_W_in_B, anchor);
 }
 
 template <bool kCeiling, std::size_t n>
 [[gnu::always_inline]] inline ContactWrench<double> Plant::contact_wrench(
-    const std::array<double, n>& s, const double (&z_W_in_B)[3]) const {
+    const std::array<double, n>& s, const double (&z_W_in_B)[3],
+    const FrictionAnchor<double>* anchor) const {
   if (tool_.at_cg) {
-    return contact_wrench_at<kCeiling>(coefficients_.surface, ToolOffset{}, s, z_W_in_B);
+    return contact_wrench_at<kCeiling>(coefficients_.surface, ToolOffset{}, s, z_W_in_B, anchor);
   }
-  return contact_at_tool<kCeiling>(s, z_W_in_B);
+  return contact_at_tool<kCeiling>(s, z_W_in_B, anchor);
 }
 
-// plant_rates' contact argument for this plant, inlined into every RK4 stage.
+// plant_rates' contact argument for this plant, inlined into every RK4 stage. The ceiling
+// branch has no friction (is_linear_ceiling).
 template <bool kCeiling>
-auto Plant::contact_law() const {
-  return [this](const auto& s, const double(&z_W_in_B)[3]) __attribute__((always_inline)) {
-    return this->template contact_wrench<kCeiling>(s, z_W_in_B);
+auto Plant::contact_law(const FrictionAnchor<double>* anchor) const {
+  return [this, anchor](const auto& s, const double(&z_W_in_B)[3]) __attribute__((always_inline)) {
+    return this->template contact_wrench<kCeiling>(s, z_W_in_B, kCeiling ? nullptr : anchor);
   };
 }
 
@@ -106,7 +109,7 @@ VehicleStateDerivative Plant::derivative_of(const VehicleState& x, const Vec4& s
 
 template <bool kLag>
 VehicleState Plant::rk4_step_of(const VehicleState& x0, const Vec4& saturated_command_N,
-                                double dt_s) const {
+                                double dt_s, const FrictionAnchor<double>* anchor) const {
   double F[4];
   copy_to(saturated_command_N, F);
   double held_U[4] = {};
@@ -116,14 +119,14 @@ VehicleState Plant::rk4_step_of(const VehicleState& x0, const Vec4& saturated_co
           ? rk4_rates_step<double, kLag>(coefficients_, flatten<kLag>(x0), F, held_U, dt_s,
                                          contact_law<true>())
           : rk4_rates_step<double, kLag>(coefficients_, flatten<kLag>(x0), F, held_U, dt_s,
-                                         contact_law<false>()),
+                                         contact_law<false>(anchor)),
       saturated_command_N);
 }
 
 VehicleState Plant::rk4_step(const VehicleState& x, const Vec4& saturated_command_N,
-                             double dt_s) const {
-  return has_lag_ ? rk4_step_of<true>(x, saturated_command_N, dt_s)
-                  : rk4_step_of<false>(x, saturated_command_N, dt_s);
+                             double dt_s, const FrictionAnchor<double>* anchor) const {
+  return has_lag_ ? rk4_step_of<true>(x, saturated_command_N, dt_s, anchor)
+                  : rk4_step_of<false>(x, saturated_command_N, dt_s, anchor);
 }
 
 }  // namespace quadforce

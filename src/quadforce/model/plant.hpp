@@ -50,19 +50,22 @@ class Plant {
   ///   p_dot = v;  m v_dot = R_WB (0,0,sum F) + f_contact_W - m g z_W
   ///   q_dot = 1/2 q (x) (0, w_B);  J w_dot = tau_rotors + tau_contact - w x (J w)
   ///   F_dot = (F_cmd - F) / tau_motor (only with motor lag)
+  /// Friction along the surface needs its anchor (rk4_step) and is not in it.
   VehicleStateDerivative derivative(const VehicleState& x, const Vec4& saturated_command_N) const;
 
   /// Contact with the surface at state x (contact_wrench). z_W_in_B: the last row of x's R_WB,
   /// which the caller has already formed.
-  ContactState contact(const VehicleState& x, const Vec3& z_W_in_B) const {
+  /// `anchor`: the friction anchor (surface.hpp), or null for none.
+  ContactState contact(const VehicleState& x, const Vec3& z_W_in_B,
+                       const FrictionAnchor<double>* anchor = nullptr) const {
     return contact_state(model_.surface, tool_, x.p_W_m, x.v_W_m_s, x.q_WB, z_W_in_B,
-                         x.w_B_rad_s);
+                         x.w_B_rad_s, anchor);
   }
 
   /// One classical fourth-order Runge-Kutta step of length dt_s with the command held,
-  /// followed by quaternion renormalisation.
-  VehicleState rk4_step(const VehicleState& x, const Vec4& saturated_command_N,
-                        double dt_s) const;
+  /// followed by quaternion renormalisation; `anchor` the friction anchor held over it, or null.
+  VehicleState rk4_step(const VehicleState& x, const Vec4& saturated_command_N, double dt_s,
+                        const FrictionAnchor<double>* anchor = nullptr) const;
 
   /// The numbers the equations read (per lane: see CompiledLaw::simulate_lanes).
   const PlantCoefficients<double>& coefficients() const { return coefficients_; }
@@ -86,24 +89,26 @@ class Plant {
   /// contact_wrench of a tool away from the centre of gravity at flat state s (out of line).
   template <bool kCeiling, std::size_t n>
   ContactWrench<double> contact_at_tool(const std::array<double, n>& s,
-                                        const double (&z_W_in_B)[3]) const;
+                                        const double (&z_W_in_B)[3],
+                                        const FrictionAnchor<double>* anchor) const;
 
   /// The contact for plant_rates: contact_wrench inline for the tool at the centre of gravity,
   /// else out of line; kCeiling: the law's branch for a ceiling, normal (0, 0, -1).
   template <bool kCeiling, std::size_t n>
   ContactWrench<double> contact_wrench(const std::array<double, n>& s,
-                                       const double (&z_W_in_B)[3]) const;
+                                       const double (&z_W_in_B)[3],
+                                       const FrictionAnchor<double>* anchor) const;
   /// contact_wrench as the callable plant_rates takes (defined in the .cpp, its one user).
   template <bool kCeiling>
-  auto contact_law() const;
+  auto contact_law(const FrictionAnchor<double>* anchor = nullptr) const;
 
   template <class Contact>
   VehicleStateDerivative derivative_of(const VehicleState& x, const Vec4& saturated_command_N,
                                        Contact contact) const;
 
   template <bool kLag>
-  VehicleState rk4_step_of(const VehicleState& x, const Vec4& saturated_command_N,
-                           double dt_s) const;
+  VehicleState rk4_step_of(const VehicleState& x, const Vec4& saturated_command_N, double dt_s,
+                           const FrictionAnchor<double>* anchor) const;
 
   PlantModel model_;
   RotorMixer mixer_;

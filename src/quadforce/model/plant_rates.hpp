@@ -53,17 +53,30 @@ template <class T, bool kLag>
 using FlatState = std::array<T, kLag ? 17 : 13>;
 
 /// contact_wrench (surface.hpp) at a flat state s, z_W_in_B being the last row of the rotation
-/// of its q / |q|.
+/// of its q / |q|; `anchor` the friction anchor, or null.
 template <bool kCeiling, class T, std::size_t n>
-[[gnu::always_inline]] inline ContactWrench<T> contact_wrench_at(const SurfaceCoefficients<T>& c,
-                                                                 const ToolOffset& tool,
-                                                                 const std::array<T, n>& s,
-                                                                 const T (&z_W_in_B)[3]) {
+[[gnu::always_inline]] inline ContactWrench<T> contact_wrench_at(
+    const SurfaceCoefficients<T>& c, const ToolOffset& tool, const std::array<T, n>& s,
+    const T (&z_W_in_B)[3], const FrictionAnchor<T>* anchor = nullptr) {
   const T p_W[3] = {s[0], s[1], s[2]};
   const T v_W[3] = {s[3], s[4], s[5]};
   const T q_WB[4] = {s[6], s[7], s[8], s[9]};
   const T w_B[3] = {s[10], s[11], s[12]};
-  return contact_wrench<kCeiling>(c, tool, p_W, v_W, q_WB, z_W_in_B, w_B);
+  return contact_wrench<kCeiling>(c, tool, p_W, v_W, q_WB, z_W_in_B, w_B, anchor);
+}
+
+/// update_friction_anchor (surface.hpp) at a flat state s.
+template <class T, std::size_t n>
+[[gnu::always_inline]] inline void update_friction_anchor_at(const SurfaceCoefficients<T>& c,
+                                                             const ToolOffset& tool,
+                                                             const std::array<T, n>& s,
+                                                             const T (&z_W_in_B)[3],
+                                                             FrictionAnchor<T>& anchor) {
+  const T p_W[3] = {s[0], s[1], s[2]};
+  const T v_W[3] = {s[3], s[4], s[5]};
+  const T q_WB[4] = {s[6], s[7], s[8], s[9]};
+  const T w_B[3] = {s[10], s[11], s[12]};
+  update_friction_anchor(c, tool, p_W, v_W, q_WB, z_W_in_B, w_B, anchor);
 }
 
 /// The derivative of a flat state: Newton-Euler with the gyroscopic term, quaternion

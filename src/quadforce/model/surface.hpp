@@ -20,6 +20,26 @@ enum class NormalLaw {
   kHuntCrossley,
 };
 
+/// Coulomb friction at the tool point with stiction (off while mu_static = 0): the tool is held
+/// to an anchor on the surface by a tangential spring-damper, F_t = -(k_t e + c_t v_t), e the
+/// tangential displacement from the anchor and v_t the tangential velocity. The tool sticks
+/// (the anchor stays, the tool does not creep) until the spring's k_t |e| passes
+/// mu_static f_n; it then slides with |F_t| = mu_kinetic f_n against the motion, the anchor
+/// dragged behind at k_t |e| = mu_kinetic f_n, until k_t |e| falls within mu_kinetic f_n (the
+/// tool has stopped or turned back), where it sticks again. The
+/// elasto-plastic reading of Coulomb's law with a presliding spring (Dahl 1968; Dupont,
+/// Hayward, Armstrong and Altpeter, "Single state elastoplastic friction models", IEEE Trans.
+/// Automatic Control 47(5), 2002), with the anchor moved once per physics step
+/// (update_friction_anchor) and held within it.
+struct FrictionParams {
+  double mu_static = 0.0;   ///< breakaway coefficient; 0 turns friction off
+  double mu_kinetic = 0.0;  ///< sliding coefficient, <= mu_static
+  /// k_t (N/m): the presliding stiffness (a held tool gives F / k_t before it breaks away).
+  double stiffness_N_per_m = 10000.0;
+  /// c_t (N s/m): the presliding damping; 200 damps k_t = 10000 N/m critically for 1 kg.
+  double damping_N_s_per_m = 200.0;
+};
+
 /// A plane surface modelled as a unilateral spring-damper on the tool point. The default is the
 /// paper's ceiling: normal (0, 0, -1) through (0, 0, z_e), z_e = 5 m.
 struct SurfaceParams {
@@ -46,6 +66,8 @@ struct SurfaceParams {
   /// Spin rate (rad/s) over which the friction torque rises smoothly through zero:
   /// tau = -mu f_n tanh(omega_n / omega_s), omega_n the angular rate about the normal.
   double yaw_friction_rate_scale_rad_s = 0.1;
+  /// Friction along the surface at the tool point (off by default).
+  FrictionParams friction;
 
   /// The signed distance (m) from the world origin to the plane along -normal: -normal . point
   /// (for the default ceiling its height z_e).
@@ -68,6 +90,8 @@ struct SurfaceCoefficients {
   T hunt_crossley_exponent;
   /// Hunt-Crossley's rate gain 3/2 alpha (s/m).
   T hunt_crossley_rate_gain_s_per_m;
+  /// Friction (FrictionParams): mu_static (0: none), mu_kinetic, k_t (N/m), c_t (N s/m).
+  T friction_mu_static, friction_mu_kinetic, friction_stiffness_N_per_m, friction_damping_N_s_per_m;
 };
 
 inline SurfaceCoefficients<double> coefficients_of(const SurfaceParams& p) {
@@ -80,7 +104,11 @@ inline SurfaceCoefficients<double> coefficients_of(const SurfaceParams& p) {
           p.yaw_friction_coefficient_m,
           p.yaw_friction_rate_scale_rad_s,
           p.normal_law == NormalLaw::kHuntCrossley ? p.hunt_crossley_exponent : 0.0,
-          1.5 * p.hunt_crossley_damping_s_per_m};
+          1.5 * p.hunt_crossley_damping_s_per_m,
+          p.friction.mu_static,
+          p.friction.mu_kinetic,
+          p.friction.stiffness_N_per_m,
+          p.friction.damping_N_s_per_m};
 }
 
 /// Where the tool (the contact point) sits on the vehicle: r_B (m, body frame, from the centre of
@@ -102,7 +130,7 @@ struct ContactWrench {
   /// Normal (compressive, >= 0) force of the surface on the tool (N), f_e in the paper.
   T normal_force_N;
   /// The force on the vehicle in world frame (N), normal part f_n * normal_W and tangential
-  /// part (zero for now; friction along the surface is the realism issue's). Components that are
+  /// part (friction along the surface, FrictionParams; -0 without it). Components that are
   /// zero are -0, the number that adds without changing any other (x + -0 = x for every x,
   /// x + +0 is +0 for x = -0), so that a force that is zero leaves the rotor acceleration's bits.
   T force_normal_W_N[3];
@@ -120,7 +148,7 @@ struct ContactState {
   double normal_force_N = 0.0;
   /// Force on the vehicle in world frame (N): normal + tangential part.
   Vec3 force_W_N = Vec3::Zero();
-  /// Its tangential part (N, world frame; zero for now).
+  /// Its tangential part (N, world frame): friction along the surface.
   Vec3 force_tangential_W_N = Vec3::Zero();
   /// Torque on the vehicle about its centre of gravity, in body frame (N m).
   Vec3 torque_B_Nm = Vec3::Zero();
@@ -149,15 +177,16 @@ template <class T>
   return (a[0] * b[0] + a[1] * b[1]) + a[2] * b[2];
 }
 
-/// Whether every lane's surface is a ceiling, normal (0, 0, -1), with the linear normal law
-/// (the paper's): contact_wrench<true> may then be used. (g, the vector into the surface, is
-/// then exactly (+0, +0, 1).) Any other law takes the general branch, so that the paper's path
-/// pays nothing for it.
+/// Whether every lane's surface is a ceiling, normal (0, 0, -1), with the linear normal law and
+/// no friction along it (the paper's): contact_wrench<true> may then be used. (g, the vector
+/// into the surface, is then exactly (+0, +0, 1).) Any other law takes the general branch, so
+/// that the paper's path pays nothing for it.
 template <class T>
 [[gnu::always_inline]] inline bool is_linear_ceiling(const SurfaceCoefficients<T>& c) {
   const T zero = broadcast<T>(0.0);
   return all((c.into_surface_W[0] == zero) & (c.into_surface_W[1] == zero) &
-             (c.into_surface_W[2] == broadcast<T>(1.0)) & (c.hunt_crossley_exponent == zero));
+             (c.into_surface_W[2] == broadcast<T>(1.0)) & (c.hunt_crossley_exponent == zero) &
+             (c.friction_mu_static == zero));
 }
 
 /// Where the tool point is and how it moves, for a tool away from the centre of gravity: the
@@ -195,6 +224,64 @@ template <class T>
                   [](double x) { return std::tanh(x); });
 }
 
+/// The friction anchor of the surface, per lane (FrictionParams): where the tool is held (world
+/// frame, m), whether it is set (the tool pressing) and whether the tool slides. Numbers only
+/// (1 or 0 for the flags), so that a lane of it is copied and zeroed with the episode's state;
+/// all zeros is a tool that touches nothing.
+template <class T>
+struct FrictionAnchor {
+  T point_W_m[3];
+  T engaged;  ///< 1 while the tool presses the surface (the anchor is set), else 0
+  T sliding;  ///< 1 while the tool slides, else 0
+};
+
+/// a minus its part along the unit vector g: the tangential part of a (same units).
+template <class T>
+[[gnu::always_inline]] inline void tangential_part(const T (&g)[3], const T (&a)[3], T (&out)[3]) {
+  const T along = dot3(g, a);
+  for (int i = 0; i < 3; ++i) out[i] = a[i] - along * g[i];
+}
+
+/// The friction of FrictionParams on the tool at p_T (m) moving at v_T (m/s), pressed with
+/// f_n (N), with the anchor a (N, world frame): sticking, the spring-damper's -(k_t e + c_t v_t);
+/// sliding, mu_kinetic f_n along it. (A damper force bounded with the spring's let a held tool
+/// swing past its breakaway stretch: the damper must act in full while it sticks.)
+template <class T>
+struct FrictionForce {
+  T force_W_N[3];
+};
+
+template <class T>
+[[gnu::always_inline]] inline FrictionForce<T> friction_force(const SurfaceCoefficients<T>& c,
+                                                            const FrictionAnchor<T>& a,
+                                                            const T (&p_T_m)[3],
+                                                            const T (&v_T_m_s)[3], const T& f_n) {
+  const T zero = broadcast<T>(0.0);
+  const T one = broadcast<T>(1.0);
+  const auto set = a.engaged == one;
+  const T offset[3] = {set ? T(p_T_m[0] - a.point_W_m[0]) : zero,
+                       set ? T(p_T_m[1] - a.point_W_m[1]) : zero,
+                       set ? T(p_T_m[2] - a.point_W_m[2]) : zero};
+  T e[3], v_t[3];
+  tangential_part(c.into_surface_W, offset, e);
+  tangential_part(c.into_surface_W, v_T_m_s, v_t);
+  T trial[3];
+  for (int i = 0; i < 3; ++i) {
+    trial[i] = -(c.friction_stiffness_N_per_m * e[i] + c.friction_damping_N_s_per_m * v_t[i]);
+  }
+  const auto sliding = (a.sliding == one) & set;
+  T scale = one;
+  if (any(sliding)) {
+    const T norm_sq = dot3(trial, trial);
+    const T norm = per_lane(norm_sq, [](double v) { return std::sqrt(v); });
+    const T kinetic = c.friction_mu_kinetic * f_n;
+    scale = sliding ? (norm_sq > zero ? T(kinetic / norm) : zero) : one;
+  }
+  FrictionForce<T> out;
+  for (int i = 0; i < 3; ++i) out.force_W_N[i] = trial[i] * scale;
+  return out;
+}
+
 /// The contact law, the one every path calls (Plant, the lanes' RK4 and the tick, for one
 /// lane or several): the tool point p_T = p_W + R_WB r_B against the plane. With g the unit
 /// vector into the surface, the penetration is d = g . p_T - distance and its rate
@@ -210,12 +297,13 @@ template <class T>
 /// Written without loops over arrays so that the compiler keeps every number in a register.
 /// kCeiling: every lane's surface is a ceiling, normal (0, 0, -1), of the linear law
 /// (is_linear_ceiling): the same law with g = (0, 0, 1) written in, so that the paper's ceiling
-/// costs and gives what the horizontal ceiling it replaces did.
+/// costs and gives what the horizontal ceiling it replaces did. `anchor`: the friction anchor
+/// held over the step (friction_force; the general branch only), or null for none.
 template <bool kCeiling, class T>
 [[gnu::always_inline]] inline ContactWrench<T> contact_wrench(
     const SurfaceCoefficients<T>& c, const ToolOffset& tool, const T (&p_W_m)[3],
     const T (&v_W_m_s)[3], const T (&q_WB)[4], const T (&z_W_in_B)[3],
-    const T (&w_B_rad_s)[3]) {
+    const T (&w_B_rad_s)[3], const FrictionAnchor<T>* anchor = nullptr) {
   const T zero = broadcast<T>(0.0);
   const T neutral = -zero;  // -0 in every lane (broadcast(-0.0) would add it to +0: +0)
   const T(&g)[3] = c.into_surface_W;
@@ -249,17 +337,15 @@ template <bool kCeiling, class T>
   if (!any(touching)) return out;
 
   // The rate: v_T = v_W + w_W x r_W.
-  T rate;
-  if (at_cg) {
-    rate = along_g(v_W_m_s);
-  } else {
+  T v_T[3] = {v_W_m_s[0], v_W_m_s[1], v_W_m_s[2]};
+  if (!at_cg) {
     const T(&r)[3] = m.r_W;
     const T(&w)[3] = m.w_W;
-    const T v_T[3] = {v_W_m_s[0] + (w[1] * r[2] - w[2] * r[1]),
-                      v_W_m_s[1] + (w[2] * r[0] - w[0] * r[2]),
-                      v_W_m_s[2] + (w[0] * r[1] - w[1] * r[0])};
-    rate = along_g(v_T);
+    v_T[0] = v_W_m_s[0] + (w[1] * r[2] - w[2] * r[1]);
+    v_T[1] = v_W_m_s[1] + (w[2] * r[0] - w[0] * r[2]);
+    v_T[2] = v_W_m_s[2] + (w[0] * r[1] - w[1] * r[0]);
   }
+  const T rate = along_g(v_T);
   T push = c.stiffness_N_per_m * out.penetration_m + c.damping_N_s_per_m * rate;
   if constexpr (!kCeiling) {  // the ceiling branch is the linear law's (is_linear_ceiling)
     const auto hunt_crossley = touching & (c.hunt_crossley_exponent > zero);
@@ -286,6 +372,18 @@ template <bool kCeiling, class T>
     out.force_normal_W_N[0] = touching ? T(-(f_n * g[0])) : neutral;
     out.force_normal_W_N[1] = touching ? T(-(f_n * g[1])) : neutral;
     out.force_normal_W_N[2] = touching ? T(-(f_n * g[2])) : neutral;
+    // Friction along the surface (the general branch: is_linear_ceiling has none).
+    const auto gripping = touching & (c.friction_mu_static > zero);
+    if (anchor != nullptr && any(gripping)) {
+      T p_T[3] = {p_W_m[0], p_W_m[1], p_W_m[2]};
+      if (!at_cg) {
+        for (int i = 0; i < 3; ++i) p_T[i] = p_W_m[i] + m.r_W[i];
+      }
+      const FrictionForce<T> friction = friction_force(c, *anchor, p_T, v_T, f_n);
+      for (int i = 0; i < 3; ++i) {
+        out.force_tangential_W_N[i] = gripping ? friction.force_W_N[i] : neutral;
+      }
+    }
   }
 
   const auto rubbing = touching & (c.yaw_friction_coefficient_m > zero);
@@ -313,7 +411,10 @@ template <bool kCeiling, class T>
   }
 
   // Away from the centre: the lever r_W x F and the friction about g, in world axes, then R^T.
-  const T(&F)[3] = out.force_normal_W_N;
+  // F: the normal force plus the tangential (-0 where there is none: F_n's bits).
+  const T F[3] = {out.force_normal_W_N[0] + out.force_tangential_W_N[0],
+                  out.force_normal_W_N[1] + out.force_tangential_W_N[1],
+                  out.force_normal_W_N[2] + out.force_tangential_W_N[2]};
   const T(&r)[3] = m.r_W;
   T torque_W[3] = {r[1] * F[2] - r[2] * F[1], r[2] * F[0] - r[0] * F[2],
                    r[0] * F[1] - r[1] * F[0]};
@@ -330,6 +431,58 @@ template <bool kCeiling, class T>
   return out;
 }
 
+/// The friction anchor after a physics step, at the state it reached (the arguments of
+/// contact_wrench). Stick and slip are told by the spring's stretch k_t |e| alone (the
+/// elasto-plastic models' bristle deflection; the damper only adds to the force within the
+/// bound): the anchor is set where the tool first presses; a sticking tool breaks away when
+/// k_t |e| passes mu_static f_n; a sliding one drags the anchor behind it at
+/// k_t |e| = mu_kinetic f_n, and sticks again once k_t |e| is within mu_kinetic f_n (it has
+/// stopped or turned back); the anchor is cleared when the tool leaves the surface. The
+/// general branch's (friction is off on a linear ceiling).
+template <class T>
+[[gnu::always_inline]] inline void update_friction_anchor(
+    const SurfaceCoefficients<T>& c, const ToolOffset& tool, const T (&p_W_m)[3],
+    const T (&v_W_m_s)[3], const T (&q_WB)[4], const T (&z_W_in_B)[3],
+    const T (&w_B_rad_s)[3], FrictionAnchor<T>& a) {
+  const T zero = broadcast<T>(0.0);
+  const T one = broadcast<T>(1.0);
+  const ContactWrench<T> w =
+      contact_wrench<false>(c, tool, p_W_m, v_W_m_s, q_WB, z_W_in_B, w_B_rad_s);
+  const auto gripping = (w.normal_force_N > zero) & (c.friction_mu_static > zero);
+  if (!any(gripping) && all(a.engaged == zero)) return;
+  T p_T[3] = {p_W_m[0], p_W_m[1], p_W_m[2]};
+  if (!tool.at_cg) {
+    const ToolMotion<T> m = tool_motion(tool, q_WB, z_W_in_B, w_B_rad_s);
+    for (int i = 0; i < 3; ++i) p_T[i] = p_W_m[i] + m.r_W[i];
+  }
+  const T& f_n = w.normal_force_N;
+  const auto set = a.engaged == one;
+  const T offset[3] = {set ? T(p_T[0] - a.point_W_m[0]) : zero,
+                       set ? T(p_T[1] - a.point_W_m[1]) : zero,
+                       set ? T(p_T[2] - a.point_W_m[2]) : zero};
+  T e[3];
+  tangential_part(c.into_surface_W, offset, e);
+  const T k = c.friction_stiffness_N_per_m;
+  const T stretch_sq = dot3(e, e) * (k * k);
+  const T bound_static = c.friction_mu_static * f_n;
+  const T bound_kinetic = c.friction_mu_kinetic * f_n;
+  const auto slides = (a.sliding == one) | (stretch_sq > bound_static * bound_static);
+  // A sliding tool drags the anchor to e' = e mu_kinetic f_n / (k_t |e|); one whose stretch is
+  // within mu_kinetic f_n sticks.
+  const auto drag = gripping & set & slides & (stretch_sq > bound_kinetic * bound_kinetic);
+  T keep = one;
+  if (any(drag)) {
+    const T stretch = per_lane(stretch_sq, [](double v) { return std::sqrt(v); });
+    keep = drag ? T(bound_kinetic / stretch) : one;
+  }
+  for (int i = 0; i < 3; ++i) {
+    const T dragged = p_T[i] - e[i] * keep;
+    a.point_W_m[i] = gripping ? (set ? (drag ? dragged : a.point_W_m[i]) : p_T[i]) : zero;
+  }
+  a.sliding = drag ? one : zero;
+  a.engaged = gripping ? one : zero;
+}
+
 /// One episode's ContactWrench as the trajectory records it.
 inline ContactState contact_state_of(const ContactWrench<double>& f) {
   ContactState c;
@@ -344,10 +497,12 @@ inline ContactState contact_state_of(const ContactWrench<double>& f) {
 }
 
 /// contact_wrench of one episode as a ContactState: the state's position, velocity, attitude and
-/// body rates, z_W_in_B the last row of q_WB's rotation (formed by the caller).
+/// body rates, z_W_in_B the last row of q_WB's rotation (formed by the caller), the friction
+/// anchor or null.
 inline ContactState contact_state(const SurfaceParams& surface, const ToolOffset& tool,
                                   const Vec3& p_W, const Vec3& v_W, const Quat& q_WB,
-                                  const Vec3& z_W_in_B, const Vec3& w_B) {
+                                  const Vec3& z_W_in_B, const Vec3& w_B,
+                                  const FrictionAnchor<double>* anchor = nullptr) {
   const double p[3] = {p_W.x(), p_W.y(), p_W.z()};
   const double v[3] = {v_W.x(), v_W.y(), v_W.z()};
   const double q[4] = {q_WB.x(), q_WB.y(), q_WB.z(), q_WB.w()};
@@ -356,7 +511,7 @@ inline ContactState contact_state(const SurfaceParams& surface, const ToolOffset
   const SurfaceCoefficients<double> coefficients = coefficients_of(surface);
   return contact_state_of(is_linear_ceiling(coefficients)
                               ? contact_wrench<true>(coefficients, tool, p, v, q, z, w)
-                              : contact_wrench<false>(coefficients, tool, p, v, q, z, w));
+                              : contact_wrench<false>(coefficients, tool, p, v, q, z, w, anchor));
 }
 
 /// contact_state with the rotation's last row formed from q_WB (tests, tools).
