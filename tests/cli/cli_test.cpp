@@ -86,7 +86,7 @@ TEST_F(Cli, ListShowsTheBuiltinScenarios) {
   std::vector<std::string> names;
   for (std::string line; std::getline(lines, line);) names.push_back(line.substr(0, line.find(' ')));
   EXPECT_EQ(names, (std::vector<std::string>{"force-robust", "paper-altitude", "paper-force",
-                                             "paper-force-damped"}))
+                                             "paper-force-damped", "take-off-and-land"}))
       << r.out;
   EXPECT_TRUE(contains(r.out, "Table 1 / Fig. 5"));
   EXPECT_TRUE(contains(r.out, "Table 2 / Fig. 6"));

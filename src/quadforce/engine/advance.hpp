@@ -101,7 +101,7 @@ struct EpisodeState {
   YawUnwrapper<L> yaw{L{}};
   TickTruth<L> truth{};   ///< the sense stage's at the current tick
   ReferenceSignals<L> reference{};  ///< of the last control update
-  FrictionAnchor<L> friction{};     ///< the surface's friction anchor, held over each step
+  FrictionAnchors<L> friction{};    ///< the friction anchors, held over each step
   L tick{};               ///< physics ticks since the episode's start (whole numbers)
   L t_s{};                ///< the time of `tick` (s)
   /// The sensor model's memory (its samples in flight); nothing for ideal sensors.
@@ -194,13 +194,13 @@ inline Vec4 held_command(const L (&command)[4], std::size_t lane) {
               lane_value(command[2], lane), lane_value(command[3], lane));
 }
 
-/// The sense stage at state x; `yaw` unwraps; the friction anchor moves to the state
-/// (update_friction_anchor) before the contact is taken with it. `lone`: the one episode's
-/// plant (kPerCall loops: its tool).
+/// The sense stage at state x; `yaw` unwraps; the friction anchors move to the state
+/// (update_friction_anchors_at) before the contact is taken with them. `lone`: the one
+/// episode's plant (kPerCall loops: its tool and which planes touch at it).
 template <class C>
 [[gnu::always_inline]] inline TickTruth<typename C::L> sense(
     const EpisodeModel<typename C::L>& model, const FlatState<typename C::L, C::kLag>& x,
-    YawUnwrapper<typename C::L>& yaw, FrictionAnchor<typename C::L>& friction,
+    YawUnwrapper<typename C::L>& yaw, FrictionAnchors<typename C::L>& friction,
     const Plant& lone) {
   using L = typename C::L;
   TickTruth<L> truth;
@@ -208,24 +208,25 @@ template <class C>
   truth.euler = euler_from_entries(truth.R);
   truth.euler.yaw_rad = yaw.update(truth.euler.yaw_rad);
   const L z_W_in_B[3] = {truth.R.r20, truth.R.r21, truth.R.r22};
-  const SurfaceCoefficients<L>& surface = model.plant.surface;
-  // The general branch: a surface with friction (the ceiling branch has none).
-  const auto general = [&](const ToolOffset& tool) QUADFORCE_STAGE {
-    update_friction_anchor_at(surface, tool, x, z_W_in_B, friction);
-    return contact_wrench_at<false>(surface, tool, x, z_W_in_B, &friction);
+  const PlantCoefficients<L>& plant = model.plant;
+  const FrictionAnchors<L>* const none = nullptr;  // the ceiling branch has no friction
+  // The general branch: friction, further planes (the ceiling branch has neither).
+  const auto general = [&](const ToolOffset& tool, unsigned tool_planes) QUADFORCE_STAGE {
+    update_friction_anchors_at(plant, tool, tool_planes, x, z_W_in_B, friction);
+    return environment_wrench<false>(plant, tool, tool_planes, x, z_W_in_B, &friction);
   };
   if constexpr (C::kBranch == ContactBranch::kPerCall) {
     const ToolOffset& tool = lone.tool();
-    truth.contact = is_linear_ceiling(surface)
-                        ? contact_wrench_at<true>(surface, tool, x, z_W_in_B)
-                        : general(tool);
+    truth.contact = is_plain_ceiling(plant)
+                        ? environment_wrench<true>(plant, tool, 0u, x, z_W_in_B, none)
+                        : general(tool, lone.tool_planes());
   } else if constexpr (C::kBranch == ContactBranch::kCeiling) {
     (void)lone;
     (void)friction;
-    truth.contact = contact_wrench_at<true>(surface, ToolOffset{}, x, z_W_in_B);
+    truth.contact = environment_wrench<true>(plant, ToolOffset{}, 0u, x, z_W_in_B, none);
   } else {
     (void)lone;
-    truth.contact = general(ToolOffset{});
+    truth.contact = general(ToolOffset{}, 0u);
   }
   return truth;
 }

@@ -347,7 +347,7 @@ struct LaneEngine final : BatchEngine {
     e.references[slot].emplace(sim.scenario().references);
     // The sense stage of tick 0 for this lane alone: the other lanes keep their tick's.
     YawUnwrapper<L> yaw = st.yaw;
-    FrictionAnchor<L> friction = st.friction;
+    FrictionAnchors<L> friction = st.friction;
     const TickTruth<L> truth = sense<C>(g.model, st.x, yaw, friction, sim.plant());
     copy_the_lane<kIsLanes<L>>(st.truth, truth, lane);
     copy_the_lane<kIsLanes<L>>(st.friction, friction, lane);

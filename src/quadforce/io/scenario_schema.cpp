@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <utility>
 
@@ -154,6 +155,22 @@ class Table {
     return f;
   }
 
+  /// A list of at most max_items mappings of `item_table`, held in the vector get(s); items
+  /// added by a read start as `prototype`.
+  template <class Get, class Item>
+  SchemaField& list(std::string key, Get get, const SchemaTable& item_table, std::size_t max_items,
+                    Item prototype, std::string doc) {
+    SchemaField& f = add(std::move(key), FieldKind::kList, "", std::move(doc));
+    f.table = &item_table;
+    f.max_items = max_items;
+    f.list_size = [get](const void* o) { return get(*const_cast<S*>(static_cast<const S*>(o))).size(); };
+    f.list_resize = [get, prototype](void* o, std::size_t n) {
+      get(*static_cast<S*>(o)).resize(n, prototype);
+    };
+    f.list_item = [get](void* o, std::size_t i) -> void* { return &get(*static_cast<S*>(o))[i]; };
+    return f;
+  }
+
   /// The parameters of the registered kind that get_kind(s) names, held in get(s).
   template <class Get, class GetKind>
   SchemaField& kind_params(std::string key, Get get, GetKind get_kind, std::string doc) {
@@ -191,6 +208,7 @@ class Table {
 
 const NameTable<DerivativeSource> kDerivativeNames{{"error", DerivativeSource::kError},
                                                    {"measurement", DerivativeSource::kMeasurement}};
+const NameTable<bool> kTouchesNames{{"centre", false}, {"tool", true}};
 const NameTable<HorizontalMode> kHorizontalNames{{"attitude", HorizontalMode::kAttitude},
                                                  {"position", HorizontalMode::kPosition}};
 const NameTable<ForceControlMode> kModeNames{
@@ -362,6 +380,12 @@ struct Tables {
                "rad/s", kPositive,
                "ω_s: the rate about the surface normal (yaw for a ceiling) over which the "
                "friction torque passes smoothly through zero.");
+      t.choice("touches", [](SurfaceParams& p) -> bool& { return p.touches_tool; },
+               kTouchesNames,
+               "Of an item of environment.planes: the point of the vehicle it pushes. centre: the "
+               "centre of gravity (a ground under a vehicle without landing gear: no tipping). "
+               "tool: the tool point. environment.surface is always touched at the tool (leave "
+               "it out there).");
       SchemaField& friction_field = t.section(
           "friction", [](SurfaceParams& p) -> FrictionParams& { return p.friction; }, friction,
           "Coulomb friction at the tool point with stiction (docs/equations.md#friction): a "
@@ -374,7 +398,17 @@ struct Tables {
       Table<PlantModel> t("PlantModel");
       t.section("surface", [](PlantModel& p) -> SurfaceParams& { return p.surface; }, surface,
                 "The plane surface the tool can press (the paper's ceiling by default), a "
-                "unilateral spring-damper on the tool point.");
+                "unilateral spring-damper on the tool point. Its normal force is f_e: the force "
+                "the controller regulates and the force sensor at the tool reads.");
+      SurfaceParams ground;  // a plane's defaults: a ground at z = 0, touched at the centre
+      ground.normal_W = Vec3(0.0, 0.0, 1.0);
+      ground.point_W_m = Vec3::Zero();
+      t.list("planes", [](PlantModel& p) -> std::vector<SurfaceParams>& { return p.planes; },
+             surface, kMaxPlanes, ground,
+             "Further planes the vehicle can touch (a ground, walls), each with the keys of "
+             "environment.surface and, where an item leaves them out, the defaults of a ground: "
+             "normal [0, 0, 1], distance 0, touched at the centre of gravity. Their forces act on "
+             "the vehicle; the force sensor at the tool does not read them. None by default.");
       environment = t.done();
     }
     {
@@ -724,6 +758,7 @@ std::string type_of(const SchemaField& f) {
     case FieldKind::kSchedule: return "schedule";
     case FieldKind::kSection:
     case FieldKind::kKindParams: return "mapping";
+    case FieldKind::kList: return "list";
   }
   return "?";
 }
@@ -752,6 +787,7 @@ std::string default_of(const SchemaField& f, void* object, bool markdown) {
     }
     case FieldKind::kSection: return "";
     case FieldKind::kKindParams: return "each parameter's default";
+    case FieldKind::kList: return f.list_size(object) == 0 ? "none" : "a list";
   }
   return "";
 }
@@ -776,6 +812,7 @@ std::string accepted_of(const SchemaField& f, bool markdown) {
       break;
     case FieldKind::kSchedule: a = "any values"; break;
     case FieldKind::kSection: break;
+    case FieldKind::kList: a = fmt::format("at most {} items", f.max_items); break;
     case FieldKind::kKindParams: a = "the parameters of the kind " + code("controller.kind") +
                                      " names"; break;
   }
@@ -806,6 +843,13 @@ void walk(const SchemaTable& table, void* object, const std::string& prefix,
     const std::string path = prefix.empty() ? f.key : prefix + "." + f.key;
     if (f.kind == FieldKind::kSection) {
       walk(*f.table, f.child(object), path, f.section_unit, row);
+    } else if (f.kind == FieldKind::kList) {
+      // The list, then its item's keys with an item's defaults.
+      row(path, f, object, section_unit);
+      const std::size_t n = f.list_size(object);
+      f.list_resize(object, n + 1);
+      walk(*f.table, f.list_item(object, n), path + "[i]", f.section_unit, row);
+      f.list_resize(object, n);
     } else {
       row(path, f, object, section_unit);
     }
@@ -836,19 +880,37 @@ Range controller_param_range(const ControllerParam& param) { return range_of(par
 
 const SchemaTable& scenario_schema() { return tables().root; }
 
+std::optional<std::pair<std::string_view, std::size_t>> indexed_key(std::string_view key) {
+  const std::size_t open = key.find('[');
+  if (open == std::string_view::npos || open == 0 || key.back() != ']') return std::nullopt;
+  const std::string_view digits = key.substr(open + 1, key.size() - open - 2);
+  std::size_t i = 0;
+  const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), i);
+  if (digits.empty() || ec != std::errc{} || end != digits.data() + digits.size()) return std::nullopt;
+  return std::pair{key.substr(0, open), i};
+}
+
 const SchemaField* find_field(std::string_view path, Scenario& scenario, void** object) {
   const SchemaTable* table = &scenario_schema();
   void* o = &scenario;
   for (;;) {
     const auto dot = path.find('.');
-    const SchemaField* f = table->find(path.substr(0, dot));
+    const std::string_view key = path.substr(0, dot);
+    const std::optional<std::pair<std::string_view, std::size_t>> item = indexed_key(key);
+    const SchemaField* f = table->find(item ? item->first : key);
     if (f == nullptr) return nullptr;
     if (dot == std::string_view::npos) {
+      if (item) return nullptr;  // an item is a mapping, not a key with a value
       *object = o;
       return f;
     }
-    if (f->kind != FieldKind::kSection) return nullptr;
-    o = f->child(o);
+    if (item) {
+      if (f->kind != FieldKind::kList || item->second >= f->list_size(o)) return nullptr;
+      o = f->list_item(o, item->second);
+    } else {
+      if (f->kind != FieldKind::kSection) return nullptr;
+      o = f->child(o);
+    }
     table = f->table;
     path.remove_prefix(dot + 1);
   }

@@ -21,6 +21,8 @@
 
 #include <functional>
 #include <limits>
+#include <optional>
+#include <utility>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -56,6 +58,9 @@ enum class FieldKind {
   /// A mapping of the parameters of the registered controller kind that the scenario's
   /// controller.kind names (`controller.params`): each a number in its declared range.
   kKindParams,
+  /// A list of up to `max_items` mappings, each of the keys of `table` (`environment.planes`);
+  /// item i's keys are KEY[i].NAME in messages, --set and --param.
+  kList,
 };
 
 struct SchemaTable;
@@ -91,8 +96,12 @@ struct SchemaField {
   std::function<Schedule&(void*)> schedule;                  ///< kSchedule
   std::function<ControllerParamValues&(void*)> kind_params;  ///< kKindParams: the values
   std::function<const std::string&(void*)> kind_of_params;  ///< kKindParams: their kind
-  const SchemaTable* table = nullptr;                        ///< kSection
+  const SchemaTable* table = nullptr;                        ///< kSection, kList (an item's)
   std::function<void*(void*)> child;                         ///< kSection: the table's object
+  std::function<std::size_t(const void*)> list_size;         ///< kList: how many items
+  std::function<void(void*, std::size_t)> list_resize;       ///< kList: new items take defaults
+  std::function<void*(void*, std::size_t)> list_item;        ///< kList: item i's object
+  std::size_t max_items = 0;                                 ///< kList
   bool flow = false;          ///< kSection: written on one line ({kp: 30, ki: 0.1, ...})
   std::string section_unit;   ///< kSection: what "{}" in the table's units stands for
 
@@ -116,9 +125,14 @@ Range controller_param_range(const ControllerParam& param);
 /// The top level of a scenario file (its object is a Scenario).
 const SchemaTable& scenario_schema();
 
-/// The field at a dotted key path ("force_control.filter.a") and the object of its table within
-/// `scenario`; nullptr if there is no such key.
+/// The field at a dotted key path ("force_control.filter.a", "environment.planes[0].stiffness")
+/// and the object of its table within `scenario`; nullptr if there is no such key (or no such
+/// item).
 const SchemaField* find_field(std::string_view path, Scenario& scenario, void** object);
+
+/// "NAME[I]" split into NAME and I; nullopt for a key without an index.
+std::optional<std::pair<std::string_view, std::size_t>> indexed_key(std::string_view key);
+
 
 /// The schema as plain text, one key a line (`quadforce schema`); under controller.params, each
 /// registered kind with its description and its parameters.

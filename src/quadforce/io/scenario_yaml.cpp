@@ -340,6 +340,30 @@ void read_table(Section& sec, const SchemaTable& table, void* object,
       read_kind_params(sec, f, object);
       continue;
     }
+    if (f.kind == FieldKind::kList) {
+      const YAML::Node n = sec.get(f.key);
+      if (!n.IsDefined() || n.IsNull()) continue;  // absent: the default list
+      const std::string path = sec.path_of(f.key);
+      if (!n.IsSequence()) {
+        ctx.fail(path, n, fmt::format("expected a list of at most {} mappings, got {}",
+                                      f.max_items, describe_node(n)));
+      }
+      if (n.size() > f.max_items) {
+        ctx.fail(path, n, fmt::format("expected at most {} items, got {}", f.max_items, n.size()));
+      }
+      f.list_resize(object, 0);
+      f.list_resize(object, n.size());
+      for (std::size_t i = 0; i < n.size(); ++i) {
+        const std::string item_path = fmt::format("{}[{}]", path, i);
+        if (!n[i].IsMap()) {
+          ctx.fail(item_path, n[i], "expected a mapping of keys, got " + describe_node(n[i]));
+        }
+        Section item(ctx, n[i], item_path, f.table);
+        read_table(item, *f.table, f.list_item(object, i), f.section_unit, scenario);
+        item.finish();
+      }
+      continue;
+    }
     const YAML::Node n = sec.get(f.key);
     if (!n.IsDefined()) {
       if (f.required) {
@@ -403,7 +427,8 @@ void read_table(Section& sec, const SchemaTable& table, void* object,
         break;
       case FieldKind::kSchedule:
       case FieldKind::kSection:
-      case FieldKind::kKindParams: break;  // above
+      case FieldKind::kKindParams:
+      case FieldKind::kList: break;  // above
     }
   }
 }
@@ -534,6 +559,26 @@ void check_relations(const Context& ctx, const YAML::Node& root, const Scenario&
   if (const std::optional<ScenarioIssue> issue = check_scenario(s)) fail(issue->key, issue->message);
 }
 
+/// The list NAME of `node` (created empty if absent) for --set `text` to address its item I: it
+/// must be a list with at least I items (item I is then set, or appended when I is its size).
+YAML::Node list_for_item(YAML::Node& node, const std::pair<std::string_view, std::size_t>& item,
+                         const std::string& text) {
+  const std::string name(item.first);
+  YAML::Node list = node[name];
+  if (list.IsDefined() && !list.IsNull() && !list.IsSequence()) {
+    throw ScenarioError(
+        fmt::format("--set {}: '{}' is not a list", echoed_option(text), echoed(name)));
+  }
+  const std::size_t size = list.IsSequence() ? list.size() : 0;
+  if (item.second > size) {
+    throw ScenarioError(fmt::format("--set {}: '{}' has {} items; an item may be set up to index "
+                                    "{} (the next one)",
+                                    echoed_option(text), echoed(name), size, size));
+  }
+  if (size == 0) node[name] = YAML::Node(YAML::NodeType::Sequence);
+  return node[name];
+}
+
 /// Splits "a.b.c=value" and applies it to the tree.
 void apply_override(YAML::Node& root, const std::string& text, Context& ctx) {
   const auto eq = text.find('=');
@@ -571,6 +616,18 @@ void apply_override(YAML::Node& root, const std::string& text, Context& ctx) {
   std::string walked;
   for (std::size_t i = 0; i + 1 < keys.size(); ++i) {
     walked = join(walked, keys[i]);
+    // NAME[I]: item I of the list NAME, which must have it (or I items: then it is appended).
+    if (const auto item = indexed_key(keys[i])) {
+      YAML::Node seq = list_for_item(node, *item, text);
+      if (item->second == seq.size()) seq.push_back(YAML::Node(YAML::NodeType::Map));
+      YAML::Node next = seq[item->second];
+      if (!next.IsMap()) {
+        throw ScenarioError(fmt::format("--set {}: '{}' is not a section of keys",
+                                        echoed_option(text), echoed(walked)));
+      }
+      node.reset(next);
+      continue;
+    }
     YAML::Node child = node[keys[i]];
     if (!child.IsDefined() || child.IsNull()) {
       node[keys[i]] = YAML::Node(YAML::NodeType::Map);
@@ -580,6 +637,17 @@ void apply_override(YAML::Node& root, const std::string& text, Context& ctx) {
     }
     YAML::Node next = node[keys[i]];
     node.reset(next);
+  }
+  // KEY[I]=VALUE: item I replaced (or, I being the list's size, appended).
+  if (const auto item = indexed_key(keys.back())) {
+    YAML::Node seq = list_for_item(node, *item, text);
+    if (item->second == seq.size()) {
+      seq.push_back(value);
+    } else {
+      seq[item->second] = value;
+    }
+    ctx.overrides[path] = text;
+    return;
   }
   node[keys.back()] = value;
   ctx.overrides[path] = text;
@@ -629,8 +697,10 @@ void write_schedule(YAML::Emitter& out, const Schedule& s, const std::string& un
 void write_table(YAML::Emitter& out, const SchemaTable& table, void* object,
                  const std::string& section_unit, bool flow) {
   for (const SchemaField& f : table.fields) {
-    // A kind without parameters (paper) has no controller.params: its text is as before.
+    // A kind without parameters (paper) has no controller.params, a scenario without planes
+    // no environment.planes: their text is as before.
     if (f.kind == FieldKind::kKindParams && f.kind_params(object).empty()) continue;
+    if (f.kind == FieldKind::kList && f.list_size(object) == 0) continue;
     out << YAML::Key << f.key << YAML::Value;
     const std::string comment = comment_of(f, section_unit);
     switch (f.kind) {
@@ -682,6 +752,15 @@ void write_table(YAML::Emitter& out, const SchemaTable& table, void* object,
         out << YAML::BeginMap;
         write_table(out, *f.table, f.child(object), f.section_unit, f.flow);
         out << YAML::EndMap;
+        continue;
+      case FieldKind::kList:
+        out << YAML::BeginSeq;
+        for (std::size_t i = 0; i < f.list_size(object); ++i) {
+          out << YAML::BeginMap;
+          write_table(out, *f.table, f.list_item(object, i), f.section_unit, flow);
+          out << YAML::EndMap;
+        }
+        out << YAML::EndSeq;
         continue;
     }
     if (!flow && !comment.empty()) out << YAML::Comment(comment);

@@ -65,35 +65,59 @@ std::optional<ScenarioIssue> check_sensors(const SensorParams& p, double physics
   return std::nullopt;
 }
 
-/// The surface's checks across keys: each normal law's own keys, and no other's.
-std::optional<ScenarioIssue> check_surface(const SurfaceParams& p) {
+/// A surface's checks across keys: each normal law's own keys, and no other's; friction's.
+/// `key`: where it is ("environment.surface", "environment.planes[1]").
+std::optional<ScenarioIssue> check_surface(const SurfaceParams& p, const std::string& key) {
   const SurfaceParams defaults;
+  const auto at = [&](const char* name) { return key + "." + name; };
   if (p.normal_law == NormalLaw::kLinear) {
     if (p.hunt_crossley_exponent != defaults.hunt_crossley_exponent) {
-      return ScenarioIssue{"environment.surface.hunt_crossley_exponent",
-                           "used by environment.surface.normal_law hunt_crossley only; leave it out"};
+      return ScenarioIssue{at("hunt_crossley_exponent"),
+                           "used by " + at("normal_law") + " hunt_crossley only; leave it out"};
     }
     if (p.hunt_crossley_damping_s_per_m != defaults.hunt_crossley_damping_s_per_m) {
-      return ScenarioIssue{"environment.surface.hunt_crossley_damping",
-                           "used by environment.surface.normal_law hunt_crossley only; leave it out"};
+      return ScenarioIssue{at("hunt_crossley_damping"),
+                           "used by " + at("normal_law") + " hunt_crossley only; leave it out"};
     }
   } else if (p.damping_N_s_per_m != defaults.damping_N_s_per_m) {
-    return ScenarioIssue{"environment.surface.damping",
-                         "used by environment.surface.normal_law linear only (hunt_crossley "
-                         "damps through hunt_crossley_damping); leave it out"};
+    return ScenarioIssue{at("damping"), "used by " + at("normal_law") +
+                                            " linear only (hunt_crossley damps through "
+                                            "hunt_crossley_damping); leave it out"};
   }
   const FrictionParams& f = p.friction;
   if (f.mu_kinetic > f.mu_static) {
-    return ScenarioIssue{"environment.surface.friction.kinetic",
-                         "expected at most friction.static = " + number_text(f.mu_static) +
-                             ", got " + number_text(f.mu_kinetic)};
+    return ScenarioIssue{at("friction.kinetic"), "expected at most friction.static = " +
+                                                     number_text(f.mu_static) + ", got " +
+                                                     number_text(f.mu_kinetic)};
   }
   if (f.mu_static == 0.0 && (f.stiffness_N_per_m != defaults.friction.stiffness_N_per_m ||
                              f.damping_N_s_per_m != defaults.friction.damping_N_s_per_m)) {
     return ScenarioIssue{f.stiffness_N_per_m != defaults.friction.stiffness_N_per_m
-                             ? "environment.surface.friction.stiffness"
-                             : "environment.surface.friction.damping",
-                         "used with environment.surface.friction.static > 0 only; leave it out"};
+                             ? at("friction.stiffness")
+                             : at("friction.damping"),
+                         "used with " + at("friction.static") + " > 0 only; leave it out"};
+  }
+  return std::nullopt;
+}
+
+/// The environment's checks: its surface's and each plane's.
+std::optional<ScenarioIssue> check_environment(const PlantModel& p) {
+  if (std::optional<ScenarioIssue> issue = check_surface(p.surface, "environment.surface")) {
+    return issue;
+  }
+  if (p.surface.touches_tool) {
+    return ScenarioIssue{"environment.surface.touches",
+                         "the surface is always touched at the tool; the key is of "
+                         "environment.planes' items: leave it out"};
+  }
+  if (p.planes.size() > kMaxPlanes) {
+    return ScenarioIssue{"environment.planes", "expected at most " + std::to_string(kMaxPlanes) +
+                                                   " planes, got " +
+                                                   std::to_string(p.planes.size())};
+  }
+  for (std::size_t i = 0; i < p.planes.size(); ++i) {
+    const std::string key = "environment.planes[" + std::to_string(i) + "]";
+    if (std::optional<ScenarioIssue> issue = check_surface(p.planes[i], key)) return issue;
   }
   return std::nullopt;
 }
@@ -155,7 +179,7 @@ std::string leading_key(const std::string& message) {
 std::optional<ScenarioIssue> check_scenario(const Scenario& s) {
   if (std::optional<ScenarioIssue> issue = check_time(s.time)) return issue;
   if (std::optional<ScenarioIssue> issue = check_sensors(s.sensors, s.time.physics_dt_s)) return issue;
-  if (std::optional<ScenarioIssue> issue = check_surface(s.plant.surface)) return issue;
+  if (std::optional<ScenarioIssue> issue = check_environment(s.plant)) return issue;
   if (std::optional<ScenarioIssue> issue = check_horizontal(s)) return issue;
   ControllerRegistry& registry = controller_registry();
   if (!registry.contains(s.controller_kind)) {

@@ -65,18 +65,19 @@ enum class ContactBranch { kPerCall, kCeiling, kGeneral };
 
 /// The RK4 step of lane states x with commands F held, lane i with c's lane i. held_U:
 /// rotor_wrench of F, used without lag (with lag each stage forms its wrench from its thrust
-/// states). `anchor`: the friction anchor held over the step (the general branch), or null.
+/// states). `anchors`: the friction anchors held over the step (the general branch), or null.
 template <class T, bool kLag, ContactBranch kBranch = ContactBranch::kPerCall>
 [[gnu::always_inline]] inline FlatState<T, kLag> rk4_lane_step(
     const PlantCoefficients<T>& c, const FlatState<T, kLag>& x, const T (&F)[4],
-    const T (&held_U)[4], double dt_s, const FrictionAnchor<T>* anchor = nullptr) {
+    const T (&held_U)[4], double dt_s, const FrictionAnchors<T>* anchors = nullptr) {
   // Inlined into every stage (GCC would otherwise call the law out of line).
-  const auto contact = [&c, anchor](auto ceiling) {
-    return [&c, anchor](const FlatState<T, kLag>& s,
-                        const T (&z_W_in_B)[3]) __attribute__((always_inline)) {
+  const auto contact = [&c, anchors](auto ceiling) {
+    return [&c, anchors](const FlatState<T, kLag>& s,
+                         const T (&z_W_in_B)[3]) __attribute__((always_inline)) {
       constexpr bool kCeiling = decltype(ceiling)::value;
-      return contact_wrench_at<kCeiling>(c.surface, ToolOffset{}, s, z_W_in_B,
-                                         kCeiling ? nullptr : anchor);
+      return environment_wrench<kCeiling>(
+          c, ToolOffset{}, 0u, s, z_W_in_B,
+          kCeiling ? static_cast<const FrictionAnchors<T>*>(nullptr) : anchors);
     };  // lanes: tool at the CG
   };
   if constexpr (kBranch == ContactBranch::kCeiling) {
@@ -84,7 +85,7 @@ template <class T, bool kLag, ContactBranch kBranch = ContactBranch::kPerCall>
   } else if constexpr (kBranch == ContactBranch::kGeneral) {
     return rk4_rates_step<T, kLag>(c, x, F, held_U, dt_s, contact(std::false_type{}));
   } else {
-    if (is_linear_ceiling(c.surface)) {
+    if (is_plain_ceiling(c)) {
       return rk4_rates_step<T, kLag>(c, x, F, held_U, dt_s, contact(std::true_type{}));
     }
     return rk4_rates_step<T, kLag>(c, x, F, held_U, dt_s, contact(std::false_type{}));

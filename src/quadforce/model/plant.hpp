@@ -1,6 +1,8 @@
 // 6-DOF Newton-Euler dynamics of the quadrotor with its rotor model, and the RK4 step.
 #pragma once
 
+#include <vector>
+
 #include "quadforce/model/surface.hpp"
 #include "quadforce/model/math.hpp"
 #include "quadforce/model/plant_rates.hpp"
@@ -29,8 +31,12 @@ struct VehicleStateDerivative {
 /// The fixed parts of the plant: vehicle, surface and gravity (never changed during a run).
 struct PlantModel {
   VehicleParams vehicle;
-  /// The surface the tool can touch (the paper's ceiling by default).
+  /// The surface the tool presses (the paper's ceiling by default): its normal force is f_e,
+  /// the force the controller regulates and the force sensor measures.
   SurfaceParams surface;
+  /// Further planes the vehicle can touch (a ground, walls; at most kMaxPlanes): their forces
+  /// act on it, the sensor at the tool does not read them. None by default.
+  std::vector<SurfaceParams> planes;
   /// Gravitational acceleration (m/s^2), acting along -z_W.
   double gravity_m_s2 = 9.81;
 };
@@ -55,17 +61,14 @@ class Plant {
 
   /// Contact with the surface at state x (contact_wrench). z_W_in_B: the last row of x's R_WB,
   /// which the caller has already formed.
-  /// `anchor`: the friction anchor (surface.hpp), or null for none.
+  /// `anchors`: the friction anchors (plant_rates.hpp), or null for none.
   ContactState contact(const VehicleState& x, const Vec3& z_W_in_B,
-                       const FrictionAnchor<double>* anchor = nullptr) const {
-    return contact_state(model_.surface, tool_, x.p_W_m, x.v_W_m_s, x.q_WB, z_W_in_B,
-                         x.w_B_rad_s, anchor);
-  }
+                       const FrictionAnchors<double>* anchors = nullptr) const;
 
   /// One classical fourth-order Runge-Kutta step of length dt_s with the command held,
   /// followed by quaternion renormalisation; `anchor` the friction anchor held over it, or null.
   VehicleState rk4_step(const VehicleState& x, const Vec4& saturated_command_N, double dt_s,
-                        const FrictionAnchor<double>* anchor = nullptr) const;
+                        const FrictionAnchors<double>* anchors = nullptr) const;
 
   /// The numbers the equations read (per lane: see CompiledLaw::simulate_lanes).
   const PlantCoefficients<double>& coefficients() const { return coefficients_; }
@@ -74,8 +77,10 @@ class Plant {
   bool tool_at_cg() const { return tool_.at_cg; }
   /// The tool offset as contact_wrench takes it.
   const ToolOffset& tool() const { return tool_; }
-  /// The surface is a ceiling, normal (0, 0, -1), with the linear normal law: contact_wrench<true>
-  /// applies (is_linear_ceiling).
+  /// Bit i set where plane i touches the vehicle at its tool (environment_wrench).
+  unsigned tool_planes() const { return tool_planes_; }
+  /// The surface is a frictionless ceiling, normal (0, 0, -1), with the linear normal law, and
+  /// there are no further planes: contact_wrench<true> applies alone (is_plain_ceiling).
   bool ceiling() const { return ceiling_; }
 
   /// The integrator's flat form of a state, and back (with lag, the thrusts are states; without,
@@ -90,17 +95,17 @@ class Plant {
   template <bool kCeiling, std::size_t n>
   ContactWrench<double> contact_at_tool(const std::array<double, n>& s,
                                         const double (&z_W_in_B)[3],
-                                        const FrictionAnchor<double>* anchor) const;
+                                        const FrictionAnchors<double>* anchors) const;
 
   /// The contact for plant_rates: contact_wrench inline for the tool at the centre of gravity,
   /// else out of line; kCeiling: the law's branch for a ceiling, normal (0, 0, -1).
   template <bool kCeiling, std::size_t n>
   ContactWrench<double> contact_wrench(const std::array<double, n>& s,
                                        const double (&z_W_in_B)[3],
-                                       const FrictionAnchor<double>* anchor) const;
+                                       const FrictionAnchors<double>* anchors) const;
   /// contact_wrench as the callable plant_rates takes (defined in the .cpp, its one user).
   template <bool kCeiling>
-  auto contact_law(const FrictionAnchor<double>* anchor = nullptr) const;
+  auto contact_law(const FrictionAnchors<double>* anchors = nullptr) const;
 
   template <class Contact>
   VehicleStateDerivative derivative_of(const VehicleState& x, const Vec4& saturated_command_N,
@@ -108,13 +113,14 @@ class Plant {
 
   template <bool kLag>
   VehicleState rk4_step_of(const VehicleState& x, const Vec4& saturated_command_N, double dt_s,
-                           const FrictionAnchor<double>* anchor) const;
+                           const FrictionAnchors<double>* anchors) const;
 
   PlantModel model_;
   RotorMixer mixer_;
   PlantCoefficients<double> coefficients_;
   bool has_lag_;
   ToolOffset tool_;  ///< the tool offset as contact_wrench takes it
+  unsigned tool_planes_;  ///< bit i: plane i touches at the tool
   bool ceiling_;     ///< a linear ceiling, normal (0, 0, -1): the law's ceiling branch
 };
 

@@ -19,7 +19,9 @@ struct PlantCoefficients {
   T gravity_m_s2;
   T inertia_x_kg_m2, inertia_y_kg_m2, inertia_z_kg_m2;  ///< diagonal of J (body axes)
   T inverse_inertia_x, inverse_inertia_y, inverse_inertia_z;  ///< 1 / J (1 / (kg m^2))
-  SurfaceCoefficients<T> surface;
+  SurfaceCoefficients<T> surface;  ///< the surface: its normal force is f_e
+  /// The further planes (PlantModel::planes); absent ones have stiffness 0 (no contact).
+  SurfaceCoefficients<T> planes[kMaxPlanes];
   T rotor_time_constant_s;  ///< used with motor lag only
   T thrust_min_N, thrust_max_N;  ///< bounds on each rotor's thrust (N)
   /// The rotor allocation A (RotorMixer::allocation_matrix) by columns: U = A F, column j
@@ -65,6 +67,57 @@ template <bool kCeiling, class T, std::size_t n>
   return contact_wrench<kCeiling>(c, tool, p_W, v_W, q_WB, z_W_in_B, w_B, anchor);
 }
 
+/// The friction anchors of the surface ([0]) and of each further plane ([1 + i]).
+template <class T>
+struct FrictionAnchors {
+  FrictionAnchor<T> of[1 + kMaxPlanes];
+};
+
+/// Whether plane i of c is present in some lane (stiffness > 0).
+template <class T>
+[[gnu::always_inline]] inline bool plane_present(const PlantCoefficients<T>& c, std::size_t i) {
+  return any(c.planes[i].stiffness_N_per_m > broadcast<T>(0.0));
+}
+
+/// Every lane's surface a frictionless ceiling of the linear law (is_linear_ceiling) and no
+/// further plane: the environment the ceiling branch of the contact law serves alone.
+template <class T>
+[[gnu::always_inline]] inline bool is_plain_ceiling(const PlantCoefficients<T>& c) {
+  if (!is_linear_ceiling(c.surface)) return false;
+  for (std::size_t i = 0; i < kMaxPlanes; ++i) {
+    if (plane_present(c, i)) return false;
+  }
+  return true;
+}
+
+/// The environment's wrench at a flat state s: the surface's contact at the tool
+/// (contact_wrench_at, its f_e and force), and the further planes' forces and torques added
+/// (planes_force_W_N, torque_B_Nm), each plane touched at the tool or at the centre of gravity
+/// (SurfaceParams::touches_tool, held in tool_planes: bit i for plane i). kCeiling: is_plain_ceiling
+/// (no planes). `anchors`: the friction anchors, or null.
+template <bool kCeiling, class T, std::size_t n>
+[[gnu::always_inline]] inline ContactWrench<T> environment_wrench(
+    const PlantCoefficients<T>& c, const ToolOffset& tool, unsigned tool_planes,
+    const std::array<T, n>& s, const T (&z_W_in_B)[3], const FrictionAnchors<T>* anchors) {
+  ContactWrench<T> w = contact_wrench_at<kCeiling>(
+      c.surface, tool, s, z_W_in_B, kCeiling || anchors == nullptr ? nullptr : &anchors->of[0]);
+  if constexpr (!kCeiling) {
+    for (std::size_t i = 0; i < kMaxPlanes; ++i) {
+      if (!plane_present(c, i)) continue;
+      const bool at_tool = ((tool_planes >> i) & 1u) != 0;
+      const ContactWrench<T> p = contact_wrench_at<false>(
+          c.planes[i], at_tool ? tool : ToolOffset{}, s, z_W_in_B,
+          anchors == nullptr ? nullptr : &anchors->of[1 + i]);
+      for (int k = 0; k < 3; ++k) {
+        w.planes_force_W_N[k] =
+            w.planes_force_W_N[k] + (p.force_normal_W_N[k] + p.force_tangential_W_N[k]);
+        w.torque_B_Nm[k] = w.torque_B_Nm[k] + p.torque_B_Nm[k];
+      }
+    }
+  }
+  return w;
+}
+
 /// update_friction_anchor (surface.hpp) at a flat state s.
 template <class T, std::size_t n>
 [[gnu::always_inline]] inline void update_friction_anchor_at(const SurfaceCoefficients<T>& c,
@@ -77,6 +130,24 @@ template <class T, std::size_t n>
   const T q_WB[4] = {s[6], s[7], s[8], s[9]};
   const T w_B[3] = {s[10], s[11], s[12]};
   update_friction_anchor(c, tool, p_W, v_W, q_WB, z_W_in_B, w_B, anchor);
+}
+
+/// Every friction anchor moved to the flat state s (update_friction_anchor_at): the surface's
+/// and each present plane's. The general branch's.
+template <class T, std::size_t n>
+[[gnu::always_inline]] inline void update_friction_anchors_at(const PlantCoefficients<T>& c,
+                                                              const ToolOffset& tool,
+                                                              unsigned tool_planes,
+                                                              const std::array<T, n>& s,
+                                                              const T (&z_W_in_B)[3],
+                                                              FrictionAnchors<T>& anchors) {
+  update_friction_anchor_at(c.surface, tool, s, z_W_in_B, anchors.of[0]);
+  for (std::size_t i = 0; i < kMaxPlanes; ++i) {
+    if (!plane_present(c, i)) continue;
+    const bool at_tool = ((tool_planes >> i) & 1u) != 0;
+    update_friction_anchor_at(c.planes[i], at_tool ? tool : ToolOffset{}, s, z_W_in_B,
+                              anchors.of[1 + i]);
+  }
 }
 
 /// The derivative of a flat state: Newton-Euler with the gyroscopic term, quaternion
@@ -116,9 +187,10 @@ template <class T, bool kLag, class Contact>
   // horizontal accelerations' bits, and its vertical one is r22 u_T - f_n.
   const T(&f_n)[3] = f.force_normal_W_N;
   const T(&f_t)[3] = f.force_tangential_W_N;
-  d[3] = ((r02 * U[0] + f_n[0]) + f_t[0]) * c.inverse_mass_per_kg;
-  d[4] = ((r12 * U[0] + f_n[1]) + f_t[1]) * c.inverse_mass_per_kg;
-  d[5] = ((r22 * U[0] + f_n[2]) + f_t[2]) * c.inverse_mass_per_kg - c.gravity_m_s2;
+  const T(&f_p)[3] = f.planes_force_W_N;
+  d[3] = (((r02 * U[0] + f_n[0]) + f_t[0]) + f_p[0]) * c.inverse_mass_per_kg;
+  d[4] = (((r12 * U[0] + f_n[1]) + f_t[1]) + f_p[1]) * c.inverse_mass_per_kg;
+  d[5] = (((r22 * U[0] + f_n[2]) + f_t[2]) + f_p[2]) * c.inverse_mass_per_kg - c.gravity_m_s2;
 
   // q_dot = 1/2 q (x) (0, w), Hamilton product, on the (x, y, z, w) coefficient order.
   d[6] = 0.5 * (qw * wx + qy * wz - qz * wy);

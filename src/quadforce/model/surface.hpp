@@ -68,11 +68,19 @@ struct SurfaceParams {
   double yaw_friction_rate_scale_rad_s = 0.1;
   /// Friction along the surface at the tool point (off by default).
   FrictionParams friction;
+  /// Of a further plane (PlantModel::planes): whether it touches the vehicle at its centre of
+  /// gravity (a ground under a vehicle without landing gear) or at the tool. The surface itself
+  /// is always touched at the tool.
+  bool touches_tool = false;
 
   /// The signed distance (m) from the world origin to the plane along -normal: -normal . point
   /// (for the default ceiling its height z_e).
   double distance_m() const { return -normal_W.dot(point_W_m); }
 };
+
+/// How many further planes (PlantModel::planes: a ground, walls) a scenario may have beside its
+/// surface.
+inline constexpr std::size_t kMaxPlanes = 3;
 
 /// The surface's numbers per lane (T = double or Lanes4), in the form the law reads them.
 template <class T>
@@ -136,8 +144,12 @@ struct ContactWrench {
   T force_normal_W_N[3];
   T force_tangential_W_N[3];
   /// The torque on the vehicle about its centre of gravity, in body frame (N m): the force's
-  /// lever (tool away from the centre) and the spin friction.
+  /// lever (tool away from the centre) and the spin friction; with the further planes
+  /// (environment_wrench), theirs too.
   T torque_B_Nm[3];
+  /// The further planes' force on the vehicle (environment_wrench; N, world frame): -0 without
+  /// them, as a force that is zero.
+  T planes_force_W_N[3];
 };
 
 /// The contact at one instant (one episode), as the trajectory records it.
@@ -150,8 +162,11 @@ struct ContactState {
   Vec3 force_W_N = Vec3::Zero();
   /// Its tangential part (N, world frame): friction along the surface.
   Vec3 force_tangential_W_N = Vec3::Zero();
-  /// Torque on the vehicle about its centre of gravity, in body frame (N m).
+  /// Torque on the vehicle about its centre of gravity, in body frame (N m), the further
+  /// planes' included.
   Vec3 torque_B_Nm = Vec3::Zero();
+  /// The further planes' force on the vehicle (N, world frame).
+  Vec3 planes_force_W_N = Vec3::Zero();
 };
 
 /// Rows 0 and 1 of the rotation of q / |q| (coefficients x, y, z, w; any non-zero q): the
@@ -311,7 +326,8 @@ template <bool kCeiling, class T>
                        zero,
                        {neutral, neutral, neutral},
                        {neutral, neutral, neutral},
-                       {zero, zero, zero}};
+                       {zero, zero, zero},
+                       {neutral, neutral, neutral}};
 
   // g . a for a vector a. kCeiling: g = (0, 0, 1) and g . a is a_z, exactly (the general sum
   // gives the same value but for the sign of a zero); with it the horizontal forces are the
@@ -493,6 +509,7 @@ inline ContactState contact_state_of(const ContactWrench<double>& f) {
       Vec3(f.force_tangential_W_N[0], f.force_tangential_W_N[1], f.force_tangential_W_N[2]);
   c.force_W_N = normal + c.force_tangential_W_N;
   c.torque_B_Nm = Vec3(f.torque_B_Nm[0], f.torque_B_Nm[1], f.torque_B_Nm[2]);
+  c.planes_force_W_N = Vec3(f.planes_force_W_N[0], f.planes_force_W_N[1], f.planes_force_W_N[2]);
   return c;
 }
 
