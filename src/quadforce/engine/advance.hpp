@@ -287,9 +287,13 @@ template <class C, bool kPause, class Control, class Observer, class OnEnd>
     }
   };
 
-  // Lane `lane`'s references: the schedules at its time.
+  // Lane `lane`'s references: the schedules at its time, written into the lanes only when they
+  // may have moved (the lanes keep them from update to update; a control policy may change
+  // force_N, and then writes it at every update).
   const auto scheduled = [&](std::size_t lane) QUADFORCE_STAGE -> const ReferencesAt& {
-    const ReferencesAt& r = lanes.references[lane]->at(lane_value(s.t_s, lane));
+    ReferenceTracker& tracker = *lanes.references[lane];
+    const ReferencesAt& r = tracker.at(lane_value(s.t_s, lane));
+    if (!tracker.take_moved()) return r;
     set_lane(s.reference.z_m, lane, r.z_m);
     set_lane(s.reference.roll_rad, lane, r.roll_rad);
     set_lane(s.reference.pitch_rad, lane, r.pitch_rad);

@@ -446,7 +446,10 @@ struct LaneEngine final : BatchEngine {
       // The lanes that ran hold their signals until asked for (EpisodeBatch::signals, observe).
       for (std::size_t lane = 0; lane < kWidth; ++lane) {
         if (lanes.running[lane]) b.episodes_[first + lane].signals_current = false;
-        if (paused[lane]) copy_the_lane<kIsLanes<L>>(g, e.before_step, lane);
+        if (paused[lane]) {
+          copy_the_lane<kIsLanes<L>>(g, e.before_step, lane);
+          lanes.references[lane]->mark_moved();  // its references' copy came back with it
+        }
       }
     }
   }

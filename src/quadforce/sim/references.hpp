@@ -53,6 +53,7 @@ class ReferenceTracker {
  public:
   explicit ReferenceTracker(const References& references) : references_(&references) {}
   void reset() {
+    moved_ = true;
     held_ = {};
     ramp_count_ = 0;
     all_from_s_ = kNever;
@@ -63,13 +64,25 @@ class ReferenceTracker {
   const ReferencesAt& at(double t_s) {
     if (!(t_s >= all_from_s_ && t_s < all_until_s_)) {
       refresh(t_s);
+      moved_ = true;
     } else {
       for (std::size_t i = 0; i < ramp_count_; ++i) {
         value(ramping_[i]) = held_[ramping_[i]].ramp.value_at(t_s);
       }
+      moved_ = moved_ || ramp_count_ > 0;
     }
     return current_;
   }
+  /// Whether a value may have changed since the last take_moved() (false: every at() since then
+  /// gave the same numbers), so that a copy of them may be kept; and it starts over. True after
+  /// reset.
+  bool take_moved() {
+    const bool moved = moved_;
+    moved_ = false;
+    return moved;
+  }
+  /// The next take_moved() gives true: for a holder whose copy of the values was set back.
+  void mark_moved() { moved_ = true; }
 
  private:
   static constexpr double kNever = std::numeric_limits<double>::infinity();
@@ -115,6 +128,7 @@ class ReferenceTracker {
   ReferencesAt current_;
   double all_from_s_ = kNever;  ///< every value holds or ramps over [all_from_s_, all_until_s_)
   double all_until_s_ = -kNever;
+  bool moved_ = true;
 };
 
 }  // namespace quadforce
