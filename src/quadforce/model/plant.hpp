@@ -121,7 +121,7 @@ class Plant {
   bool has_lag_;
   ToolOffset tool_;  ///< the tool offset as contact_wrench takes it
   unsigned tool_planes_;  ///< bit i: plane i touches at the tool
-  bool ceiling_;     ///< a linear ceiling, normal (0, 0, -1): the law's ceiling branch
+  bool ceiling_;     ///< is_plain_ceiling: the law's ceiling branch serves it alone
 };
 
 template <bool kLag>
