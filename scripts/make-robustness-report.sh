@@ -2,7 +2,10 @@
 # Regenerates docs/robustness.md's figures (docs/robustness/figures/) and its table of the
 # issue-16 targets (the block between <!-- targets:begin --> and <!-- targets:end -->), from
 # four sweeps: the paper's controller (paper-force) and the hybrid mode (force-robust), each over
-# k_e x true ceiling height and k_e x f_d. About 10 s of sweeps and 30 s of drawing.
+# k_e x true ceiling height and k_e x f_d; and the block between <!-- offset:begin --> and
+# <!-- offset:end --> from two more: press-offset-tool over k_e x mu_static, under position
+# control (the built-in) and the paper's attitude structure. About 20 s of sweeps and 40 s of
+# drawing.
 # Usage: scripts/make-robustness-report.sh [path/to/quadforce]   (run from the repository root)
 set -eu
 bin=${1:-build/release/src/quadforce/cli/quadforce}
@@ -21,6 +24,20 @@ for scenario in paper-force force-robust; do
   "$bin" plot "$work/$scenario-force" --x environment.surface.stiffness --y references.force \
     --metric force_settling_after_contact_s --metric impact_peak_force_N \
     --out "$work/fig-$scenario-force" >/dev/null
+done
+# The offset tool: k_e x the breakaway coefficient; mu_kinetic 0.1 throughout (it must not
+# exceed mu_static; a tool that holds never uses it).
+mu="environment.surface.friction.static=0.1:1.0:4"
+for structure in position attitude; do
+  "$bin" sweep press-offset-tool --set "controller.horizontal=$structure" \
+    --set environment.surface.friction.kinetic=0.1 --param "$stiffness" --param "$mu" \
+    --out "$work/offset-$structure" >/dev/null
+  "$bin" plot "$work/offset-$structure" --x environment.surface.stiffness \
+    --y environment.surface.friction.static --metric tool_lateral_drift_m \
+    --metric force_settling_after_contact_s --out "$work/fig-offset-$structure" >/dev/null
+  "$bin" sweep press-offset-tool --set "controller.horizontal=$structure" \
+    --set "environment.surface.friction={static: 0, kinetic: 0}" --param "$stiffness" \
+    --out "$work/offset-$structure-frictionless" >/dev/null
 done
 rm -rf "$figures"
 mkdir -p "$figures"
@@ -98,7 +115,35 @@ docs = open(path, encoding="utf-8").read()
 if "<!-- targets:begin -->" not in docs:
     sys.exit(f"{path} has no <!-- targets:begin --> block")
 docs = re.sub(r"(?ms)^<!-- targets:begin -->\n.*?^<!-- targets:end -->\n", lambda _: block, docs)
+
+def offset(name):
+    rs = rows(name)
+    n = len(rs)
+    drift = [num(r, "tool_lateral_drift_m") for r in rs]
+    held = sum(d is not None and d <= 0.01 for d in drift)
+    settled = sum(r["force_settling_time_from_start_s"] != "" for r in rs)
+    statuses = {}
+    for r in rs:
+        statuses[r["status"]] = statuses.get(r["status"], 0) + 1
+    worst = max((d for d in drift if d is not None), default=math.nan)
+    tilt = max(float(r["max_tilt_rad"]) for r in rs)
+    slip = max(float(r["slip_time_s"]) for r in rs)
+    return [f"{held}/{n}", f"{worst:.3g}", f"{settled}/{n}", f"{slip:.3g}", f"{tilt:.2g}",
+            ", ".join(f"{v} {k}" for k, v in sorted(statuses.items()))]
+
+head = ["structure", "drift <= 0.01 m", "worst drift (m)", "force settled", "most slip (s)",
+        "max tilt (rad)", "status"]
+lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+for label, name in (("position control (press-offset-tool)", "offset-position"),
+                    ("paper's structure (controller.horizontal attitude)", "offset-attitude"),
+                    ("position control, frictionless (7 k_e)", "offset-position-frictionless"),
+                    ("paper's structure, frictionless (7 k_e)", "offset-attitude-frictionless")):
+    lines.append("| " + " | ".join([label] + offset(name)) + " |")
+block = "<!-- offset:begin -->\n" + "\n".join(lines) + "\n<!-- offset:end -->\n"
+if "<!-- offset:begin -->" not in docs:
+    sys.exit(f"{path} has no <!-- offset:begin --> block")
+docs = re.sub(r"(?ms)^<!-- offset:begin -->\n.*?^<!-- offset:end -->\n", lambda _: block, docs)
 open(path, "w", encoding="utf-8").write(docs)
-print(f"{path}: targets table written")
+print(f"{path}: targets and offset tables written")
 PY
 echo "figures in $figures"

@@ -30,7 +30,8 @@ quadforce_test_suite(quadforce_core_tests "model;lanes;control;sim" quadforce_co
 # They run the lanes' kernels compiled here, for the baseline instruction set; Lanes4 passes
 # only between their inline functions (see src/quadforce/CMakeLists.txt).
 set_source_files_properties(lanes/lanes_rk4_test.cpp lanes/lanes_laws_test.cpp
-                            sim/tick_metrics_test.cpp model/contact_test.cpp PROPERTIES
+                            sim/tick_metrics_test.cpp sim/surface_metrics_test.cpp
+                            model/contact_test.cpp PROPERTIES
                             COMPILE_OPTIONS "-Wno-psabi;-ffp-contract=off")
 # ZLIB: mcap_writer_test recomputes MCAP's CRCs with zlib itself.
 find_package(ZLIB REQUIRED)

@@ -49,6 +49,7 @@ STATUS_STYLE = {
     "diverged": {"hatch": "xxx", "marker": "X", "label": "diverged"},
     "unstable": {"hatch": "///", "marker": "v", "label": "unstable"},
     "no_contact": {"hatch": "ooo", "marker": "o", "label": "no contact"},
+    "drifted": {"hatch": "\\\\\\", "marker": "D", "label": "drifted"},
     "rejected": {"hatch": "...", "marker": "s", "label": "rejected (value refused)"},
 }
 STATUSES = ("ok",) + tuple(STATUS_STYLE)

@@ -9,6 +9,7 @@ add_library(quadforce_core
   control/admittance_filter.cpp
   control/flight_controller.cpp
   control/force_controller.cpp
+  control/geometric_controller.cpp
   control/paper_controller.cpp
   control/pid.cpp
   control/rotor_replay.cpp
@@ -22,6 +23,7 @@ add_library(quadforce_core
   engine/episode_batch.cpp
   kinds/contact_analysis.cpp
   kinds/controller_registry.cpp
+  kinds/geometric_kind.cpp
   kinds/paper_controller_params.cpp
   kinds/paper_kind.cpp
   kinds/scenario_check.cpp)
@@ -40,6 +42,7 @@ target_compile_options(quadforce_core PRIVATE -fno-math-errno -ffp-contract=off)
 # Lanes4 values pass between inline functions of this file only; GCC's note that their ABI
 # differs with and without AVX does not concern them.
 set_source_files_properties(engine/run_loops.cpp engine/episode_batch.cpp kinds/paper_kind.cpp
+                            kinds/geometric_kind.cpp
                             PROPERTIES COMPILE_OPTIONS "-Wno-psabi")
 
 add_subdirectory(io)

@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <cstdlib>
+#include <memory>
 #include <new>
 #include <vector>
 
@@ -116,6 +117,36 @@ TEST(NoAllocation, ControllerAndFilterUpdatesAllocateNothing) {
     in.t_s = i * 0.001;
     commander.update(in, 0.001, out);
     filter.step(1.0);
+  }
+  EXPECT_EQ(g_allocations.load() - before, 0);
+}
+
+TEST(NoAllocation, AGeometricEpisodeAndItsUpdatesAllocateNothing) {
+  // controller.kind geometric pressing the ceiling through its force loop along the normal.
+  Scenario s;
+  s.name = "alloc-geometric";
+  s.time = TimeSettings{6.0, 0.001, 0.001, 0.001};
+  s.controller_kind = "geometric";
+  s.controller_params = defaults_of(controller_registry().params("geometric"));
+  s.references.z_m = Schedule(4.9, {{1.0, 5.01, 1.0}});
+  s.references.force_N = Schedule(5.0);
+  s.force_control.mode = ForceControlMode::kForceError;
+  s.force_control.filter = AdmittanceParams{1.0, 20.0, 0.0};
+  s.initial.position_W_m = Vec3(0.0, 0.0, 4.9);
+  const std::unique_ptr<Controller> commander = controller_registry().make(s);
+  const Simulator sim(s);
+  long long before = g_allocations.load();
+  const RunSummary r = sim.run(*commander, nullptr);
+  long long during = g_allocations.load() - before;
+  ASSERT_TRUE(r.contact_time_s.has_value());
+  EXPECT_EQ(during, 0) << during << " allocations in " << r.physics_steps << " steps";
+  ControllerInput in;
+  in.f_contact_N = 1.0;
+  ControllerOutput out;
+  before = g_allocations.load();
+  for (int i = 0; i < 1000; ++i) {
+    in.t_s = i * 0.001;
+    commander->update(in, 0.001, out);
   }
   EXPECT_EQ(g_allocations.load() - before, 0);
 }

@@ -86,7 +86,8 @@ TEST_F(Cli, ListShowsTheBuiltinScenarios) {
   std::vector<std::string> names;
   for (std::string line; std::getline(lines, line);) names.push_back(line.substr(0, line.find(' ')));
   EXPECT_EQ(names, (std::vector<std::string>{"force-robust", "paper-altitude", "paper-force",
-                                             "paper-force-damped", "take-off-and-land"}))
+                                             "paper-force-damped", "press-offset-tool",
+                                             "take-off-and-land", "wall-press"}))
       << r.out;
   EXPECT_TRUE(contains(r.out, "Table 1 / Fig. 5"));
   EXPECT_TRUE(contains(r.out, "Table 2 / Fig. 6"));
@@ -154,7 +155,11 @@ TEST_F(Cli, RunWritesTheThreeFiles) {
                       "impact_peak_time_s", "peak_force_N", "peak_force_time_s",
                       "force_overshoot_N", "contact_losses", "force_error_zero_crossings",
                       "force_rms_error_N", "rotor_saturation_s", "final_force_N", "final_z_m",
-                      "max_penetration_m", "max_tilt_rad", "yaw_rmse_rad", "steps",
+                      "max_penetration_m", "max_tilt_rad", "yaw_rmse_rad",
+                      "tool_lateral_drift_m", "slip_time_s", "plane0_peak_force_N",
+                      "plane0_max_penetration_m", "plane1_peak_force_N",
+                      "plane1_max_penetration_m", "plane2_peak_force_N",
+                      "plane2_max_penetration_m", "steps",
                       "diverged_time_s", "diverged_cause", "wall_time_s"}));
   EXPECT_EQ(j.at("scenario"), "paper-force");
   EXPECT_EQ(j.at("duration_s"), 11.0);

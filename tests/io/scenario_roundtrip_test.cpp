@@ -179,7 +179,8 @@ TEST(ScenarioRoundTrip, BuiltinScenarios) {
   std::vector<std::string> names;
   for (const io::BuiltinScenario& b : builtins) names.push_back(b.name);
   EXPECT_EQ(names, (std::vector<std::string>{"force-robust", "paper-altitude", "paper-force",
-                                             "paper-force-damped", "take-off-and-land"}));
+                                             "paper-force-damped", "press-offset-tool",
+                                             "take-off-and-land", "wall-press"}));
   for (const io::BuiltinScenario& b : builtins) {
     SCOPED_TRACE(b.name);
     const Scenario s = load_scenario(*io::builtin_source(b.name));

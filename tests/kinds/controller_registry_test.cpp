@@ -111,7 +111,7 @@ TEST(ControllerRegistry, ARegisteredKindRunsAndItsUnsetSignalsShowTheCommandsWre
   ControllerRegistry registry;
   registry.add("hover_thrust", "m g / 4 on each rotor",
                [](const Scenario& s) { return std::make_unique<HoverThrust>(s); });
-  EXPECT_EQ(registry.kinds(), (std::vector<std::string>{"hover_thrust", "paper"}));
+  EXPECT_EQ(registry.kinds(), (std::vector<std::string>{"geometric", "hover_thrust", "paper"}));
   Scenario s = pressing_scenario();
   s.controller_kind = "hover_thrust";
   s.initial.position_W_m = Vec3(0.0, 0.0, 1.0);  // far from the ceiling, at rest

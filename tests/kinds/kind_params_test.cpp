@@ -180,13 +180,15 @@ TEST_F(KindParams, OneWrittenBesideTheKindIsRefusedWithWhereItGoes) {
             "lift.yaml:10: controller.thrust_scale: unknown key 'thrust_scale'; it is a "
             "parameter of controller kind kind_params_test_lift, written under "
             "controller.params (controller.params.thrust_scale); the keys here are: altitude, "
-            "derivative, horizontal, kind, max_tilt, params, pitch, position, roll, yaw");
+            "contact_moment, derivative, horizontal, kind, max_tilt, params, pitch, position, "
+            "roll, yaw");
   // An unknown key before it is reported first, as unknown keys are.
   io::ScenarioSource both = file_with("");
   both.text += "  gain: 2\n  thrust_scale: 1.2\n";
   EXPECT_EQ(load_error(both),
             "lift.yaml:10: controller.gain: unknown key 'gain'; the keys here are: altitude, "
-            "derivative, horizontal, kind, max_tilt, params, pitch, position, roll, yaw");
+            "contact_moment, derivative, horizontal, kind, max_tilt, params, pitch, position, "
+            "roll, yaw");
 }
 
 TEST_F(KindParams, SetReachesThemAndItsRefusalsNameTheSet) {

@@ -51,6 +51,7 @@ struct Case {
   CorrectionSign sign;
   DerivativeSource derivative;
   HorizontalMode horizontal = HorizontalMode::kAttitude;
+  ContactMoment contact_moment = ContactMoment::kIgnored;
 };
 
 TEST(LanesLaws, ClosedLoopLawInLanesGivesEachLanesBits) {
@@ -69,6 +70,10 @@ TEST(LanesLaws, ClosedLoopLawInLanesGivesEachLanesBits) {
       // meets its bound in others.
       {"position loop", ForceControlMode::kForceError, EngageMode::kOnContact,
        CorrectionSign::kRaiseOnDeficit, DerivativeSource::kError, HorizontalMode::kPosition},
+      // Per lane another tool, surface normal and attitude.
+      {"contact moment compensated", ForceControlMode::kForceError, EngageMode::kOnContact,
+       CorrectionSign::kRaiseOnDeficit, DerivativeSource::kError, HorizontalMode::kPosition,
+       ContactMoment::kCompensated},
   };
   const double dt = 1e-3;
   for (const Case& c : cases) {
@@ -97,11 +102,18 @@ TEST(LanesLaws, ClosedLoopLawInLanesGivesEachLanesBits) {
       g.position.mode = c.horizontal;
       g.position.gains = {4.0 + d, 0.5 * d, 2.8, 0.2 + 0.3 * d};
       g.position.max_tilt_rad = 0.2 + 0.1 * d;
+      g.contact_moment = c.contact_moment;
       FlightControllerModel m{1.0 + 0.1 * d, 9.81 - 0.01 * d, 0.25 + 0.01 * d, 0.0383};
+      m.tool_offset_B_m[0] = 0.05 * d;
+      m.tool_offset_B_m[1] = -0.02 * d;
+      m.tool_offset_B_m[2] = 0.1;
+      m.surface_normal_W[0] = i == 3 ? -1.0 : 0.0;  // lane 3 presses a wall
+      m.surface_normal_W[2] = i == 3 ? 0.0 : -1.0;
       const ForceController force(f, dt);
       scalar_coefficients[i] = {force.coefficients(), flight_controller_coefficients(g, m),
-                                position_loop_coefficients(g.position, m.gravity_m_s2)};
-      structure = {force.structure(), g.derivative, g.position.mode};
+                                position_loop_coefficients(g.position, m.gravity_m_s2),
+                                contact_moment_coefficients(m)};
+      structure = {force.structure(), g.derivative, g.position.mode, g.contact_moment};
     }
     const ClosedLoopCoefficients<Lanes4> lane_coefficients = lanes_of<ClosedLoopCoefficients>(
         scalar_coefficients);
@@ -113,7 +125,9 @@ TEST(LanesLaws, ClosedLoopLawInLanesGivesEachLanesBits) {
       std::array<FlightSignals<double>, kLanes> s;
       std::array<PositionSignals<double>, kLanes> p;
       std::array<double, kLanes> f_measured, f_desired;
+      std::array<std::array<double, 4>, kLanes> q;  // a tilted attitude, not quite unit
       Lanes4 fl{}, fdl{};
+      Lanes4 ql[4] = {};
       for (std::size_t i = 0; i < kLanes; ++i) {
         // The yaw reference sits near +pi and the yaw near -pi: the wrapped error leaves
         // [-pi, pi) in some lanes at some steps and takes the scalar path there.
@@ -132,15 +146,19 @@ TEST(LanesLaws, ClosedLoopLawInLanesGivesEachLanesBits) {
         f_desired[i] = 5.0 + double(i);
         fl[i] = f_measured[i];
         fdl[i] = f_desired[i];
+        q[i] = {wave(i, step, 0.05, 0.0), wave(i, step + 3, 0.05, 0.0),
+                wave(i, step + 9, 0.4, 0.0), 1.0 + wave(i, step, 1e-6, 0.0)};
+        for (int j = 0; j < 4; ++j) ql[j][i] = q[i][static_cast<std::size_t>(j)];
       }
       const FlightSignals<Lanes4> sl = lanes_of<FlightSignals>(s);
       const PositionSignals<Lanes4> pl = lanes_of<PositionSignals>(p);
       const ClosedLoopOutput<Lanes4> o =
-          closed_loop_law(lane_coefficients, structure, lane_memory, t, sl, pl, fl, fdl, dt);
+          closed_loop_law(lane_coefficients, structure, lane_memory, t, sl, pl, ql, fl, fdl, dt);
       for (std::size_t i = 0; i < kLanes; ++i) {
+        const double qi[4] = {q[i][0], q[i][1], q[i][2], q[i][3]};
         const ClosedLoopOutput<double> e =
             closed_loop_law(scalar_coefficients[i], structure, scalar_memory[i], t, s[i], p[i],
-                            f_measured[i], f_desired[i], dt);
+                            qi, f_measured[i], f_desired[i], dt);
         ASSERT_EQ(o.force.engaged[i] != 0, e.force.engaged) << "step " << step << ", lane " << i;
         expect_lane(o.force.z_c_m, i, e.force.z_c_m, "z_c");
         expect_lane(o.force.z_cmd_m, i, e.force.z_cmd_m, "z_cmd");

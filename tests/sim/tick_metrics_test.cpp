@@ -2,6 +2,7 @@
 // value worked out on paper, one episode and four in lanes, and their place in metric_fields.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <string>
@@ -101,12 +102,16 @@ TEST(TickMetrics, EachLaneGetsTheBitsOfItsEpisodeAlone) {
   }
 }
 
-TEST(TickMetrics, TheirFieldsComeBeforeStepsInTheMetricList) {
+TEST(TickMetrics, TheirFieldsComeAfterFinalForceInTheMetricList) {
   std::vector<std::string> names;
   for (const MetricField& f : metric_fields()) names.push_back(f.name);
-  const std::vector<std::string> tail(names.end() - 6, names.end());
-  EXPECT_EQ(tail, (std::vector<std::string>{"final_z_m", "max_penetration_m", "max_tilt_rad",
-                                            "yaw_rmse_rad", "steps", "diverged_time_s"}));
+  const auto first = std::find(names.begin(), names.end(), "final_force_N");
+  ASSERT_LT(first + 6, names.end());
+  EXPECT_EQ(std::vector<std::string>(first, first + 6),
+            (std::vector<std::string>{"final_force_N", "final_z_m", "max_penetration_m",
+                                      "max_tilt_rad", "yaw_rmse_rad", "tool_lateral_drift_m"}));
+  EXPECT_EQ(std::vector<std::string>(names.end() - 2, names.end()),
+            (std::vector<std::string>{"steps", "diverged_time_s"}));
   RunSummary r;
   r.max_tilt_rad = 0.25;
   for (const MetricField& f : metric_fields()) {

@@ -41,7 +41,9 @@ constexpr const char* kMetrics =
     "contact_time_s,force_settling_after_contact_s,force_settling_time_from_start_s,"
     "impact_peak_force_N,impact_peak_time_s,peak_force_N,peak_force_time_s,force_overshoot_N,"
     "contact_losses,force_error_zero_crossings,force_rms_error_N,rotor_saturation_s,"
-    "final_force_N,final_z_m,max_penetration_m,max_tilt_rad,yaw_rmse_rad,steps,"
+    "final_force_N,final_z_m,max_penetration_m,max_tilt_rad,yaw_rmse_rad,tool_lateral_drift_m,"
+    "slip_time_s,plane0_peak_force_N,plane0_max_penetration_m,plane1_peak_force_N,"
+    "plane1_max_penetration_m,plane2_peak_force_N,plane2_max_penetration_m,steps,"
     "diverged_time_s";
 
 /// A sweep with a grid and a random param: 3 x 4 = 12 runs.
@@ -80,7 +82,8 @@ TEST(SweepRun, ResultsCsvFormat) {
         std::to_string(m.contact_losses) + "," + std::to_string(m.force_error_zero_crossings) +
         "," + f(m.force_rms_error_N) + "," + f(m.rotor_saturation_s) + "," +
         f(m.final_force_N) + "," + f(m.final_z_m) + "," + f(m.max_penetration_m) + "," +
-        f(m.max_tilt_rad) + "," + f(m.yaw_rmse_rad) + "," + std::to_string(m.physics_steps) +
+        f(m.max_tilt_rad) + "," + f(m.yaw_rmse_rad) + "," + f(m.tool_lateral_drift_m) + "," +
+        f(m.slip_time_s) + ",,,,,,," + std::to_string(m.physics_steps) +
         ",," + quadforce::status_name(m.status) + ",";
     EXPECT_EQ(lines[r + 1], expected);
   }
@@ -101,7 +104,7 @@ TEST(SweepRun, DivergedAndRejectedRunsAreRows) {
   EXPECT_EQ(results.outcomes[3].status, RunStatus::kDiverged);
   const std::vector<std::string> lines = lines_of(results_csv(plan, results.outcomes));
   ASSERT_EQ(lines.size(), 5u);
-  const std::string empty_metrics(19, ',');
+  const std::string empty_metrics(27, ',');
   EXPECT_EQ(lines[1], "0,0.001,-1" + empty_metrics +
                           ",rejected,\"--set vehicle.mass=-1: vehicle.mass: expected a number in "
                           "(0, 1000) (kg; a heavier value suggests grams), got -1\"");
@@ -380,7 +383,7 @@ TEST(SweepFile, DerivedDefaultsAndMessagesRepeatToo) {
   const SweepPlan plan(d);
   EXPECT_EQ(plan.scenario(1).time.output_dt_s, 0.004);
   const std::string csv = results_of(plan, 1);
-  EXPECT_TRUE(contains(csv, "2,0.003,0.001" + std::string(19, ',') + ",rejected,\"")) << csv;
+  EXPECT_TRUE(contains(csv, "2,0.003,0.001" + std::string(27, ',') + ",rejected,\"")) << csv;
   const SweepPlan again(parse_sweep_yaml(sweep_yaml(plan, {}), "elsewhere/sweep.yaml"));
   EXPECT_EQ(results_of(again, 2), csv);
 }
@@ -465,3 +468,27 @@ TEST(SweepFile, StrictReading) {
 }
 
 }  // namespace
+
+TEST(SweepRun, AToolAwayFromTheCentreRunsAloneWithTheMetricsOfItsRun) {
+  // Lanes implement the contact of a tool at the centre of gravity: a sweep of an offset tool
+  // runs each run alone (it once handed them to the lanes, which refused the batch).
+  quadforce::sweep::SweepDefinition d;
+  d.base = quadforce::sweep::BaseScenario::from(
+      *quadforce::io::builtin_source("press-offset-tool"), {"duration=12"});
+  d.params.push_back(quadforce::sweep::parse_param("environment.surface.stiffness=500,1000,2000"));
+  const SweepPlan plan(d);
+  quadforce::sweep::ExecuteOptions options;
+  options.threads = 1;
+  const quadforce::sweep::SweepResults results = quadforce::sweep::execute(plan, options);
+  ASSERT_EQ(results.outcomes.size(), 3u);
+  for (std::size_t r = 0; r < 3; ++r) {
+    const quadforce::Scenario s = plan.scenario(r);
+    quadforce::PaperController c(paper_controller_params(s));
+    const quadforce::RunSummary alone = quadforce::Simulator(s).run(c, nullptr);
+    const quadforce::RunSummary& swept = results.outcomes[r].summary;
+    EXPECT_EQ(results.outcomes[r].status, RunStatus::kOk) << results.outcomes[r].message;
+    EXPECT_EQ(swept.tool_lateral_drift_m, alone.tool_lateral_drift_m) << "run " << r;
+    EXPECT_EQ(swept.peak_force_N, alone.peak_force_N) << "run " << r;
+    EXPECT_EQ(swept.final_z_m, alone.final_z_m) << "run " << r;
+  }
+}

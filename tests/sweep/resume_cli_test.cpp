@@ -102,7 +102,7 @@ TEST_F(SweepResume, SigtermThenResumeGivesTheUninterruptedFiles) {
   std::smatch m;
   ASSERT_TRUE(std::regex_search(
       stopped.err, m,
-      std::regex("quadforce: interrupted: ([0-9]+) of 4000 runs done \\(0 ok, 0 unstable, [0-9]+ no_contact, 0 diverged, 0 "
+      std::regex("quadforce: interrupted: ([0-9]+) of 4000 runs done \\(0 ok, 0 unstable, [0-9]+ no_contact, 0 diverged, 0 drifted, 0 "
                  "rejected\\); their rows are in out/results.partial.csv; continue with the same "
                  "command and --resume\n")))
       << stopped.err;

@@ -49,7 +49,7 @@ TEST_F(SweepCli, WritesResultsAndSweepFile) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(std::regex_search(
       r.out, std::regex("^sweep paper-force: 6 runs on [0-9]+ threads? in [0-9.]+ s \\([0-9.]+ "
-                        "runs/s\\): 6 ok, 0 unstable, 0 no_contact, 0 diverged, 0 rejected\nwrote out/results.csv, "
+                        "runs/s\\): 6 ok, 0 unstable, 0 no_contact, 0 diverged, 0 drifted, 0 rejected\nwrote out/results.csv, "
                         "sweep.yaml\n$")))
       << r.out;
   EXPECT_TRUE(r.err.empty()) << r.err;  // no progress line when stderr is not a terminal
@@ -112,7 +112,7 @@ TEST_F(SweepCli, DivergedRunsAreRowsNotErrors) {
            "--param", "control_dt=0.001,0.01", "--out", "out"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   // The stable run is 0.5 s of the climb toward the ceiling at 5 m: a force task without contact.
-  EXPECT_TRUE(contains(r.out, ": 0 ok, 0 unstable, 1 no_contact, 1 diverged, 0 rejected\n"));
+  EXPECT_TRUE(contains(r.out, ": 0 ok, 0 unstable, 1 no_contact, 1 diverged, 0 drifted, 0 rejected\n"));
   const std::vector<std::string> lines = lines_of(read_file(path("out/results.csv")));
   ASSERT_EQ(lines.size(), 3u);
   EXPECT_TRUE(contains(lines[1], ",no_contact,"));
@@ -125,7 +125,7 @@ TEST_F(SweepCli, AllowRejectedMakesRefusedRunsRows) {
            "--param", "control_dt=0.001,0.01", "--param", "vehicle.mass=-1,1", "--out", "out",
            "--allow-rejected"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_TRUE(contains(r.out, ": 0 ok, 0 unstable, 1 no_contact, 1 diverged, 2 rejected\n"));
+  EXPECT_TRUE(contains(r.out, ": 0 ok, 0 unstable, 1 no_contact, 1 diverged, 0 drifted, 2 rejected\n"));
   EXPECT_TRUE(contains(r.err, "quadforce: note: --set vehicle.mass=-1: vehicle.mass: expected a "
                               "number in (0, "));
   EXPECT_TRUE(contains(r.err, "2 of the 4 runs checked are refused): they are rejected rows "
@@ -284,7 +284,7 @@ TEST_F(SweepCli, InterruptKeepsTheFinishedRowsInTheJournal) {
   std::smatch m;
   ASSERT_TRUE(std::regex_search(r.err, m,
                                 std::regex("quadforce: interrupted: ([0-9]+) of 100000 "
-                                           "runs done \\(0 ok, 0 unstable, ([0-9]+) no_contact, 0 diverged, 0 "
+                                           "runs done \\(0 ok, 0 unstable, ([0-9]+) no_contact, 0 diverged, 0 drifted, 0 "
                                            "rejected\\); their rows are in "
                                            "out/results.partial.csv; continue with the same "
                                            "command and --resume\n")))

@@ -409,7 +409,7 @@ int run_sweep_command(const SweepOptions& o) {
   }
 
   const std::array<std::size_t, sweep::kRunStatusCount> counts = status_counts(journal.text());
-  // "3 ok, 1 unstable, 0 no_contact, 2 diverged, 0 rejected"
+  // "3 ok, 1 unstable, 0 no_contact, 2 diverged, 0 drifted, 0 rejected"
   std::string tally;
   for (std::size_t i = 0; i < counts.size(); ++i) {
     tally += fmt::format("{}{} {}", i == 0 ? "" : ", ", counts[i],

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "quadforce/model/math.hpp"
+#include "quadforce/control/contact_moment.hpp"
 #include "quadforce/control/pid.hpp"
 #include "quadforce/control/position_loop.hpp"
 #include "quadforce/model/vehicle.hpp"
@@ -19,6 +20,9 @@ struct FlightControllerGains {
   DerivativeSource derivative = DerivativeSource::kError;
   /// The horizontal position loop in front of roll and pitch (off: the paper's structure).
   PositionLoopParams position;
+  /// The contact moment of an offset tool (control/contact_moment.hpp): met by the attitude
+  /// PIDs (the paper) or compensated from the measured force.
+  ContactMoment contact_moment = ContactMoment::kIgnored;
 };
 
 /// What the controller knows of the vehicle: the paper assumes m, g, l and C exactly.
@@ -27,6 +31,10 @@ struct FlightControllerModel {
   double gravity_m_s2 = 9.81;
   double arm_length_m = 0.25;
   double yaw_moment_coefficient_m = 0.0383;
+  /// The tool point r_B (m, body frame) and the pressed surface's unit normal n_W (world
+  /// frame, out of the surface): read only by the contact moment's compensation.
+  double tool_offset_B_m[3] = {0.0, 0.0, 0.0};
+  double surface_normal_W[3] = {0.0, 0.0, -1.0};
 };
 
 /// The flight controller's numbers per lane.

@@ -153,7 +153,8 @@ PaperController::PaperController(const PaperControllerParams& params, Checked) {
                               params.model.mass_kg, params.gains.derivative);
   coefficients_ = {force.coefficients(),
                    flight_controller_coefficients(params.gains, params.model),
-                   position_loop_coefficients(params.gains.position, params.model.gravity_m_s2)};
+                   position_loop_coefficients(params.gains.position, params.model.gravity_m_s2),
+                   contact_moment_coefficients(params.model)};
   structure_ = closed_loop_structure(params.force_control, params.gains);
 }
 
@@ -161,7 +162,7 @@ void PaperController::update(const ControllerInput& in, double dt_s,
                              ControllerOutput& out) noexcept {
   const ClosedLoopOutput<double> o = closed_loop_law(
       coefficients_, structure_, memory_, in.t_s, flight_signals_of(in), position_signals_of(in),
-      in.f_contact_N, in.f_desired_N, dt_s);
+      in.q_WB, in.f_contact_N, in.f_desired_N, dt_s);
   out.z_c_m = o.force.z_c_m;
   out.z_cmd_m = o.force.z_cmd_m;
   out.force_control_engaged = o.force.engaged;

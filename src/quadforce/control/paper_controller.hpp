@@ -35,6 +35,7 @@ struct ClosedLoopCoefficients {
   ForceControlCoefficients<T> force;
   FlightControllerCoefficients<T> flight;
   PositionLoopCoefficients<T> position;  ///< read only with HorizontalMode::kPosition
+  ContactMomentCoefficients<T> moment;   ///< read only with ContactMoment::kCompensated
 };
 
 /// What changes the closed loop's law rather than its numbers (the same in every lane).
@@ -42,6 +43,7 @@ struct ClosedLoopStructure {
   ForceControlStructure force;
   DerivativeSource derivative = DerivativeSource::kError;
   HorizontalMode horizontal = HorizontalMode::kAttitude;
+  ContactMoment contact_moment = ContactMoment::kIgnored;
   bool operator==(const ClosedLoopStructure&) const = default;
 };
 
@@ -50,7 +52,14 @@ struct ClosedLoopStructure {
 inline ClosedLoopStructure closed_loop_structure(const ForceControlParams& force,
                                                  const FlightControllerGains& gains) {
   return {{force.mode, force.correction_sign, force.engage}, gains.derivative,
-          gains.position.mode};
+          gains.position.mode, gains.contact_moment};
+}
+
+/// The contact moment's numbers of a controller model.
+inline ContactMomentCoefficients<double> contact_moment_coefficients(
+    const FlightControllerModel& m) {
+  return {{m.tool_offset_B_m[0], m.tool_offset_B_m[1], m.tool_offset_B_m[2]},
+          {m.surface_normal_W[0], m.surface_normal_W[1], m.surface_normal_W[2]}};
 }
 
 template <class T>
@@ -69,13 +78,15 @@ struct ClosedLoopOutput {
 /// One update of the force loop (section 3) around the flight controller (section 2) at time
 /// t_s: the force loop corrects the scheduled altitude s.z_ref_m (eq. 12, z'_d = z_d + z_c),
 /// which the altitude loop then tracks; with HorizontalMode::kPosition the position loop
-/// (control/position_loop.hpp) gives the roll and pitch references from p. Written once for
-/// one lane or several; Time: double, or T for lanes at times of their own.
+/// (control/position_loop.hpp) gives the roll and pitch references from p; with
+/// ContactMoment::kCompensated the torques gain the contact moment's opposite at the measured
+/// attitude q_WB[0..3] (x, y, z, w; control/contact_moment.hpp). Written once for one lane or
+/// several; Time: double, or T for lanes at times of their own.
 template <class T, class Time = double>
 [[gnu::always_inline]] inline ClosedLoopOutput<T> closed_loop_law(
     const ClosedLoopCoefficients<T>& c, const ClosedLoopStructure& structure,
     ClosedLoopMemory<T>& m, const Time& t_s, FlightSignals<T> s, const PositionSignals<T>& p,
-    const T& f_measured_N, const T& f_desired_N, double dt_s) {
+    const T* q_WB, const T& f_measured_N, const T& f_desired_N, double dt_s) {
   ClosedLoopOutput<T> out;
   if (structure.horizontal == HorizontalMode::kPosition) {
     const PositionLoopOutput<T> attitude = position_law(c.position, m.position, p, dt_s);
@@ -91,6 +102,18 @@ template <class T, class Time = double>
     const T extra_N = out.force.thrust_feedforward_N / s.cos_roll_cos_pitch;
     out.flight.U[0] += extra_N;
     for (int i = 0; i < 4; ++i) out.flight.rotor_forces_N[i] += c.flight.rotor_matrix_columns[0][i] * extra_N;
+  }
+  if (structure.contact_moment == ContactMoment::kCompensated) {
+    const T q[4] = {q_WB[0], q_WB[1], q_WB[2], q_WB[3]};
+    T tau_B_Nm[3];
+    contact_moment_feedforward(c.moment, q, f_measured_N, tau_B_Nm);
+    for (int j = 0; j < 3; ++j) {
+      out.flight.U[1 + j] = out.flight.U[1 + j] + tau_B_Nm[j];
+      for (int i = 0; i < 4; ++i) {
+        out.flight.rotor_forces_N[i] =
+            out.flight.rotor_forces_N[i] + c.flight.rotor_matrix_columns[1 + j][i] * tau_B_Nm[j];
+      }
+    }
   }
   return out;
 }

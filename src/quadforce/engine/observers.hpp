@@ -38,8 +38,19 @@ void start_lane_metrics(episode::LaneMetrics<L>& every_tick, std::size_t lane,
   episode::LaneMetrics<double> fresh;
   fresh.band = scenario.metrics.force_band;
   fresh.impact_window_s = scenario.metrics.impact_window_s;
+  const SurfaceCoefficients<double> surface = coefficients_of(scenario.plant.surface);
+  const Vec3& r_B = scenario.plant.vehicle.tool_offset_B_m;
+  for (int i = 0; i < 3; ++i) {
+    fresh.into_surface_W[i] = surface.into_surface_W[i];
+    fresh.tool_B_m[i] = r_B[i];
+  }
+  fresh.tool_offset = !r_B.isZero(0.0);
+  fresh.tilted_surface = surface.into_surface_W[0] != 0.0 || surface.into_surface_W[1] != 0.0;
+  fresh.has_planes = !scenario.plant.planes.empty();
+  fresh.slip_speed_sq = scenario.metrics.slip_speed_m_s * scenario.metrics.slip_speed_m_s;
   every_tick.set_lane_to(lane, fresh);
-  accumulator.emplace(scenario.metrics, scenario.time.duration_s, scenario.time.physics_dt_s);
+  accumulator.emplace(scenario.metrics, scenario.time.duration_s, scenario.time.physics_dt_s,
+                      scenario.plant.planes.size());
 }
 
 /// The run's metrics (sim/metrics.hpp): the every-tick part in lane form, the end windows in
@@ -50,7 +61,10 @@ void start_lane_metrics(episode::LaneMetrics<L>& every_tick, std::size_t lane,
 /// - a step-by-step driver's, kept from step to step in the driver: EveryTick =
 ///   LaneMetrics<L>& (a step of one tick updates it where it is; a copy in and out cost the
 ///   batch some 50 instructions per episode step) and Accumulators an array of pointers.
-template <class L, class Accumulators, class EveryTick = episode::LaneMetrics<L>>
+/// kPlainCeiling: the loop's every lane presses a plain ceiling with the tool at the centre of
+/// gravity (ContactBranch::kCeiling; LaneMetrics::add).
+template <class L, class Accumulators, class EveryTick = episode::LaneMetrics<L>,
+          bool kPlainCeiling = false>
 class RunMetrics {
  public:
   static constexpr std::size_t kLanes = kLanesOf<L>;
@@ -87,7 +101,7 @@ class RunMetrics {
 
   template <class S, class Lanes>
   [[gnu::always_inline]] void observe(const S& s, const Lanes& lanes) {
-    const Mask<L> outside = every_tick_.add(tick_view(s));
+    const Mask<L> outside = every_tick_.template add<kPlainCeiling>(tick_view(s));
     // The windows at the end of the run, per lane: one test on the usual path.
     if (any(s.t_s >= broadcast<L>(end_windows_start_s_))) [[unlikely]] {
       for (std::size_t i = 0; i < lanes.n; ++i) {
@@ -103,7 +117,7 @@ class RunMetrics {
   template <class S, class Lanes>
   void observe_lanes(const S& s, const Lanes& lanes, const Mask<L>& only) {
     const episode::LaneMetrics<L> before = every_tick_;
-    const Mask<L> outside = every_tick_.add(tick_view(s));
+    const Mask<L> outside = every_tick_.template add<kPlainCeiling>(tick_view(s));
     for (std::size_t i = 0; i < lanes.n; ++i) {
       if (!lanes.running[i] || lane_value(only, i) == 0) {
         every_tick_.set_lane_to(i, before.lane(i));

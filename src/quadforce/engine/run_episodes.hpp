@@ -54,7 +54,9 @@ template <class C, class Control>
   s.t_s = time_of(s.tick, first.ticks_per_second(), first.scenario().time.physics_dt_s);
 
   using Accumulators = std::array<std::optional<episode::MetricsAccumulator>, kLanes>;
-  RunMetrics<L, Accumulators> metrics;
+  using Metrics = RunMetrics<L, Accumulators, episode::LaneMetrics<L>,
+                             C::kBranch == ContactBranch::kCeiling>;
+  Metrics metrics;
   for (std::size_t lane = 0; lane < kLanes; ++lane) metrics.restart_lane(lane, lanes.simulator[lane]->scenario());
   // Lane i ends: its metrics, and the divergence that stopped it.
   const auto on_end = [&](std::size_t i, LaneEnd how, const SimulationDiverged* d, long long steps) {
@@ -82,7 +84,7 @@ template <class C, class Control>
   } else {
     Samples samples(sink, first.ticks().output_every,
                     SensorPlan::of(first.scenario().sensors, first.scenario().time.physics_dt_s));
-    BothObservers<RunMetrics<L, Accumulators>, Samples> observers{metrics, samples};
+    BothObservers<Metrics, Samples> observers{metrics, samples};
     advance<C, false>(model, s, lanes, control, observers, on_end);
   }
 }

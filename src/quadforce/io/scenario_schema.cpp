@@ -211,6 +211,8 @@ const NameTable<DerivativeSource> kDerivativeNames{{"error", DerivativeSource::k
 const NameTable<bool> kTouchesNames{{"centre", false}, {"tool", true}};
 const NameTable<HorizontalMode> kHorizontalNames{{"attitude", HorizontalMode::kAttitude},
                                                  {"position", HorizontalMode::kPosition}};
+const NameTable<ContactMoment> kContactMomentNames{{"ignore", ContactMoment::kIgnored},
+                                                   {"compensate", ContactMoment::kCompensated}};
 const NameTable<ForceControlMode> kModeNames{
     {"none", ForceControlMode::kNone},
     {"force", ForceControlMode::kForce},
@@ -416,7 +418,10 @@ struct Tables {
       t.text("kind", [](Scenario& s) -> std::string& { return s.controller_kind; },
              "The controller that flies the run: a kind registered in the controller registry "
              "(kinds/controller_registry.hpp); paper is the paper's controller (eq. 3-13), "
-             "built from the keys below and force_control. A program that links quadforce "
+             "built from the keys below and force_control; geometric is the SE(3) tracking "
+             "controller (Lee et al. 2010) of references.x, .y, .z and .yaw with force_control "
+             "along the surface normal, its gains in controller.params "
+             "(docs/controllers.md#geometric-controller-se3). A program that links quadforce "
              "may register more (examples/feedforward_controller).")
           .choices = [] { return controller_registry().kinds(); };
       t.choice("derivative", [](Scenario& s) -> DerivativeSource& {
@@ -459,6 +464,15 @@ struct Tables {
                "rad", Range{0.0, kPi / 2.0, true, true},
                "The largest tilt the position loop asks for: |a| ≤ g tan(max_tilt); the "
                "integral stops while it clips (controller.horizontal position).");
+      t.choice("contact_moment", [](Scenario& s) -> ContactMoment& {
+                 return s.gains.contact_moment;
+               }, kContactMomentNames,
+               "The torque r_B × F of the pressing force at an offset tool "
+               "(docs/controllers.md#contact-moment). ignore: the attitude PIDs meet it "
+               "through their error, and friction at the tool carries the rest (the paper). "
+               "compensate: the torques gain −(r_B × f R_WBᵀ n) from the measured normal force "
+               "f, with vehicle.tool_offset and environment.surface.normal as the controller's "
+               "model.");
       t.kind_params(
           "params", [](Scenario& s) -> ControllerParamValues& { return s.controller_params; },
           [](Scenario& s) -> const std::string& { return s.controller_kind; },
@@ -681,6 +695,14 @@ struct Tables {
                "m", kPositive,
                "An altitude error |z_ref − z| that stays below this never counts as "
                "oscillating.");
+      t.number("drift_limit", [](MetricsParams& m) -> double& { return m.drift_limit_m; }, "m",
+               kPositive,
+               "A run whose tool_lateral_drift_m (the tool's largest displacement along the "
+               "surface while in contact) exceeds this has status drifted.");
+      t.number("slip_speed", [](MetricsParams& m) -> double& { return m.slip_speed_m_s; },
+               "m/s", kPositive,
+               "slip_time_s counts the time in contact during which the tool moves along the "
+               "surface faster than this.");
       metrics = t.done();
     }
     {

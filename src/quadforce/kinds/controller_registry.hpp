@@ -3,10 +3,11 @@
 // law the engine compiles (engine/compiled_law.hpp: it then runs inline, in SIMD lanes, and from
 // force set-points), a linearisation (`quadforce analyze`). The built-in kinds are registered
 // from the start (kinds/paper_kind.cpp): "paper" (the paper's controller, eq. 3-13, the
-// default), which has all of these. A program that links quadforce registers its own kinds
-// before it loads scenarios; then `run`, `sweep` and `bench` (cli/cli.hpp) run them like the
-// built-in ones, one episode at a time through their virtual update. A kind may declare
-// parameters of its own (sim/controller_params.hpp): the scenario file gives them under
+// default), which has all of these, and "geometric" (kinds/geometric_kind.cpp: the SE(3)
+// controller with the force loop along the surface normal), which has all but the last. A
+// program that links quadforce registers its own kinds before it loads scenarios; then `run`,
+// `sweep` and `bench` (cli/cli.hpp) run them like the built-in ones, one episode at a time
+// through their virtual update. A kind may declare parameters of its own (sim/controller_params.hpp): the scenario file gives them under
 // `controller.params`, the reader checks them against the kind's table, and the factory reads
 // them with scenario.controller_params.at(name); sweeps and tune vary them like any key.
 // Nothing outside this folder names a kind or a controller class: callers ask the registry.
@@ -126,7 +127,10 @@ void register_controller(std::string kind, std::string description, ControllerFa
 void register_controller(std::string kind, std::string description, ControllerParamTable params,
                          ControllerFactory factory);
 
-/// Registers the built-in kinds in `registry` (kinds/paper_kind.cpp).
+/// Registers the built-in kinds in `registry` (kinds/paper_kind.cpp): "paper", then
+/// "geometric" (register_geometric_kind).
 void register_builtin_kinds(ControllerRegistry& registry);
+/// Registers the kind "geometric" (kinds/geometric_kind.cpp: the SE(3) controller).
+void register_geometric_kind(ControllerRegistry& registry);
 
 }  // namespace quadforce

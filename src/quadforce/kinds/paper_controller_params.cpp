@@ -12,6 +12,10 @@ PaperControllerParams paper_controller_params(const Scenario& scenario) {
   p.model.gravity_m_s2 = plant.gravity_m_s2;
   p.model.arm_length_m = plant.vehicle.arm_length_m;
   p.model.yaw_moment_coefficient_m = plant.vehicle.yaw_moment_coefficient_m;
+  for (int i = 0; i < 3; ++i) {
+    p.model.tool_offset_B_m[i] = plant.vehicle.tool_offset_B_m[i];
+    p.model.surface_normal_W[i] = plant.surface.normal_W[i];
+  }
   return p;
 }
 

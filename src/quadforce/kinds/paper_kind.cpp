@@ -46,8 +46,8 @@ struct PaperLaw {
                              m.cos_roll_cos_pitch};
     const PositionSignals<L> p{r.x_m,      r.y_m,      m.state[0], m.state[1],
                                m.state[3], m.state[4], m.yaw_rad};
-    const ClosedLoopOutput<L> o =
-        closed_loop_law(law, structure, memory, t_s, s, p, m.f_contact_N, r.force_N, dt_s);
+    const ClosedLoopOutput<L> o = closed_loop_law(law, structure, memory, t_s, s, p,
+                                                  &m.state[6], m.f_contact_N, r.force_N, dt_s);
     engine::LawOutput<L> out;
     for (int i = 0; i < 4; ++i) {
       out.rotor_N[i] = o.flight.rotor_forces_N[i];
@@ -93,6 +93,7 @@ void register_builtin_kinds(ControllerRegistry& registry) {
   paper.law = std::make_shared<const engine::CompiledLawOf<PaperLaw>>("paper");
   paper.linearisation = analyze_contact;
   registry.add(std::move(paper));
+  register_geometric_kind(registry);
 }
 
 }  // namespace quadforce

@@ -122,26 +122,30 @@ std::optional<ScenarioIssue> check_environment(const PlantModel& p) {
   return std::nullopt;
 }
 
-/// Whether a schedule differs from the constant 0 (an absent key's).
-bool scheduled(const Schedule& s) { return s.initial_value() != 0.0 || !s.changes().empty(); }
 
 /// The horizontal mode's checks: the position loop's keys only with it, the roll and pitch
-/// schedules only without it (it sets them), the paper kind's structure only with that kind.
+/// schedules only without it (it sets them), the paper kind's structure (and its contact
+/// moment's compensation) only with that kind.
 std::optional<ScenarioIssue> check_horizontal(const Scenario& s) {
   const PositionLoopParams& p = s.gains.position;
   const PositionLoopParams defaults;
   const bool paper = s.controller_kind == "paper";
+  if (s.gains.contact_moment != ContactMoment::kIgnored && !paper) {
+    return ScenarioIssue{"controller.contact_moment",
+                         "the compensation is the paper kind's; controller.kind '" +
+                             s.controller_kind + "' meets the contact moment itself"};
+  }
   if (p.mode == HorizontalMode::kPosition) {
     if (!paper) {
       return ScenarioIssue{"controller.horizontal",
                            "the position loop is the paper kind's; controller.kind '" +
                                s.controller_kind + "' reads references.x and .y itself"};
     }
-    if (scheduled(s.references.roll_rad)) {
+    if (s.references.roll_rad.is_set()) {
       return ScenarioIssue{"references.roll", "set by the position loop with "
                                               "controller.horizontal position; leave it out"};
     }
-    if (scheduled(s.references.pitch_rad)) {
+    if (s.references.pitch_rad.is_set()) {
       return ScenarioIssue{"references.pitch", "set by the position loop with "
                                                "controller.horizontal position; leave it out"};
     }
@@ -153,10 +157,10 @@ std::optional<ScenarioIssue> check_horizontal(const Scenario& s) {
     return ScenarioIssue{"controller.position", only};
   }
   if (p.max_tilt_rad != defaults.max_tilt_rad) return ScenarioIssue{"controller.max_tilt", only};
-  if (paper && scheduled(s.references.x_m)) {
+  if (paper && s.references.x_m.is_set()) {
     return ScenarioIssue{"references.x", std::string(only) + " (controller.kind paper)"};
   }
-  if (paper && scheduled(s.references.y_m)) {
+  if (paper && s.references.y_m.is_set()) {
     return ScenarioIssue{"references.y", std::string(only) + " (controller.kind paper)"};
   }
   return std::nullopt;

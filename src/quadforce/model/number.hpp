@@ -65,16 +65,17 @@ template <class T, class X>
 }
 
 /// Whether a comparison (or the & of comparisons) holds in any lane; for double, whether it
-/// holds.
+/// holds. The lanes are or-ed, without a branch per lane: a loop that returned at the first
+/// lane set took a test and a jump per lane, and the engine asks this of masks that are mostly
+/// clear (callgrind: 5.8 % of 4 lanes' instructions).
 template <class M>
 [[gnu::always_inline]] inline bool any(M m) {
   if constexpr (std::is_arithmetic_v<M>) {
     return m != 0;
   } else {
-    for (int i = 0; i < kLaneCount; ++i) {
-      if (m[i] != 0) return true;
-    }
-    return false;
+    auto bits = m[0];
+    for (int i = 1; i < kLaneCount; ++i) bits |= m[i];
+    return bits != 0;
   }
 }
 
@@ -95,10 +96,7 @@ template <class M>
   if constexpr (std::is_arithmetic_v<M>) {
     return m != 0;
   } else {
-    for (int i = 0; i < kLaneCount; ++i) {
-      if (m[i] == 0) return false;
-    }
-    return true;
+    return !any(m == 0);  // no lane clear; without a branch per lane, as any
   }
 }
 

@@ -108,6 +108,8 @@ template <bool kCeiling, class T, std::size_t n>
       const ContactWrench<T> p = contact_wrench_at<false>(
           c.planes[i], at_tool ? tool : ToolOffset{}, s, z_W_in_B,
           anchors == nullptr ? nullptr : &anchors->of[1 + i]);
+      w.planes_normal_force_N[i] = p.normal_force_N;
+      w.planes_penetration_m[i] = p.penetration_m;
       for (int k = 0; k < 3; ++k) {
         w.planes_force_W_N[k] =
             w.planes_force_W_N[k] + (p.force_normal_W_N[k] + p.force_tangential_W_N[k]);

@@ -2,6 +2,7 @@
 // by default; a wall or an inclined plane is another point and normal), and its one contact law.
 #pragma once
 
+#include <array>
 #include <cmath>
 
 #include "quadforce/model/math.hpp"
@@ -150,6 +151,11 @@ struct ContactWrench {
   /// The further planes' force on the vehicle (environment_wrench; N, world frame): -0 without
   /// them, as a force that is zero.
   T planes_force_W_N[3];
+  /// Each further plane's normal force (N, >= 0) and the penetration of the point it touches
+  /// (m, negative when apart), in the order of PlantModel::planes (environment_wrench); 0 for
+  /// the planes a scenario does not have.
+  T planes_normal_force_N[kMaxPlanes];
+  T planes_penetration_m[kMaxPlanes];
 };
 
 /// The contact at one instant (one episode), as the trajectory records it.
@@ -167,6 +173,9 @@ struct ContactState {
   Vec3 torque_B_Nm = Vec3::Zero();
   /// The further planes' force on the vehicle (N, world frame).
   Vec3 planes_force_W_N = Vec3::Zero();
+  /// Each further plane's normal force (N) and penetration (m), as in ContactWrench.
+  std::array<double, kMaxPlanes> planes_normal_force_N{};
+  std::array<double, kMaxPlanes> planes_penetration_m{};
 };
 
 /// Rows 0 and 1 of the rotation of q / |q| (coefficients x, y, z, w; any non-zero q): the
@@ -185,6 +194,18 @@ template <class T>
   row1[0] = s * (x * y + w * z);
   row1[1] = 1.0 - s * (x * x + z * z);
   row1[2] = s * (y * z - w * x);
+}
+
+/// The three rows of the rotation of q / |q| (rows 0 and 1 as rotation_rows_01; row 2, z_W in
+/// body axes, with the same scale).
+template <class T>
+[[gnu::always_inline]] inline void rotation_rows(const T (&q)[4], T (&row0)[3], T (&row1)[3],
+                                                 T (&row2)[3]) {
+  rotation_rows_01(q, row0, row1);
+  const T s = 2.0 / (q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  row2[0] = s * (q[0] * q[2] - q[3] * q[1]);
+  row2[1] = s * (q[1] * q[2] + q[3] * q[0]);
+  row2[2] = 1.0 - s * (q[0] * q[0] + q[1] * q[1]);
 }
 
 template <class T>
@@ -327,7 +348,10 @@ template <bool kCeiling, class T>
                        {neutral, neutral, neutral},
                        {neutral, neutral, neutral},
                        {zero, zero, zero},
-                       {neutral, neutral, neutral}};
+                       {neutral, neutral, neutral},
+                       {zero, zero, zero},
+                       {zero, zero, zero}};
+  static_assert(kMaxPlanes == 3, "one zero per plane above");
 
   // g . a for a vector a. kCeiling: g = (0, 0, 1) and g . a is a_z, exactly (the general sum
   // gives the same value but for the sign of a zero); with it the horizontal forces are the
@@ -510,6 +534,10 @@ inline ContactState contact_state_of(const ContactWrench<double>& f) {
   c.force_W_N = normal + c.force_tangential_W_N;
   c.torque_B_Nm = Vec3(f.torque_B_Nm[0], f.torque_B_Nm[1], f.torque_B_Nm[2]);
   c.planes_force_W_N = Vec3(f.planes_force_W_N[0], f.planes_force_W_N[1], f.planes_force_W_N[2]);
+  for (std::size_t i = 0; i < kMaxPlanes; ++i) {
+    c.planes_normal_force_N[i] = f.planes_normal_force_N[i];
+    c.planes_penetration_m[i] = f.planes_penetration_m[i];
+  }
   return c;
 }
 

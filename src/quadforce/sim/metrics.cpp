@@ -15,6 +15,8 @@ const char* status_name(EpisodeStatus status) {
       return "no_contact";
     case EpisodeStatus::kDiverged:
       return "diverged";
+    case EpisodeStatus::kDrifted:
+      return "drifted";
   }
   return "?";
 }
@@ -58,7 +60,35 @@ const std::array kRuledBefore{
     MetricField{"final_force_N", "N", "mean f over metrics.final_window",
                 [](const RunSummary& r) -> Value { return r.final_force_N; }},
 };
+template <std::size_t I>
+Value plane_peak_force(const RunSummary& r) {
+  return r.plane_peak_force_N[I];
+}
+template <std::size_t I>
+Value plane_max_penetration(const RunSummary& r) {
+  return r.plane_max_penetration_m[I];
+}
+static_assert(kMaxPlanes == 3, "a pair of fields per plane below");
 const std::array kRuledAfter{
+    MetricField{"tool_lateral_drift_m", "m",
+                "largest displacement of the tool along the surface from its first contact point, "
+                "in contact",
+                [](const RunSummary& r) -> Value { return r.tool_lateral_drift_m; }},
+    MetricField{"slip_time_s", "s",
+                "time in contact with the tool faster than metrics.slip_speed along the surface",
+                [](const RunSummary& r) -> Value { return r.slip_time_s; }},
+    MetricField{"plane0_peak_force_N", "N", "largest normal force of environment.planes[0]",
+                &plane_peak_force<0>},
+    MetricField{"plane0_max_penetration_m", "m", "largest penetration of environment.planes[0]",
+                &plane_max_penetration<0>},
+    MetricField{"plane1_peak_force_N", "N", "largest normal force of environment.planes[1]",
+                &plane_peak_force<1>},
+    MetricField{"plane1_max_penetration_m", "m", "largest penetration of environment.planes[1]",
+                &plane_max_penetration<1>},
+    MetricField{"plane2_peak_force_N", "N", "largest normal force of environment.planes[2]",
+                &plane_peak_force<2>},
+    MetricField{"plane2_max_penetration_m", "m", "largest penetration of environment.planes[2]",
+                &plane_max_penetration<2>},
     MetricField{"steps", "1", "RK4 steps taken",
                 [](const RunSummary& r) -> Value { return double(r.physics_steps); }, true},
     MetricField{"diverged_time_s", "s", "time of the divergence (status diverged)",

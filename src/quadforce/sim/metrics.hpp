@@ -30,8 +30,9 @@ enum class EpisodeStatus {
   kUnstable,   ///< the force or the altitude keeps oscillating at the end (non-decaying)
   kNoContact,  ///< a force task (f_d > 0 at some tick) that never touches
   kDiverged,   ///< left the envelope or became non-finite; the metrics are those up to then
+  kDrifted,    ///< the tool moved along the surface by more than metrics.drift_limit in contact
 };
-/// "ok", "unstable", "no_contact", "diverged".
+/// "ok", "unstable", "no_contact", "diverged", "drifted".
 const char* status_name(EpisodeStatus status);
 
 /// Metrics of one run, computed on every physics tick (not on the output samples). Times are
@@ -68,6 +69,17 @@ struct RunSummary {
   double max_penetration_m = 0.0;
   double max_tilt_rad = 0.0;
   double yaw_rmse_rad = 0.0;  ///< RMS of yaw_ref - yaw, wrapped into [-pi, pi)
+  /// The tool point's largest displacement along the surface (the part of it normal to the
+  /// surface's normal) from where it first touched, over the ticks in contact (m); null
+  /// without contact.
+  std::optional<double> tool_lateral_drift_m;
+  /// Time in contact during which the tool point moves along the surface faster than
+  /// metrics.slip_speed (s): physics_dt per such tick.
+  double slip_time_s = 0.0;
+  /// Each further plane's (environment.planes[i]) largest normal force (N) and largest
+  /// penetration (m, from 0 as max_penetration_m); null for a plane the scenario has not.
+  std::array<std::optional<double>, kMaxPlanes> plane_peak_force_N;
+  std::array<std::optional<double>, kMaxPlanes> plane_max_penetration_m;
   std::optional<double> diverged_time_s;  ///< the time of the divergence (status kDiverged)
   std::string diverged_cause;             ///< what diverged (empty unless kDiverged)
 };
@@ -237,6 +249,20 @@ struct LaneMetrics {
   Count contact_losses{};
   Count force_error_zero_crossings{};
   Count saturated_ticks{};
+  // The tool along the surface (tool_lateral_drift_m, slip_time_s). Set per lane from the
+  // scenario (start_lane_metrics); the defaults are the paper's: a ceiling, the tool at the
+  // centre of gravity.
+  L into_surface_W[3] = {broadcast<L>(0.0), broadcast<L>(0.0), broadcast<L>(1.0)};  ///< g
+  L tool_B_m[3]{};           ///< the tool offset r_B (m, body frame)
+  M tool_offset{};           ///< r_B is not zero
+  M tilted_surface{};        ///< g is not vertical
+  M has_planes{};            ///< environment.planes is not empty
+  L slip_speed_sq = broadcast<L>(1e-6);  ///< metrics.slip_speed squared (m^2/s^2)
+  L contact_point_W_m[3]{};  ///< the tool point at first contact (valid where `contact`)
+  L drift_sq_m2{};           ///< the largest squared displacement along the surface
+  Count slip_ticks{};
+  L plane_peak_N[kMaxPlanes]{};
+  L plane_penetration_m[kMaxPlanes]{};
 
   static M mask_not(const M& m) {
     if constexpr (kIsLanes<L>) {
@@ -261,9 +287,33 @@ struct LaneMetrics {
     }
   }
 
-  /// One tick, k; returns where it is outside the force band.
+  /// p += R r_B and v += w_W x (R r_B) (world frame): the tool point and its velocity from the
+  /// centre's, at flat state x (R of q / |q|).
+  static void add_tool_lever(const L* x, const L (&r_B)[3], L (&p)[3], L (&v)[3]) {
+    const L q[4] = {x[6], x[7], x[8], x[9]};
+    L R0[3], R1[3], R2[3];
+    rotation_rows(q, R0, R1, R2);
+    const L w_B[3] = {x[10], x[11], x[12]};
+    const L r[3] = {dot3(R0, r_B), dot3(R1, r_B), dot3(R2, r_B)};
+    const L w[3] = {dot3(R0, w_B), dot3(R1, w_B), dot3(R2, w_B)};
+    for (int i = 0; i < 3; ++i) p[i] = p[i] + r[i];
+    v[0] = v[0] + (w[1] * r[2] - w[2] * r[1]);
+    v[1] = v[1] + (w[2] * r[0] - w[0] * r[2]);
+    v[2] = v[2] + (w[0] * r[1] - w[1] * r[0]);
+  }
+
+  /// One tick, k; returns where it is outside the force band. kPlainCeiling: every lane's
+  /// surface is a ceiling without further planes and its tool at the centre of gravity (a
+  /// plain loop's ceiling branch, ContactBranch::kCeiling): their tests are compiled out.
+  template <bool kPlainCeiling = false>
   [[gnu::always_inline]] M add(const TickView<L>& k) {
     const L& t = k.t_s;
+    // The tool point and its velocity (world frame).
+    L p_T[3] = {k.x[0], k.x[1], k.x[2]};
+    L v_T[3] = {k.x[3], k.x[4], k.x[5]};
+    if constexpr (!kPlainCeiling) {
+      if (any(tool_offset)) [[unlikely]] add_tool_lever(k.x, tool_B_m, p_T, v_T);
+    }
     const L& f = k.contact.normal_force_N;
     const L& f_d = k.f_desired_N;
     const L zero = broadcast<L>(0.0);
@@ -288,6 +338,9 @@ struct LaneMetrics {
       impact_peak_N = select(first, f, impact_peak_N);
       impact_peak_time_s = select(first, t, impact_peak_time_s);
       last_error_N = select(first, e, last_error_N);
+      for (int i = 0; i < 3; ++i) {
+        contact_point_W_m[i] = select(first, p_T[i], contact_point_W_m[i]);
+      }
       contact |= first;
       const M peak = f > peak_force_N;
       peak_force_N = select(peak, f, peak_force_N);
@@ -309,11 +362,41 @@ struct LaneMetrics {
         impact_peak_N = f;
         impact_peak_time_s = t;
         last_error_N = e;
+        for (int i = 0; i < 3; ++i) contact_point_W_m[i] = p_T[i];
       }
       if (f > peak_force_N) {
         peak_force_N = f;
         peak_force_time_s = t;
         force_overshoot_N = e;
+      }
+    }
+    // Along the surface: the parts of the displacement from the first contact point and of the
+    // velocity normal to g. A vertical g needs only x and y (the general form gives the same
+    // squares: its products with g's zeros are zeros).
+    const L d[3] = {p_T[0] - contact_point_W_m[0], p_T[1] - contact_point_W_m[1],
+                    p_T[2] - contact_point_W_m[2]};
+    L drift_sq = d[0] * d[0] + d[1] * d[1];
+    L slip_sq = v_T[0] * v_T[0] + v_T[1] * v_T[1];
+    if constexpr (!kPlainCeiling) {
+      if (any(tilted_surface)) [[unlikely]] {
+        L d_t[3], v_t[3];
+        tangential_part(into_surface_W, d, d_t);
+        tangential_part(into_surface_W, v_T, v_t);
+        drift_sq = dot3(d_t, d_t);
+        slip_sq = dot3(v_t, v_t);
+      }
+    }
+    drift_sq_m2 = select(now_touching & (drift_sq > drift_sq_m2), drift_sq, drift_sq_m2);
+    count_where(slip_ticks, now_touching & (slip_sq > slip_speed_sq));
+    if constexpr (!kPlainCeiling) {
+      if (any(has_planes)) [[unlikely]] {
+        for (std::size_t i = 0; i < kMaxPlanes; ++i) {
+          const L& f_i = k.contact.planes_normal_force_N[i];
+          const L& d_i = k.contact.planes_penetration_m[i];
+          plane_peak_N[i] = select(has_planes & (plane_peak_N[i] < f_i), f_i, plane_peak_N[i]);
+          plane_penetration_m[i] =
+              select(has_planes & (plane_penetration_m[i] < d_i), d_i, plane_penetration_m[i]);
+        }
       }
     }
     // Settling: the time of the first tick of the last stretch in the band.
@@ -355,6 +438,21 @@ struct LaneMetrics {
     f(a.contact_losses, b.contact_losses);
     f(a.force_error_zero_crossings, b.force_error_zero_crossings);
     f(a.saturated_ticks, b.saturated_ticks);
+    for (int i = 0; i < 3; ++i) {
+      f(a.into_surface_W[i], b.into_surface_W[i]);
+      f(a.tool_B_m[i], b.tool_B_m[i]);
+      f(a.contact_point_W_m[i], b.contact_point_W_m[i]);
+    }
+    f(a.tool_offset, b.tool_offset);
+    f(a.tilted_surface, b.tilted_surface);
+    f(a.has_planes, b.has_planes);
+    f(a.slip_speed_sq, b.slip_speed_sq);
+    f(a.drift_sq_m2, b.drift_sq_m2);
+    f(a.slip_ticks, b.slip_ticks);
+    for (std::size_t i = 0; i < kMaxPlanes; ++i) {
+      f(a.plane_peak_N[i], b.plane_peak_N[i]);
+      f(a.plane_penetration_m[i], b.plane_penetration_m[i]);
+    }
   }
 
   /// Lane i set to one episode's values (a lane restarting, or a tick added to it alone).
@@ -396,10 +494,14 @@ struct LaneMetrics {
 /// maxima and two crossing counters.
 class MetricsAccumulator {
  public:
-  MetricsAccumulator(const MetricsParams& p, double duration_s, double physics_dt_s)
+  /// `planes`: how many further planes the scenario has (environment.planes).
+  MetricsAccumulator(const MetricsParams& p, double duration_s, double physics_dt_s,
+                     std::size_t planes = 0)
       : final_window_start_s_(duration_s - p.final_window_s),
         altitude_band_m_(p.altitude_band_m),
-        physics_dt_s_(physics_dt_s) {
+        drift_limit_m_(p.drift_limit_m),
+        physics_dt_s_(physics_dt_s),
+        planes_(std::min(planes, kMaxPlanes)) {
     // Not judged when the run is shorter than both windows.
     const double w = p.oscillation_window_s;
     judged_ = duration_s >= 2.0 * w;
@@ -469,10 +571,18 @@ class MetricsAccumulator {
       const double v = m.reduction.result(h.tick[i], ticks);
       r.*m.field = m.then != nullptr ? m.then(v) : v;
     });
+    if (h.contact) r.tool_lateral_drift_m = std::sqrt(h.drift_sq_m2);
+    r.slip_time_s = double(h.slip_ticks) * physics_dt_s_;
+    for (std::size_t i = 0; i < planes_; ++i) {
+      r.plane_peak_force_N[i] = h.plane_peak_N[i];
+      r.plane_max_penetration_m[i] = h.plane_penetration_m[i];
+    }
     if (h.force_task && !h.contact) {
       r.status = EpisodeStatus::kNoContact;
     } else if (oscillates) {
       r.status = EpisodeStatus::kUnstable;
+    } else if (r.tool_lateral_drift_m && *r.tool_lateral_drift_m > drift_limit_m_) {
+      r.status = EpisodeStatus::kDrifted;
     }
     return r;
   }
@@ -519,7 +629,9 @@ class MetricsAccumulator {
 
   double final_window_start_s_;
   double altitude_band_m_;
+  double drift_limit_m_;
   double physics_dt_s_;
+  std::size_t planes_;
   bool judged_ = false;
   double previous_window_start_s_ = kNever;
   double last_window_start_s_ = kNever;

@@ -97,6 +97,12 @@ struct MetricsParams {
   double final_window_s = 1.0;        ///< final_force_N and force_rms_error_N: the last this many s
   double oscillation_window_s = 5.0;  ///< W of the `unstable` rule: [T - 2W, T - W) vs [T - W, T] (s)
   double altitude_band_m = 0.01;      ///< |z_ref - z| below this never counts as oscillating (m)
+  /// A run whose tool_lateral_drift_m exceeds this is `drifted` (m): the tool did not hold its
+  /// place on the surface.
+  double drift_limit_m = 0.01;
+  /// slip_time_s counts the ticks in contact whose tool speed along the surface exceeds this
+  /// (m/s).
+  double slip_speed_m_s = 0.001;
 };
 
 struct Scenario {

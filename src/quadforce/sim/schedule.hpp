@@ -26,6 +26,9 @@ class Schedule {
   /// r(t); allocation-free, O(number of changes).
   double operator()(double t_s) const;
 
+  /// Whether r(t) differs from the constant 0 (the schedule of an absent key).
+  bool is_set() const { return initial_ != 0.0 || !changes_.empty(); }
+
   /// r(t) for callers whose t mostly grows (a control loop): `passed` counts the changes known
   /// to be over at t, and the search starts after them; it is updated, and reset when t has
   /// gone back. Start it at 0. The same value as operator(), in O(1) per call in time order.

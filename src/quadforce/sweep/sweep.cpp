@@ -175,6 +175,8 @@ const char* status_name(RunStatus status) {
       return status_name(EpisodeStatus::kNoContact);
     case RunStatus::kDiverged:
       return status_name(EpisodeStatus::kDiverged);
+    case RunStatus::kDrifted:
+      return status_name(EpisodeStatus::kDrifted);
     case RunStatus::kRejected:
       return "rejected";
   }
@@ -191,6 +193,8 @@ RunStatus run_status(EpisodeStatus status) {
       return RunStatus::kNoContact;
     case EpisodeStatus::kDiverged:
       return RunStatus::kDiverged;
+    case EpisodeStatus::kDrifted:
+      return RunStatus::kDrifted;
   }
   return RunStatus::kDiverged;
 }
@@ -303,15 +307,17 @@ std::vector<RunOutcome> run_several(const SweepPlan& plan, std::span<const std::
   std::vector<std::unique_ptr<PreparedRun>> prepared(runs.size());
   for (std::size_t i = 0; i < runs.size(); ++i) prepared[i] = prepare(plan, runs[i], out[i]);
 
-  // The first loaded run of a kind with a compiled law and those that share lanes with it run
-  // in lanes; the rest run alone.
+  // The first loaded run of a kind with a compiled law that lanes can run (a tool at the centre
+  // of gravity: share_lanes with itself) and those that share lanes with it run in lanes; the
+  // rest run alone.
   std::vector<std::size_t> lanes;
   std::vector<const Simulator*> sims;
   const CompiledLaw* law = nullptr;
   const ControllerRegistry& registry = controller_registry();
   for (std::size_t i = 0; i < runs.size() && lanes.size() < kLaneCount; ++i) {
-    if (prepared[i] && prepared[i]->law != nullptr &&
-        (sims.empty() || registry.share_lanes(*sims.front(), prepared[i]->simulator))) {
+    if (!prepared[i] || prepared[i]->law == nullptr) continue;
+    const Simulator& sim = prepared[i]->simulator;
+    if (registry.share_lanes(sims.empty() ? sim : *sims.front(), sim)) {
       lanes.push_back(i);
       sims.push_back(&prepared[i]->simulator);
       law = prepared[i]->law;
@@ -547,7 +553,7 @@ std::optional<RunStatus> status_of_record(std::string_view record) {
   if (fields.size() < 2) return std::nullopt;
   const std::string_view status = fields[fields.size() - 2];
   for (RunStatus s : {RunStatus::kOk, RunStatus::kUnstable, RunStatus::kNoContact,
-                      RunStatus::kDiverged, RunStatus::kRejected}) {
+                      RunStatus::kDiverged, RunStatus::kDrifted, RunStatus::kRejected}) {
     if (status == status_name(s)) return s;
   }
   return std::nullopt;

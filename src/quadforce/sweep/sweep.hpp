@@ -99,8 +99,8 @@ class SweepPlan {
 
 /// A run's status in results.csv: the episode's (EpisodeStatus), or kRejected when its values
 /// do not make a scenario (it never ran).
-enum class RunStatus { kOk, kUnstable, kNoContact, kDiverged, kRejected };
-inline constexpr std::size_t kRunStatusCount = 5;
+enum class RunStatus { kOk, kUnstable, kNoContact, kDiverged, kDrifted, kRejected };
+inline constexpr std::size_t kRunStatusCount = 6;
 const char* status_name(RunStatus status);
 RunStatus run_status(EpisodeStatus status);
 
