@@ -1,8 +1,10 @@
 // The body of the trajectory readers' harnesses (trajectory_csv_fuzzer.cpp and
 // trajectory_npy_fuzzer.cpp), and of their corpus replay in tests/fuzz: a table the parser
-// accepts holds whole rows of finite numbers; TrajectoryTable::check against paper-force then
-// refuses it (std::invalid_argument) or it turns into an MCAP log and a viewer page without a
-// sanitizer report (the float-to-integer log times and the float32 plot samples among them).
+// accepts holds whole rows of finite numbers; TrajectoryTable::check against paper-force (the
+// core columns) or press-offset-tool (with every further group: position references, friction,
+// a plane), whichever has the table's layout, then refuses it (std::invalid_argument) or it
+// turns into an MCAP log and a viewer page without a sanitizer report (the float-to-integer log
+// times and the float32 plot samples among them).
 #pragma once
 
 #include <cmath>
@@ -29,18 +31,21 @@ class BrokenPromise : public std::runtime_error {
 /// std::invalid_argument (check's); a broken promise is a BrokenPromise.
 template <class Parse>
 void trajectory_reader_body(const std::string& bytes, Parse&& parse) {
-  static const Scenario kScenario =
+  static const Scenario kPaper =
       io::load_scenario(*io::builtin_source("paper-force"), {"duration=2"});
+  static const Scenario kOffset =
+      io::load_scenario(*io::builtin_source("press-offset-tool"), {"duration=2"});
   const io::TrajectoryTable t = parse(bytes, std::string("fuzz"));
-  if (t.values.size() != t.rows * io::kTrajectoryColumnCount) {
+  if (t.values.size() != t.rows * t.columns() || t.columns() != t.layout.column_count()) {
     throw BrokenPromise("accepted a table that is not whole rows");
   }
   for (const double v : t.values) {
     if (!std::isfinite(v)) throw BrokenPromise("accepted a number that is not finite");
   }
-  t.check(kScenario);
-  io::run_to_mcap(kScenario, t, "fuzz");
-  view::run_to_view(kScenario, t, {}, "fuzz");
+  const Scenario& s = t.layout == io::trajectory_layout(kOffset) ? kOffset : kPaper;
+  t.check(s);
+  io::run_to_mcap(s, t, "fuzz");
+  view::run_to_view(s, t, {}, "fuzz");
 }
 
 }  // namespace quadforce::fuzz

@@ -16,6 +16,7 @@
 
 #include "quadforce/control/controller.hpp"
 #include "quadforce/io/scenario_yaml.hpp"
+#include "quadforce/io/trajectory_columns.hpp"
 #include "quadforce/sim/references.hpp"
 
 namespace quadforce::python {
@@ -124,13 +125,13 @@ inline ControllerInput with_references(ControllerInput in, const ReferencesValue
   return in;
 }
 
-/// The structured dtype of trajectory.npy: one float64 field per trajectory column
-/// (io::kTrajectoryColumns), in order (runs.cpp).
-py::dtype trajectory_dtype();
+/// The structured dtype of trajectory.npy of `layout`: one float64 field per trajectory column
+/// (io::TrajectoryLayout::columns), in order (runs.cpp).
+py::dtype trajectory_dtype(const io::TrajectoryLayout& layout);
 
-/// Rows of io::trajectory_row() values, one after the other, as a 1-D array of
-/// trajectory_dtype() that owns the vector (no copy; runs.cpp).
-py::array trajectory_array(std::vector<double> values);
+/// Rows of `layout`'s values, one after the other, as a 1-D array of trajectory_dtype(layout)
+/// that owns the vector (no copy; runs.cpp).
+py::array trajectory_array(std::vector<double> values, const io::TrajectoryLayout& layout);
 
 /// quadforce.Measurement is a ControllerInput (its measured part is what Python sees);
 /// quadforce.ControlOutput is a ControllerOutput. Python objects of both, by copy.

@@ -80,23 +80,26 @@ class SignalWatch {
 /// the SignalWatch keeps the Python exception, raised once the run has unwound.
 struct Interrupted {};
 
-/// The trajectory's rows, each io::trajectory_row() of a sample (trajectory.csv's values in its
-/// column order), one after the other in one vector. At each sample it lets `watch` look for
-/// signals, and stops the run by throwing Interrupted when a handler raised.
+/// The trajectory's rows, each the values of `layout`'s columns of a sample (trajectory.csv's
+/// values in its column order), one after the other in one vector. At each sample it lets
+/// `watch` look for signals, and stops the run by throwing Interrupted when a handler raised.
 class TrajectoryBuffer final : public SampleSink {
  public:
-  TrajectoryBuffer(std::size_t expected_samples, long long output_every, SignalWatch& watch)
-      : output_every_(output_every), watch_(watch) {
-    values_.reserve(expected_samples * io::kTrajectoryColumnCount);
+  TrajectoryBuffer(std::size_t expected_samples, const io::TrajectoryLayout& layout,
+                   long long output_every, SignalWatch& watch)
+      : extra_(layout.extra_columns()), output_every_(output_every), watch_(watch) {
+    values_.reserve(expected_samples * layout.column_count());
   }
   void on_sample(const Sample& sample) override {
     const io::TrajectoryRow row = io::trajectory_row(sample);
     values_.insert(values_.end(), row.begin(), row.end());
+    for (const io::TrajectoryColumn& c : extra_) values_.push_back(c.value(sample));
     if (watch_.raised_after(output_every_)) throw Interrupted{};
   }
   std::vector<double> take() { return std::move(values_); }
 
  private:
+  std::vector<io::TrajectoryColumn> extra_;
   std::vector<double> values_;
   long long output_every_;  // physics ticks per sample
   SignalWatch& watch_;
@@ -137,8 +140,8 @@ class WatchingController final : public Controller {
 };
 
 /// Refuses, before the run, a trajectory that cannot fit in this process's memory.
-void check_memory(std::size_t samples) {
-  const std::uint64_t needed = std::uint64_t{samples} * io::kTrajectoryColumnCount * sizeof(double);
+void check_memory(std::size_t samples, const io::TrajectoryLayout& layout) {
+  const std::uint64_t needed = std::uint64_t{samples} * layout.row_bytes();
   const std::uint64_t usable = io::usable_memory_bytes();
   if (usable == 0 || needed <= usable) return;
   const std::uint64_t coarser = (needed + usable - 1) / usable;
@@ -238,9 +241,10 @@ class PythonController final : public Controller {
 py::tuple run(const Scenario& scenario, const py::object& controller) {
   const Simulator sim = scenario_errors([&] { return Simulator(scenario); });
   const std::size_t samples = io::trajectory_samples(sim.ticks());
-  check_memory(samples);
+  const io::TrajectoryLayout layout = io::trajectory_layout(scenario);
+  check_memory(samples, layout);
   SignalWatch watch;
-  TrajectoryBuffer trajectory(samples, sim.ticks().output_every, watch);
+  TrajectoryBuffer trajectory(samples, layout, sim.ticks().output_every, watch);
   BatchRunResult r;
   double wall_time_s = 0.0;
   using Clock = std::chrono::steady_clock;
@@ -280,25 +284,25 @@ py::tuple run(const Scenario& scenario, const py::object& controller) {
     diverged = py::make_tuple(r.diverged->time_s(), r.diverged->cause(), std::string(r.diverged->what()));
   }
   const std::string summary = io::summary_json(scenario, r.summary, wall_time_s).dump();
-  return py::make_tuple(trajectory_array(trajectory.take()), summary, diverged);
+  return py::make_tuple(trajectory_array(trajectory.take(), layout), summary, diverged);
 }
 
 }  // namespace
 
-py::dtype trajectory_dtype() {
+py::dtype trajectory_dtype(const io::TrajectoryLayout& layout) {
   py::list fields;
-  for (const io::TrajectoryColumn& c : io::kTrajectoryColumns) {
+  for (const io::TrajectoryColumn& c : layout.columns()) {
     fields.append(py::make_tuple(std::string(c.name), "f8"));
   }
   return py::dtype::from_args(fields);
 }
 
-py::array trajectory_array(std::vector<double> values) {
+py::array trajectory_array(std::vector<double> values, const io::TrajectoryLayout& layout) {
   auto* owned = new std::vector<double>(std::move(values));
   const py::capsule owner(owned, [](void* p) { delete static_cast<std::vector<double>*>(p); });
-  const auto rows = static_cast<py::ssize_t>(owned->size() / io::kTrajectoryColumnCount);
-  const auto row_bytes = static_cast<py::ssize_t>(io::kTrajectoryColumnCount * sizeof(double));
-  return py::array(trajectory_dtype(), {rows}, {row_bytes}, owned->data(), owner);
+  const auto rows = static_cast<py::ssize_t>(owned->size() / layout.column_count());
+  const auto row_bytes = static_cast<py::ssize_t>(layout.row_bytes());
+  return py::array(trajectory_dtype(layout), {rows}, {row_bytes}, owned->data(), owner);
 }
 
 void bind_runs(py::module_& m) {

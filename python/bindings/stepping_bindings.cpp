@@ -123,7 +123,8 @@ class EpisodeRecorder {
     path_ = dir_ + "/episode-" + six_digits(written_.size());
     out_ = os_errors([&] { return std::make_unique<io::OutputDir>(path_); });
     // Room for its rows (a guess from the duration: more still fit).
-    csv_.emplace(static_cast<std::size_t>(scenario.time.duration_s / scenario.time.output_dt_s) + 1);
+    csv_.emplace(static_cast<std::size_t>(scenario.time.duration_s / scenario.time.output_dt_s) + 1,
+                 io::trajectory_layout(scenario));
     batch.record(episode_, &*csv_);
   }
   /// After a step: if the episode has ended, writes its directory.

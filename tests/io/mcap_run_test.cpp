@@ -60,6 +60,25 @@ TEST(RunMcap, CountsFollowTheSampleAndSceneRates) {
   EXPECT_EQ(std::string_view(m.bytes).substr(0, 8), io::kMcapMagic);
 }
 
+TEST(RunMcap, DrawsEverySurfaceAndItsForce) {
+  // The wall and the ground of wall-press, each a cube and a force arrow entity in /scene.
+  const Scenario s = io::load_scenario(io::resolve_scenario_source("wall-press"));
+  io::TrajectoryTable t;
+  t.set_layout(io::trajectory_layout(s));
+  t.rows = 2;
+  t.values.assign(2 * t.columns(), 0.0);
+  t.values[t.columns() + io::TrajectoryTable::column("t")] = 0.001;
+  t.values[t.columns() + t.find("f_t_z").value()] = 0.5;  // friction alone on the wall
+  const io::RunMcap m = io::run_to_mcap(s, t, "test");
+  ASSERT_EQ(m.scene_messages, 2u);
+  for (const char* id : {R"("id":"surface")", R"("id":"planes[0]")", R"("id":"contact_force")",
+                         R"("id":"contact_force_planes[0]")"}) {
+    EXPECT_NE(m.bytes.find(id), std::string::npos) << id;
+  }
+  // The friction's arrow: 0.05 m/N x 0.5 N, its head a quarter of it.
+  EXPECT_NE(m.bytes.find(R"("head_length":0.00625)"), std::string::npos);
+}
+
 TEST(RunMcap, RefusesAnEmptyTrajectoryAndTimesThatDoNotIncrease) {
   const Scenario s = io::load_scenario(io::resolve_scenario_source("paper-force"));
   EXPECT_THROW(io::run_to_mcap(s, synthetic(0), "test"), std::invalid_argument);
@@ -101,7 +120,7 @@ TEST_F(RunMcapFiles, NpyReaderRefusesAPartialRowAndAWrongShape) {
   // A header for 2 rows over 1 row of data (a truncated file).
   write_file(path, io::trajectory_npy_header(2) + row);
   EXPECT_NE(error_of([&] { io::read_trajectory_npy(path); })
-                .find("expected the header quadforce writes for 1 rows"),
+                .find("expected a header that quadforce writes"),
             std::string::npos);
   write_file(path, io::trajectory_npy_header(1) + row);
   EXPECT_EQ(io::read_trajectory_npy(path).rows, 1u);

@@ -88,7 +88,7 @@ TEST(RunView, ReplayHoldsTheTrajectorysDoublesAtTheReplayRate) {
   const io::TrajectoryTable tr = synthetic(1001);  // 1 s at 1 kHz
   const view::RunView page = view::run_to_view(paper_force(), tr, {250.0}, "test");
   const json run = run_of(page.html);
-  EXPECT_EQ(run["format"], "quadforce-view/1");
+  EXPECT_EQ(run["format"], "quadforce-view/2");
   EXPECT_EQ(run["scenario"], "paper-force");
   EXPECT_DOUBLE_EQ(run["duration_s"].get<double>(), 1.0);
   // 250 Hz of 1 kHz samples: every 4th row, 0 ... 1000.
@@ -140,11 +140,67 @@ TEST(RunView, DescribesTheVehicleAndTheSurface) {
       json(-l).dump() + ",0.0],[0.0," + json(l).dump() + ",0.0]]"));
   EXPECT_EQ(run["vehicle"]["tool_offset_B_m"], json::parse("[0.05,0.0,0.1]"));
   // The ceiling at 5 m, normal down; its drawing 1 cm above it (half the 2 cm thickness).
-  EXPECT_EQ(run["surface"]["normal_W"], json::parse("[0.0,0.0,-1.0]"));
-  EXPECT_NEAR(run["surface"]["drawing"]["centre_W_m"][2].get<double>(), 5.01, 1e-12);
+  ASSERT_EQ(run["surfaces"].size(), 1u);
+  EXPECT_EQ(run["surfaces"][0]["name"], "surface");
+  EXPECT_EQ(run["surfaces"][0]["at_tool"], true);
+  EXPECT_EQ(run["surfaces"][0]["normal_W"], json::parse("[0.0,0.0,-1.0]"));
+  EXPECT_NEAR(run["surfaces"][0]["drawing"]["centre_W_m"][2].get<double>(), 5.01, 1e-12);
+  // Its force on the vehicle: f_contact along the normal (no friction columns in this layout),
+  // at every row (a replay rate above the samples').
+  run = run_of(view::run_to_view(s, synthetic(10), {5000.0}, "test").html);
+  const std::vector<double> fz = channel<double>(run["replay"], "f0_z");
+  const std::vector<double> fx = channel<double>(run["replay"], "f0_x");
+  ASSERT_EQ(fz.size(), 10u);
+  for (std::size_t r = 0; r < fz.size(); ++r) {
+    EXPECT_EQ(fz[r], -synthetic(10).at(r, io::TrajectoryTable::column("f_contact")));
+    EXPECT_EQ(fx[r], 0.0);
+  }
   s.plant.surface.stiffness_N_per_m = 0.0;  // no surface
   run = run_of(view::run_to_view(s, synthetic(10), {}, "test").html);
-  EXPECT_TRUE(run["surface"].is_null());
+  EXPECT_TRUE(run["surfaces"].empty());
+  EXPECT_FALSE(run["replay"]["channels"].contains("f0_x"));
+}
+
+TEST(RunView, DrawsEverySurfaceWithItsForceFrictionIncluded) {
+  // A wall with friction and a ground touched at the centre of gravity: their columns in the
+  // trajectory (its layout), each surface's force the sum of its normal and tangential parts.
+  const Scenario s = io::load_scenario(io::resolve_scenario_source("wall-press"));
+  const io::TrajectoryLayout layout = io::trajectory_layout(s);
+  ASSERT_TRUE(layout.surface_friction);
+  ASSERT_EQ(layout.planes, 1u);
+  io::TrajectoryTable tr;
+  tr.set_layout(layout);
+  tr.rows = 3;
+  tr.values.assign(3 * tr.columns(), 0.0);
+  const auto set = [&](std::size_t r, const char* c, double v) {
+    tr.values[r * tr.columns() + tr.find(c).value()] = v;
+  };
+  for (std::size_t r = 0; r < 3; ++r) {
+    const double k = static_cast<double>(r);
+    set(r, "t", 0.001 * k);
+    set(r, "x", 0.5);
+    set(r, "z", 1.5);
+    set(r, "f_contact", 5.0 + k);
+    set(r, "f_t_y", 0.25 * k);
+    set(r, "f_t_z", -1.5);
+    set(r, "plane0_f_contact", 2.0 * k);
+    set(r, "plane0_f_t_x", 0.125);
+  }
+  const json run = run_of(view::run_to_view(s, tr, {5000.0}, "test").html);
+  ASSERT_EQ(run["surfaces"].size(), 2u);
+  EXPECT_EQ(run["surfaces"][0]["name"], "surface");
+  EXPECT_EQ(run["surfaces"][0]["normal_W"], json::parse("[-1.0,0.0,0.0]"));
+  EXPECT_EQ(run["surfaces"][1]["name"], "planes[0]");
+  EXPECT_EQ(run["surfaces"][1]["at_tool"], false);  // touches: centre
+  EXPECT_EQ(run["surfaces"][1]["normal_W"], json::parse("[0.0,0.0,1.0]"));
+  for (std::size_t r = 0; r < 3; ++r) {
+    const double k = static_cast<double>(r);
+    EXPECT_EQ(channel<double>(run["replay"], "f0_x")[r], -(5.0 + k));  // the wall pushes -x
+    EXPECT_EQ(channel<double>(run["replay"], "f0_y")[r], 0.25 * k);
+    EXPECT_EQ(channel<double>(run["replay"], "f0_z")[r], -1.5);
+    EXPECT_EQ(channel<double>(run["replay"], "f1_x")[r], 0.125);
+    EXPECT_EQ(channel<double>(run["replay"], "f1_z")[r], 2.0 * k);  // the ground pushes +z
+  }
 }
 
 TEST(RunView, ScenarioTextCannotCloseThePagesElements) {

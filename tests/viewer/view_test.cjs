@@ -1,7 +1,9 @@
 // The viewer page in Debian's Chromium (headless, WebGL by SwiftShader), driven by
 // playwright-core: run by view_test.sh.
-//   node view_test.cjs CHROMIUM PAGE.html TRAJECTORY.csv OTHER_PAGE.html SCREENSHOT.png
-// PAGE.html is `quadforce view` of the run whose trajectory is TRAJECTORY.csv. Checks:
+//   node view_test.cjs CHROMIUM PAGE.html TRAJECTORY.csv OTHER_PAGE.html WALL_PAGE.html WALL.csv
+//        SCREENSHOT.png
+// PAGE.html is `quadforce view` of the run whose trajectory is TRAJECTORY.csv, WALL_PAGE.html
+// that of a run with several surfaces and friction whose trajectory is WALL.csv. Checks:
 //   - the page loads with no JavaScript error (uncaught or console.error) and asks for nothing
 //     beyond its own file (it opens offline);
 //   - the scene holds the vehicle, its four rotors and thrust arrows, the tool, the surface, the
@@ -12,12 +14,16 @@
 //     thrust, the contact arrow there exactly when f_contact > 0; both plot cursors at that time;
 //   - play advances the time, never faster than the chosen speed, and pause stops it;
 //   - a screenshot whose 3D view and force plot are not blank (written to SCREENSHOT.png);
-//   - OTHER_PAGE.html (another run) loads with no error either.
+//   - OTHER_PAGE.html (another run) loads with no error either;
+//   - WALL_PAGE.html draws every surface, and each one's force arrow at a sample is its force
+//     on the vehicle from WALL.csv (f_contact along its normal plus its friction columns), in
+//     length and direction, ending at the tool point or at the centre of gravity.
 const fs = require('node:fs');
 const { chromium } = require('playwright-core');
 const { PNG } = require('pngjs');
 
-const [executablePath, pagePath, csvPath, otherPath, screenshotPath] = process.argv.slice(2);
+const [executablePath, pagePath, csvPath, otherPath, wallPath, wallCsvPath, screenshotPath] =
+  process.argv.slice(2);
 const failures = [];
 function check(ok, what) {
   if (!ok) failures.push(what);
@@ -97,10 +103,10 @@ async function checkSliderTime(page, tr, label) {
   check(dThrust <= 1e-12, `${label}: thrust arrows [${shown.vehicle.thrust_arrow_m.map((x) => x.toFixed(4))}] m ` +
         `= 0.05 m/N x rotor thrust`);
   const f = tr.value(row, 'f_contact');
-  check(shown.vehicle.contact_force_visible === f > 0 &&
-        Math.abs(shown.vehicle.contact_force_arrow_m - (f > 0 ? 0.05 * f : 0)) <= 1e-12,
-        `${label}: contact force arrow ${shown.vehicle.contact_force_visible ? 'shown' : 'hidden'}, ` +
-        `${shown.vehicle.contact_force_arrow_m.toFixed(4)} m, for f_contact = ${f.toFixed(4)} N`);
+  const arrow_m = shown.vehicle.contact_force_arrows_m[0];
+  check(Math.abs(arrow_m - (f > 0 ? 0.05 * f : 0)) <= 1e-12,
+        `${label}: contact force arrow ${arrow_m > 0 ? 'shown' : 'hidden'}, ` +
+        `${arrow_m.toFixed(4)} m, for f_contact = ${f.toFixed(4)} N`);
   // The cursor lines sit on whole or fractional CSS pixels: one pixel of time.
   const pixel_s = shown.duration / shown.plotWidth_px;
   check(shown.cursors.every((c) => c !== null && Math.abs(c - t) <= pixel_s),
@@ -197,7 +203,47 @@ function screenshotChecks(png, box, label, predicate, minimum) {
     check(otherNames.includes('vehicle') && otherNames.includes('surface'),
           `${otherPath} loads, with the vehicle and the surface`);
 
-    const foreign = requests.filter((r) => r !== url && r !== other.url);
+    // Several surfaces and friction: each surface drawn, each force arrow the trajectory's.
+    const wall = await openPage(browser, wallPath, requests, errors);
+    const wallTr = readCsv(wallCsvPath);
+    const wallNames = await wall.page.evaluate(() => window.quadforceViewer.objectNames());
+    for (const name of ['surface', 'planes[0]', 'contact_force', 'contact_force_planes[0]']) {
+      check(wallNames.includes(name), `${wallPath}: the scene has ${name}`);
+    }
+    let frictionSeen = false;
+    for (const t of [0, 7]) {
+      await wall.page.locator('#qf-time').fill(String(t));
+      const shown = await wall.page.evaluate(() => {
+        const v = window.quadforceViewer;
+        return { sample: v.sample(), vehicle: v.vehicle(), surfaces: v.run.surfaces };
+      });
+      const row = wallTr.rows.find((r) => wallTr.value(r, 't') === shown.sample.t);
+      check(row !== undefined, `${wallPath} at ${t} s: the sample shown is a trajectory sample`);
+      if (!row) continue;
+      shown.surfaces.forEach((s, k) => {
+        const prefix = s.name === 'surface' ? '' : `plane${s.name.match(/\d+/)[0]}_`;
+        const fn = wallTr.value(row, `${prefix}f_contact`);
+        const ft = ['x', 'y', 'z'].map((c) => wallTr.value(row, `${prefix}f_t_${c}`));
+        const f = s.normal_W.map((n, j) => fn * n + ft[j]);
+        const norm = Math.hypot(...f);
+        if (Math.hypot(...ft) > 1e-3) frictionSeen = true;
+        const got = shown.vehicle.contact_force_arrows_m[k];
+        let ok = Math.abs(got - 0.05 * norm) <= 1e-9;
+        if (norm > 0) {
+          const dir = shown.vehicle.contact_force_directions_W[k];
+          const at = shown.vehicle.contact_force_points_W_m[k];
+          const expectedAt = s.at_tool ? shown.vehicle.tool_W_m : shown.vehicle.position_W_m;
+          ok = ok && maxAbsDiff(dir, f.map((x) => x / norm)) <= 1e-9 &&
+               maxAbsDiff(at, expectedAt) <= 1e-9;
+        }
+        check(ok, `${wallPath} at ${t} s: ${s.name}'s arrow ${got.toFixed(4)} m for a force of ` +
+              `[${f.map((x) => x.toFixed(3))}] N (friction [${ft.map((x) => x.toFixed(3))}] N) ` +
+              `at the ${s.at_tool ? 'tool' : 'centre of gravity'}`);
+      });
+    }
+    check(frictionSeen, `${wallPath}: a sample checked carries friction (|f_t| > 1 mN)`);
+
+    const foreign = requests.filter((r) => r !== url && r !== other.url && r !== wall.url);
     check(foreign.length === 0, `the pages asked for nothing but themselves${
       foreign.length ? `: ${foreign.join(', ')}` : ''}`);
     check(errors.length === 0, `no JavaScript error${errors.length ? `: ${errors.join('; ')}` : ''}`);

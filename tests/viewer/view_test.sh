@@ -32,6 +32,10 @@ rm -rf "$runs"
 "$quadforce" run paper-altitude --trajectory npy --out "$runs/altitude" >/dev/null
 "$quadforce" view "$runs/altitude"
 
+# wall-press: a wall pressed with friction beside a ground plane (two surfaces, friction columns).
+"$quadforce" run wall-press --set duration=8 --out "$runs/wall" >/dev/null
+"$quadforce" view "$runs/wall"
+
 NODE_PATH=$modules/node_modules "$node" "$src/tests/viewer/view_test.cjs" "$chromium" \
   "$runs/tilted.html" "$runs/tilted/trajectory.csv" "$runs/altitude/view.html" \
-  "$work/screenshot.png"
+  "$runs/wall/view.html" "$runs/wall/trajectory.csv" "$work/screenshot.png"

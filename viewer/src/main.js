@@ -82,7 +82,8 @@ function start() {
   const l = run.vehicle.arm_length_m;
   const start_W = new THREE.Vector3(v.x[0], v.y[0], v.z[0]);
   // Behind, to the right and on the free side of the surface (below a ceiling), or above.
-  const lift_W = run.surface ? new THREE.Vector3().fromArray(run.surface.normal_W).multiplyScalar(3 * l)
+  const lift_W = run.surfaces.length > 0
+    ? new THREE.Vector3().fromArray(run.surfaces[0].normal_W).multiplyScalar(3 * l)
     : new THREE.Vector3(0, 0, 4 * l);
   camera.position.copy(start_W).add(new THREE.Vector3(-6 * l, -9 * l, 0)).add(lift_W);
   const controls = new OrbitControls(camera, renderer.domElement);
@@ -195,7 +196,9 @@ function start() {
   const attitude = new THREE.Quaternion();
   window.quadforceViewer = {
     run: { scenario: run.scenario, duration_s: run.duration_s, replay_rows: run.replay.rows,
-           plot_rows: run.plots.rows },
+           plot_rows: run.plots.rows,
+           surfaces: run.surfaces.map((s) => ({ name: s.name, normal_W: s.normal_W,
+                                                at_tool: s.at_tool })) },
     time_s: () => time_s,
     setTime,
     play: () => setPlaying(true),
@@ -213,8 +216,12 @@ function start() {
       quaternion_WB_xyzw: world.vehicle.getWorldQuaternion(attitude).toArray(),
       tool_W_m: world.tool.getWorldPosition(new THREE.Vector3()).toArray(),
       thrust_arrow_m: world.thrust.map((a) => (a.visible ? a.userData.length_m : 0)),
-      contact_force_arrow_m: world.contactForce.visible ? world.contactForce.userData.length_m : 0,
-      contact_force_visible: world.contactForce.visible,
+      // Per surface of run.surfaces, in order: its force arrow's length (m; 0 when hidden),
+      // direction (unit, world frame) and where the arrow ends (the point the force acts at).
+      contact_force_arrows_m: world.contactForces.map((a) => (a.visible ? a.userData.length_m : 0)),
+      contact_force_directions_W: world.contactForces.map((a) => a.userData.direction_W ?? [0, 0, 0]),
+      contact_force_points_W_m: world.contactForces.map((a) => a.userData.point_W_m ?? [0, 0, 0]),
+      surface_names: run.surfaces.map((s) => s.name),
     }),
     objectNames: () => world.objectNames(),
     cursorTimes: () => plots.map((p) => p.cursorTime()),

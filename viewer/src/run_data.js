@@ -3,7 +3,7 @@
 // every field). Signals arrive as base64 little-endian Float64 (the replay) or Float32 (the
 // plots) arrays, one per channel; SI units, world frame z up (docs/conventions.md).
 
-export const FORMAT = 'quadforce-view/1';
+export const FORMAT = 'quadforce-view/2';
 
 function decode(base64, ArrayType, rows, name) {
   const text = atob(base64);

@@ -1,7 +1,8 @@
 // The 3D scene of a run in three.js, in the world frame of docs/conventions.md (z up; body x
 // forward, y left, z up): the vehicle with its arms, four rotors and a thrust arrow per rotor
-// along +z_B, the tool point, the surface, the contact force on the vehicle as an arrow ending at
-// the tool point, and the trajectory trace. Lengths in m; arrows scale with the run's
+// along +z_B, the tool point, every surface (environment.surface and each plane), each one's
+// force on the vehicle (friction included) as an arrow ending where it acts (the tool point, or
+// the centre of gravity for a plane touched there), and the trajectory trace. Lengths in m; arrows scale with the run's
 // thrust_arrow_m_per_N and force_arrow_m_per_N.
 import * as THREE from 'three';
 
@@ -35,11 +36,17 @@ export class RunScene {
     const l = run.vehicle.arm_length_m;
     this.arrowWidth_m = Math.max(0.006, 0.04 * l);
     this.addGround();
-    this.addSurface();
+    this.addSurfaces();
     this.addVehicle(l);
     this.addTrace();
-    this.contactForce = arrow('contact_force', 0xf06a00);
-    this.scene.add(this.contactForce);
+    // The regulated surface's force orange, the further planes' violet.
+    this.contactForces = run.surfaces.map((s, k) => {
+      const a = arrow(k === 0 && s.name === 'surface' ? 'contact_force' : `contact_force_${s.name}`,
+                      s.name === 'surface' ? 0xf06a00 : 0x9a4dcc);
+      a.visible = false;
+      this.scene.add(a);
+      return a;
+    });
   }
 
   addGround() {
@@ -53,28 +60,28 @@ export class RunScene {
     this.scene.add(axes);
   }
 
-  addSurface() {
-    const s = this.run.surface;
-    if (!s) return;
-    const d = s.drawing;
-    const geometry = new THREE.BoxGeometry(d.size_m[0], d.size_m[1], d.size_m[2]);
-    const panel = new THREE.Mesh(geometry, new THREE.MeshStandardMaterial({
-      color: 0xb8b49a, transparent: true, opacity: 0.45, depthWrite: false, side: THREE.DoubleSide,
-    }));
-    const edges = new THREE.LineSegments(new THREE.EdgesGeometry(geometry),
-                                         new THREE.LineBasicMaterial({ color: 0x6d6a55 }));
-    panel.add(edges);
-    panel.position.fromArray(d.centre_W_m);
-    panel.quaternion.fromArray(d.quaternion_W_xyzw);
-    panel.name = 'surface';
-    this.scene.add(panel);
-    this.surface = panel;
-    this.surfaceNormal_W = new THREE.Vector3().fromArray(s.normal_W);
-    // The plane is unbounded; its drawn patch, centred on the start's foot, moves along the
-    // plane with the vehicle.
-    this.surfaceCentre0_W = new THREE.Vector3().fromArray(d.centre_W_m);
+  addSurfaces() {
     const v = this.run.replay.values;
     this.start_W = new THREE.Vector3(v.x[0], v.y[0], v.z[0]);
+    this.surfaces = this.run.surfaces.map((s) => {
+      const d = s.drawing;
+      const geometry = new THREE.BoxGeometry(d.size_m[0], d.size_m[1], d.size_m[2]);
+      const panel = new THREE.Mesh(geometry, new THREE.MeshStandardMaterial({
+        color: s.name === 'surface' ? 0xb8b49a : 0x9aa8b8, transparent: true, opacity: 0.45,
+        depthWrite: false, side: THREE.DoubleSide,
+      }));
+      const edges = new THREE.LineSegments(new THREE.EdgesGeometry(geometry),
+                                           new THREE.LineBasicMaterial({ color: 0x6d6a55 }));
+      panel.add(edges);
+      panel.position.fromArray(d.centre_W_m);
+      panel.quaternion.fromArray(d.quaternion_W_xyzw);
+      panel.name = s.name;
+      this.scene.add(panel);
+      // The plane is unbounded; its drawn patch, centred on the start's foot, moves along the
+      // plane with the vehicle.
+      return { panel, normal_W: new THREE.Vector3().fromArray(s.normal_W),
+               centre0_W: new THREE.Vector3().fromArray(d.centre_W_m) };
+    });
   }
 
   addVehicle(l) {
@@ -154,26 +161,34 @@ export class RunScene {
     // The ground grid (1 m snaps of its 0.5 m spacing: it looks fixed) and the surface's patch
     // follow the vehicle.
     this.grid.position.set(Math.round(v.x[i]), Math.round(v.y[i]), 0);
-    if (this.surface) {
+    for (const s of this.surfaces) {
       const moved = this.vehicle.position.clone().sub(this.start_W);
-      moved.addScaledVector(this.surfaceNormal_W, -moved.dot(this.surfaceNormal_W));
-      this.surface.position.copy(this.surfaceCentre0_W).add(moved);
+      moved.addScaledVector(s.normal_W, -moved.dot(s.normal_W));
+      s.panel.position.copy(s.centre0_W).add(moved);
     }
     const perN = this.run.thrust_arrow_m_per_N;
     ROTORS.forEach((id, k) => setArrowLength(this.thrust[k], perN * v[`F_${id}`][i],
                                              this.arrowWidth_m));
     this.flown.geometry.setDrawRange(0, i + 1);
-    const f_N = v.f_contact[i];
-    if (this.surfaceNormal_W && f_N > 0) {
-      // The force on the vehicle acts along the surface normal; the arrow ends at the tool point.
+    const tool_W = this.tool.getWorldPosition(new THREE.Vector3());
+    this.run.surfaces.forEach((s, k) => {
+      // The surface's force on the vehicle (normal and friction); the arrow ends where it acts.
+      const a = this.contactForces[k];
+      const f_W = new THREE.Vector3(v[`f${k}_x`][i], v[`f${k}_y`][i], v[`f${k}_z`][i]);
+      const f_N = f_W.length();
+      if (!(f_N > 0)) {
+        a.visible = false;
+        return;
+      }
+      const dir_W = f_W.divideScalar(f_N);
+      const at_W = s.at_tool ? tool_W : this.vehicle.position;
       const length_m = this.run.force_arrow_m_per_N * f_N;
-      const tool_W = this.tool.getWorldPosition(new THREE.Vector3());
-      this.contactForce.position.copy(tool_W).addScaledVector(this.surfaceNormal_W, -length_m);
-      this.contactForce.setDirection(this.surfaceNormal_W);
-      setArrowLength(this.contactForce, length_m, this.arrowWidth_m);
-    } else {
-      this.contactForce.visible = false;
-    }
+      a.position.copy(at_W).addScaledVector(dir_W, -length_m);
+      a.setDirection(dir_W);
+      a.userData.direction_W = dir_W.toArray();
+      a.userData.point_W_m = at_W.toArray();
+      setArrowLength(a, length_m, this.arrowWidth_m);
+    });
   }
 
   /// The names of the scene's named objects, depth first.

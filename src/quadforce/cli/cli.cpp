@@ -102,14 +102,15 @@ class TrajectoryOutput {
     if (format != "csv" && format != "npy" && format != "none") {
       throw std::invalid_argument("--trajectory: expected csv, npy or none, got '" + format + "'");
     }
+    const io::TrajectoryLayout layout = io::trajectory_layout(s);
     check_memory(format, s, samples, logs);
     if (format == "csv") {
-      csv_.emplace(samples);
+      csv_.emplace(samples, layout);
     } else if (format == "npy") {
-      npy_.emplace(samples);
+      npy_.emplace(samples, layout);
     }
     if (!logs.empty() && !npy_) {
-      table_.emplace(samples);
+      table_.emplace(samples, layout);
       if (csv_) both_.emplace(*csv_, *table_);
     }
   }
@@ -122,7 +123,8 @@ class TrajectoryOutput {
   }
   /// The samples as a table (with --log, or --trajectory npy).
   io::TrajectoryTable table() const {
-    return io::trajectory_table(npy_ ? npy_->data() : table_->data());
+    const io::TrajectoryNpy& npy = npy_ ? *npy_ : *table_;
+    return io::trajectory_table(npy.data(), npy.layout());
   }
   /// The file to write (none with --trajectory none); valid while this object is.
   std::optional<io::OutputFileView> file() {
@@ -155,11 +157,14 @@ class TrajectoryOutput {
     const auto wants = [&](const char* log) {
       return std::find(logs.begin(), logs.end(), log) != logs.end();
     };
+    const io::TrajectoryLayout layout = io::trajectory_layout(s);
     std::vector<std::pair<std::string, std::uint64_t>> parts;
-    if (format == "csv") parts.emplace_back("the CSV", io::TrajectoryCsv::memory_bytes(samples));
+    if (format == "csv") {
+      parts.emplace_back("the CSV", io::TrajectoryCsv::memory_bytes(samples, layout));
+    }
     if (format == "npy" || !logs.empty()) {
       parts.emplace_back(format == "npy" ? "the NPY" : "the samples kept for the logs",
-                         io::TrajectoryNpy::memory_bytes(samples));
+                         io::TrajectoryNpy::memory_bytes(samples, layout));
     }
     if (wants("mcap")) {
       parts.emplace_back("run.mcap", io::mcap_memory_bytes(samples, s.time.duration_s));
@@ -184,7 +189,7 @@ class TrajectoryOutput {
         format, joined_logs(logs), samples,
         io::describe_bytes(needed), listed, io::describe_bytes(usable),
         format == "csv" ? fmt::format("--trajectory npy ({} bytes per sample) or none",
-                                      io::TrajectoryNpy::kRowBytes)
+                                      layout.row_bytes())
                         : std::string("--trajectory none"),
         logs.empty() ? "" : " without --log", coarser));
   }
@@ -348,8 +353,9 @@ int cmd_validate(const std::string& file, const std::vector<std::string>& sets, 
     fmt::print("{}: ok: scenario {}, {} physics steps, control every {} step(s), output every {} "
                "({} samples: about {} as CSV, {} as NPY)\n",
                file, s.name, ticks.physics_steps, ticks.control_every, ticks.output_every,
-               samples, io::describe_bytes(io::TrajectoryCsv::memory_bytes(samples)),
-               io::describe_bytes(io::TrajectoryNpy::memory_bytes(samples)));
+               samples,
+               io::describe_bytes(io::TrajectoryCsv::memory_bytes(samples, io::trajectory_layout(s))),
+               io::describe_bytes(io::TrajectoryNpy::memory_bytes(samples, io::trajectory_layout(s))));
   }
   return 0;
 }

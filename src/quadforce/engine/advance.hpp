@@ -231,6 +231,28 @@ template <class C>
   return truth;
 }
 
+/// The tick's truth `now` into `held`, the episode's (s.truth). A ceiling loop has no further
+/// planes: their part of the contact, set when the loop starts, never changes, and is not
+/// stored again at every tick (18 numbers a tick: 0.7 % of the 4 lanes' instructions).
+template <class C>
+[[gnu::always_inline]] inline void hold_truth(TickTruth<typename C::L>& held,
+                                              const TickTruth<typename C::L>& now) {
+  if constexpr (C::kBranch == ContactBranch::kCeiling) {
+    held.R = now.R;
+    held.euler = now.euler;
+    ContactWrench<typename C::L>& c = held.contact;
+    c.penetration_m = now.contact.penetration_m;
+    c.normal_force_N = now.contact.normal_force_N;
+    for (int k = 0; k < 3; ++k) {
+      c.force_normal_W_N[k] = now.contact.force_normal_W_N[k];
+      c.force_tangential_W_N[k] = now.contact.force_tangential_W_N[k];
+      c.torque_B_Nm[k] = now.contact.torque_B_Nm[k];
+    }
+  } else {
+    held = now;
+  }
+}
+
 /// The sensor model samples the truth of s's tick (stateful models only).
 template <class C>
 [[gnu::always_inline]] inline void sample_sensors(typename C::State& s, const SensorPlan& plan) {
@@ -362,7 +384,7 @@ template <class C, bool kPause, class Control, class Observer, class OnEnd>
     if constexpr (C::kLag) thrust = &s.x[13];
     const Mask<L> inside = episode::inside_envelope(
         model.envelope, episode::StateView<L>{&s.x[0], &s.x[3], &s.x[6], &s.x[10], thrust});
-    s.truth = sense<C>(model, s.x, s.yaw, s.friction, lone);
+    hold_truth<C>(s.truth, sense<C>(model, s.x, s.yaw, s.friction, lone));
     sample_sensors<C>(s, plan);
     if (!all(inside)) {
       for (std::size_t i = 0; i < lanes.n; ++i) {

@@ -30,8 +30,17 @@ std::size_t TrajectoryTable::column(std::string_view name) {
   throw std::invalid_argument(fmt::format("no trajectory column named {}", name));
 }
 
-double TrajectoryTable::at(std::size_t row, std::size_t col) const {
-  return values[row * kTrajectoryColumnCount + col];
+std::optional<std::size_t> TrajectoryTable::find(std::string_view name) const {
+  const std::vector<TrajectoryColumn> all = layout.columns();
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    if (all[i].name == name) return i;
+  }
+  return std::nullopt;
+}
+
+void TrajectoryTable::set_layout(const TrajectoryLayout& l) {
+  layout = l;
+  stride_ = l.column_count();
 }
 
 namespace {
@@ -47,14 +56,24 @@ std::size_t first_value_beyond(const std::vector<double>& values, double limit) 
 }  // namespace
 
 void TrajectoryTable::check(const Scenario& s) const {
+  if (const TrajectoryLayout expected = trajectory_layout(s); layout != expected) {
+    throw std::invalid_argument(fmt::format(
+        "the trajectory's columns are not those of a run of its scenario: expected {} columns "
+        "({}), found {} ({})",
+        expected.column_count(), trajectory_column_names(",", expected), columns(),
+        trajectory_column_names(",", layout)));
+  }
   if (rows == 0) throw std::invalid_argument("the trajectory has no samples");
   const std::size_t c_t = column("t");
+  if (values.size() != rows * stride_) {
+    throw std::invalid_argument(fmt::format("the trajectory has {} values, expected {} rows of {}",
+                                            values.size(), rows, stride_));
+  }
   if (const std::size_t i = first_value_beyond(values, kMaxTrajectoryMagnitude);
       i < values.size()) {
     throw std::invalid_argument(fmt::format(
         "trajectory row {}: {} is {}, expected a finite number of magnitude at most {:g}",
-        i / kTrajectoryColumnCount + 1, kTrajectoryColumns[i % kTrajectoryColumnCount].name,
-        values[i], kMaxTrajectoryMagnitude));
+        i / stride_ + 1, layout.columns()[i % stride_].name, values[i], kMaxTrajectoryMagnitude));
   }
   const double t_max = s.time.duration_s + 0.5 * s.time.physics_dt_s;
   double previous_t = -1.0;
@@ -74,16 +93,18 @@ void TrajectoryTable::check(const Scenario& s) const {
   }
 }
 
-TrajectoryTable trajectory_table(std::string_view data) {
-  if (data.size() % TrajectoryNpy::kRowBytes != 0) {
-    throw std::invalid_argument(fmt::format("expected whole rows of {} bytes, found {} bytes",
-                                            TrajectoryNpy::kRowBytes, data.size()));
+TrajectoryTable trajectory_table(std::string_view data, const TrajectoryLayout& layout) {
+  const std::size_t row_bytes = layout.row_bytes();
+  if (data.size() % row_bytes != 0) {
+    throw std::invalid_argument(
+        fmt::format("expected whole rows of {} bytes, found {} bytes", row_bytes, data.size()));
   }
   TrajectoryTable t;
-  t.rows = data.size() / TrajectoryNpy::kRowBytes;
+  t.set_layout(layout);
+  t.rows = data.size() / row_bytes;
   // assign, not resize: GCC 12 sees a null dereference in resize's construction for some
   // column counts (a false positive, -Wnull-dereference, met adding a 33rd column).
-  t.values.assign(t.rows * kTrajectoryColumnCount, 0.0);
+  t.values.assign(t.rows * layout.column_count(), 0.0);
   // Little-endian float64 on disk; this program only builds for little-endian hosts (the
   // writer, trajectory_npy.cpp, stores the doubles' bytes the same way).
   static_assert(std::endian::native == std::endian::little);
@@ -92,33 +113,43 @@ TrajectoryTable trajectory_table(std::string_view data) {
 }
 
 TrajectoryTable parse_trajectory_npy(std::string_view bytes, const std::string& origin) {
-  const std::size_t header_bytes = trajectory_npy_header(0).size();  // the same for every shape
   const auto fail = [&](const std::string& why) -> FileReadError {
     return FileReadError(fmt::format("{}: {}", origin, why));
   };
-  if (bytes.size() < header_bytes) {
-    throw fail(fmt::format("expected a .npy header of {} bytes, the file has {}", header_bytes,
-                           bytes.size()));
+  // The layout whose header the file starts with (a header has the same length for every
+  // shape; layouts with other columns have other headers).
+  std::optional<TrajectoryLayout> found;
+  std::size_t header_bytes = 0;
+  for (const TrajectoryLayout& layout : trajectory_layouts()) {
+    const std::size_t length = trajectory_npy_header(0, layout).size();
+    if (bytes.size() < length) continue;
+    const std::size_t data_bytes = bytes.size() - length;
+    const std::size_t rows = data_bytes / layout.row_bytes();
+    if (bytes.substr(0, length) == trajectory_npy_header(rows, layout)) {
+      found = layout;
+      header_bytes = length;
+      break;
+    }
+  }
+  if (!found) {
+    throw fail(fmt::format("expected a header that quadforce writes: the {} core columns of "
+                           "docs/outputs.md and the groups of a layout ('<f8' each, in order), "
+                           "with the file's number of rows",
+                           kTrajectoryColumnCount));
   }
   const std::size_t data_bytes = bytes.size() - header_bytes;
-  if (data_bytes % TrajectoryNpy::kRowBytes != 0) {
+  if (data_bytes % found->row_bytes() != 0) {
     throw fail(fmt::format("expected whole rows of {} bytes after the header, found {} bytes",
-                           TrajectoryNpy::kRowBytes, data_bytes));
+                           found->row_bytes(), data_bytes));
   }
-  const std::size_t rows = data_bytes / TrajectoryNpy::kRowBytes;
-  if (bytes.substr(0, header_bytes) != trajectory_npy_header(rows)) {
-    throw fail(fmt::format("expected the header quadforce writes for {} rows of the {} columns "
-                           "of docs/outputs.md ('<f8' each, in order)",
-                           rows, kTrajectoryColumnCount));
-  }
-  TrajectoryTable t = trajectory_table(bytes.substr(header_bytes));
+  TrajectoryTable t = trajectory_table(bytes.substr(header_bytes), *found);
   const std::vector<double>& v = t.values;
   if (const std::size_t i = first_value_beyond(v, std::numeric_limits<double>::max());
       i < v.size()) {
-    const std::size_t c = i % kTrajectoryColumnCount;
-    throw fail(fmt::format("row {}, column {} ({}) is {}, expected a finite number",
-                           i / kTrajectoryColumnCount + 1, c + 1, kTrajectoryColumns[c].name,
-                           v[i]));
+    const std::size_t n = t.columns();
+    const std::size_t c = i % n;
+    throw fail(fmt::format("row {}, column {} ({}) is {}, expected a finite number", i / n + 1,
+                           c + 1, found->columns()[c].name, v[i]));
   }
   return t;
 }
@@ -138,29 +169,40 @@ TrajectoryTable parse_trajectory_csv(std::string_view text, const std::string& o
     ++line_no;
     return line;
   };
-  if (next_line() != trajectory_csv_header()) {
-    throw FileReadError(fmt::format("{}:1: expected the header row {}", origin,
-                                    trajectory_csv_header()));
-  }
+  const std::string_view header = next_line();
   TrajectoryTable t;
+  bool known = false;
+  for (const TrajectoryLayout& layout : trajectory_layouts()) {
+    if (header == trajectory_csv_header(layout)) {
+      t.set_layout(layout);
+      known = true;
+      break;
+    }
+  }
+  if (!known) {
+    throw FileReadError(fmt::format(
+        "{}:1: expected the header row {}, or it followed by the groups of docs/outputs.md",
+        origin, trajectory_csv_header()));
+  }
+  const std::vector<TrajectoryColumn> names = t.layout.columns();
+  const std::size_t n = names.size();
   while (!rest.empty()) {
     const std::string_view line = next_line();
     const char* p = line.data();
     const char* end = line.data() + line.size();
-    for (std::size_t c = 0; c < kTrajectoryColumnCount; ++c) {
+    for (std::size_t c = 0; c < n; ++c) {
       double v = 0.0;
       const auto [ptr, ec] = std::from_chars(p, end, v);
-      const bool last = c + 1 == kTrajectoryColumnCount;
+      const bool last = c + 1 == n;
       if (ec != std::errc() || (last ? ptr != end : (ptr == end || *ptr != ','))) {
         throw FileReadError(fmt::format("{}:{}: expected {} comma-separated numbers (column {}, "
                                         "{}, is not one)",
-                                        origin, line_no, kTrajectoryColumnCount, c + 1,
-                                        kTrajectoryColumns[c].name));
+                                        origin, line_no, n, c + 1, names[c].name));
       }
       // from_chars reads nan, nan(...), inf and infinity in any case: numbers no run writes.
       if (!std::isfinite(v)) {
         throw FileReadError(fmt::format("{}:{}: column {} ({}) is {}, expected a finite number",
-                                        origin, line_no, c + 1, kTrajectoryColumns[c].name,
+                                        origin, line_no, c + 1, names[c].name,
                                         std::string_view(p, static_cast<std::size_t>(ptr - p))));
       }
       t.values.push_back(v);

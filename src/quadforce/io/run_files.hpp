@@ -5,28 +5,41 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "quadforce/io/files.hpp"
+#include "quadforce/io/trajectory_columns.hpp"
 #include "quadforce/sim/scenario.hpp"
 
 namespace quadforce::io {
 
-/// A trajectory read back: rows x kTrajectoryColumnCount doubles, row-major, in the column
-/// order of trajectory_columns.hpp.
+/// A trajectory read back: rows x layout.column_count() doubles, row-major, in the column
+/// order of trajectory_columns.hpp (the core columns, then the layout's groups).
 struct TrajectoryTable {
   std::size_t rows = 0;
   std::vector<double> values;
-  /// Column `name`'s index; throws std::invalid_argument for a name that is not a column.
+  TrajectoryLayout layout;
+  /// Core column `name`'s index (the same in every layout); throws std::invalid_argument for a
+  /// name that is not a core column.
   static std::size_t column(std::string_view name);
-  double at(std::size_t row, std::size_t column) const;
+  /// The index of column `name` of this table's layout, or none.
+  std::optional<std::size_t> find(std::string_view name) const;
+  std::size_t columns() const { return stride_; }
+  double at(std::size_t row, std::size_t column) const { return values[row * stride_ + column]; }
+  /// Sets the layout (and with it the row length values are read with).
+  void set_layout(const TrajectoryLayout& l);
   /// Throws std::invalid_argument "trajectory row N: ..." unless the table can be a trajectory
-  /// of `s`: at least one row; every value finite and of magnitude at most
-  /// kMaxTrajectoryMagnitude; the times t >= 0 s, strictly increasing, and at most s's
-  /// duration (plus half a physics step for the rounding of t = k dt).
+  /// of `s`: the columns of s's layout (trajectory_layout); at least one row; every value
+  /// finite and of magnitude at most kMaxTrajectoryMagnitude; the times t >= 0 s, strictly
+  /// increasing, and at most s's duration (plus half a physics step for the rounding of
+  /// t = k dt).
   void check(const Scenario& s) const;
+
+ private:
+  std::size_t stride_ = kTrajectoryColumnCount;
 };
 
 /// The largest magnitude of a trajectory value read back (any unit): far beyond a state a run
@@ -34,17 +47,18 @@ struct TrajectoryTable {
 /// and a double beyond it does not convert).
 inline constexpr double kMaxTrajectoryMagnitude = 1e15;
 
-/// The table of `data`, rows of kTrajectoryColumnCount little-endian doubles (the data of a
+/// The table of `data`, rows of `layout`'s columns as little-endian doubles (the data of a
 /// trajectory.npy: TrajectoryNpy::data()); its size must be a whole number of rows.
-TrajectoryTable trajectory_table(std::string_view data);
+TrajectoryTable trajectory_table(std::string_view data, const TrajectoryLayout& layout = {});
 
-/// Reads `path`, a trajectory.npy this program wrote: its header must be exactly the one
-/// trajectory_npy_header writes (the same fields in the same order) and its data a whole number
-/// of rows of finite values. Throws FileReadError naming the file and what was expected.
+/// Reads `path`, a trajectory.npy this program wrote: its header must be exactly one that
+/// trajectory_npy_header writes (the fields of one of trajectory_layouts(), in order) and its
+/// data a whole number of rows of finite values. Throws FileReadError naming the file and what
+/// was expected.
 TrajectoryTable read_trajectory_npy(const std::string& path);
-/// Reads `path`, a trajectory.csv: its first line must be trajectory_csv_header() and every
-/// other line as many finite numbers (nan, inf and their other spellings are refused). Throws
-/// FileReadError "PATH:LINE: ..." on the first bad line.
+/// Reads `path`, a trajectory.csv: its first line must be the trajectory_csv_header() of one of
+/// trajectory_layouts() and every other line as many finite numbers (nan, inf and their other
+/// spellings are refused). Throws FileReadError "PATH:LINE: ..." on the first bad line.
 TrajectoryTable read_trajectory_csv(const std::string& path);
 /// The same from the file's bytes; `origin` names it in messages (the fuzzers' entry points).
 TrajectoryTable parse_trajectory_npy(std::string_view bytes, const std::string& origin);

@@ -130,7 +130,6 @@ RunMcap run_to_mcap(const Scenario& s, const TrajectoryTable& tr, std::string_vi
   }
   const auto col = [](std::string_view n) { return TrajectoryTable::column(n); };
   const std::size_t c_t = col("t");
-  const std::size_t c_fc = col("f_contact");
   const std::array<std::size_t, 4> c_rotor{col("F_F"), col("F_B"), col("F_R"), col("F_L")};
   std::array<std::size_t, kSignalColumns.size()> c_signal{};
   for (std::size_t i = 0; i < kSignalColumns.size(); ++i) c_signal[i] = col(kSignalColumns[i]);
@@ -150,9 +149,7 @@ RunMcap run_to_mcap(const Scenario& s, const TrajectoryTable& tr, std::string_vi
 
   const std::array<Vec3, 4> rotor_B = rotor_positions_B_m(s.plant.vehicle);
   const double l = s.plant.vehicle.arm_length_m;
-  const Vec3& n_W = s.plant.surface.normal_W;
-  const std::optional<SurfaceDrawing> surface =
-      surface_drawing(s.plant.surface, row_pose(tr, 0).position_W_m);
+  const std::vector<SceneSurface> surfaces = scene_surfaces(s, tr);
 
   RunMcap out;
   double last_scene_t = -1.0;
@@ -209,23 +206,30 @@ RunMcap run_to_mcap(const Scenario& s, const TrajectoryTable& tr, std::string_vi
     ++out.vehicle_messages;
 
     json entities = json::array();
-    if (surface) {
-      json e = entity_json(ns, "world", "surface");
-      e["cubes"].push_back({{"pose", pose_json(surface->centre_W_m, surface->orientation_W)},
-                            {"size", vec3_json(surface->size_m)},
-                            {"color", color_json(0.7, 0.7, 0.6, 0.5)}});
+    const Vec3 tool_W = p_W + rotation_of(q_WB) * s.plant.vehicle.tool_offset_B_m;
+    for (const SceneSurface& surface : surfaces) {
+      json e = entity_json(ns, "world", surface.name);
+      e["cubes"].push_back(
+          {{"pose", pose_json(surface.drawing.centre_W_m, surface.drawing.orientation_W)},
+           {"size", vec3_json(surface.drawing.size_m)},
+           {"color", color_json(0.7, 0.7, 0.6, 0.5)}});
       entities.push_back(e);
+      // Each surface's force on the vehicle, friction included, drawn ending where it acts.
+      const bool regulated = surface.name == "surface";
+      json force = entity_json(ns, "world",
+                               regulated ? std::string("contact_force")
+                                         : "contact_force_" + surface.name);
+      const Vec3 f_W = surface_force_W_N(surface, tr, r);
+      if (const double f_N = f_W.norm(); f_N > 0.0) {
+        const double length_m = kForceArrow_m_per_N * f_N;
+        const Vec3 dir = f_W / f_N;
+        const Vec3 at_W = surface.at_tool ? tool_W : p_W;
+        force["arrows"].push_back(arrow_json(at_W - dir * length_m, dir, length_m,
+                                             regulated ? color_json(1.0, 0.4, 0.0, 1.0)
+                                                       : color_json(0.6, 0.3, 0.8, 1.0)));
+      }
+      entities.push_back(force);
     }
-    json force = entity_json(ns, "world", "contact_force");
-    const double f_N = tr.at(r, c_fc);
-    if (f_N > 0.0) {
-      // The force on the vehicle, along the surface normal, drawn ending at the tool point.
-      const Vec3 tool_W = p_W + rotation_of(q_WB) * s.plant.vehicle.tool_offset_B_m;
-      const double length_m = kForceArrow_m_per_N * f_N;
-      force["arrows"].push_back(
-          arrow_json(tool_W - n_W * length_m, n_W, length_m, color_json(1.0, 0.4, 0.0, 1.0)));
-    }
-    entities.push_back(force);
     w.add_message(scene_ch, ns, json{{"deletions", json::array()}, {"entities", entities}}.dump());
     ++out.scene_messages;
   }

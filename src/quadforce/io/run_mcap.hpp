@@ -5,8 +5,12 @@
 //   /vehicle  foxglove.SceneUpdate     the vehicle in base_link: arms and rotors, and an arrow
 //                                      per rotor along +z_B of length thrust * 0.05 m/N
 //                                      (the drawing of run_scene.hpp)
-//   /scene    foxglove.SceneUpdate     in world: the surface (a thin cube) and the contact
-//                                      force on the vehicle as an arrow at the tool point
+//   /scene    foxglove.SceneUpdate     in world: each surface (environment.surface, id
+//                                      "surface", and each plane, "planes[I]": a thin cube) and
+//                                      its force on the vehicle, friction included, as an arrow
+//                                      ending where it acts (the tool point, or the centre of
+//                                      gravity for a plane touched there): "contact_force",
+//                                      "contact_force_planes[I]"
 //   /signals  quadforce.Signals        t (s), z, z_ref (m), f_contact, f_desired (N), yaw,
 //                                      yaw_ref (rad), F_F, F_B, F_R, F_L (N), each sample
 // /vehicle and /scene are written at most every kSceneInterval of run time (a display rate),

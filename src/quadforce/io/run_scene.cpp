@@ -3,6 +3,8 @@
 
 #include <Eigen/Geometry>
 
+#include <string>
+
 namespace quadforce::io {
 
 std::array<Vec3, 4> rotor_positions_B_m(const VehicleParams& vehicle) {
@@ -19,6 +21,33 @@ std::optional<SurfaceDrawing> surface_drawing(const SurfaceParams& surface, cons
   return SurfaceDrawing{foot - n_W * (kThickness_m / 2),
                         Quat(Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), n_W)),
                         Vec3(kSide_m, kSide_m, kThickness_m)};
+}
+
+std::vector<SceneSurface> scene_surfaces(const Scenario& s, const TrajectoryTable& tr) {
+  const Vec3 start_W = row_pose(tr, 0).position_W_m;
+  std::vector<SceneSurface> out;
+  const auto add = [&](std::string name, const SurfaceParams& p, bool at_tool,
+                       std::string_view force, std::string_view friction) {
+    const std::optional<SurfaceDrawing> d = surface_drawing(p, start_W);
+    const std::optional<std::size_t> f = tr.find(force);
+    if (!d || !f) return;
+    out.push_back({std::move(name), p, at_tool, *d, *f, tr.find(friction)});
+  };
+  add("surface", s.plant.surface, true, "f_contact", "f_t_x");
+  for (std::size_t i = 0; i < s.plant.planes.size(); ++i) {
+    const std::string plane = "plane" + std::to_string(i);
+    add("planes[" + std::to_string(i) + "]", s.plant.planes[i], s.plant.planes[i].touches_tool,
+        plane + "_f_contact", plane + "_f_t_x");
+  }
+  return out;
+}
+
+Vec3 surface_force_W_N(const SceneSurface& surface, const TrajectoryTable& tr, std::size_t r) {
+  Vec3 f = surface.params.normal_W * tr.at(r, surface.force_column);
+  if (const std::optional<std::size_t> c = surface.friction_column) {
+    f += Vec3(tr.at(r, *c), tr.at(r, *c + 1), tr.at(r, *c + 2));
+  }
+  return f;
 }
 
 RowPose row_pose(const TrajectoryTable& tr, std::size_t r) {

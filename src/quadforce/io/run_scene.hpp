@@ -5,6 +5,8 @@
 #include <array>
 #include <cstddef>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "quadforce/io/run_files.hpp"
 #include "quadforce/model/math.hpp"
@@ -31,6 +33,25 @@ struct SurfaceDrawing {
 };
 /// The drawing of `surface`, or none when there is no surface (stiffness 0).
 std::optional<SurfaceDrawing> surface_drawing(const SurfaceParams& surface, const Vec3& near_W_m);
+
+/// A surface of the run as it is drawn: environment.surface (the one whose force the task
+/// regulates) and each plane of environment.planes, in that order, those of stiffness 0 left out.
+struct SceneSurface {
+  std::string name;     ///< "surface", "planes[0]", ...
+  SurfaceParams params;
+  bool at_tool;         ///< its force acts at the tool point, else at the centre of gravity
+  SurfaceDrawing drawing;
+  std::size_t force_column;                    ///< its normal force (f_contact, planeI_f_contact)
+  std::optional<std::size_t> friction_column;  ///< the first of its f_t_x, f_t_y, f_t_z, if any
+};
+/// The surfaces of a run of `s` whose trajectory is `trajectory` (its columns; drawn around its
+/// first position).
+std::vector<SceneSurface> scene_surfaces(const Scenario& s, const TrajectoryTable& trajectory);
+
+/// The force of `surface` on the vehicle at row `row` (N, world frame): its normal force along
+/// its normal, plus its friction where the trajectory has it.
+Vec3 surface_force_W_N(const SceneSurface& surface, const TrajectoryTable& trajectory,
+                       std::size_t row);
 
 /// The vehicle's pose at row `row` of a trajectory: position (m) and the attitude q_WB from its
 /// roll, pitch and yaw (quaternion_from_euler, the model's Z-Y-X convention).

@@ -1,6 +1,8 @@
 // The trajectory's columns: their names, their order and how each value is taken from a Sample.
 // The one table behind trajectory.csv (its header and fields) and trajectory.npy (its field
-// names and values); docs/outputs.md documents every column. The first 24 are the stable core.
+// names and values); docs/outputs.md documents every column. The 32 core columns come first in
+// every run; groups of further columns follow when the scenario has what they describe
+// (TrajectoryLayout), so that the paper's runs keep their files byte for byte.
 #pragma once
 
 #include <array>
@@ -8,6 +10,7 @@
 #include <string>
 #include <string_view>
 #include <utility>
+#include <vector>
 
 #include "quadforce/sim/scenario.hpp"
 #include "quadforce/engine/simulator.hpp"
@@ -57,10 +60,82 @@ inline constexpr std::array<TrajectoryColumn, 32> kTrajectoryColumns{{
 }};
 // clang-format on
 
+/// The core columns: the first of every trajectory, whatever its layout.
 inline constexpr std::size_t kTrajectoryColumnCount = kTrajectoryColumns.size();
 
-/// One sample's values, in column order.
+/// One sample's values of the core columns, in column order.
 using TrajectoryRow = std::array<double, kTrajectoryColumnCount>;
+
+namespace detail {
+template <std::size_t i>
+double plane_force(const Sample& s) { return s.contact.planes_normal_force_N[i]; }
+template <std::size_t i>
+double plane_penetration(const Sample& s) { return s.contact.planes_penetration_m[i]; }
+template <std::size_t i, int k>
+double plane_friction(const Sample& s) { return s.contact.planes_force_tangential_W_N[i][k]; }
+}  // namespace detail
+
+// The groups after the core columns, in this order (TrajectoryLayout says which a run has).
+// clang-format off
+/// The horizontal position references (m, world frame).
+inline constexpr std::array<TrajectoryColumn, 2> kPositionReferenceColumns{{
+    {"x_ref", [](const Sample& s) { return s.references.x_m; }},
+    {"y_ref", [](const Sample& s) { return s.references.y_m; }},
+}};
+/// The surface's friction on the vehicle (N, world frame): the tangential part of its force,
+/// whose normal part is f_contact along the surface's normal.
+inline constexpr std::array<TrajectoryColumn, 3> kSurfaceFrictionColumns{{
+    {"f_t_x", [](const Sample& s) { return s.contact.force_tangential_W_N.x(); }},
+    {"f_t_y", [](const Sample& s) { return s.contact.force_tangential_W_N.y(); }},
+    {"f_t_z", [](const Sample& s) { return s.contact.force_tangential_W_N.z(); }},
+}};
+/// Each further plane's normal force (N, >= 0), the penetration of the point it touches (m,
+/// negative when apart) and its friction on the vehicle (N, world frame): its force is
+/// planeI_f_contact along its normal plus the friction.
+inline constexpr std::array<std::array<TrajectoryColumn, 5>, kMaxPlanes> kPlaneColumns{{
+    {{{"plane0_f_contact",   detail::plane_force<0>},
+      {"plane0_penetration", detail::plane_penetration<0>},
+      {"plane0_f_t_x",       detail::plane_friction<0, 0>},
+      {"plane0_f_t_y",       detail::plane_friction<0, 1>},
+      {"plane0_f_t_z",       detail::plane_friction<0, 2>}}},
+    {{{"plane1_f_contact",   detail::plane_force<1>},
+      {"plane1_penetration", detail::plane_penetration<1>},
+      {"plane1_f_t_x",       detail::plane_friction<1, 0>},
+      {"plane1_f_t_y",       detail::plane_friction<1, 1>},
+      {"plane1_f_t_z",       detail::plane_friction<1, 2>}}},
+    {{{"plane2_f_contact",   detail::plane_force<2>},
+      {"plane2_penetration", detail::plane_penetration<2>},
+      {"plane2_f_t_x",       detail::plane_friction<2, 0>},
+      {"plane2_f_t_y",       detail::plane_friction<2, 1>},
+      {"plane2_f_t_z",       detail::plane_friction<2, 2>}}},
+}};
+// clang-format on
+static_assert(kMaxPlanes == 3, "a group of plane columns per plane above");
+
+/// Which groups follow the core columns (trajectory_layout gives a run's). The default is the
+/// core alone.
+struct TrajectoryLayout {
+  bool position_references = false;  ///< kPositionReferenceColumns
+  bool surface_friction = false;     ///< kSurfaceFrictionColumns
+  std::size_t planes = 0;            ///< kPlaneColumns[0 .. planes)
+
+  bool operator==(const TrajectoryLayout&) const = default;
+  /// The columns after the core ones, in order.
+  std::vector<TrajectoryColumn> extra_columns() const;
+  /// Every column: the core's, then extra_columns().
+  std::vector<TrajectoryColumn> columns() const;
+  std::size_t column_count() const { return kTrajectoryColumnCount + extra_columns().size(); }
+  /// A row of trajectory.npy: column_count() doubles.
+  std::size_t row_bytes() const { return column_count() * sizeof(double); }
+};
+
+/// The layout of a run of `s`: x_ref and y_ref with the position loop (controller.horizontal
+/// position) or when the scenario sets references.x or .y; the surface's friction when it has
+/// friction (environment.surface.friction); a group per plane of environment.planes.
+TrajectoryLayout trajectory_layout(const Scenario& s);
+
+/// Every layout there is, the core alone first: a reader finds a file's among them.
+std::vector<TrajectoryLayout> trajectory_layouts();
 
 namespace detail {
 template <std::size_t... I>
@@ -76,8 +151,9 @@ inline TrajectoryRow trajectory_row(const Sample& s) {
   return row;
 }
 
-/// The column names joined by `separator`, e.g. the CSV header with ",".
-std::string trajectory_column_names(std::string_view separator);
+/// The column names of `layout` joined by `separator`, e.g. the CSV header with ",".
+std::string trajectory_column_names(std::string_view separator,
+                                    const TrajectoryLayout& layout = {});
 
 /// Samples in a run of this plan: one at every output_every-th tick from tick 0 to the last.
 std::size_t trajectory_samples(const TickPlan& ticks);

@@ -10,12 +10,14 @@
 namespace quadforce::io {
 namespace {
 
-/// A whole row: every field at its longest, each with its separator.
-constexpr std::size_t kMaxRowBytes = kTrajectoryColumnCount * (TrajectoryCsv::kMaxFieldBytes + 1);
+/// A whole row of `columns`: every field at its longest, each with its separator.
+constexpr std::size_t max_row_bytes(std::size_t columns) {
+  return columns * (TrajectoryCsv::kMaxFieldBytes + 1);
+}
 /// Up front, room for every row at its longest, as long as that stays below this; memory
 /// reserved and never written is never touched. Past it the buffer grows (doubling).
 constexpr std::size_t kMaxUpFrontBytes = std::size_t{256} << 20;
-constexpr std::size_t kTypicalRowBytes = 320;  // paper-force averages 278
+constexpr std::size_t kTypicalFieldBytes = 10;  // paper-force averages 278 bytes for 32 fields
 
 /// Writes `v` as fmt's "{}" does: the shortest text that reads back to the same double.
 inline char* write_number(char* out, double v) {
@@ -41,20 +43,22 @@ inline char* write_number(char* out, double v) {
 
 }  // namespace
 
-const std::string& trajectory_csv_header() {
-  static const std::string header = trajectory_column_names(",");
-  return header;
+std::string trajectory_csv_header(const TrajectoryLayout& layout) {
+  return trajectory_column_names(",", layout);
 }
 
-std::uint64_t TrajectoryCsv::memory_bytes(std::uint64_t samples) {
-  return trajectory_csv_header().size() + 1 + samples * kTypicalRowBytes;
+std::uint64_t TrajectoryCsv::memory_bytes(std::uint64_t samples, const TrajectoryLayout& layout) {
+  return trajectory_csv_header(layout).size() + 1 +
+         samples * layout.column_count() * kTypicalFieldBytes;
 }
 
-TrajectoryCsv::TrajectoryCsv(std::size_t expected_samples) {
-  const std::string& header = trajectory_csv_header();
-  const std::size_t rows_bytes = expected_samples <= kMaxUpFrontBytes / kMaxRowBytes
-                                     ? expected_samples * kMaxRowBytes
-                                     : expected_samples * kTypicalRowBytes;
+TrajectoryCsv::TrajectoryCsv(std::size_t expected_samples, const TrajectoryLayout& layout)
+    : extra_(layout.extra_columns()), max_row_bytes_(max_row_bytes(layout.column_count())) {
+  const std::string header = trajectory_csv_header(layout);
+  const std::size_t rows_bytes =
+      expected_samples <= kMaxUpFrontBytes / max_row_bytes_
+          ? expected_samples * max_row_bytes_
+          : expected_samples * layout.column_count() * kTypicalFieldBytes;
   buffer_.reserve(header.size() + 1 + rows_bytes);
   buffer_.append(header);
   buffer_.append("\n");
@@ -62,9 +66,13 @@ TrajectoryCsv::TrajectoryCsv(std::size_t expected_samples) {
 
 void TrajectoryCsv::on_sample(const Sample& s) {
   const TrajectoryRow row = trajectory_row(s);
-  char* out = buffer_.claim(kMaxRowBytes);
+  char* out = buffer_.claim(max_row_bytes_);
   for (const double v : row) {
     out = write_number(out, v);
+    *out++ = ',';
+  }
+  for (const TrajectoryColumn& c : extra_) {
+    out = write_number(out, c.value(s));
     *out++ = ',';
   }
   out[-1] = '\n';  // the last separator ends the row

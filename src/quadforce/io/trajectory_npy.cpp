@@ -18,9 +18,9 @@ constexpr std::size_t kPrefixBytes = 10;    // magic (6), version (2), header le
 constexpr std::size_t kShapeDigits = 21;    // numpy's GROWTH_AXIS_MAX_DIGITS
 
 /// The header dict as numpy.save writes it (keys sorted, Python reprs), without padding.
-std::string header_dict(std::size_t rows) {
+std::string header_dict(std::size_t rows, const TrajectoryLayout& layout) {
   std::string descr;
-  for (const TrajectoryColumn& c : kTrajectoryColumns) {
+  for (const TrajectoryColumn& c : layout.columns()) {
     descr += descr.empty() ? "[" : ", ";
     descr += "('";
     descr += c.name;
@@ -49,8 +49,8 @@ inline void store_little_endian(char* out, double v) {
 
 }  // namespace
 
-std::string trajectory_npy_header(std::size_t rows) {
-  const std::string dict = header_dict(rows);
+std::string trajectory_npy_header(std::size_t rows, const TrajectoryLayout& layout) {
+  const std::string dict = header_dict(rows, layout);
   // The dict, spaces, and '\n' (counted in the length), up to the next multiple of 64.
   const std::size_t unpadded = kPrefixBytes + dict.size() + 1;
   const std::size_t total = (unpadded + kAlignment - 1) / kAlignment * kAlignment;
@@ -65,27 +65,31 @@ std::string trajectory_npy_header(std::size_t rows) {
   return header;
 }
 
-std::uint64_t TrajectoryNpy::memory_bytes(std::uint64_t samples) {
-  return trajectory_npy_header(0).size() + samples * kRowBytes;
+std::uint64_t TrajectoryNpy::memory_bytes(std::uint64_t samples, const TrajectoryLayout& layout) {
+  return trajectory_npy_header(0, layout).size() + samples * layout.row_bytes();
 }
 
-TrajectoryNpy::TrajectoryNpy(std::size_t expected_samples) {
-  const std::string header = trajectory_npy_header(0);
+TrajectoryNpy::TrajectoryNpy(std::size_t expected_samples, const TrajectoryLayout& layout)
+    : layout_(layout), extra_(layout.extra_columns()), row_bytes_(layout.row_bytes()) {
+  const std::string header = trajectory_npy_header(0, layout_);
   header_bytes_ = header.size();
-  buffer_.reserve(header_bytes_ + expected_samples * kRowBytes);
+  buffer_.reserve(header_bytes_ + expected_samples * row_bytes_);
   buffer_.append(header);  // rewritten with the final shape by file()
 }
 
 void TrajectoryNpy::on_sample(const Sample& s) {
   const TrajectoryRow row = trajectory_row(s);
-  char* out = buffer_.claim(kRowBytes);
+  char* out = buffer_.claim(row_bytes_);
   for (std::size_t i = 0; i < row.size(); ++i) store_little_endian(out + 8 * i, row[i]);
-  buffer_.commit(out + kRowBytes);
+  for (std::size_t i = 0; i < extra_.size(); ++i) {
+    store_little_endian(out + 8 * (row.size() + i), extra_[i].value(s));
+  }
+  buffer_.commit(out + row_bytes_);
   ++rows_;
 }
 
 std::string_view TrajectoryNpy::file() {
-  const std::string header = trajectory_npy_header(rows_);
+  const std::string header = trajectory_npy_header(rows_, layout_);
   if (header.size() != header_bytes_) {
     // Only for a shape of more than 21 digits, which no run reaches.
     throw std::length_error("trajectory.npy: too many rows");

@@ -111,6 +111,7 @@ template <bool kCeiling, class T, std::size_t n>
       w.planes_normal_force_N[i] = p.normal_force_N;
       w.planes_penetration_m[i] = p.penetration_m;
       for (int k = 0; k < 3; ++k) {
+        w.planes_force_tangential_W_N[i][k] = p.force_tangential_W_N[k];
         w.planes_force_W_N[k] =
             w.planes_force_W_N[k] + (p.force_normal_W_N[k] + p.force_tangential_W_N[k]);
         w.torque_B_Nm[k] = w.torque_B_Nm[k] + p.torque_B_Nm[k];

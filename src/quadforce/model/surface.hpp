@@ -156,6 +156,9 @@ struct ContactWrench {
   /// the planes a scenario does not have.
   T planes_normal_force_N[kMaxPlanes];
   T planes_penetration_m[kMaxPlanes];
+  /// Each further plane's tangential force (friction; N, world frame), -0 without it: with
+  /// planes_normal_force_N and the plane's normal, each plane's force in parts.
+  T planes_force_tangential_W_N[kMaxPlanes][3];
 };
 
 /// The contact at one instant (one episode), as the trajectory records it.
@@ -176,6 +179,9 @@ struct ContactState {
   /// Each further plane's normal force (N) and penetration (m), as in ContactWrench.
   std::array<double, kMaxPlanes> planes_normal_force_N{};
   std::array<double, kMaxPlanes> planes_penetration_m{};
+  /// Each further plane's tangential force (N, world frame), as in ContactWrench.
+  std::array<Vec3, kMaxPlanes> planes_force_tangential_W_N{Vec3::Zero(), Vec3::Zero(),
+                                                           Vec3::Zero()};
 };
 
 /// Rows 0 and 1 of the rotation of q / |q| (coefficients x, y, z, w; any non-zero q): the
@@ -350,8 +356,11 @@ template <bool kCeiling, class T>
                        {zero, zero, zero},
                        {neutral, neutral, neutral},
                        {zero, zero, zero},
-                       {zero, zero, zero}};
-  static_assert(kMaxPlanes == 3, "one zero per plane above");
+                       {zero, zero, zero},
+                       {{neutral, neutral, neutral},
+                        {neutral, neutral, neutral},
+                        {neutral, neutral, neutral}}};
+  static_assert(kMaxPlanes == 3, "one value per plane above");
 
   // g . a for a vector a. kCeiling: g = (0, 0, 1) and g . a is a_z, exactly (the general sum
   // gives the same value but for the sign of a zero); with it the horizontal forces are the
@@ -537,6 +546,8 @@ inline ContactState contact_state_of(const ContactWrench<double>& f) {
   for (std::size_t i = 0; i < kMaxPlanes; ++i) {
     c.planes_normal_force_N[i] = f.planes_normal_force_N[i];
     c.planes_penetration_m[i] = f.planes_penetration_m[i];
+    const auto& t = f.planes_force_tangential_W_N[i];
+    c.planes_force_tangential_W_N[i] = Vec3(t[0], t[1], t[2]);
   }
   return c;
 }

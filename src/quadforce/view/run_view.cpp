@@ -116,6 +116,23 @@ void add_quaternions(json& out, const TrajectoryTable& tr, const std::vector<std
   out["qw"] = encoded<double>(q[3]);
 }
 
+/// The force of each of `surfaces` on the vehicle at each of `rows` (N, world frame) as channels
+/// fK_x, fK_y, fK_z for surface K.
+void add_surface_forces(json& out, const TrajectoryTable& tr, const std::vector<std::size_t>& rows,
+                        const std::vector<io::SceneSurface>& surfaces) {
+  for (std::size_t k = 0; k < surfaces.size(); ++k) {
+    std::array<std::vector<double>, 3> f;
+    for (auto& c : f) c.resize(rows.size());
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const Vec3 f_W = io::surface_force_W_N(surfaces[k], tr, rows[i]);
+      for (int j = 0; j < 3; ++j) f[static_cast<std::size_t>(j)][i] = f_W[j];
+    }
+    for (std::size_t j = 0; j < 3; ++j) {
+      out[fmt::format("f{}_{}", k, "xyz"[j])] = encoded<double>(f[j]);
+    }
+  }
+}
+
 /// `text` for an HTML element's content or an attribute's value.
 std::string html_escaped(std::string_view text) {
   std::string out;
@@ -168,32 +185,36 @@ RunView run_to_view(const Scenario& s, const TrajectoryTable& tr, const ViewOpti
   for (const Vec3& p : io::rotor_positions_B_m(s.plant.vehicle)) {
     vehicle["rotor_positions_B_m"].push_back(vec3_json(p));
   }
-  json surface = nullptr;
-  if (const std::optional<io::SurfaceDrawing> d =
-          io::surface_drawing(s.plant.surface, io::row_pose(tr, 0).position_W_m)) {
-    const Quat& q = d->orientation_W;
-    surface = {{"normal_W", vec3_json(s.plant.surface.normal_W)},
-               {"point_W_m", vec3_json(s.plant.surface.point_W_m)},
-               {"stiffness_N_per_m", s.plant.surface.stiffness_N_per_m},
-               {"drawing",
-                {{"centre_W_m", vec3_json(d->centre_W_m)},
-                 {"quaternion_W_xyzw", json::array({q.x(), q.y(), q.z(), q.w()})},
-                 {"size_m", vec3_json(d->size_m)}}}};
+  const std::vector<io::SceneSurface> scene = io::scene_surfaces(s, tr);
+  json surfaces = json::array();
+  for (const io::SceneSurface& surface : scene) {
+    const io::SurfaceDrawing& d = surface.drawing;
+    const Quat& q = d.orientation_W;
+    surfaces.push_back({{"name", surface.name},
+                        {"normal_W", vec3_json(surface.params.normal_W)},
+                        {"point_W_m", vec3_json(surface.params.point_W_m)},
+                        {"stiffness_N_per_m", surface.params.stiffness_N_per_m},
+                        {"at_tool", surface.at_tool},
+                        {"drawing",
+                         {{"centre_W_m", vec3_json(d.centre_W_m)},
+                          {"quaternion_W_xyzw", json::array({q.x(), q.y(), q.z(), q.w()})},
+                          {"size_m", vec3_json(d.size_m)}}}});
   }
   json replay_channels = channels<double>(
       tr, replay, {"t", "x", "y", "z", "roll", "pitch", "yaw", "z_ref", "f_contact", "f_desired",
                    "F_F", "F_B", "F_R", "F_L"});
   add_quaternions(replay_channels, tr, replay);
+  add_surface_forces(replay_channels, tr, replay, scene);
 
   const json run{
-      {"format", "quadforce-view/1"},
+      {"format", "quadforce-view/2"},
       {"generator", generator},
       {"scenario", s.name},
       {"about", fmt::format("{:g} s, {} samples; replay at {:g} Hz", duration_s, tr.rows,
                             options.replay_rate_hz)},
       {"duration_s", duration_s},
       {"vehicle", vehicle},
-      {"surface", surface},
+      {"surfaces", surfaces},
       {"thrust_arrow_m_per_N", io::kThrustArrow_m_per_N},
       {"force_arrow_m_per_N", io::kForceArrow_m_per_N},
       {"replay",

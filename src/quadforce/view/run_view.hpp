@@ -1,22 +1,27 @@
 // `quadforce view RUN_DIR`: a run as one self-contained HTML page (docs/viewer.md): a 3D replay
-// of the vehicle (its rotors with their thrust, the tool point, the surface, the contact force,
-// the trace) beside the force and altitude plots, with play, pause, speed and a time slider.
+// of the vehicle (its rotors with their thrust, the tool point, every surface and each one's
+// force on the vehicle, friction included, the trace) beside the force and altitude plots, with play, pause, speed and a time slider.
 // The page holds its script and style (viewer/src with three.js and uPlot, bundled at build
 // time: viewer_bundle.hpp) and the run; it opens from disk in a browser and fetches nothing.
 //
 // The run is the JSON of <script id="quadforce-run" type="application/json">:
-//   format                  "quadforce-view/1"
+//   format                  "quadforce-view/2"
 //   generator, scenario     the writing program, the scenario's name
 //   about                   one line: duration, samples, replay rate
 //   duration_s              the last sample's time t (s)
 //   vehicle                 arm_length_m; rotor_positions_B_m (F, B, R, L; body frame, m);
 //                           tool_offset_B_m (body frame, m)
-//   surface                 null without a surface, else normal_W, point_W_m, stiffness_N_per_m
-//                           and its drawing (run_scene.hpp): centre_W_m, quaternion_W_xyzw, size_m
+//   surfaces                the surfaces (io::scene_surfaces: environment.surface first, then
+//                           each plane), each with name, normal_W, point_W_m, stiffness_N_per_m,
+//                           at_tool (its force acts at the tool point, else at the centre of
+//                           gravity) and its drawing (run_scene.hpp): centre_W_m,
+//                           quaternion_W_xyzw, size_m
 //   thrust_arrow_m_per_N, force_arrow_m_per_N   the arrows' lengths per newton
 //   replay                  rows, rate_hz, encoding "float64-le-base64" and channels: t, x, y, z,
 //                           qx, qy, qz, qw (q_WB), roll, pitch, yaw, z_ref, f_contact, f_desired,
-//                           F_F, F_B, F_R, F_L; the trajectory's samples at most rate_hz apart
+//                           F_F, F_B, F_R, F_L, and fK_x, fK_y, fK_z the force of surface K on
+//                           the vehicle (N, world frame; io::surface_force_W_N); the
+//                           trajectory's samples at most rate_hz apart
 //                           (the first and the last always), each value the trajectory's double
 //   plots                   rows, encoding "float32-le-base64" and channels t, z, z_ref,
 //                           f_contact, f_desired: every sample (every k-th beyond kMaxPlotRows)
