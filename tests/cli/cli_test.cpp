@@ -473,14 +473,15 @@ TEST_F(Cli, BenchInLanes) {
   EXPECT_EQ(j.at("steps"), 3000);
 
   EXPECT_NE(run({"bench", "paper-force", "--lanes", "3"}).exit_code, 0);
-  // Motor lag in lanes works; so does a tool away from the centre of gravity (the lanes share it).
+  // Motor lag in lanes works; a tool away from the centre of gravity cannot use them.
   EXPECT_EQ(run({"bench", "paper-force", "--lanes", "4", "--episodes", "4", "--set",
                  "duration=0.2", "--set", "vehicle.rotor.time_constant=0.02"})
                 .exit_code,
             0);
   const Result tool = run({"bench", "paper-force", "--lanes", "4", "--set", "duration=0.2",
                            "--set", "vehicle.tool_offset=[0, 0, 0.1]"});
-  EXPECT_EQ(tool.exit_code, 0) << tool.err;
+  EXPECT_NE(tool.exit_code, 0);
+  EXPECT_TRUE(contains(tool.err, "cannot run in lanes")) << tool.err;
 }
 
 }  // namespace

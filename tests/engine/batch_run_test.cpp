@@ -227,25 +227,6 @@ TEST(BatchRun, AControllerThatOverflowsStopsItsLaneWithTheControllersMessage) {
             std::string::npos);
 }
 
-TEST(BatchRun, FourRunsOfOneOffsetToolGiveTheSummariesOfFourSingleRuns) {
-  // The lanes share the tool (5 cm ahead, 10 cm above): friction, planes, the position loop
-  // and the contact moment's compensation with it, each lane another surface or gain.
-  const std::vector<std::string> base{"duration=15"};
-  const auto offset = [&](std::vector<std::string> sets) {
-    sets.insert(sets.begin(), base.begin(), base.end());
-    return io::load_scenario(*io::builtin_source("press-offset-tool"), sets);
-  };
-  const std::vector<BatchRunResult> batch = expect_batch_equals_single_runs({
-      offset({}),
-      offset({"environment.surface.stiffness=3000"}),
-      offset({"environment.surface.friction.static=0.2", "environment.surface.friction.kinetic=0.1"}),
-      offset({"controller.position.kp=2", "vehicle.mass=1.1"}),
-  });
-  for (const BatchRunResult& r : batch) {
-    EXPECT_TRUE(r.summary.tool_lateral_drift_m.has_value());  // in contact, with its tool
-  }
-}
-
 TEST(BatchRun, RefusesEpisodesThatCannotShareTheirSteps) {
   const Scenario base = builtin("paper-force", {});
   const Simulator a(base);
@@ -253,11 +234,6 @@ TEST(BatchRun, RefusesEpisodesThatCannotShareTheirSteps) {
   EXPECT_FALSE(a.batches_with(Simulator(builtin("paper-force", {"duration=31"}))));
   EXPECT_FALSE(a.batches_with(Simulator(builtin("paper-force", {"vehicle.rotor.time_constant=0.02"}))));
   EXPECT_FALSE(a.batches_with(Simulator(builtin("paper-force", {"vehicle.tool_offset=[0, 0, 0.1]"}))));
-  // Lanes share one tool: the same offset batches, another does not.
-  const Simulator tool(builtin("paper-force", {"vehicle.tool_offset=[0, 0, 0.1]"}));
-  EXPECT_TRUE(tool.batches_with(Simulator(
-      builtin("paper-force", {"vehicle.tool_offset=[0, 0, 0.1]", "vehicle.mass=1.2"}))));
-  EXPECT_FALSE(tool.batches_with(Simulator(builtin("paper-force", {"vehicle.tool_offset=[0, 0, 0.2]"}))));
   EXPECT_FALSE(a.batches_with(Simulator(builtin("paper-force", {"control_dt=0.002"}))));
   // A different branch of the law: derivative source, force-loop structure (the kind's law
   // decides, CompiledLaw::same_branches; the registry asks both).

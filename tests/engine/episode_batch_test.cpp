@@ -240,7 +240,7 @@ TEST(EpisodeBatch, RotorThrustsReplayTheRunsCommandsThroughLagLimitsAndALongCont
   test::expect_identical(batch.summary(0), run.result.summary, "replayed summary");
 }
 
-TEST(EpisodeBatch, AToolAwayFromTheCentreOfGravityRunsAsTheSimulatorRunsIt) {
+TEST(EpisodeBatch, ABatchOfOneRunsAToolAwayFromTheCentreOfGravityAsTheSimulatorDoes) {
   // The tool 10 cm above and 5 cm ahead of the centre of gravity: contact comes earlier, and
   // pressing off-centre pitches the vehicle. The one-episode engine, the Simulator's own steps.
   const std::vector<Scenario> scenarios = {
@@ -250,19 +250,8 @@ TEST(EpisodeBatch, AToolAwayFromTheCentreOfGravityRunsAsTheSimulatorRunsIt) {
   ASSERT_GT(runs[0].samples.back().contact.normal_force_N, 0.0);
   EpisodeBatch batch(scenarios, BatchAction::kForceSetpoint, paper_law());
   step_force_setpoints_to_the_end(batch, runs);
-  // Two episodes that share the tool run it in lanes, each as the Simulator does; a second
-  // tool cannot share them.
-  const std::vector<Scenario> two = {
-      scenarios[0], builtin("paper-force", {"duration=13", "vehicle.tool_offset=[0.05,0,0.1]",
-                                            "environment.surface.stiffness=2000"})};
-  std::vector<Recorder> two_runs(2);
-  for (std::size_t i = 0; i < 2; ++i) reference_run(two[i], two_runs[i]);
-  EpisodeBatch lanes(two, BatchAction::kForceSetpoint, paper_law());
-  step_force_setpoints_to_the_end(lanes, two_runs);
-  const Scenario other[] = {
-      scenarios[0], builtin("paper-force", {"duration=13", "vehicle.tool_offset=[0,0,0.1]"})};
-  EXPECT_THROW(EpisodeBatch(other, BatchAction::kForceSetpoint, paper_law()),
-               std::invalid_argument);
+  const Scenario two[] = {scenarios[0], scenarios[0]};
+  EXPECT_THROW(EpisodeBatch(two, BatchAction::kForceSetpoint, paper_law()), std::invalid_argument);
 }
 
 TEST(EpisodeBatch, AnEpisodeRestartedMidwayRunsFromItsStartWhileTheOthersGoOn) {

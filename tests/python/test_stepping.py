@@ -105,21 +105,8 @@ def test_simulator_runs_a_tool_away_from_the_centre_of_gravity():
     # Tool 5 cm ahead and 10 cm above: off-centre pressing pitches the vehicle.
     sim, traj = replay_and_compare({"duration": 12, "vehicle.tool_offset": [0.05, 0, 0.1]})
     assert traj["f_contact"].max() > 0 and np.abs(traj["pitch"]).max() > 0
-
-def test_vector_env_runs_an_offset_tool_in_its_lanes():
-    # Its envs share the tool; each finished episode's summary is run()'s.
-    set = {"duration": 11, "vehicle.tool_offset": [0.05, 0, 0.1]}
-    r = quadforce.run("paper-force", set=set)
-    env = quadforce.VectorEnv("paper-force", 2, set=set, action="force_setpoint", seed=3)
-    obs, info = env.reset()
-    f_d = list(env.observation_names).index("f_desired")
-    while True:
-        obs, reward, terminated, truncated, info = env.step(obs[:, f_d][:, None])
-        if truncated.any():
-            break
-    assert truncated.all() and r.summary["contact_time_s"] is not None
-    for i in range(2):
-        same_summary(info["summary"][i], r.summary)
+    with pytest.raises(quadforce.ScenarioError, match="vehicle.tool_offset"):
+        quadforce.VectorEnv("paper-force", 2, set={"vehicle.tool_offset": [0.05, 0, 0.1]})
 
 
 def test_simulator_divergence_raises_with_time_and_cause():

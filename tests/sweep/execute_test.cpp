@@ -469,9 +469,9 @@ TEST(SweepFile, StrictReading) {
 
 }  // namespace
 
-TEST(SweepRun, AToolAwayFromTheCentreRunsInLanesWithTheMetricsOfItsRun) {
-  // The runs of a sweep share their tool offset: they run in lanes, each with the metrics of
-  // its run alone.
+TEST(SweepRun, AToolAwayFromTheCentreRunsAloneWithTheMetricsOfItsRun) {
+  // Lanes implement the contact of a tool at the centre of gravity: a sweep of an offset tool
+  // runs each run alone (it once handed them to the lanes, which refused the batch).
   quadforce::sweep::SweepDefinition d;
   d.base = quadforce::sweep::BaseScenario::from(
       *quadforce::io::builtin_source("press-offset-tool"), {"duration=12"});

@@ -118,10 +118,9 @@ struct LaneSet {
 };
 
 /// The loop's fixed choices: sensor model, lane type, motor lag, contact branch. kBranch
-/// kCeiling or kGeneral: a plain loop (no sink; its contact branch compiled alone: every lane a
-/// ceiling with the tool at the centre of gravity, or not, with the lanes' one tool);
-/// kPerCall: one episode (double) with the plant's tool and a sink possible, the branch chosen
-/// at each call.
+/// kCeiling or kGeneral: a plain loop (the tool at the centre of gravity, its contact branch
+/// compiled alone: every lane a ceiling, or none); kPerCall: one episode (double) with the
+/// plant's tool and a sink possible, the branch chosen at each call.
 template <class SensorsT, class LT, bool kLagV, ContactBranch kBranchV>
 struct Loop {
   using Sensors = SensorsT;
@@ -225,8 +224,9 @@ template <class C>
     (void)lone;
     (void)friction;
     truth.contact = environment_wrench<true>(plant, ToolOffset{}, 0u, x, z_W_in_B, none);
-  } else {  // the lanes' one tool (they share it)
-    truth.contact = general(lone.tool(), lone.tool_planes());
+  } else {
+    (void)lone;
+    truth.contact = general(ToolOffset{}, 0u);
   }
   return truth;
 }
@@ -289,6 +289,7 @@ template <class C, bool kPause, class Control, class Observer, class OnEnd>
   const double control_dt = first.scenario().time.control_dt_s;
   const long long control_every = first.ticks().control_every;
   const SensorPlan plan = SensorPlan::of(first.scenario().sensors, dt);
+  const bool tool_at_cg = C::kPlain || lone.tool_at_cg();
   ControllerOutput* const record = observer.record();
 
   const auto running = [&] {
@@ -369,13 +370,13 @@ template <class C, bool kPause, class Control, class Observer, class OnEnd>
     }
   };
   const auto integrate = [&]() QUADFORCE_STAGE {
-    if constexpr (C::kBranch == ContactBranch::kCeiling) {  // the tool at the centre
+    if (tool_at_cg) [[likely]] {
       s.x = batch_detail::rk4_lane_step<L, C::kLag, C::kBranch>(model.plant, s.x, s.command,
                                                                 s.held_U, dt, &s.friction);
-    } else {  // the lanes' one tool (the first episode's: they share it)
-      s.x = batch_detail::rk4_lane_step<L, C::kLag, C::kBranch>(
-          model.plant, s.x, s.command, s.held_U, dt, &s.friction, lone.tool(),
-          lone.tool_planes());
+    } else if constexpr (!C::kPlain) {
+      const Vec4 F = held_command(s.command, 0);
+      s.x = Plant::flatten<C::kLag>(
+          lone.rk4_step(batch_detail::lane_of<L, C::kLag>(s.x, 0, F), F, dt, &s.friction));
     }
     s.tick = s.tick + broadcast<L>(1.0);
     s.t_s = time_of(s.tick, rate, dt);

@@ -482,7 +482,7 @@ std::unique_ptr<BatchEngine> make_batch_engine(EpisodeBatch& batch) {
       if (batch.tool_engine_) {
         return std::make_unique<LaneEngine<Sensors, double, kLag, false, true, Law>>(batch);
       }
-      if (first.plant().ceiling() && first.plant().tool_at_cg()) {
+      if (first.plant().ceiling()) {
         return std::make_unique<LaneEngine<Sensors, Lanes4, kLag, true, false, Law>>(batch);
       }
       return std::make_unique<LaneEngine<Sensors, Lanes4, kLag, false, false, Law>>(batch);

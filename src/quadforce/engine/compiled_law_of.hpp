@@ -64,7 +64,7 @@ class CompiledLawOf final : public CompiledLaw {
                                     "a batch");
       }
       law[i] = Law::coefficients(s.scenario());
-      ceilings = ceilings && s.plant().ceiling() && s.plant().tool_at_cg();
+      ceilings = ceilings && s.plant().ceiling();
     }
     for (std::size_t lane = n; lane < kLaneCount; ++lane) law[lane] = law[0];
     std::vector<BatchRunResult> results(n);
@@ -97,8 +97,8 @@ class CompiledLawOf final : public CompiledLaw {
   }
 
  private:
-  /// One episode, the law inline. kPlain: no sink, the contact branch fixed (kCeiling: a
-  /// ceiling with the tool at the centre of gravity). Cloned: AVX's three-operand encoding saves register
+  /// One episode, the law inline. kPlain: no sink and the tool at the centre of gravity, the
+  /// contact branch fixed (kCeiling). Cloned: AVX's three-operand encoding saves register
   /// copies, 17 % of a lone step's instructions (callgrind: 1724 to 1437); without FMA its bits
   /// are the baseline copy's.
   template <class Sensors, bool kLag, bool kPlain, bool kCeiling>

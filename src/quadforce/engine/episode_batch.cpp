@@ -51,6 +51,11 @@ EpisodeBatch::EpisodeBatch(std::span<const Scenario> scenarios, BatchAction acti
 EpisodeBatch::~EpisodeBatch() = default;
 
 std::string EpisodeBatch::misfit(const Scenario& scenario, const Simulator& simulator) const {
+  if (!simulator.plant_.tool_at_cg() && !tool_engine_) {
+    return "vehicle.tool_offset: the lanes of a batch of several episodes run tools at the "
+           "centre of gravity only (a batch of one episode, such as quadforce.Simulator, runs "
+           "any tool; so does quadforce.run(scenario, controller=...))";
+  }
   if (action_ == BatchAction::kForceSetpoint && scenario.controller_kind != law_->kind()) {
     return text("controller.kind: force-setpoint actions drive the ", law_->kind(),
                 " controller, got '", scenario.controller_kind, "'");
@@ -58,14 +63,6 @@ std::string EpisodeBatch::misfit(const Scenario& scenario, const Simulator& simu
   if (episodes_.empty()) return {};  // the first episode sets what the others must match
   const Simulator& first = *episodes_[0].simulator;
   const Scenario& a = first.scenario_;
-  // A batch of one episode with a tool away from the centre runs whatever tool it is given.
-  if (!tool_engine_ && !simulator.plant_.same_tool(first.plant_)) {
-    const Vec3& r = scenario.plant.vehicle.tool_offset_B_m;
-    const Vec3& r0 = a.plant.vehicle.tool_offset_B_m;
-    return text("vehicle.tool_offset: the episodes of a batch share one tool (the lanes run it "
-                "together), [", r.x(), ", ", r.y(), ", ", r.z(), "] m here and [", r0.x(), ", ",
-                r0.y(), ", ", r0.z(), "] m in the batch (with the same planes touching at it)");
-  }
   if (scenario.time.physics_dt_s != a.time.physics_dt_s) {
     return text("physics_dt: ", scenario.time.physics_dt_s, " s, but the batch's is ",
                 a.time.physics_dt_s, " s");

@@ -96,13 +96,12 @@ using RunLoop = Loop<Sensors, L, kLag,
                              : (kCeiling ? ContactBranch::kCeiling : ContactBranch::kGeneral)>;
 
 /// Calls run.template operator()<Sensors, kLag, kPlain, kCeiling>() with the loop of one
-/// episode of `simulation`: its sensor model, motor lag, plain (no sink) or not, and for a plain
-/// loop a ceiling with the tool at the centre of gravity or another contact.
+/// episode of `simulation`: its sensor model, motor lag, plain (no sink, the tool at the centre
+/// of gravity) or not, and for a plain loop a ceiling or another surface.
 template <class Run>
 void with_lone_loop(const Simulator& simulation, SampleSink* sink, Run&& run) {
-  const bool plain = sink == nullptr;
-  // The ceiling branch is the tool at the centre's; a tool elsewhere takes the general one.
-  const bool ceiling = simulation.plant().ceiling() && simulation.plant().tool_at_cg();
+  const bool plain = sink == nullptr && simulation.plant().tool_at_cg();
+  const bool ceiling = simulation.plant().ceiling();
   with_sensor_model(simulation.scenario().sensors.model, [&]<class Sensors>() {
     const auto with_lag = [&]<bool kLag>() {
       if (plain && ceiling) {

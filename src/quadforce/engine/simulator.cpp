@@ -91,7 +91,7 @@ bool Simulator::batches_with(const Simulator& other) const {
   return a.time.physics_dt_s == b.time.physics_dt_s &&
          a.time.control_dt_s == b.time.control_dt_s &&
          ticks_.physics_steps == other.ticks_.physics_steps &&
-         plant_.same_tool(other.plant_) &&  // the lanes' one tool offset
+         plant_.tool_at_cg() && other.plant_.tool_at_cg() &&  // the contact lanes implement
          plant_.has_lag() == other.plant_.has_lag() &&
          a.controller_kind == b.controller_kind &&
          a.sensors == b.sensors;

@@ -63,39 +63,22 @@ inline VehicleState lane_of(const FlatState<T, kLag>& s, std::size_t lane,
 /// loops: every lane a ceiling, or not).
 enum class ContactBranch { kPerCall, kCeiling, kGeneral };
 
-/// The tool at the centre of gravity, a constant: a loop that passes it compiles the contact
-/// of the centre alone.
-inline constexpr ToolOffset kToolAtCentre{};
-
 /// The RK4 step of lane states x with commands F held, lane i with c's lane i. held_U:
 /// rotor_wrench of F, used without lag (with lag each stage forms its wrench from its thrust
 /// states). `anchors`: the friction anchors held over the step (the general branch), or null.
-/// `tool` and `tool_planes`: the lanes' one tool offset and the planes that touch at it
-/// (environment_wrench); the lanes of a batch share them (Simulator::batches_with).
 template <class T, bool kLag, ContactBranch kBranch = ContactBranch::kPerCall>
 [[gnu::always_inline]] inline FlatState<T, kLag> rk4_lane_step(
     const PlantCoefficients<T>& c, const FlatState<T, kLag>& x, const T (&F)[4],
-    const T (&held_U)[4], double dt_s, const FrictionAnchors<T>* anchors = nullptr,
-    const ToolOffset& tool = kToolAtCentre, unsigned tool_planes = 0u) {
+    const T (&held_U)[4], double dt_s, const FrictionAnchors<T>* anchors = nullptr) {
   // Inlined into every stage (GCC would otherwise call the law out of line).
-  const auto contact = [&c, anchors, &tool, tool_planes](auto ceiling) {
-    return [&c, anchors, &tool, tool_planes](const FlatState<T, kLag>& s,
-                                             const T (&z_W_in_B)[3]) __attribute__((always_inline)) {
+  const auto contact = [&c, anchors](auto ceiling) {
+    return [&c, anchors](const FlatState<T, kLag>& s,
+                         const T (&z_W_in_B)[3]) __attribute__((always_inline)) {
       constexpr bool kCeiling = decltype(ceiling)::value;
-      if constexpr (kBranch == ContactBranch::kCeiling) {
-        // The fixed ceiling branch is the tool at the centre's: a literal, so that its test
-        // folds away (through the reference GCC kept it, +0.3 % of a lone step).
-        (void)anchors;
-        (void)tool;
-        (void)tool_planes;
-        return environment_wrench<true>(c, ToolOffset{}, 0u, s, z_W_in_B,
-                                        static_cast<const FrictionAnchors<T>*>(nullptr));
-      } else {
-        return environment_wrench<kCeiling>(
-            c, tool, kCeiling ? 0u : tool_planes, s, z_W_in_B,
-            kCeiling ? static_cast<const FrictionAnchors<T>*>(nullptr) : anchors);
-      }
-    };
+      return environment_wrench<kCeiling>(
+          c, ToolOffset{}, 0u, s, z_W_in_B,
+          kCeiling ? static_cast<const FrictionAnchors<T>*>(nullptr) : anchors);
+    };  // lanes: tool at the CG
   };
   if constexpr (kBranch == ContactBranch::kCeiling) {
     return rk4_rates_step<T, kLag>(c, x, F, held_U, dt_s, contact(std::true_type{}));

@@ -79,14 +79,6 @@ class Plant {
   const ToolOffset& tool() const { return tool_; }
   /// Bit i set where plane i touches the vehicle at its tool (environment_wrench).
   unsigned tool_planes() const { return tool_planes_; }
-  /// The same contact points as `other`: both tools at the centre of gravity, or the same tool
-  /// offset touched by the same planes (what the lanes of a batch share).
-  bool same_tool(const Plant& other) const {
-    if (tool_.at_cg && other.tool_.at_cg) return true;
-    return tool_.at_cg == other.tool_.at_cg && tool_.r_B_m[0] == other.tool_.r_B_m[0] &&
-           tool_.r_B_m[1] == other.tool_.r_B_m[1] && tool_.r_B_m[2] == other.tool_.r_B_m[2] &&
-           tool_planes_ == other.tool_planes_;
-  }
   /// The surface is a frictionless ceiling, normal (0, 0, -1), with the linear normal law, and
   /// there are no further planes: contact_wrench<true> applies alone (is_plain_ceiling).
   bool ceiling() const { return ceiling_; }
